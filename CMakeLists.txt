@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+
+project(lfr
+  VERSION 0.1.0
+  DESCRIPTION "Real-time object classification and 6-DoF pose estimation from spherical RGBz light fields"
+  LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+# Static archives are what a vehicle module links; PIC keeps them usable inside a consumer's shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(LfrWarnings)
+include(LfrSanitizers)
+include(LfrOptionalParts)
+include(LfrRoom)
+
+option(LFR_BUILD_TESTS "Build the unit tests" ON)
+
+# What was compiled in, for library users (installed header) and for `lfr --version`.
+configure_file(cmake/build_config.hpp.in
+  "${PROJECT_BINARY_DIR}/generated/include/lfr/platform/build_config.hpp" @ONLY)
+
+add_subdirectory(platform)
+add_subdirectory(hal)
+add_subdirectory(lf)
+add_subdirectory(recog)
+if(LFR_WITH_TOOLS)
+  add_subdirectory(tools)
+endif()
+
+if(LFR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(LfrInstall)

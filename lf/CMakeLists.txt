@@ -1,0 +1,4 @@
+lfr_add_room(lf
+  SOURCES
+    src/error.cpp
+  PUBLIC_DEPS lfr::platform)

@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# lfr.sh: the one entry point. See README.md.
+#   ./lfr.sh deps            install the Debian 12 packages the build needs (only missing ones)
+#   ./lfr.sh build [preset]  deps + configure + build (default preset: release), incremental
+#   ./lfr.sh test [preset]   deps + build + every test through ctest; exits with ctest's status
+# Presets: release, debug, asan, tsan, aarch64 (see CMakePresets.json).
+set -euo pipefail
+cd "$(dirname "$(readlink -f "$0")")"
+
+# Build: compiler, CMake, Ninja, GoogleTest sources, pkg-config, git (revision), file (checks).
+packages_build=(build-essential cmake ninja-build pkg-config git file googletest)
+# Optional parts (each also has a CMake option; see README).
+packages_parts=(libglm-dev libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
+  libaravis-dev libusb-1.0-0-dev libgpiod-dev)
+# Offline tools: the lfr program.
+packages_tools=(libopencv-dev libassimp-dev libcli11-dev nlohmann-json3-dev)
+# The aarch64 cross build and its tests under emulation.
+packages_cross=(g++-aarch64-linux-gnu qemu-user)
+
+say() { printf 'lfr: %s\n' "$*" >&2; }
+
+usage() {
+  sed -n '2,7s/^# \{0,1\}//p' "$0"
+}
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then
+    "$@"
+  elif command -v sudo >/dev/null 2>&1; then
+    sudo "$@"
+  else
+    say "need root to install packages, and sudo is not available: run as root: $*"
+    exit 1
+  fi
+}
+
+installed() {
+  dpkg-query -W -f='${db:Status-Status}' "$1" 2>/dev/null | grep -qx installed
+}
+
+cmd_deps() {
+  local wanted=("${packages_build[@]}" "${packages_parts[@]}" "${packages_tools[@]}" "${packages_cross[@]}")
+  local missing=()
+  local p
+  for p in "${wanted[@]}"; do
+    installed "$p" || missing+=("$p")
+  done
+  if [ "${#missing[@]}" -eq 0 ]; then
+    say "all ${#wanted[@]} required Debian packages are installed"
+    return 0
+  fi
+  say "installing ${#missing[@]} missing Debian packages: ${missing[*]}"
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  say "installed: ${missing[*]}"
+}
+
+known_preset() {
+  case "$1" in
+    release | debug | asan | tsan | aarch64) return 0 ;;
+    *) say "unknown preset '$1' (release, debug, asan, tsan, aarch64)"; exit 2 ;;
+  esac
+}
+
+cmd_build() {
+  local preset="${1:-release}"
+  known_preset "$preset"
+  cmd_deps
+  if [ ! -f "build/$preset/CMakeCache.txt" ]; then
+    cmake --preset "$preset"
+  fi
+  # Ninja re-runs CMake by itself when a CMakeLists.txt changes.
+  cmake --build --preset "$preset"
+}
+
+cmd_test() {
+  local preset="${1:-release}"
+  cmd_build "$preset"
+  local rc=0
+  ctest --preset "$preset" || rc=$?
+  return "$rc"
+}
+
+main() {
+  local cmd="${1:-}"
+  [ $# -gt 0 ] && shift
+  case "$cmd" in
+    deps) [ $# -eq 0 ] || { say "deps takes no arguments"; exit 2; }; cmd_deps ;;
+    build) [ $# -le 1 ] || { say "build takes at most a preset"; exit 2; }; cmd_build "$@" ;;
+    test) [ $# -le 1 ] || { say "test takes at most a preset"; exit 2; }; cmd_test "$@" ;;
+    -h | --help | help) usage ;;
+    "") usage; exit 2 ;;
+    *) say "unknown command '$cmd'"; usage; exit 2 ;;
+  esac
+}
+
+main "$@"

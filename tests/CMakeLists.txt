@@ -1,0 +1,50 @@
+# GoogleTest is built from source (Debian's googletest package) so that it is compiled for
+# the target (aarch64 under qemu) and with the same sanitizers as the code under test.
+set(LFR_GOOGLETEST_SOURCE_DIR /usr/src/googletest CACHE PATH "GoogleTest source tree")
+if(NOT EXISTS "${LFR_GOOGLETEST_SOURCE_DIR}/CMakeLists.txt")
+  message(FATAL_ERROR "lfr: GoogleTest sources not found at ${LFR_GOOGLETEST_SOURCE_DIR}; "
+    "install Debian's googletest package (./lfr.sh deps) or set LFR_GOOGLETEST_SOURCE_DIR.")
+endif()
+set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+set(BUILD_GMOCK ON CACHE BOOL "" FORCE)
+add_subdirectory(${LFR_GOOGLETEST_SOURCE_DIR} ${PROJECT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL SYSTEM)
+include(GoogleTest)
+
+# Test-only support: the allocation guard (an OBJECT library, so that its allocator
+# replacements are always linked in), the panic catcher, and default sanitizer options.
+add_library(lfr_alloc_guard OBJECT support/src/allocation_guard.cpp)
+add_library(lfr::alloc_guard ALIAS lfr_alloc_guard)
+target_include_directories(lfr_alloc_guard PUBLIC support/include)
+target_compile_features(lfr_alloc_guard PUBLIC cxx_std_20)
+lfr_target_warnings(lfr_alloc_guard RELAXED)
+
+add_library(lfr_test_support OBJECT support/src/sanitizer_options.cpp)
+target_include_directories(lfr_test_support PUBLIC support/include)
+target_link_libraries(lfr_test_support PUBLIC lfr::platform GTest::gtest GTest::gmock GTest::gtest_main)
+lfr_target_warnings(lfr_test_support RELAXED)
+
+# lfr_add_test(<name> SOURCES ... LIBS ... [LABEL <room>])
+function(lfr_add_test name)
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE lfr_test_support ${ARG_LIBS})
+  lfr_target_warnings(${name} RELAXED)
+  # Sanitizer options come from support/src/sanitizer_options.cpp, built into every test,
+  # so a test binary behaves the same under ctest and when run by hand.
+  # PRE_TEST: listing the tests runs the binary, which for a cross build needs qemu, so do
+  # it when ctest runs rather than at build time.
+  gtest_discover_tests(${name}
+    DISCOVERY_MODE PRE_TEST
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${ARG_LABEL}")
+endfunction()
+
+add_subdirectory(platform)
+add_subdirectory(hal)
+add_subdirectory(lf)
+add_subdirectory(recog)
+add_subdirectory(consumer)
+add_subdirectory(build)
+if(LFR_WITH_TOOLS)
+  add_subdirectory(tools)
+endif()

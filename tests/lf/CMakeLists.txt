@@ -1,0 +1,1 @@
+lfr_add_test(lfr_lf_tests SOURCES error_test.cpp LIBS lfr::lf LABEL lf)

@@ -1,0 +1,24 @@
+lfr_add_test(lfr_platform_tests
+  SOURCES
+    arena_test.cpp
+    clock_test.cpp
+    error_test.cpp
+    expected_test.cpp
+    fixed_vector_test.cpp
+    log_test.cpp
+    object_pool_test.cpp
+    panic_test.cpp
+    ring_buffer_test.cpp
+    spsc_queue_test.cpp
+    telemetry_test.cpp
+    thread_setup_test.cpp
+  LIBS lfr::platform
+  LABEL platform)
+
+# Separate executable: the allocation guard replaces the allocator of the whole process.
+lfr_add_test(lfr_alloc_guard_tests
+  SOURCES
+    allocation_guard_test.cpp
+    no_allocation_test.cpp
+  LIBS lfr::platform lfr::alloc_guard
+  LABEL platform)

@@ -1,0 +1,1 @@
+lfr_add_test(lfr_recog_tests SOURCES error_test.cpp LIBS lfr::recog LABEL recog)

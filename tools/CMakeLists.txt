@@ -1,0 +1,20 @@
+# The lfr command-line program.
+set(git_revision_cpp "${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp")
+add_custom_target(lfr_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${git_revision_cpp}
+          -P ${PROJECT_SOURCE_DIR}/cmake/LfrGitRevision.cmake
+  BYPRODUCTS ${git_revision_cpp}
+  COMMENT "Reading the git revision"
+  VERBATIM)
+
+add_executable(lfr
+  src/main.cpp
+  src/version.cpp
+  ${git_revision_cpp})
+add_dependencies(lfr lfr_git_revision)
+target_include_directories(lfr PRIVATE src)
+target_link_libraries(lfr PRIVATE
+  lfr::platform lfr::hal lfr::lf lfr::recog
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+lfr_target_warnings(lfr)
+install(TARGETS lfr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,41 @@
+// lfr: the command-line program. Subcommands arrive with the features they drive; each one
+// that exists does real work.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "lfr: object classification and 6-DoF pose estimation from spherical RGBz light fields.\n"
+      "Real-time library, offline tools and hardware-in-the-loop runner for vehicle boards."};
+  app.name("lfr");
+  bool show_version = false;
+  bool json = false;
+  app.add_flag("-V,--version", show_version,
+               "Print version, git revision, build type and the optional parts compiled in");
+  app.add_flag("--json", json, "With --version: print one JSON object instead of text");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  if (show_version) {
+    if (json) {
+      std::cout << lfr::tools::version_info().dump() << '\n';
+    } else {
+      std::cout << lfr::tools::version_text();
+    }
+    return 0;
+  }
+  if (json) {
+    std::cerr << "lfr: --json needs something to report (e.g. --version)\n";
+    return 2;
+  }
+  std::cout << app.help();
+  return 0;
+}
