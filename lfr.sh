@@ -66,7 +66,8 @@ cmd_build() {
   local preset="${1:-release}"
   known_preset "$preset"
   cmd_deps
-  if [ ! -f "build/$preset/CMakeCache.txt" ]; then
+  # Configure once; an interrupted or failed configure leaves no build.ninja and is redone.
+  if [ ! -f "build/$preset/build.ninja" ]; then
     cmake --preset "$preset"
   fi
   # Ninja re-runs CMake by itself when a CMakeLists.txt changes.

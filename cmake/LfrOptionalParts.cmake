@@ -51,13 +51,13 @@ endif()
 lfr_optional_part(GLES "EGL + OpenGL ES 3" ${_found})
 
 lfr_pkg(LFR_ARAVIS aravis-0.8)
-lfr_optional_part(ARAVIS "Aravis 0.8 (GigE Vision)" ${LFR_ARAVIS_FOUND})
+lfr_optional_part(ARAVIS "Aravis 0.8 (GigE Vision)" "${LFR_ARAVIS_FOUND}")
 
 lfr_pkg(LFR_LIBUSB libusb-1.0)
-lfr_optional_part(LIBUSB "libusb 1.0 (time-of-flight camera over USB)" ${LFR_LIBUSB_FOUND})
+lfr_optional_part(LIBUSB "libusb 1.0 (time-of-flight camera over USB)" "${LFR_LIBUSB_FOUND}")
 
 lfr_pkg(LFR_GPIOD libgpiod)
-lfr_optional_part(GPIOD "libgpiod (GPIO trigger)" ${LFR_GPIOD_FOUND})
+lfr_optional_part(GPIOD "libgpiod (GPIO trigger)" "${LFR_GPIOD_FOUND}")
 
 # The offline tools: the lfr command-line program and its reference comparisons.
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs features2d calib3d)
@@ -71,6 +71,7 @@ foreach(dep OpenCV assimp CLI11 nlohmann_json)
   endif()
 endforeach()
 if(_missing)
+  list(JOIN _missing ", " _missing)
   set(_found FALSE)
   set(_tools_description "OpenCV, assimp, CLI11, nlohmann-json (missing: ${_missing})")
 else()

@@ -9,7 +9,7 @@ if(LFR_SANITIZE)
   # Any report fails the test: ASan and TSan halt with a non-zero status, UBSan does not
   # recover (-fno-sanitize-recover=all), and leaks are errors.
   list(APPEND LFR_TEST_ENVIRONMENT
-    "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
+    "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:check_initialization_order=1:strict_init_order=1"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
     "TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1")
   message(STATUS "lfr: sanitizers: ${LFR_SANITIZE}")

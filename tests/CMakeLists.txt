@@ -18,10 +18,20 @@ target_include_directories(lfr_alloc_guard PUBLIC support/include)
 target_compile_features(lfr_alloc_guard PUBLIC cxx_std_20)
 lfr_target_warnings(lfr_alloc_guard RELAXED)
 
-add_library(lfr_test_support OBJECT support/src/sanitizer_options.cpp)
-target_include_directories(lfr_test_support PUBLIC support/include)
-target_link_libraries(lfr_test_support PUBLIC lfr::platform GTest::gtest GTest::gmock GTest::gtest_main)
-lfr_target_warnings(lfr_test_support RELAXED)
+add_library(lfr_sanitizer_options OBJECT support/src/sanitizer_options.cpp)
+lfr_target_warnings(lfr_sanitizer_options RELAXED)
+
+add_library(lfr_test_support INTERFACE)
+target_include_directories(lfr_test_support INTERFACE support/include)
+target_link_libraries(lfr_test_support INTERFACE
+  lfr::platform lfr_sanitizer_options GTest::gtest GTest::gmock GTest::gtest_main)
+
+# The emulator (qemu in a cross build) as one string, for tests driven by cmake -P scripts.
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " LFR_EMULATOR)
+else()
+  set(LFR_EMULATOR "")
+endif()
 
 # lfr_add_test(<name> SOURCES ... LIBS ... [LABEL <room>])
 function(lfr_add_test name)
@@ -38,6 +48,33 @@ function(lfr_add_test name)
     DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "${ARG_LABEL}")
 endfunction()
+
+# In a sanitizer build, prove that the sanitizers are live and that a report fails a test.
+if(LFR_SANITIZE)
+  add_executable(lfr_sanitizer_canary support/src/sanitizer_canary.cpp)
+  target_link_libraries(lfr_sanitizer_canary PRIVATE lfr_sanitizer_options Threads::Threads)
+  set(canaries "")
+  if(LFR_SANITIZE MATCHES "address")
+    list(APPEND canaries "heap-overflow|AddressSanitizer: heap-buffer-overflow"
+                         "leak|LeakSanitizer: detected memory leaks")
+  endif()
+  if(LFR_SANITIZE MATCHES "undefined")
+    list(APPEND canaries "signed-overflow|runtime error: signed integer overflow")
+  endif()
+  if(LFR_SANITIZE MATCHES "thread")
+    list(APPEND canaries "data-race|ThreadSanitizer: data race")
+  endif()
+  foreach(canary IN LISTS canaries)
+    string(REPLACE "|" ";" canary "${canary}")
+    list(GET canary 0 mode)
+    list(GET canary 1 report)
+    add_test(NAME sanitizer_catches_${mode}
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:lfr_sanitizer_canary> -DARGS=${mode}
+              -DEXPECT_RC=nonzero "-DEXPECT_REGEX=${report}"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_run.cmake)
+    set_tests_properties(sanitizer_catches_${mode} PROPERTIES LABELS sanitizer)
+  endforeach()
+endif()
 
 add_subdirectory(platform)
 add_subdirectory(hal)

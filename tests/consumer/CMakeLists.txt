@@ -1,10 +1,5 @@
 # The installed package works for a consumer project, through CMake and through pkg-config.
 # In a cross build the consumer is cross-built with the same toolchain and run under qemu.
-if(CMAKE_CROSSCOMPILING_EMULATOR)
-  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " consumer_emulator)
-else()
-  set(consumer_emulator "")
-endif()
 foreach(mode cmake pkgconfig)
   add_test(NAME consumer_project_${mode}
     COMMAND ${CMAKE_COMMAND}
@@ -14,7 +9,7 @@ foreach(mode cmake pkgconfig)
       -DGENERATOR=${CMAKE_GENERATOR}
       -DMODE=${mode}
       "-DTOOLCHAIN=${CMAKE_TOOLCHAIN_FILE}"
-      "-DEMULATOR=${consumer_emulator}"
+      "-DEMULATOR=${LFR_EMULATOR}"
       "-DSANITIZE=${LFR_SANITIZE}"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
   set_tests_properties(consumer_project_${mode} PROPERTIES LABELS consumer TIMEOUT 300)

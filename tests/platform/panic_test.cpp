@@ -34,13 +34,13 @@ TEST(Panic, PassingAssertionDoesNotCallTheHandler) {
   EXPECT_TRUE(g_last_message.empty());
 }
 
+// Death tests use gtest's default "fast" style (fork without exec): the "threadsafe" style
+// re-executes the binary, which a cross build under qemu-user cannot do.
 TEST(PanicDeathTest, DefaultHandlerReportsAndAborts) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_DEATH(LFR_ASSERT(false, "stop here"), "contract violated.*stop here");
 }
 
 TEST(PanicDeathTest, HandlerThatReturnsStillAborts) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_DEATH(
       {
         lfr::set_panic_handler([](const lfr::PanicInfo&) {});

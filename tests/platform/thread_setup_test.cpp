@@ -170,7 +170,6 @@ TEST(ThreadSetup, DeadlineReportMatchesTheThreadsActualPolicy) {
 // mlockall affects the whole process, so it runs in a child (a death-test fork). Sanitizers
 // reserve terabytes of shadow address space, which must never be locked: not there.
 TEST(ThreadSetupDeathTest, MemoryLockReportMatchesTheProcessState) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
       {
         ThreadConfig config;

@@ -3,12 +3,13 @@ function(lfr_cli_test name)
   cmake_parse_arguments(ARG "" "RC;REGEX" "ARGS;JSON_KEYS" ${ARGN})
   add_test(NAME cli_${name}
     COMMAND ${CMAKE_COMMAND}
-      -DLFR=$<TARGET_FILE:lfr>
+      -DPROGRAM=$<TARGET_FILE:lfr>
       "-DARGS=${ARG_ARGS}"
       -DEXPECT_RC=${ARG_RC}
       "-DEXPECT_REGEX=${ARG_REGEX}"
       "-DJSON_KEYS=${ARG_JSON_KEYS}"
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.cmake)
+      "-DEMULATOR=${LFR_EMULATOR}"
+      -P ${PROJECT_SOURCE_DIR}/tests/support/expect_run.cmake)
   set_tests_properties(cli_${name} PROPERTIES LABELS cli ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
 endfunction()
 

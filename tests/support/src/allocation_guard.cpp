@@ -25,7 +25,11 @@
 #endif
 
 #if defined(LFR_ALLOC_GUARD_HOOKS)
-#include <sanitizer/allocator_interface.h>
+// From the sanitizers' allocator_interface.h, which GCC does not install; the runtimes of
+// ASan and TSan (libasan, libtsan) export it.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void*, std::size_t),
+    void (*free_hook)(const volatile void*));
 #endif
 
 namespace lfr::testing {
@@ -84,6 +88,38 @@ void on_free(const volatile void* ptr) {
 }  // namespace
 
 }  // namespace lfr::testing
+
+#if defined(__SANITIZE_THREAD__)
+// GCC 12's ThreadSanitizer runs no allocation hooks for the aligned C allocators, so those
+// three are wrapped here: count, then forward to the sanitizer's own interceptor.
+extern "C" {
+void* __interceptor_aligned_alloc(std::size_t alignment, std::size_t size);
+int __interceptor_posix_memalign(void** out, std::size_t alignment, std::size_t size);
+void* __interceptor_memalign(std::size_t alignment, std::size_t size);
+
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  void* p = __interceptor_aligned_alloc(alignment, size);
+  if (p != nullptr) {
+    lfr::testing::count_allocation(size);
+  }
+  return p;
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  const int rc = __interceptor_posix_memalign(out, alignment, size);
+  if (rc == 0) {
+    lfr::testing::count_allocation(size);
+  }
+  return rc;
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  void* p = __interceptor_memalign(alignment, size);
+  if (p != nullptr) {
+    lfr::testing::count_allocation(size);
+  }
+  return p;
+}
+}  // extern "C"
+#endif
 
 #else  // replacement allocator
 

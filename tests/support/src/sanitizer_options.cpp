@@ -9,7 +9,8 @@ extern "C" {
 // NOLINTBEGIN(bugprone-reserved-identifier): names fixed by the sanitizer runtimes.
 const char* __asan_default_options();
 const char* __asan_default_options() {
-  return "halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:"
+  // detect_stack_use_after_return is left off: its fake stacks break death tests (clone()).
+  return "halt_on_error=1:detect_leaks=1:"
          "check_initialization_order=1:strict_init_order=1";
 }
 const char* __ubsan_default_options();
