@@ -3,6 +3,7 @@
 #   ./lfr.sh deps            install the Debian 12 packages the build needs (only missing ones)
 #   ./lfr.sh build [preset]  deps + configure + build (default preset: release), incremental
 #   ./lfr.sh test [preset]   deps + build + every test through ctest; exits with ctest's status
+#   ./lfr.sh lint            clang-format check of all C++ files, clang-tidy over the rooms and tools
 # Presets: release, debug, asan, tsan, aarch64 (see CMakePresets.json).
 set -euo pipefail
 cd "$(dirname "$(readlink -f "$0")")"
@@ -16,11 +17,13 @@ packages_parts=(libglm-dev libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
 packages_tools=(libopencv-dev libassimp-dev libcli11-dev nlohmann-json3-dev)
 # The aarch64 cross build and its tests under emulation.
 packages_cross=(g++-aarch64-linux-gnu qemu-user)
+# Lint.
+packages_lint=(clang-format clang-tidy)
 
 say() { printf 'lfr: %s\n' "$*" >&2; }
 
 usage() {
-  sed -n '2,7s/^# \{0,1\}//p' "$0"
+  sed -n '2,8s/^# \{0,1\}//p' "$0"
 }
 
 as_root() {
@@ -39,7 +42,7 @@ installed() {
 }
 
 cmd_deps() {
-  local wanted=("${packages_build[@]}" "${packages_parts[@]}" "${packages_tools[@]}" "${packages_cross[@]}")
+  local wanted=("${packages_build[@]}" "${packages_parts[@]}" "${packages_tools[@]}" "${packages_cross[@]}" "${packages_lint[@]}")
   local missing=()
   local p
   for p in "${wanted[@]}"; do
@@ -82,6 +85,18 @@ cmd_test() {
   return "$rc"
 }
 
+cmd_lint() {
+  cmd_build release
+  local sources
+  mapfile -t sources < <(git ls-files '*.cpp' '*.hpp')
+  say "clang-format: ${#sources[@]} files"
+  clang-format --dry-run --Werror "${sources[@]}"
+  mapfile -t sources < <(git ls-files 'platform/src/*.cpp' 'hal/src/*.cpp' 'lf/src/*.cpp' 'recog/src/*.cpp' 'tools/src/*.cpp')
+  say "clang-tidy: ${#sources[@]} translation units (and the headers they include)"
+  clang-tidy -p build/release --quiet "${sources[@]}" 2> >(grep -v ' warnings generated\.$' >&2)
+  say "lint clean"
+}
+
 main() {
   local cmd="${1:-}"
   [ $# -gt 0 ] && shift
@@ -89,6 +104,7 @@ main() {
     deps) [ $# -eq 0 ] || { say "deps takes no arguments"; exit 2; }; cmd_deps ;;
     build) [ $# -le 1 ] || { say "build takes at most a preset"; exit 2; }; cmd_build "$@" ;;
     test) [ $# -le 1 ] || { say "test takes at most a preset"; exit 2; }; cmd_test "$@" ;;
+    lint) [ $# -eq 0 ] || { say "lint takes no arguments"; exit 2; }; cmd_lint ;;
     -h | --help | help) usage ;;
     "") usage; exit 2 ;;
     *) say "unknown command '$cmd'"; usage; exit 2 ;;

@@ -8,8 +8,8 @@ expected<Arena, platform::Error> Arena::create(std::size_t capacity_bytes) {
   if (capacity_bytes == 0) {
     return unexpected(platform::Error::invalid_argument);
   }
-  auto* block = static_cast<std::byte*>(
-      ::operator new[](capacity_bytes, kBlockAlignment, std::nothrow));
+  auto* block =
+      static_cast<std::byte*>(::operator new[](capacity_bytes, kBlockAlignment, std::nothrow));
   if (block == nullptr) {
     return unexpected(platform::Error::out_of_memory);
   }

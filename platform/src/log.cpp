@@ -156,7 +156,9 @@ std::size_t Log::drain_to(std::FILE* file) noexcept {
 void Log::set_min_level(LogLevel level) noexcept {
   state_->min_level.store(static_cast<std::uint8_t>(level), std::memory_order_relaxed);
 }
-std::size_t Log::capacity() const noexcept { return state_->mask + 1; }
+std::size_t Log::capacity() const noexcept {
+  return state_->mask + 1;
+}
 std::uint64_t Log::written() const noexcept {
   return state_->written.load(std::memory_order_relaxed);
 }

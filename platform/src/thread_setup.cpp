@@ -28,8 +28,12 @@ struct SchedAttr {
 };
 constexpr std::uint32_t kSchedDeadline = 6;
 
-SetupItem applied() noexcept { return {SetupOutcome::applied, 0}; }
-SetupItem refused(int error) noexcept { return {SetupOutcome::refused, error}; }
+SetupItem applied() noexcept {
+  return {SetupOutcome::applied, 0};
+}
+SetupItem refused(int error) noexcept {
+  return {SetupOutcome::refused, error};
+}
 
 SetupItem set_name(std::string_view name) noexcept {
   if (name.empty()) {

@@ -4,11 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <malloc.h>
 #include <array>
 #include <atomic>
 #include <cstdlib>
 #include <functional>
-#include <malloc.h>
 #include <memory>
 #include <string>
 #include <thread>
@@ -19,7 +19,9 @@ namespace {
 using lfr::testing::AllocationGuard;
 
 // Keeps the compiler from proving an allocation unused and removing it (allowed for new).
-void escape(void* p) { asm volatile("" : : "g"(p) : "memory"); }
+void escape(void* p) {
+  asm volatile("" : : "g"(p) : "memory");
+}
 
 TEST(AllocationGuard, ReportsZeroWhenNothingAllocates) {
   AllocationGuard guard;
@@ -73,7 +75,8 @@ TEST(AllocationGuard, CatchesTheMallocFamily) {
   escape(d);
   void* e = memalign(32, 32);
   escape(e);
-  EXPECT_EQ(guard.allocations(), 6u);  // malloc, calloc, realloc, aligned_alloc, posix_memalign, memalign
+  EXPECT_EQ(guard.allocations(),
+            6u);  // malloc, calloc, realloc, aligned_alloc, posix_memalign, memalign
   for (void* p : {a, b, c, d, e}) {
     std::free(p);
   }
@@ -84,9 +87,11 @@ TEST(AllocationGuard, CatchesHiddenAllocationsInTheStandardLibrary) {
   std::vector<int> v;
   std::string s;
   AllocationGuard guard;
-  v.push_back(1);                      // first growth
-  s.assign(100, 'x');                  // beyond the small-string buffer
-  std::function<void()> f = [big = std::array<char, 64>{}] { escape(const_cast<char*>(big.data())); };
+  v.push_back(1);      // first growth
+  s.assign(100, 'x');  // beyond the small-string buffer
+  std::function<void()> f = [big = std::array<char, 64>{}] {
+    escape(const_cast<char*>(big.data()));
+  };
   f();
   EXPECT_GE(guard.allocations(), 3u);
 }

@@ -7,7 +7,9 @@
 
 #include "version.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{
       "lfr: object classification and 6-DoF pose estimation from spherical RGBz light fields.\n"
       "Real-time library, offline tools and hardware-in-the-loop runner for vehicle boards."};
@@ -38,4 +40,19 @@ int main(int argc, char** argv) {
   }
   std::cout << app.help();
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Subcommands report their errors as values; anything thrown this far is a bug or an
+  // exhausted system, and gets a message and a failure status rather than std::terminate.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "lfr: internal error: " << e.what() << '\n';
+  } catch (...) {
+    std::cerr << "lfr: internal error\n";
+  }
+  return 70;  // EX_SOFTWARE
 }

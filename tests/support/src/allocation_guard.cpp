@@ -9,11 +9,11 @@
 //   operator new included).
 #include "lfr/testing/allocation_guard.hpp"
 
+#include <malloc.h>  // declares memalign, pvalloc, valloc, which are replaced below
 #include <atomic>
 #include <cerrno>
 #include <cstddef>
 #include <cstdlib>
-#include <malloc.h>  // declares memalign, pvalloc, valloc, which are replaced below
 #include <new>
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -27,9 +27,9 @@
 #if defined(LFR_ALLOC_GUARD_HOOKS)
 // From the sanitizers' allocator_interface.h, which GCC does not install; the runtimes of
 // ASan and TSan (libasan, libtsan) export it.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t),
-    void (*free_hook)(const volatile void*));
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 #endif
 
 namespace lfr::testing {
@@ -59,8 +59,7 @@ void count_deallocation() noexcept {
 
 AllocationCounts process_allocation_counts() noexcept {
   return {g_allocations.load(std::memory_order_relaxed),
-          g_deallocations.load(std::memory_order_relaxed),
-          g_bytes.load(std::memory_order_relaxed)};
+          g_deallocations.load(std::memory_order_relaxed), g_bytes.load(std::memory_order_relaxed)};
 }
 
 AllocationCounts thread_allocation_counts() noexcept {
@@ -73,10 +72,14 @@ AllocationCounts thread_allocation_counts() noexcept {
 
 namespace lfr::testing {
 
-const char* allocation_counting_mechanism() noexcept { return "sanitizer hooks"; }
+const char* allocation_counting_mechanism() noexcept {
+  return "sanitizer hooks";
+}
 
 namespace {
-void on_malloc(const volatile void* /*ptr*/, std::size_t size) { count_allocation(size); }
+void on_malloc(const volatile void* /*ptr*/, std::size_t size) {
+  count_allocation(size);
+}
 void on_free(const volatile void* ptr) {
   if (ptr != nullptr) {
     count_deallocation();
@@ -123,7 +126,9 @@ void* memalign(std::size_t alignment, std::size_t size) {
 
 #else  // replacement allocator
 
-const char* lfr::testing::allocation_counting_mechanism() noexcept { return "interposer"; }
+const char* lfr::testing::allocation_counting_mechanism() noexcept {
+  return "interposer";
+}
 
 extern "C" {
 void* __libc_malloc(std::size_t size);
@@ -193,7 +198,9 @@ constexpr std::size_t kDefaultNewAlignment = __STDCPP_DEFAULT_NEW_ALIGNMENT__;
 // NOLINTBEGIN(cppcoreguidelines-no-malloc): this file is the allocator.
 extern "C" {
 
-void* malloc(std::size_t size) { return counted(__libc_malloc(size), size); }
+void* malloc(std::size_t size) {
+  return counted(__libc_malloc(size), size);
+}
 
 void* calloc(std::size_t n, std::size_t size) {
   return counted(__libc_calloc(n, size), n * size);
@@ -245,15 +252,23 @@ void* memalign(std::size_t alignment, std::size_t size) {
   return counted(__libc_memalign(alignment, size), size);
 }
 
-void* valloc(std::size_t size) { return counted(__libc_valloc(size), size); }
+void* valloc(std::size_t size) {
+  return counted(__libc_valloc(size), size);
+}
 
-void* pvalloc(std::size_t size) { return counted(__libc_pvalloc(size), size); }
+void* pvalloc(std::size_t size) {
+  return counted(__libc_pvalloc(size), size);
+}
 
 }  // extern "C"
 // NOLINTEND(cppcoreguidelines-no-malloc)
 
-void* operator new(std::size_t size) { return new_impl(size, kDefaultNewAlignment); }
-void* operator new[](std::size_t size) { return new_impl(size, kDefaultNewAlignment); }
+void* operator new(std::size_t size) {
+  return new_impl(size, kDefaultNewAlignment);
+}
+void* operator new[](std::size_t size) {
+  return new_impl(size, kDefaultNewAlignment);
+}
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
   return new_nothrow(size, kDefaultNewAlignment);
 }
@@ -273,17 +288,39 @@ void* operator new[](std::size_t size, std::align_val_t al, const std::nothrow_t
   return new_nothrow(size, static_cast<std::size_t>(al));
 }
 
-void operator delete(void* p) noexcept { delete_impl(p); }
-void operator delete[](void* p) noexcept { delete_impl(p); }
-void operator delete(void* p, std::size_t) noexcept { delete_impl(p); }
-void operator delete[](void* p, std::size_t) noexcept { delete_impl(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { delete_impl(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { delete_impl(p); }
-void operator delete(void* p, std::align_val_t) noexcept { delete_impl(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { delete_impl(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { delete_impl(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { delete_impl(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { delete_impl(p); }
+void operator delete(void* p) noexcept {
+  delete_impl(p);
+}
+void operator delete[](void* p) noexcept {
+  delete_impl(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  delete_impl(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  delete_impl(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  delete_impl(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  delete_impl(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  delete_impl(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  delete_impl(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  delete_impl(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  delete_impl(p);
+}
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  delete_impl(p);
+}
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
   delete_impl(p);
 }

@@ -14,9 +14,13 @@ const char* __asan_default_options() {
          "check_initialization_order=1:strict_init_order=1";
 }
 const char* __ubsan_default_options();
-const char* __ubsan_default_options() { return "halt_on_error=1:print_stacktrace=1"; }
+const char* __ubsan_default_options() {
+  return "halt_on_error=1:print_stacktrace=1";
+}
 const char* __tsan_default_options();
-const char* __tsan_default_options() { return "halt_on_error=1:second_deadlock_stack=1"; }
+const char* __tsan_default_options() {
+  return "halt_on_error=1:second_deadlock_stack=1";
+}
 // NOLINTEND(bugprone-reserved-identifier)
 
 }  // extern "C"

@@ -25,23 +25,23 @@
     return #value;
 #define LFR_DETAIL_ERROR_LIST_ENTRY(value, text) EnumType::value,
 
-#define LFR_DECLARE_ERROR_ENUM(Enum, LIST)                   \
+#define LFR_DECLARE_ERROR_ENUM(Enum, LIST)                         \
   enum class Enum : std::uint8_t { LIST(LFR_DETAIL_ERROR_VALUE) }; \
-  [[nodiscard]] std::string_view message(Enum e) noexcept;   \
-  [[nodiscard]] std::string_view name(Enum e) noexcept;      \
-  inline constexpr auto kAll##Enum##s = [] {                 \
-    using EnumType = Enum;                                   \
-    return std::array{LIST(LFR_DETAIL_ERROR_LIST_ENTRY)};    \
+  [[nodiscard]] std::string_view message(Enum e) noexcept;         \
+  [[nodiscard]] std::string_view name(Enum e) noexcept;            \
+  inline constexpr auto kAll##Enum##s = [] {                       \
+    using EnumType = Enum;                                         \
+    return std::array{LIST(LFR_DETAIL_ERROR_LIST_ENTRY)};          \
   }()
 
-#define LFR_DEFINE_ERROR_ENUM(Enum, LIST)               \
-  std::string_view message(Enum e) noexcept {           \
-    using EnumType = Enum;                              \
-    switch (e) { LIST(LFR_DETAIL_ERROR_CASE_MESSAGE) }  \
-    return "unknown error";                             \
-  }                                                     \
-  std::string_view name(Enum e) noexcept {              \
-    using EnumType = Enum;                              \
-    switch (e) { LIST(LFR_DETAIL_ERROR_CASE_NAME) }     \
-    return "unknown";                                   \
+#define LFR_DEFINE_ERROR_ENUM(Enum, LIST)              \
+  std::string_view message(Enum e) noexcept {          \
+    using EnumType = Enum;                             \
+    switch (e) { LIST(LFR_DETAIL_ERROR_CASE_MESSAGE) } \
+    return "unknown error";                            \
+  }                                                    \
+  std::string_view name(Enum e) noexcept {             \
+    using EnumType = Enum;                             \
+    switch (e) { LIST(LFR_DETAIL_ERROR_CASE_NAME) }    \
+    return "unknown";                                  \
   }

@@ -76,17 +76,21 @@ class [[nodiscard]] expected {
   template <class U>
   using rebind = expected<U, E>;
 
+  // clang-format 14 mangles requires-clauses; the constructors are laid out by hand.
+  // clang-format off
   constexpr expected() noexcept(std::is_nothrow_default_constructible_v<Stored>)
     requires std::is_default_constructible_v<Stored>
       : storage_(std::in_place_index<0>) {}
 
+  // The constraints exclude expected itself, so this cannot hide the copy/move constructors.
   template <class U = Stored>
     requires(!std::is_void_v<T> && std::is_constructible_v<Stored, U &&> &&
              !std::is_same_v<std::remove_cvref_t<U>, expected> &&
              !std::is_same_v<std::remove_cvref_t<U>, std::in_place_t> &&
              !std::is_same_v<std::remove_cvref_t<U>, unexpect_t> &&
              !detail::is_unexpected<std::remove_cvref_t<U>>)
-  constexpr expected(U&& value)  // NOLINT(google-explicit-constructor): as std::expected
+  // Implicit, as in std::expected: `return value;` from a function returning expected.
+  constexpr expected(U&& value)  // NOLINT(bugprone-forwarding-reference-overload)
       : storage_(std::in_place_index<0>, std::forward<U>(value)) {}
 
   template <class G>
@@ -95,9 +99,10 @@ class [[nodiscard]] expected {
       : storage_(std::in_place_index<1>, u.error()) {}
 
   template <class G>
-    requires std::is_constructible_v<E, G &&>
+    requires std::is_constructible_v<E, G&&>
   constexpr expected(unexpected<G>&& u)  // NOLINT(google-explicit-constructor)
       : storage_(std::in_place_index<1>, std::move(u).error()) {}
+  // clang-format on
 
   template <class... Args>
   constexpr explicit expected(std::in_place_t, Args&&... args)
@@ -133,6 +138,7 @@ class [[nodiscard]] expected {
     return std::get<1>(std::move(storage_));
   }
 
+  // clang-format off
   template <class U>
     requires(!std::is_void_v<T>)
   [[nodiscard]] constexpr Stored value_or(U&& fallback) const& {
@@ -144,14 +150,21 @@ class [[nodiscard]] expected {
     return has_value() ? std::get<0>(std::move(storage_))
                        : static_cast<Stored>(std::forward<U>(fallback));
   }
+  // clang-format on
 
   // Monadic operations, as in C++23.
   template <class F>
-  constexpr auto and_then(F&& f) const& { return and_then_impl(*this, std::forward<F>(f)); }
+  constexpr auto and_then(F&& f) const& {
+    return and_then_impl(*this, std::forward<F>(f));
+  }
   template <class F>
-  constexpr auto and_then(F&& f) && { return and_then_impl(std::move(*this), std::forward<F>(f)); }
+  constexpr auto and_then(F&& f) && {
+    return and_then_impl(std::move(*this), std::forward<F>(f));
+  }
   template <class F>
-  constexpr auto transform(F&& f) const& { return transform_impl(*this, std::forward<F>(f)); }
+  constexpr auto transform(F&& f) const& {
+    return transform_impl(*this, std::forward<F>(f));
+  }
   template <class F>
   constexpr auto transform(F&& f) && {
     return transform_impl(std::move(*this), std::forward<F>(f));
@@ -209,7 +222,7 @@ class [[nodiscard]] expected {
   template <class Self, class F>
   static constexpr auto and_then_impl(Self&& self, F&& f) {
     using Result = std::remove_cvref_t<decltype(detail::invoke_on_value(std::forward<F>(f),
-                                                                       std::forward<Self>(self)))>;
+                                                                        std::forward<Self>(self)))>;
     static_assert(detail::is_expected<Result>, "and_then: f must return an expected");
     if (self.has_value()) {
       return detail::invoke_on_value(std::forward<F>(f), std::forward<Self>(self));
@@ -220,7 +233,7 @@ class [[nodiscard]] expected {
   template <class Self, class F>
   static constexpr auto transform_impl(Self&& self, F&& f) {
     using U = std::remove_cvref_t<decltype(detail::invoke_on_value(std::forward<F>(f),
-                                                                  std::forward<Self>(self)))>;
+                                                                   std::forward<Self>(self)))>;
     if (!self.has_value()) {
       return expected<U, E>(unexpect, std::get<1>(std::forward<Self>(self).storage_));
     }

@@ -45,7 +45,8 @@ class Log {
   ~Log();
 
   // printf-style; returns false when the record was dropped (ring full or below the level).
-  bool write(LogLevel level, const char* format, ...) noexcept __attribute__((format(printf, 3, 4)));
+  bool write(LogLevel level, const char* format, ...) noexcept
+      __attribute__((format(printf, 3, 4)));
   bool write_text(LogLevel level, std::string_view text) noexcept;
 
   // Drainer side (one thread): takes the oldest record, or returns false when none is ready.

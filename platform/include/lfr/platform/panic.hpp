@@ -22,6 +22,6 @@ PanicHandler set_panic_handler(PanicHandler handler) noexcept;
 
 }  // namespace lfr
 
-#define LFR_ASSERT(condition, message)                                           \
-  ((condition) ? static_cast<void>(0)                                            \
+#define LFR_ASSERT(condition, message) \
+  ((condition) ? static_cast<void>(0)  \
                : ::lfr::panic(::lfr::PanicInfo{#condition, message, __FILE__, __LINE__}))

@@ -27,12 +27,12 @@ struct DeadlineParams {
 };
 
 struct ThreadConfig {
-  std::string_view name;       // shown by ps/top; Linux allows at most 15 characters
-  std::span<const int> cpus;   // CPUs the thread may run on; empty leaves affinity alone
+  std::string_view name;      // shown by ps/top; Linux allows at most 15 characters
+  std::span<const int> cpus;  // CPUs the thread may run on; empty leaves affinity alone
   SchedPolicy policy = SchedPolicy::normal;
-  int priority = 0;            // for fifo and round_robin
-  DeadlineParams deadline{};   // for deadline
-  bool lock_memory = false;    // mlockall(MCL_CURRENT | MCL_FUTURE): affects the whole process
+  int priority = 0;           // for fifo and round_robin
+  DeadlineParams deadline{};  // for deadline
+  bool lock_memory = false;   // mlockall(MCL_CURRENT | MCL_FUTURE): affects the whole process
 };
 
 enum class SetupOutcome : std::uint8_t { not_requested, applied, refused };

@@ -29,8 +29,8 @@ class ScopedPanicCatcher {
 
 }  // namespace lfr::testing
 
-#define EXPECT_PANIC(statement)                         \
-  do {                                                  \
-    ::lfr::testing::ScopedPanicCatcher lfr_catcher_;    \
+#define EXPECT_PANIC(statement)                          \
+  do {                                                   \
+    ::lfr::testing::ScopedPanicCatcher lfr_catcher_;     \
     EXPECT_THROW(statement, ::lfr::testing::PanicError); \
   } while (false)
