@@ -36,6 +36,16 @@ if(LFR_WITH_TOOLS)
   add_subdirectory(tools)
 endif()
 
+# Micro-benchmarks where Google Benchmark is available for the target; sanitizer builds
+# would only measure the sanitizers.
+find_package(benchmark QUIET CONFIG)
+if(benchmark_FOUND AND NOT LFR_SANITIZE)
+  add_subdirectory(bench)
+  message(STATUS "lfr: benchmarks: built (Google Benchmark ${benchmark_VERSION})")
+else()
+  message(STATUS "lfr: benchmarks: not built (Google Benchmark not found, or a sanitizer build)")
+endif()
+
 if(LFR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

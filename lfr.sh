@@ -8,8 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$(readlink -f "$0")")"
 
-# Build: compiler, CMake, Ninja, GoogleTest sources, pkg-config, git (revision), file (checks).
-packages_build=(build-essential cmake ninja-build pkg-config git file googletest)
+# Build: compiler, CMake, Ninja, GoogleTest sources, Google Benchmark, pkg-config, git
+# (revision), file (archive checks).
+packages_build=(build-essential cmake ninja-build pkg-config git file googletest libbenchmark-dev)
 # Optional parts (each also has a CMake option; see README).
 packages_parts=(libglm-dev libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libaravis-dev libusb-1.0-0-dev libgpiod-dev)

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <string>
 
+#include "lfr/testing/live_counted.hpp"
 #include "lfr/testing/panic_catcher.hpp"
 
 namespace {
@@ -13,17 +14,7 @@ namespace {
 using lfr::FixedVector;
 using lfr::platform::Error;
 
-// Counts live instances, to prove that construction and destruction are balanced.
-struct Tracked {
-  static inline int live = 0;
-  int v;
-  explicit Tracked(int x = 0) : v(x) { ++live; }
-  Tracked(const Tracked& o) : v(o.v) { ++live; }
-  Tracked(Tracked&& o) noexcept : v(o.v) { ++live; }
-  Tracked& operator=(const Tracked&) = default;
-  Tracked& operator=(Tracked&&) noexcept = default;
-  ~Tracked() { --live; }
-};
+using Tracked = lfr::testing::LiveCounted;
 
 TEST(FixedVector, NewlyCreatedVectorIsEmpty) {
   FixedVector<int, 4> v;

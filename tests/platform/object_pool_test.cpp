@@ -4,19 +4,14 @@
 
 #include <set>
 
+#include "lfr/testing/live_counted.hpp"
+
 namespace {
 
 using lfr::ObjectPool;
 using lfr::platform::Error;
 
-struct Frame {
-  static inline int live = 0;
-  int id;
-  explicit Frame(int i) : id(i) { ++live; }
-  ~Frame() { --live; }
-  Frame(const Frame&) = delete;
-  Frame& operator=(const Frame&) = delete;
-};
+using Frame = lfr::testing::LiveCounted;
 
 TEST(ObjectPool, NewlyCreatedPoolHasEverySlotAvailable) {
   ObjectPool<Frame, 4> pool;
@@ -32,7 +27,7 @@ TEST(ObjectPool, ExhaustedPoolRefusesThenRecoversAfterRelease) {
   EXPECT_EQ(pool.acquire(3).error(), Error::capacity_exceeded);
   ASSERT_TRUE(pool.release(a));
   Frame* c = pool.acquire(4).value();
-  EXPECT_EQ(c->id, 4);
+  EXPECT_EQ(c->value, 4);
   EXPECT_EQ(c, a) << "the freed slot is reused";
   ASSERT_TRUE(pool.release(b));
   ASSERT_TRUE(pool.release(c));
@@ -68,7 +63,7 @@ TEST(ObjectPool, UniqueHandleReturnsTheObjectWhenDropped) {
   ObjectPool<Frame, 1> pool;
   {
     auto handle = pool.acquire_unique(7).value();
-    EXPECT_EQ(handle->id, 7);
+    EXPECT_EQ(handle->value, 7);
     EXPECT_EQ(pool.available(), 0u);
   }
   EXPECT_EQ(pool.available(), 1u);

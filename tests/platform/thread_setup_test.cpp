@@ -26,8 +26,27 @@ auto on_new_thread(F&& f) {
   return result;
 }
 
+// What setup_current_thread reported on a fresh thread, and what the OS then says.
+struct Observed {
+  lfr::ThreadSetupReport report;
+  int policy = -1;
+  int priority = -1;
+};
+
+Observed setup_and_observe(const ThreadConfig& config) {
+  return on_new_thread([&config] {
+    Observed o;
+    o.report = lfr::setup_current_thread(config);
+    o.policy = sched_getscheduler(0);
+    sched_param param{};
+    sched_getparam(0, &param);
+    o.priority = param.sched_priority;
+    return o;
+  });
+}
+
 TEST(ThreadSetup, NothingRequestedMeansNothingReported) {
-  const auto report = on_new_thread([] { return lfr::setup_current_thread(ThreadConfig{}); });
+  const auto report = setup_and_observe(ThreadConfig{}).report;
   EXPECT_TRUE(report.all_applied());
   EXPECT_EQ(report.describe(), "");
 }
@@ -46,11 +65,9 @@ TEST(ThreadSetup, NamesTheThread) {
 }
 
 TEST(ThreadSetup, RefusesANameLongerThanLinuxAllows) {
-  const auto report = on_new_thread([] {
-    ThreadConfig config;
-    config.name = "a-name-that-is-far-too-long";
-    return lfr::setup_current_thread(config);
-  });
+  ThreadConfig config;
+  config.name = "a-name-that-is-far-too-long";
+  const auto report = setup_and_observe(config).report;
   EXPECT_EQ(report.name.outcome, SetupOutcome::refused);
   EXPECT_EQ(report.name.error, ERANGE);
   EXPECT_FALSE(report.all_applied());
@@ -82,11 +99,9 @@ TEST(ThreadSetup, PinsToTheRequestedCpu) {
 
 TEST(ThreadSetup, InvalidCpuIsRefusedNotFatal) {
   const int cpus[] = {-3};
-  const auto report = on_new_thread([&] {
-    ThreadConfig config;
-    config.cpus = cpus;
-    return lfr::setup_current_thread(config);
-  });
+  ThreadConfig config;
+  config.cpus = cpus;
+  const auto report = setup_and_observe(config).report;
   EXPECT_EQ(report.affinity.outcome, SetupOutcome::refused);
   EXPECT_EQ(report.affinity.error, EINVAL);
 }
@@ -94,22 +109,10 @@ TEST(ThreadSetup, InvalidCpuIsRefusedNotFatal) {
 // Whether the system grants SCHED_FIFO depends on privileges; either way the report
 // must tell the truth about the thread's actual state.
 TEST(ThreadSetup, FifoReportMatchesTheThreadsActualPolicy) {
-  struct Seen {
-    lfr::ThreadSetupReport report;
-    int policy = -1;
-    int priority = -1;
-  };
-  const Seen seen = on_new_thread([] {
-    ThreadConfig config;
-    config.policy = SchedPolicy::fifo;
-    config.priority = 10;
-    Seen s;
-    s.report = lfr::setup_current_thread(config);
-    sched_param param{};
-    pthread_getschedparam(pthread_self(), &s.policy, &param);
-    s.priority = param.sched_priority;
-    return s;
-  });
+  ThreadConfig config;
+  config.policy = SchedPolicy::fifo;
+  config.priority = 10;
+  const Observed seen = setup_and_observe(config);
   if (seen.report.scheduling.outcome == SetupOutcome::applied) {
     EXPECT_EQ(seen.policy, SCHED_FIFO);
     EXPECT_EQ(seen.priority, 10);
@@ -122,41 +125,29 @@ TEST(ThreadSetup, FifoReportMatchesTheThreadsActualPolicy) {
 }
 
 TEST(ThreadSetup, OutOfRangePriorityIsRefusedBeforeAskingTheSystem) {
-  const auto report = on_new_thread([] {
-    ThreadConfig config;
-    config.policy = SchedPolicy::round_robin;
-    config.priority = 1000;
-    return lfr::setup_current_thread(config);
-  });
-  EXPECT_EQ(report.scheduling.outcome, SetupOutcome::refused);
-  EXPECT_EQ(report.scheduling.error, EINVAL);
+  ThreadConfig config;
+  config.policy = SchedPolicy::round_robin;
+  config.priority = 1000;
+  const Observed seen = setup_and_observe(config);
+  EXPECT_EQ(seen.report.scheduling.outcome, SetupOutcome::refused);
+  EXPECT_EQ(seen.report.scheduling.error, EINVAL);
+  EXPECT_EQ(seen.policy, SCHED_OTHER);
 }
 
 TEST(ThreadSetup, InconsistentDeadlineParametersAreRefused) {
-  const auto report = on_new_thread([] {
-    ThreadConfig config;
-    config.policy = SchedPolicy::deadline;
-    config.deadline = {5ms, 2ms, 10ms};  // runtime > deadline
-    return lfr::setup_current_thread(config);
-  });
-  EXPECT_EQ(report.scheduling.outcome, SetupOutcome::refused);
-  EXPECT_EQ(report.scheduling.error, EINVAL);
+  ThreadConfig config;
+  config.policy = SchedPolicy::deadline;
+  config.deadline = {5ms, 2ms, 10ms};  // runtime > deadline
+  const Observed seen = setup_and_observe(config);
+  EXPECT_EQ(seen.report.scheduling.outcome, SetupOutcome::refused);
+  EXPECT_EQ(seen.report.scheduling.error, EINVAL);
 }
 
 TEST(ThreadSetup, DeadlineReportMatchesTheThreadsActualPolicy) {
-  struct Seen {
-    lfr::ThreadSetupReport report;
-    int policy = -1;
-  };
-  const Seen seen = on_new_thread([] {
-    ThreadConfig config;
-    config.policy = SchedPolicy::deadline;
-    config.deadline = {1ms, 10ms, 10ms};
-    Seen s;
-    s.report = lfr::setup_current_thread(config);
-    s.policy = sched_getscheduler(0);
-    return s;
-  });
+  ThreadConfig config;
+  config.policy = SchedPolicy::deadline;
+  config.deadline = {1ms, 10ms, 10ms};
+  const Observed seen = setup_and_observe(config);
   constexpr int kSchedDeadline = 6;
   if (seen.report.scheduling.outcome == SetupOutcome::applied) {
     EXPECT_EQ(seen.policy, kSchedDeadline);

@@ -1,0 +1,5 @@
+# Micro-benchmarks (Google Benchmark, Debian's libbenchmark-dev). Not tests: no timing is
+# asserted anywhere; figures go to bench/RESULTS.md.
+add_executable(lfr_platform_bench platform_bench.cpp)
+target_link_libraries(lfr_platform_bench PRIVATE lfr::platform benchmark::benchmark)
+lfr_target_warnings(lfr_platform_bench RELAXED)
