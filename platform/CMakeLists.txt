@@ -1,9 +1,11 @@
 lfr_add_room(platform
   SOURCES
     src/arena.cpp
+    src/crc32c.cpp
     src/error.cpp
     src/latency_histogram.cpp
     src/log.cpp
+    src/mapped_file.cpp
     src/panic.cpp
     src/simulated_clock.cpp
     src/steady_clock.cpp

@@ -2,10 +2,12 @@ lfr_add_test(lfr_platform_tests
   SOURCES
     arena_test.cpp
     clock_test.cpp
+    crc32c_test.cpp
     error_test.cpp
     expected_test.cpp
     fixed_vector_test.cpp
     log_test.cpp
+    mapped_file_test.cpp
     object_pool_test.cpp
     panic_test.cpp
     ring_buffer_test.cpp

@@ -1,0 +1,57 @@
+#include "lfr/platform/crc32c.hpp"
+
+#include <array>
+#include <bit>
+#include <cstring>
+
+namespace lfr {
+namespace {
+
+constexpr std::uint32_t kPolynomial = 0x82F63B78u;  // reflected Castagnoli polynomial
+
+constexpr std::array<std::array<std::uint32_t, 256>, 8> make_tables() {
+  std::array<std::array<std::uint32_t, 256>, 8> t{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 8; ++k) {
+      c = (c & 1u) != 0 ? (c >> 1) ^ kPolynomial : c >> 1;
+    }
+    t[0][i] = c;
+  }
+  for (std::size_t s = 1; s < 8; ++s) {
+    for (std::size_t i = 0; i < 256; ++i) {
+      t[s][i] = (t[s - 1][i] >> 8) ^ t[0][t[s - 1][i] & 0xFFu];
+    }
+  }
+  return t;
+}
+
+constexpr auto kTables = make_tables();
+
+}  // namespace
+
+std::uint32_t crc32c(std::span<const std::byte> data, std::uint32_t crc) noexcept {
+  std::uint32_t c = ~crc;
+  const std::byte* p = data.data();
+  std::size_t n = data.size();
+  // Eight bytes per step (little-endian load; on big-endian targets the byte loop is used).
+  if constexpr (std::endian::native == std::endian::little) {
+    while (n >= 8) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, p, 8);
+      word ^= c;
+      c = kTables[7][word & 0xFFu] ^ kTables[6][(word >> 8) & 0xFFu] ^
+          kTables[5][(word >> 16) & 0xFFu] ^ kTables[4][(word >> 24) & 0xFFu] ^
+          kTables[3][(word >> 32) & 0xFFu] ^ kTables[2][(word >> 40) & 0xFFu] ^
+          kTables[1][(word >> 48) & 0xFFu] ^ kTables[0][(word >> 56) & 0xFFu];
+      p += 8;
+      n -= 8;
+    }
+  }
+  while (n-- > 0) {
+    c = (c >> 8) ^ kTables[0][(c ^ static_cast<std::uint32_t>(*p++)) & 0xFFu];
+  }
+  return ~c;
+}
+
+}  // namespace lfr
