@@ -28,6 +28,9 @@ option(LFR_BUILD_TESTS "Build the unit tests" ON)
 configure_file(cmake/build_config.hpp.in
   "${PROJECT_BINARY_DIR}/generated/include/lfr/platform/build_config.hpp" @ONLY)
 
+# GLM (header-only) is the vector maths of the light-field and recognition rooms.
+find_package(glm CONFIG REQUIRED)
+
 add_subdirectory(platform)
 add_subdirectory(hal)
 add_subdirectory(lf)

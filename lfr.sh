@@ -10,9 +10,9 @@ cd "$(dirname "$(readlink -f "$0")")"
 
 # Build: compiler, CMake, Ninja, GoogleTest sources, Google Benchmark, pkg-config, git
 # (revision), file (archive checks).
-packages_build=(build-essential cmake ninja-build pkg-config git file googletest libbenchmark-dev)
+packages_build=(build-essential cmake ninja-build pkg-config git file googletest libbenchmark-dev libglm-dev)
 # Optional parts (each also has a CMake option; see README).
-packages_parts=(libglm-dev libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
+packages_parts=(libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libaravis-dev libusb-1.0-0-dev libgpiod-dev)
 # Offline tools: the lfr program.
 packages_tools=(libopencv-dev libassimp-dev libcli11-dev nlohmann-json3-dev)

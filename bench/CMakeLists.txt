@@ -3,3 +3,7 @@
 add_executable(lfr_platform_bench platform_bench.cpp)
 target_link_libraries(lfr_platform_bench PRIVATE lfr::platform benchmark::benchmark)
 lfr_target_warnings(lfr_platform_bench RELAXED)
+
+add_executable(lfr_lf_bench lf_bench.cpp)
+target_link_libraries(lfr_lf_bench PRIVATE lfr::lf benchmark::benchmark)
+lfr_target_warnings(lfr_lf_bench RELAXED)

@@ -1,1 +1,7 @@
-lfr_add_test(lfr_lf_tests SOURCES error_test.cpp LIBS lfr::lf LABEL lf)
+lfr_add_test(lfr_lf_tests
+  SOURCES
+    error_test.cpp
+    icosphere_test.cpp
+    parabolic_map_test.cpp
+  LIBS lfr::lf
+  LABEL lf)

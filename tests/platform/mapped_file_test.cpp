@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 #include <string>
 
 namespace {
@@ -41,8 +41,7 @@ TEST(MappedFile, EmptyFileGivesAnEmptySpan) {
 }
 
 TEST(MappedFile, MissingFilesAndDirectoriesAreIoErrors) {
-  EXPECT_EQ(lfr::MappedFile::open("/nonexistent/lfr/file").error(),
-            lfr::platform::Error::io_error);
+  EXPECT_EQ(lfr::MappedFile::open("/nonexistent/lfr/file").error(), lfr::platform::Error::io_error);
   EXPECT_EQ(lfr::MappedFile::open(std::filesystem::temp_directory_path().string()).error(),
             lfr::platform::Error::io_error);
 }

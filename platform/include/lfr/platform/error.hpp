@@ -15,7 +15,7 @@ namespace lfr::platform {
   X(out_of_memory, "the initial allocation at create() failed")                \
   X(permission_denied, "the operating system refused the request (privilege)") \
   X(unsupported, "not supported on this system")                               \
-  X(system_error, "an operating system call failed")                                 \
+  X(system_error, "an operating system call failed")                           \
   X(io_error, "file could not be opened, read or mapped")
 
 LFR_DECLARE_ERROR_ENUM(Error, LFR_PLATFORM_ERRORS);
