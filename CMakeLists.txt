@@ -23,6 +23,16 @@ include(LfrOptionalParts)
 include(LfrRoom)
 
 option(LFR_BUILD_TESTS "Build the unit tests" ON)
+# The fuzz preset: clang, libFuzzer instrumentation everywhere, fuzz targets instead of tests.
+option(LFR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(LFR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "lfr: LFR_FUZZ needs clang (libFuzzer); use the fuzz preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # What was compiled in, for library users (installed header) and for `lfr --version`.
 configure_file(cmake/build_config.hpp.in
@@ -52,6 +62,9 @@ endif()
 if(LFR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(LFR_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(LfrInstall)

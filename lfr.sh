@@ -4,6 +4,7 @@
 #   ./lfr.sh build [preset]  deps + configure + build (default preset: release), incremental
 #   ./lfr.sh test [preset]   deps + build + every test through ctest; exits with ctest's status
 #   ./lfr.sh lint            clang-format check of all C++ files, clang-tidy over the rooms and tools
+#   ./lfr.sh fuzz [seconds]  build the libFuzzer targets (clang) and run each for N s (default 60)
 # Presets: release, debug, asan, tsan, aarch64 (see CMakePresets.json).
 set -euo pipefail
 cd "$(dirname "$(readlink -f "$0")")"
@@ -18,13 +19,13 @@ packages_parts=(libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
 packages_tools=(libopencv-dev libassimp-dev libcli11-dev nlohmann-json3-dev)
 # The aarch64 cross build and its tests under emulation.
 packages_cross=(g++-aarch64-linux-gnu qemu-user)
-# Lint.
-packages_lint=(clang-format clang-tidy)
+# Lint, and fuzzing with clang's libFuzzer.
+packages_lint=(clang-format clang-tidy clang libclang-rt-14-dev)
 
 say() { printf 'lfr: %s\n' "$*" >&2; }
 
 usage() {
-  sed -n '2,8s/^# \{0,1\}//p' "$0"
+  sed -n '2,9s/^# \{0,1\}//p' "$0"
 }
 
 as_root() {
@@ -61,8 +62,8 @@ cmd_deps() {
 
 known_preset() {
   case "$1" in
-    release | debug | asan | tsan | aarch64) return 0 ;;
-    *) say "unknown preset '$1' (release, debug, asan, tsan, aarch64)"; exit 2 ;;
+    release | debug | asan | tsan | aarch64 | fuzz) return 0 ;;
+    *) say "unknown preset '$1' (release, debug, asan, tsan, aarch64, fuzz)"; exit 2 ;;
   esac
 }
 
@@ -98,6 +99,27 @@ cmd_lint() {
   say "lint clean"
 }
 
+cmd_fuzz() {
+  local seconds="${1:-60}"
+  case "$seconds" in
+    '' | *[!0-9]*) say "fuzz: seconds must be a whole number, not '$seconds'"; exit 2 ;;
+  esac
+  cmd_build fuzz
+  local fuzzers
+  mapfile -t fuzzers < <(find build/fuzz/tests/fuzz -maxdepth 1 -type f -name 'lfr_fuzz_*' ! -name 'lfr_fuzz_make_seeds' | sort)
+  [ "${#fuzzers[@]}" -gt 0 ] || { say "fuzz: no fuzz targets were built"; exit 1; }
+  local f name corpus
+  for f in "${fuzzers[@]}"; do
+    name=$(basename "$f")
+    corpus="build/fuzz/corpus/$name"
+    mkdir -p "$corpus"
+    build/fuzz/tests/fuzz/lfr_fuzz_make_seeds "$corpus"
+    say "fuzz: $name for ${seconds}s"
+    "$f" -max_total_time="$seconds" -print_final_stats=1 -rss_limit_mb=2048 "$corpus"
+  done
+  say "fuzz: ${#fuzzers[@]} targets ran ${seconds}s each without a finding"
+}
+
 main() {
   local cmd="${1:-}"
   [ $# -gt 0 ] && shift
@@ -106,6 +128,7 @@ main() {
     build) [ $# -le 1 ] || { say "build takes at most a preset"; exit 2; }; cmd_build "$@" ;;
     test) [ $# -le 1 ] || { say "test takes at most a preset"; exit 2; }; cmd_test "$@" ;;
     lint) [ $# -eq 0 ] || { say "lint takes no arguments"; exit 2; }; cmd_lint ;;
+    fuzz) [ $# -le 1 ] || { say "fuzz takes at most a number of seconds"; exit 2; }; cmd_fuzz "$@" ;;
     -h | --help | help) usage ;;
     "") usage; exit 2 ;;
     *) say "unknown command '$cmd'"; usage; exit 2 ;;

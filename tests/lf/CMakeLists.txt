@@ -2,6 +2,7 @@ lfr_add_test(lfr_lf_tests
   SOURCES
     error_test.cpp
     icosphere_test.cpp
+    light_field_file_test.cpp
     parabolic_map_test.cpp
   LIBS lfr::lf
   LABEL lf)

@@ -1,0 +1,37 @@
+// Writes valid seed inputs for the fuzz targets into the directory given as argument.
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "lfr/lf/icosphere.hpp"
+#include "lfr/lf/light_field_file.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: lfr_fuzz_make_seeds DIR\n");
+    return 2;
+  }
+  const std::string dir = argv[1];
+  for (int level : {0, 1}) {
+    lfr::lf::LightFieldInfo info;
+    info.level = level;
+    info.cameras = lfr::lf::icosphere_vertex_count(level);
+    info.resolution = 8;
+    info.max_angle = 1.0f;
+    info.camera_radius = 1.0f;
+    info.object_radius = 0.5f;
+    info.scale = 1.0f;
+    info.depth_near = 0.5f;
+    info.depth_far = 1.5f;
+    info.set_name("seed");
+    std::vector<std::byte> colour(std::size_t{info.cameras} * 8 * 8 * 3, std::byte{0x40});
+    std::vector<std::byte> depth(std::size_t{info.cameras} * 8 * 8 * 2, std::byte{0x10});
+    const auto bytes = lfr::lf::serialise_light_field(info, colour, depth);
+    if (!bytes) {
+      return 1;
+    }
+    std::ofstream(dir + "/level" + std::to_string(level) + ".lf", std::ios::binary) << *bytes;
+  }
+  return 0;
+}
