@@ -1,10 +1,13 @@
 lfr_add_room(lf
   SOURCES
+    src/acquisition.cpp
     src/camera_frame.cpp
     src/codec.cpp
     src/error.cpp
     src/icosphere.cpp
     src/icosphere_locate.cpp
     src/light_field_file.cpp
+    src/mesh.cpp
+    src/mesh_bvh.cpp
     src/parabolic_map.cpp
   PUBLIC_DEPS lfr::platform glm::glm)

@@ -8,13 +8,18 @@ add_custom_target(lfr_git_revision
   VERBATIM)
 
 add_executable(lfr
+  src/acquire_command.cpp
+  src/inspect_command.cpp
   src/main.cpp
+  src/mesh_loader.cpp
+  src/progress_bar.cpp
   src/version.cpp
   ${git_revision_cpp})
 add_dependencies(lfr lfr_git_revision)
 target_include_directories(lfr PRIVATE src)
 target_link_libraries(lfr PRIVATE
   lfr::platform lfr::hal lfr::lf lfr::recog
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
+  CLI11::CLI11 nlohmann_json::nlohmann_json
+  assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
 lfr_target_warnings(lfr)
 install(TARGETS lfr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

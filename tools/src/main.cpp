@@ -4,7 +4,9 @@
 
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
+#include "subcommand.hpp"
 #include "version.hpp"
 
 namespace {
@@ -19,6 +21,10 @@ int run(int argc, char** argv) {
   app.add_flag("-V,--version", show_version,
                "Print version, git revision, build type and the optional parts compiled in");
   app.add_flag("--json", json, "With --version: print one JSON object instead of text");
+  const std::vector<lfr::tools::Subcommand> subcommands = {
+      lfr::tools::add_acquire_command(app),
+      lfr::tools::add_inspect_command(app),
+  };
 
   try {
     app.parse(argc, argv);
@@ -26,6 +32,11 @@ int run(int argc, char** argv) {
     return app.exit(e);
   }
 
+  for (const auto& sub : subcommands) {
+    if (sub.app->parsed()) {
+      return sub.run();
+    }
+  }
   if (show_version) {
     if (json) {
       std::cout << lfr::tools::version_info().dump() << '\n';

@@ -1,0 +1,144 @@
+// lfr acquire: builds a light field file from a mesh.
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "lfr/lf/acquisition.hpp"
+#include "lfr/lf/icosphere.hpp"
+#include "lfr/lf/light_field_file.hpp"
+#include "mesh_loader.hpp"
+#include "progress_bar.hpp"
+#include "subcommand.hpp"
+
+namespace lfr::tools {
+namespace {
+
+struct AcquireArgs {
+  std::string model;
+  float scale = 1.0f;
+  std::string name;
+  std::uint32_t cameras = 642;
+  std::uint32_t resolution = 256;
+  std::string codec = "raw";
+  std::string out;
+  float camera_distance = 2.0f;
+  float depth_noise = 0.0f;
+  std::uint64_t seed = 1;
+  unsigned threads = 0;
+  bool json = false;
+};
+
+int level_for_cameras(std::uint32_t cameras) {
+  for (int level = 0; level <= lf::kMaxIcosphereLevel; ++level) {
+    if (lf::icosphere_vertex_count(level) == cameras) {
+      return level;
+    }
+  }
+  return -1;
+}
+
+int run_acquire(const AcquireArgs& a) {
+  const int level = level_for_cameras(a.cameras);
+  if (level < 0) {
+    std::cerr << "lfr acquire: --cameras must be one of 12, 42, 162, 642, 2562, 10242\n";
+    return 2;
+  }
+  const auto codec = lf::codec_from_name(a.codec);
+  if (!codec) {
+    std::cerr << "lfr acquire: unknown --codec '" << a.codec << "' (available: raw)\n";
+    return 2;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto mesh = load_mesh(a.model, a.scale);
+  if (!mesh) {
+    std::cerr << "lfr acquire: " << mesh.error() << '\n';
+    return 1;
+  }
+  lf::AcquisitionOptions options;
+  options.level = level;
+  options.resolution = a.resolution;
+  options.codec = *codec;
+  options.camera_distance = a.camera_distance;
+  options.depth_noise = a.depth_noise;
+  options.seed = a.seed;
+  options.threads = a.threads;
+  options.source_scale = a.scale;
+  options.name = a.name.empty() ? std::filesystem::path(a.model).stem().string() : a.name;
+  if (options.name.size() >= lf::kLightFieldNameCapacity) {
+    options.name.resize(lf::kLightFieldNameCapacity - 1);
+  }
+  ProgressBar bar("acquire " + options.name, "cameras");
+  options.progress = [&bar](std::uint32_t done, std::uint32_t total) { bar.update(done, total); };
+  auto lf = lf::acquire(*mesh, options);
+  bar.finish();
+  if (!lf) {
+    std::cerr << "lfr acquire: " << lf::message(lf.error()) << '\n';
+    return 1;
+  }
+  if (auto written = lf::write_light_field(a.out, lf->info, lf->colour, lf->depth); !written) {
+    std::cerr << "lfr acquire: cannot write " << a.out << ": " << lf::message(written.error())
+              << '\n';
+    return 1;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto bytes = std::filesystem::file_size(a.out);
+  const auto& info = lf->info;
+  if (a.json) {
+    nlohmann::ordered_json j = {
+        {"cameras", info.cameras},
+        {"resolution", info.resolution},
+        {"codec", std::string(lf::codec_name(info.codec))},
+        {"bytes", bytes},
+        {"seconds", seconds},
+        {"name", std::string(info.object_name())},
+        {"object_radius_m", info.object_radius},
+        {"camera_radius_m", info.camera_radius},
+        {"max_angle_deg", info.max_angle * 180.0f / std::numbers::pi_v<float>},
+        {"triangles", mesh->triangles.size()},
+    };
+    std::cout << j.dump() << '\n';
+  } else {
+    std::cout << "wrote " << a.out << ": " << info.cameras << " cameras, " << info.resolution << "x"
+              << info.resolution << " " << lf::codec_name(info.codec) << ", " << bytes
+              << " bytes, object radius " << info.object_radius << " m, in " << seconds << " s\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_acquire_command(CLI::App& lfr) {
+  auto args = std::make_shared<AcquireArgs>();
+  CLI::App* app = lfr.add_subcommand("acquire", "Build a light field (.lf) from a textured mesh");
+  app->add_option("--model", args->model, "Mesh file: OBJ (+MTL, textures) or PLY")->required();
+  app->add_option("--scale", args->scale, "Metres per model unit")->capture_default_str();
+  app->add_option("--name", args->name, "Object name stored in the file (default: file stem)");
+  app->add_option("--cameras", args->cameras, "Camera count: 12, 42, 162, 642, 2562 or 10242")
+      ->capture_default_str();
+  app->add_option("--res", args->resolution, "Parabolic map resolution (texels per side)")
+      ->check(CLI::Range(64u, 512u))
+      ->check([](const std::string& v) {
+        return std::stoul(v) % 4 == 0 ? std::string() : std::string("must be a multiple of 4");
+      })
+      ->capture_default_str();
+  app->add_option("--codec", args->codec, "Map codec: raw")->capture_default_str();
+  app->add_option("--out", args->out, "Output light field file")->required();
+  app->add_option("--camera-distance", args->camera_distance,
+                  "Camera-sphere radius in object radii (> 1)")
+      ->check(CLI::Range(1.05f, 100.0f))
+      ->capture_default_str();
+  app->add_option("--depth-noise", args->depth_noise,
+                  "ToF-like depth noise: sigma in metres at 1 m (grows with depth^2)")
+      ->check(CLI::Range(0.0f, 1.0f))
+      ->capture_default_str();
+  app->add_option("--seed", args->seed, "Seed of the depth noise")->capture_default_str();
+  app->add_option("--threads", args->threads, "Worker threads (0: all cores)")
+      ->capture_default_str();
+  app->add_flag("--json", args->json, "Print one JSON object with the result");
+  return {app, [args] { return run_acquire(*args); }};
+}
+
+}  // namespace lfr::tools
