@@ -94,7 +94,15 @@ std::optional<RayHit> MeshBvh::intersect(const glm::vec3& origin, const glm::vec
   if (nodes_.empty() || tris_.empty()) {
     return std::nullopt;
   }
-  const glm::vec3 inv = 1.0f / direction;  // infinities for axis-parallel rays are fine
+  // Axis-parallel rays: a zero component would give 0 * inf = NaN in the slab test for a box
+  // face through the origin, so zeros become tiny numbers (finite, huge inverses).
+  glm::vec3 safe = direction;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(safe[i]) < 1e-20f) {
+      safe[i] = 1e-20f;
+    }
+  }
+  const glm::vec3 inv = 1.0f / safe;
   auto box_entry = [&](const Node& node, float limit) {
     const glm::vec3 t0 = (node.lo - origin) * inv;
     const glm::vec3 t1 = (node.hi - origin) * inv;

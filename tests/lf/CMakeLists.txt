@@ -1,8 +1,10 @@
 lfr_add_test(lfr_lf_tests
   SOURCES
     error_test.cpp
+    acquisition_test.cpp
     icosphere_test.cpp
     light_field_file_test.cpp
+    mesh_test.cpp
     parabolic_map_test.cpp
   LIBS lfr::lf
   LABEL lf)

@@ -22,3 +22,33 @@ lfr_cli_test(version_json ARGS "--version --json" RC 0
 lfr_cli_test(unknown_option_is_a_usage_error ARGS --no-such-option RC 109
   REGEX "no-such-option")
 lfr_cli_test(json_alone_is_a_usage_error ARGS --json RC 2 REGEX "--json needs")
+
+lfr_cli_test(acquire_needs_a_model ARGS "acquire --out x.lf" RC 106 REGEX "--model is required")
+lfr_cli_test(acquire_refuses_odd_camera_counts
+  ARGS "acquire --model ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --cameras 100 --out x.lf"
+  RC 2 REGEX "--cameras must be one of")
+lfr_cli_test(acquire_reports_unloadable_models
+  ARGS "acquire --model ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --out x.lf" RC 1
+  REGEX "lfr acquire: cannot load")
+lfr_cli_test(inspect_reports_bad_files ARGS "inspect --lf ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt"
+  RC 1 REGEX "not a light field file")
+
+# Every sample model in ../shared/data/models goes through lfr acquire and lfr inspect.
+set(LFR_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Test and benchmark data")
+set(sample_models
+  banana/banana.obj
+  cup/textured-0008192.obj
+  duck/duck.obj
+  pan/pan_tefal.obj
+  spot/spot_triangulated.obj
+  ycb_banana/textured_simple_reoriented.obj
+  ycb_scissors/textured_simple_reoriented.obj)
+foreach(model IN LISTS sample_models)
+  get_filename_component(dir "${model}" DIRECTORY)
+  add_test(NAME cli_acquire_model_${dir}
+    COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DMODEL=${LFR_DATA_DIR}/models/${model}"
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${dir}.lf "-DEMULATOR=${LFR_EMULATOR}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/acquire_model.cmake)
+  set_tests_properties(cli_acquire_model_${dir} PROPERTIES LABELS cli TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing")
+endforeach()
