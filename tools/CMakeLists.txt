@@ -9,10 +9,13 @@ add_custom_target(lfr_git_revision
 
 add_executable(lfr
   src/acquire_command.cpp
+  src/cli_values.cpp
   src/inspect_command.cpp
   src/main.cpp
   src/mesh_loader.cpp
   src/progress_bar.cpp
+  src/quality_command.cpp
+  src/render_command.cpp
   src/version.cpp
   ${git_revision_cpp})
 add_dependencies(lfr lfr_git_revision)

@@ -13,5 +13,7 @@ struct Subcommand {
 
 Subcommand add_acquire_command(CLI::App& lfr);
 Subcommand add_inspect_command(CLI::App& lfr);
+Subcommand add_render_command(CLI::App& lfr);
+Subcommand add_quality_command(CLI::App& lfr);
 
 }  // namespace lfr::tools

@@ -1,0 +1,93 @@
+#pragma once
+// The CPU light-field renderer, the reference every other backend is compared with (paper,
+// section 2.3). For each pixel, the viewing ray meets the camera sphere in one of its
+// triangles, whose three cameras (with the point's barycentric weights) supply the colour:
+//   naive  every camera looks at the ray's entry into the bounding sphere (no depth
+//          correction; shows the ghosting of the paper's Fig. 4, left);
+//   paper  the ray is sampled from the bounding sphere at a fixed step; at each sample the
+//          three cameras' depth maps say where they see the surface along their own rays;
+//          the first sample that one camera confirms (within a tolerance) is the surface,
+//          cameras that disagree there are discarded and the weights renormalised;
+//   fast   the same surface, found by a coarse march that watches each camera's depth
+//          residual change sign, refined by bisection.
+// The light field is used in place (raw codec); render() allocates nothing.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "lfr/lf/error.hpp"
+#include "lfr/lf/icosphere.hpp"
+#include "lfr/lf/light_field_file.hpp"
+#include "lfr/lf/parabolic_map.hpp"
+#include "lfr/lf/view.hpp"
+#include "lfr/platform/expected.hpp"
+
+namespace lfr::lf {
+
+struct RenderSettings {
+  // Ray-march step of `paper` mode as a fraction of the object radius; `fast` marches at
+  // kFastStepFactor times this and bisects.
+  float step = 1.0f / 128.0f;
+  // Depth agreement tolerance as a fraction of the object radius.
+  float tolerance = 1.0f / 64.0f;
+  // A camera whose depth disagrees by more than this many tolerances is discarded.
+  float discard_factor = 2.0f;
+};
+
+class CpuRenderer {
+ public:
+  static constexpr float kFastStepFactor = 8.0f;
+
+  // `lf` must outlive the renderer (its maps are read in place).
+  static expected<CpuRenderer, Error> create(const LightFieldFile& lf,
+                                             RenderSettings settings = {});
+
+  expected<void, Error> render(const Intrinsics& k, const Pose& pose, RenderMode mode,
+                               const ViewBuffers& out) const noexcept;
+
+  [[nodiscard]] const LightFieldInfo& info() const noexcept { return info_; }
+
+ private:
+  struct Camera {
+    glm::vec3 position;
+    glm::mat3 to_camera;
+  };
+  struct Sample {
+    float depth;      // metres from the camera along its ray; +inf where it sees nothing
+    float distance;   // metres from the camera to the probed point
+    glm::vec2 texel;  // continuous texel coordinates
+    bool covered;     // the probed point lies inside the camera's cone
+  };
+  struct Hit {
+    glm::vec3 colour;
+    glm::vec3 point;
+    bool found;
+  };
+
+  CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere);
+  [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;
+  [[nodiscard]] float depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept;
+  [[nodiscard]] bool colour_at(std::uint32_t cam, const glm::vec2& texel,
+                               glm::vec3& out) const noexcept;
+  [[nodiscard]] Hit shade(const SphericalHit& cams, const glm::vec3& x,
+                          bool check_depth) const noexcept;
+  [[nodiscard]] Hit trace(const glm::vec3& o, const glm::vec3& d, RenderMode mode) const noexcept;
+
+  LightFieldInfo info_;
+  RenderSettings settings_;
+  Icosphere sphere_;
+  ParabolicMap map_;
+  std::vector<Camera> cameras_;
+  const std::uint8_t* colour_ = nullptr;
+  const std::uint16_t* depth_ = nullptr;
+  std::vector<std::uint16_t> depth_copy_;  // only when the mapped section is misaligned
+  std::uint32_t res_ = 0;
+  float depth_scale_ = 0.0f;  // metres per depth code
+};
+
+}  // namespace lfr::lf

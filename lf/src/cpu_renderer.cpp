@@ -1,0 +1,295 @@
+#include "lfr/lf/cpu_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "lfr/lf/camera_frame.hpp"
+
+namespace lfr::lf {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+constexpr int kBisections = 8;
+
+std::uint8_t to_u8(float c) {
+  return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
+}
+
+}  // namespace
+
+CpuRenderer::CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere)
+    : info_(lf.info()), settings_(settings), sphere_(std::move(sphere)), map_(info_.max_angle) {}
+
+expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
+                                                 RenderSettings settings) {
+  if (lf.info().codec != Codec::raw) {
+    return unexpected(Error::unsupported_codec);
+  }
+  if (!(settings.step > 0.0f) || !(settings.tolerance > 0.0f) ||
+      !(settings.discard_factor >= 1.0f)) {
+    return unexpected(Error::invalid_argument);
+  }
+  auto sphere = Icosphere::create(lf.info().level);
+  if (!sphere) {
+    return unexpected(sphere.error());
+  }
+  CpuRenderer r(lf, settings, std::move(*sphere));
+  r.res_ = r.info_.resolution;
+  r.depth_scale_ = (r.info_.depth_far - r.info_.depth_near) / static_cast<float>(kDepthMaxCode);
+  r.colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
+  const auto depth = lf.depth();
+  if (reinterpret_cast<std::uintptr_t>(depth.data()) % alignof(std::uint16_t) == 0) {
+    r.depth_ = reinterpret_cast<const std::uint16_t*>(depth.data());
+  } else {
+    r.depth_copy_.resize(depth.size() / 2);
+    std::memcpy(r.depth_copy_.data(), depth.data(), depth.size());
+    r.depth_ = r.depth_copy_.data();
+  }
+  r.cameras_.reserve(r.info_.cameras);
+  for (const glm::vec3& v : r.sphere_.vertices()) {
+    const CameraFrame f = make_camera_frame(v, r.info_.centre, r.info_.camera_radius);
+    r.cameras_.push_back({f.position, f.to_camera});
+  }
+  return r;
+}
+
+float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept {
+  // Bilinear over the texels that see the object; where none does, nothing is seen.
+  const float x = texel.x - 0.5f;
+  const float y = texel.y - 0.5f;
+  const float fx = std::floor(x);
+  const float fy = std::floor(y);
+  const float ax = x - fx;
+  const float ay = y - fy;
+  const auto x0 = static_cast<int>(fx);
+  const auto y0 = static_cast<int>(fy);
+  const int r = static_cast<int>(res_);
+  const std::uint16_t* map = depth_ + std::size_t{cam} * res_ * res_;
+  float sum = 0.0f;
+  float weight = 0.0f;
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < 2; ++i) {
+      const int tx = x0 + i;
+      const int ty = y0 + j;
+      if (tx < 0 || ty < 0 || tx >= r || ty >= r) {
+        continue;
+      }
+      const std::uint16_t code = map[ty * r + tx];
+      if (code == kDepthEmpty) {
+        continue;
+      }
+      const float w = (i == 0 ? 1.0f - ax : ax) * (j == 0 ? 1.0f - ay : ay);
+      sum += w * static_cast<float>(code);
+      weight += w;
+    }
+  }
+  if (weight <= 1e-6f) {
+    return kInfinity;
+  }
+  return info_.depth_near + (sum / weight) * depth_scale_;
+}
+
+bool CpuRenderer::colour_at(std::uint32_t cam, const glm::vec2& texel,
+                            glm::vec3& out) const noexcept {
+  const float x = texel.x - 0.5f;
+  const float y = texel.y - 0.5f;
+  const float fx = std::floor(x);
+  const float fy = std::floor(y);
+  const float ax = x - fx;
+  const float ay = y - fy;
+  const auto x0 = static_cast<int>(fx);
+  const auto y0 = static_cast<int>(fy);
+  const int r = static_cast<int>(res_);
+  const std::size_t base = std::size_t{cam} * res_ * res_;
+  glm::vec3 sum(0.0f);
+  float weight = 0.0f;
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < 2; ++i) {
+      const int tx = x0 + i;
+      const int ty = y0 + j;
+      if (tx < 0 || ty < 0 || tx >= r || ty >= r) {
+        continue;
+      }
+      const std::size_t t = base + static_cast<std::size_t>(ty * r + tx);
+      if (depth_[t] == kDepthEmpty) {
+        continue;  // background texels would darken silhouettes
+      }
+      const float w = (i == 0 ? 1.0f - ax : ax) * (j == 0 ? 1.0f - ay : ay);
+      sum += w * glm::vec3(colour_[t * 3], colour_[t * 3 + 1], colour_[t * 3 + 2]);
+      weight += w;
+    }
+  }
+  if (weight <= 1e-6f) {
+    return false;
+  }
+  out = sum / (weight * 255.0f);
+  return true;
+}
+
+CpuRenderer::Sample CpuRenderer::probe(std::uint32_t cam, const glm::vec3& x) const noexcept {
+  const Camera& c = cameras_[cam];
+  const glm::vec3 v = x - c.position;
+  Sample s{};
+  s.distance = glm::length(v);
+  const glm::vec3 local = c.to_camera * (v / s.distance);
+  s.covered = map_.covers(local);
+  if (!s.covered) {
+    s.depth = kInfinity;
+    return s;
+  }
+  s.texel = map_.to_uv(local) * static_cast<float>(res_);
+  s.depth = depth_at(cam, s.texel);
+  return s;
+}
+
+CpuRenderer::Hit CpuRenderer::shade(const SphericalHit& cams, const glm::vec3& x,
+                                    bool check_depth) const noexcept {
+  const float discard = settings_.tolerance * settings_.discard_factor * info_.object_radius;
+  Hit h{glm::vec3(0.0f), x, false};
+  float total = 0.0f;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const float w = cams.weights[k];
+    if (w <= 0.0f) {
+      continue;
+    }
+    const Sample s = probe(cams.vertices[k], x);
+    if (!s.covered || (check_depth && !(std::abs(s.depth - s.distance) <= discard))) {
+      continue;  // this camera sees another surface here (occlusion, silhouette)
+    }
+    glm::vec3 c;
+    if (!colour_at(cams.vertices[k], s.texel, c)) {
+      continue;
+    }
+    h.colour += w * c;
+    total += w;
+  }
+  if (total > 0.0f) {
+    h.colour /= total;
+    h.found = true;
+  }
+  return h;
+}
+
+CpuRenderer::Hit CpuRenderer::trace(const glm::vec3& o, const glm::vec3& d,
+                                    RenderMode mode) const noexcept {
+  const Hit miss{glm::vec3(0.0f), glm::vec3(0.0f), false};
+  // The ray's span inside the object's bounding sphere.
+  const glm::vec3 oc = o - info_.centre;
+  const float b = glm::dot(oc, d);
+  const float oc2 = glm::dot(oc, oc);
+  const float disc = b * b - (oc2 - info_.object_radius * info_.object_radius);
+  if (disc <= 0.0f) {
+    return miss;
+  }
+  const float root = std::sqrt(disc);
+  const float t_exit = -b + root;
+  if (t_exit <= 0.0f) {
+    return miss;
+  }
+  const float t_enter = std::max(-b - root, 0.0f);
+  // The cameras: the camera-sphere triangle where the ray's line enters the camera sphere.
+  const float disc_cam = b * b - (oc2 - info_.camera_radius * info_.camera_radius);
+  const float t_cam = -b - std::sqrt(std::max(disc_cam, 0.0f));
+  const SphericalHit cams = sphere_.locate(oc + t_cam * d);
+
+  if (mode == RenderMode::naive) {
+    return shade(cams, o + t_enter * d, false);
+  }
+  const float tol = settings_.tolerance * info_.object_radius;
+  const float step =
+      settings_.step * info_.object_radius * (mode == RenderMode::fast ? kFastStepFactor : 1.0f);
+  // Per camera, the residual e = seen depth - distance: > 0 before the surface it sees,
+  // 0 on it, < 0 behind it.
+  float previous[3] = {kInfinity, kInfinity, kInfinity};
+  float t_previous = t_enter;
+  for (float t = t_enter; t <= t_exit + step; t += step) {
+    const float tc = std::min(t, t_exit);
+    const glm::vec3 x = o + tc * d;
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (cams.weights[k] <= 0.0f) {
+        continue;
+      }
+      const Sample s = probe(cams.vertices[k], x);
+      const float e = s.depth - s.distance;
+      if (mode == RenderMode::paper) {
+        if (std::abs(e) <= tol) {
+          const Hit h = shade(cams, x, true);
+          if (h.found) {
+            return h;
+          }
+        }
+        continue;
+      }
+      // fast: a sample on the surface is taken as it is; otherwise a sign change between
+      // two samples brackets the surface of camera k.
+      if (std::abs(e) <= tol) {
+        const Hit h = shade(cams, x, true);
+        if (h.found) {
+          return h;
+        }
+      } else if (e < 0.0f && previous[k] > 0.0f && tc > t_enter) {
+        float lo = t_previous;
+        float hi = tc;
+        for (int i = 0; i < kBisections; ++i) {
+          const float mid = 0.5f * (lo + hi);
+          const Sample m = probe(cams.vertices[k], o + mid * d);
+          (m.depth - m.distance > 0.0f ? lo : hi) = mid;
+        }
+        const float t_hit = 0.5f * (lo + hi);
+        const Sample at = probe(cams.vertices[k], o + t_hit * d);
+        if (std::abs(at.depth - at.distance) <= tol) {
+          const Hit h = shade(cams, o + t_hit * d, true);
+          if (h.found) {
+            return h;
+          }
+        }
+      }
+      previous[k] = e;
+    }
+    t_previous = tc;
+    if (tc >= t_exit) {
+      break;
+    }
+  }
+  return miss;
+}
+
+expected<void, Error> CpuRenderer::render(const Intrinsics& k, const Pose& pose, RenderMode mode,
+                                          const ViewBuffers& out) const noexcept {
+  const std::size_t n = k.pixels();
+  if (!k.valid() || (!out.rgb.empty() && out.rgb.size() != n * 3) ||
+      (!out.depth.empty() && out.depth.size() != n) ||
+      (!out.mask.empty() && out.mask.size() != n)) {
+    return unexpected(Error::invalid_argument);
+  }
+  const glm::mat3 to_model = glm::transpose(pose.rotation);
+  const glm::vec3 origin = pose.camera_centre();
+  for (std::uint32_t y = 0; y < k.height; ++y) {
+    for (std::uint32_t x = 0; x < k.width; ++x) {
+      const std::size_t i = std::size_t{y} * k.width + x;
+      const glm::vec3 d_cam((static_cast<float>(x) + 0.5f - k.cx) / k.fx,
+                            (static_cast<float>(y) + 0.5f - k.cy) / k.fy, 1.0f);
+      const glm::vec3 d = glm::normalize(to_model * d_cam);
+      const Hit h = trace(origin, d, mode);
+      if (!out.rgb.empty()) {
+        out.rgb[i * 3 + 0] = to_u8(h.colour.r);
+        out.rgb[i * 3 + 1] = to_u8(h.colour.g);
+        out.rgb[i * 3 + 2] = to_u8(h.colour.b);
+      }
+      if (!out.depth.empty()) {
+        out.depth[i] = h.found ? (pose.rotation * h.point + pose.translation).z : 0.0f;
+      }
+      if (!out.mask.empty()) {
+        out.mask[i] = h.found ? 255 : 0;
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace lfr::lf

@@ -1,0 +1,39 @@
+#pragma once
+// Parsing of the compound values the lfr commands take (sizes, intrinsics, poses) and
+// writing of the images they produce.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "lfr/lf/light_field_file.hpp"
+#include "lfr/lf/view.hpp"
+
+namespace lfr::tools {
+
+// "128x96" -> {128, 96}.
+[[nodiscard]] std::optional<std::array<std::uint32_t, 2>> parse_size(const std::string& text);
+// "a,b,c" -> exactly N finite numbers.
+template <std::size_t N>
+[[nodiscard]] std::optional<std::array<float, N>> parse_numbers(const std::string& text);
+
+// A camera `distance` from the light field's object centre along `direction` (unit, model
+// frame), looking at the centre.
+[[nodiscard]] lf::Pose pose_towards_centre(const lf::LightFieldInfo& info,
+                                           const glm::vec3& direction, float distance);
+// Intrinsics whose image shows the whole bounding sphere seen from `pose`, with a margin.
+[[nodiscard]] lf::Intrinsics framing_intrinsics(const lf::LightFieldInfo& info,
+                                                const lf::Pose& pose, std::uint32_t width,
+                                                std::uint32_t height);
+
+bool write_rgb_png(const std::string& path, std::span<const std::uint8_t> rgb, std::uint32_t width,
+                   std::uint32_t height);
+// Depth in metres -> 16-bit PNG in millimetres (0 = no depth).
+bool write_depth_png(const std::string& path, std::span<const float> depth, std::uint32_t width,
+                     std::uint32_t height);
+bool write_mask_png(const std::string& path, std::span<const std::uint8_t> mask,
+                    std::uint32_t width, std::uint32_t height);
+
+}  // namespace lfr::tools

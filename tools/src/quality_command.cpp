@@ -1,0 +1,212 @@
+// lfr lf-quality: how close light-field views come to the mesh itself, over random views.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "cli_values.hpp"
+#include "lfr/lf/cpu_renderer.hpp"
+#include "lfr/lf/mesh_renderer.hpp"
+#include "mesh_loader.hpp"
+#include "subcommand.hpp"
+
+namespace lfr::tools {
+namespace {
+
+struct QualityArgs {
+  std::string model;
+  float scale = 1.0f;
+  std::string lf;
+  unsigned views = 20;
+  std::string mode = "fast";
+  std::string size = "128x128";
+  float distance = 2.0f;
+  int gt_samples = 2;
+  std::uint64_t seed = 1;
+  std::string picture;
+  bool json = false;
+};
+
+struct Image {
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> depth;
+  std::vector<std::uint8_t> mask;
+  explicit Image(std::size_t n) : rgb(n * 3), depth(n), mask(n) {}
+  lf::ViewBuffers buffers() { return {rgb, depth, mask}; }
+};
+
+struct Comparison {
+  double psnr_db;
+  double iou;
+};
+
+// PSNR over the pixels that either image covers; IoU of the two coverage masks.
+Comparison compare(const Image& a, const Image& b) {
+  double se = 0.0;
+  std::size_t n = 0;
+  std::size_t both = 0;
+  for (std::size_t i = 0; i < a.mask.size(); ++i) {
+    const bool in_a = a.mask[i] != 0;
+    const bool in_b = b.mask[i] != 0;
+    if (!in_a && !in_b) {
+      continue;
+    }
+    both += in_a && in_b ? 1 : 0;
+    ++n;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double d = double(a.rgb[i * 3 + c]) - double(b.rgb[i * 3 + c]);
+      se += d * d;
+    }
+  }
+  if (n == 0) {
+    return {std::numeric_limits<double>::infinity(), 1.0};
+  }
+  const double mse = se / double(n * 3);
+  return {mse > 0.0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : 99.0, double(both) / double(n)};
+}
+
+cv::Mat to_bgr(const Image& im, std::uint32_t w, std::uint32_t h) {
+  cv::Mat rgb(int(h), int(w), CV_8UC3, const_cast<std::uint8_t*>(im.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+int run_quality(const QualityArgs& a) {
+  const auto size = parse_size(a.size);
+  const auto mode = lf::render_mode_from_name(a.mode);
+  if (!size || !mode) {
+    std::cerr << "lfr lf-quality: --size must be WIDTHxHEIGHT and --mode naive, paper or fast\n";
+    return 2;
+  }
+  auto mesh = load_mesh(a.model, a.scale);
+  if (!mesh) {
+    std::cerr << "lfr lf-quality: " << mesh.error() << '\n';
+    return 1;
+  }
+  auto file = lf::LightFieldFile::open(a.lf);
+  if (!file) {
+    std::cerr << "lfr lf-quality: " << a.lf << ": " << lf::message(file.error()) << '\n';
+    return 1;
+  }
+  auto renderer = lf::CpuRenderer::create(*file);
+  if (!renderer) {
+    std::cerr << "lfr lf-quality: " << lf::message(renderer.error()) << '\n';
+    return 1;
+  }
+  const auto& info = file->info();
+  const auto bounds = mesh->bounding_sphere();
+  if (glm::distance(bounds.centre, info.centre) > 0.01f * info.object_radius ||
+      std::abs(bounds.radius - info.object_radius) > 0.01f * info.object_radius) {
+    std::cerr << "lfr lf-quality: the model (radius " << bounds.radius
+              << " m) is not the one the light "
+              << "field was acquired from (radius " << info.object_radius << " m); check --scale\n";
+    return 1;
+  }
+  const lf::MeshRenderer truth(*mesh);
+  std::mt19937_64 rng(a.seed);
+  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  const std::uint32_t w = (*size)[0];
+  const std::uint32_t h = (*size)[1];
+  std::vector<double> psnrs;
+  double iou_sum = 0.0;
+  double ms_sum = 0.0;
+  for (unsigned v = 0; v < a.views; ++v) {
+    glm::vec3 dir(gauss(rng), gauss(rng), gauss(rng));
+    dir = glm::length(dir) > 1e-6f ? glm::normalize(dir) : glm::vec3(0, 0, -1);
+    const lf::Pose pose = pose_towards_centre(info, dir, a.distance * info.camera_radius);
+    const lf::Intrinsics k = framing_intrinsics(info, pose, w, h);
+    Image gt(k.pixels());
+    Image view(k.pixels());
+    if (!truth.render(k, pose, gt.buffers(), a.gt_samples)) {
+      std::cerr << "lfr lf-quality: ground-truth render failed\n";
+      return 1;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    static_cast<void>(renderer->render(k, pose, *mode, view.buffers()));
+    ms_sum +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const Comparison c = compare(gt, view);
+    psnrs.push_back(c.psnr_db);
+    iou_sum += c.iou;
+    if (v == 0 && !a.picture.empty()) {
+      // Ground truth, then every mode, side by side.
+      std::vector<cv::Mat> row = {to_bgr(gt, w, h)};
+      for (lf::RenderMode m :
+           {lf::RenderMode::naive, lf::RenderMode::paper, lf::RenderMode::fast}) {
+        Image other(k.pixels());
+        static_cast<void>(renderer->render(k, pose, m, other.buffers()));
+        row.push_back(to_bgr(other, w, h));
+      }
+      cv::Mat picture;
+      cv::hconcat(row, picture);
+      if (!cv::imwrite(a.picture, picture)) {
+        std::cerr << "lfr lf-quality: cannot write " << a.picture << '\n';
+        return 1;
+      }
+    }
+  }
+  double mean = 0.0;
+  for (double p : psnrs) {
+    mean += p;
+  }
+  mean /= double(psnrs.size());
+  std::vector<double> sorted = psnrs;
+  std::sort(sorted.begin(), sorted.end());
+  const double iou = iou_sum / double(a.views);
+  if (a.json) {
+    nlohmann::ordered_json j = {{"mode", a.mode},
+                                {"views", a.views},
+                                {"psnr_db_mean", mean},
+                                {"psnr_db_min", sorted.front()},
+                                {"psnr_db_median", sorted[sorted.size() / 2]},
+                                {"coverage_iou", iou},
+                                {"ms_per_view", ms_sum / double(a.views)},
+                                {"size", a.size},
+                                {"cameras", info.cameras},
+                                {"resolution", info.resolution}};
+    std::cout << j.dump() << '\n';
+  } else {
+    std::cout << a.mode << ": PSNR " << mean << " dB mean, " << sorted.front() << " dB worst over "
+              << a.views << " views; coverage IoU " << iou << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_quality_command(CLI::App& lfr) {
+  auto args = std::make_shared<QualityArgs>();
+  CLI::App* app = lfr.add_subcommand(
+      "lf-quality", "Compare light-field views with direct renders of the mesh over random views");
+  app->add_option("--model", args->model, "The mesh the light field was acquired from")->required();
+  app->add_option("--scale", args->scale, "Metres per model unit (as given to acquire)")
+      ->capture_default_str();
+  app->add_option("--lf", args->lf, "Light field file")->required();
+  app->add_option("--views", args->views, "Number of random viewpoints")
+      ->check(CLI::Range(1u, 100000u))
+      ->capture_default_str();
+  app->add_option("--mode", args->mode, "naive, paper or fast")->capture_default_str();
+  app->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  app->add_option("--distance", args->distance, "Viewpoint distance in camera-sphere radii")
+      ->check(CLI::Range(1.0f, 100.0f))
+      ->capture_default_str();
+  app->add_option("--gt-samples", args->gt_samples, "Ground truth: samples per pixel per axis")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
+  app->add_option("--seed", args->seed, "Seed of the random viewpoints")->capture_default_str();
+  app->add_option("--picture", args->picture, "PNG of the first view: truth, naive, paper, fast");
+  app->add_flag("--json", args->json, "Print one JSON object");
+  return {app, [args] { return run_quality(*args); }};
+}
+
+}  // namespace lfr::tools
