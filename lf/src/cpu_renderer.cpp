@@ -1,9 +1,13 @@
 #include "lfr/lf/cpu_renderer.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -22,8 +26,93 @@ std::uint8_t to_u8(float c) {
 
 }  // namespace
 
+// Worker threads for one renderer. A frame is published as a job with a generation number;
+// every thread (the caller too) takes rows first, first + threads, ...; the caller waits
+// until all are done. Nothing here allocates per frame.
+struct CpuRenderer::Pool {
+  struct Job {
+    const CpuRenderer* renderer = nullptr;
+    const Intrinsics* k = nullptr;
+    const Pose* pose = nullptr;
+    RenderMode mode = RenderMode::fast;
+    const ViewBuffers* out = nullptr;
+  };
+
+  explicit Pool(unsigned extra) {
+    for (unsigned i = 0; i < extra; ++i) {
+      workers.emplace_back([this, i] { work(i + 1); });
+    }
+  }
+  ~Pool() {
+    {
+      const std::lock_guard lock(mutex);
+      stop = true;
+    }
+    wake.notify_all();
+    for (auto& t : workers) {
+      t.join();
+    }
+  }
+  Pool(const Pool&) = delete;
+  Pool& operator=(const Pool&) = delete;
+
+  [[nodiscard]] std::uint32_t stride() const noexcept {
+    return static_cast<std::uint32_t>(workers.size() + 1);
+  }
+
+  void run(const Job& j) {
+    const std::lock_guard frame(serial);
+    {
+      const std::lock_guard lock(mutex);
+      job = j;
+      pending = static_cast<unsigned>(workers.size());
+      ++generation;
+    }
+    wake.notify_all();
+    j.renderer->render_rows(*j.k, *j.pose, j.mode, *j.out, 0, stride());
+    std::unique_lock lock(mutex);
+    done.wait(lock, [this] { return pending == 0; });
+  }
+
+  void work(std::uint32_t first) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      Job j;
+      {
+        std::unique_lock lock(mutex);
+        wake.wait(lock, [&] { return stop || generation != seen; });
+        if (stop) {
+          return;
+        }
+        seen = generation;
+        j = job;
+      }
+      j.renderer->render_rows(*j.k, *j.pose, j.mode, *j.out, first, stride());
+      {
+        const std::lock_guard lock(mutex);
+        --pending;
+      }
+      done.notify_one();
+    }
+  }
+
+  std::mutex serial;  // one frame at a time
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::condition_variable done;
+  Job job;
+  std::uint64_t generation = 0;
+  unsigned pending = 0;
+  bool stop = false;
+  std::vector<std::thread> workers;
+};
+
 CpuRenderer::CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere)
     : info_(lf.info()), settings_(settings), sphere_(std::move(sphere)), map_(info_.max_angle) {}
+
+CpuRenderer::CpuRenderer(CpuRenderer&&) noexcept = default;
+CpuRenderer& CpuRenderer::operator=(CpuRenderer&&) noexcept = default;
+CpuRenderer::~CpuRenderer() = default;
 
 expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
                                                  RenderSettings settings) {
@@ -31,7 +120,7 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
     return unexpected(Error::unsupported_codec);
   }
   if (!(settings.step > 0.0f) || !(settings.tolerance > 0.0f) ||
-      !(settings.discard_factor >= 1.0f)) {
+      !(settings.discard_factor >= 1.0f) || settings.threads < 1 || settings.threads > 256) {
     return unexpected(Error::invalid_argument);
   }
   auto sphere = Icosphere::create(lf.info().level);
@@ -55,11 +144,14 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
     const CameraFrame f = make_camera_frame(v, r.info_.centre, r.info_.camera_radius);
     r.cameras_.push_back({f.position, f.to_camera});
   }
+  if (settings.threads > 1) {
+    r.pool_ = std::make_unique<Pool>(settings.threads - 1);
+  }
   return r;
 }
 
 float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept {
-  // Bilinear over the texels that see the object; where none does, nothing is seen.
+  // Bilinear over the texels that see the object, renormalised.
   const float x = texel.x - 0.5f;
   const float y = texel.y - 0.5f;
   const float fx = std::floor(x);
@@ -88,7 +180,9 @@ float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noe
       weight += w;
     }
   }
-  if (weight <= 1e-6f) {
+  // Less than half the bilinear footprint on the object: outside its silhouette (the
+  // silhouette then sits where the map's coverage crosses one half, as in the acquisition).
+  if (weight < 0.5f) {
     return kInfinity;
   }
   return info_.depth_near + (sum / weight) * depth_scale_;
@@ -267,9 +361,20 @@ expected<void, Error> CpuRenderer::render(const Intrinsics& k, const Pose& pose,
       (!out.mask.empty() && out.mask.size() != n)) {
     return unexpected(Error::invalid_argument);
   }
+  if (pool_) {
+    pool_->run({this, &k, &pose, mode, &out});
+  } else {
+    render_rows(k, pose, mode, out, 0, 1);
+  }
+  return {};
+}
+
+void CpuRenderer::render_rows(const Intrinsics& k, const Pose& pose, RenderMode mode,
+                              const ViewBuffers& out, std::uint32_t first,
+                              std::uint32_t stride) const noexcept {
   const glm::mat3 to_model = glm::transpose(pose.rotation);
   const glm::vec3 origin = pose.camera_centre();
-  for (std::uint32_t y = 0; y < k.height; ++y) {
+  for (std::uint32_t y = first; y < k.height; y += stride) {
     for (std::uint32_t x = 0; x < k.width; ++x) {
       const std::size_t i = std::size_t{y} * k.width + x;
       const glm::vec3 d_cam((static_cast<float>(x) + 0.5f - k.cx) / k.fx,
@@ -289,7 +394,6 @@ expected<void, Error> CpuRenderer::render(const Intrinsics& k, const Pose& pose,
       }
     }
   }
-  return {};
 }
 
 }  // namespace lfr::lf

@@ -22,5 +22,7 @@ lfr_add_test(lfr_alloc_guard_tests
   SOURCES
     allocation_guard_test.cpp
     no_allocation_test.cpp
-  LIBS lfr::platform lfr::alloc_guard
+    ../lf/render_no_allocation_test.cpp
+  LIBS lfr::platform lfr::lf lfr::alloc_guard
   LABEL platform)
+target_include_directories(lfr_alloc_guard_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../lf)

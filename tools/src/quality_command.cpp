@@ -45,15 +45,29 @@ struct Image {
 };
 
 struct Comparison {
-  double psnr_db;
+  double psnr_db;           // over pixels either image covers
+  double psnr_interior_db;  // over pixels both cover: colour error without silhouette error
   double iou;
+  std::size_t only_a;  // pixels only the first image covers
+  std::size_t only_b;
 };
+
+double psnr(double se, std::size_t samples) {
+  if (samples == 0) {
+    return 99.0;
+  }
+  const double mse = se / double(samples);
+  return mse > 0.0 ? std::min(99.0, 10.0 * std::log10(255.0 * 255.0 / mse)) : 99.0;
+}
 
 // PSNR over the pixels that either image covers; IoU of the two coverage masks.
 Comparison compare(const Image& a, const Image& b) {
   double se = 0.0;
+  double se_both = 0.0;
   std::size_t n = 0;
   std::size_t both = 0;
+  std::size_t only_a = 0;
+  std::size_t only_b = 0;
   for (std::size_t i = 0; i < a.mask.size(); ++i) {
     const bool in_a = a.mask[i] != 0;
     const bool in_b = b.mask[i] != 0;
@@ -61,17 +75,19 @@ Comparison compare(const Image& a, const Image& b) {
       continue;
     }
     both += in_a && in_b ? 1 : 0;
+    only_a += in_a && !in_b ? 1 : 0;
+    only_b += in_b && !in_a ? 1 : 0;
     ++n;
     for (std::size_t c = 0; c < 3; ++c) {
       const double d = double(a.rgb[i * 3 + c]) - double(b.rgb[i * 3 + c]);
       se += d * d;
+      se_both += in_a && in_b ? d * d : 0.0;
     }
   }
   if (n == 0) {
-    return {std::numeric_limits<double>::infinity(), 1.0};
+    return {99.0, 99.0, 1.0, 0, 0};
   }
-  const double mse = se / double(n * 3);
-  return {mse > 0.0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : 99.0, double(both) / double(n)};
+  return {psnr(se, n * 3), psnr(se_both, both * 3), double(both) / double(n), only_a, only_b};
 }
 
 cv::Mat to_bgr(const Image& im, std::uint32_t w, std::uint32_t h) {
@@ -118,6 +134,9 @@ int run_quality(const QualityArgs& a) {
   const std::uint32_t w = (*size)[0];
   const std::uint32_t h = (*size)[1];
   std::vector<double> psnrs;
+  double interior_sum = 0.0;
+  std::size_t only_truth = 0;
+  std::size_t only_lf = 0;
   double iou_sum = 0.0;
   double ms_sum = 0.0;
   for (unsigned v = 0; v < a.views; ++v) {
@@ -138,6 +157,9 @@ int run_quality(const QualityArgs& a) {
     const Comparison c = compare(gt, view);
     psnrs.push_back(c.psnr_db);
     iou_sum += c.iou;
+    interior_sum += c.psnr_interior_db;
+    only_truth += c.only_a;
+    only_lf += c.only_b;
     if (v == 0 && !a.picture.empty()) {
       // Ground truth, then every mode, side by side.
       std::vector<cv::Mat> row = {to_bgr(gt, w, h)};
@@ -169,7 +191,10 @@ int run_quality(const QualityArgs& a) {
                                 {"psnr_db_mean", mean},
                                 {"psnr_db_min", sorted.front()},
                                 {"psnr_db_median", sorted[sorted.size() / 2]},
+                                {"psnr_db_interior_mean", interior_sum / double(a.views)},
                                 {"coverage_iou", iou},
+                                {"pixels_only_in_truth", only_truth},
+                                {"pixels_only_in_view", only_lf},
                                 {"ms_per_view", ms_sum / double(a.views)},
                                 {"size", a.size},
                                 {"cameras", info.cameras},

@@ -13,6 +13,7 @@
 // The light field is used in place (raw codec); render() allocates nothing.
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -37,6 +38,9 @@ struct RenderSettings {
   float tolerance = 1.0f / 64.0f;
   // A camera whose depth disagrees by more than this many tolerances is discarded.
   float discard_factor = 2.0f;
+  // Threads that render a frame together (rows interleaved); the extra threads are started
+  // at create() and wait between frames.
+  unsigned threads = 1;
 };
 
 class CpuRenderer {
@@ -47,8 +51,19 @@ class CpuRenderer {
   static expected<CpuRenderer, Error> create(const LightFieldFile& lf,
                                              RenderSettings settings = {});
 
+  CpuRenderer(CpuRenderer&&) noexcept;
+  CpuRenderer& operator=(CpuRenderer&&) noexcept;
+  CpuRenderer(const CpuRenderer&) = delete;
+  CpuRenderer& operator=(const CpuRenderer&) = delete;
+  ~CpuRenderer();
+
+  // One frame; with several threads they all work on it and it returns when it is done.
+  // Calls are serialised (one frame at a time per renderer).
   expected<void, Error> render(const Intrinsics& k, const Pose& pose, RenderMode mode,
                                const ViewBuffers& out) const noexcept;
+  // The rows y = first, first + stride, ... of a frame (what each thread does).
+  void render_rows(const Intrinsics& k, const Pose& pose, RenderMode mode, const ViewBuffers& out,
+                   std::uint32_t first, std::uint32_t stride) const noexcept;
 
   [[nodiscard]] const LightFieldInfo& info() const noexcept { return info_; }
 
@@ -69,6 +84,8 @@ class CpuRenderer {
     bool found;
   };
 
+  struct Pool;
+
   CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere);
   [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] float depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept;
@@ -88,6 +105,7 @@ class CpuRenderer {
   std::vector<std::uint16_t> depth_copy_;  // only when the mapped section is misaligned
   std::uint32_t res_ = 0;
   float depth_scale_ = 0.0f;  // metres per depth code
+  std::unique_ptr<Pool> pool_;  // null for one thread
 };
 
 }  // namespace lfr::lf

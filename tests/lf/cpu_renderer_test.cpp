@@ -1,0 +1,215 @@
+#include "lfr/lf/cpu_renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "lfr/lf/acquisition.hpp"
+#include "lfr/lf/mesh_renderer.hpp"
+#include "mesh_support.hpp"
+
+namespace {
+
+using lfr::lf::CpuRenderer;
+using lfr::lf::RenderMode;
+
+// A striped sphere: stripes show ghosting the way texture does, and the answer is known.
+lfr::lf::Mesh striped_sphere() {
+  auto mesh = lfr::testing::sphere_mesh({0.02f, 0.0f, -0.01f}, 0.1f, 5);
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    const glm::vec3 p = (mesh.positions[i] - glm::vec3(0.02f, 0.0f, -0.01f)) / 0.1f;
+    const float s = 0.5f + 0.5f * std::sin(12.0f * p.x + 4.0f * p.y);
+    mesh.colours[i] = glm::vec3(s, 0.3f + 0.4f * p.z * p.z, 1.0f - s);
+  }
+  return mesh;
+}
+
+struct Fixture {
+  lfr::lf::Mesh mesh = striped_sphere();
+  std::string bytes;
+  lfr::lf::LightFieldFile file = make_file();
+
+  lfr::lf::LightFieldFile make_file() {
+    lfr::lf::AcquisitionOptions o;
+    o.level = 3;
+    o.resolution = 64;
+    const auto lf = lfr::lf::acquire(mesh, o).value();
+    bytes = lfr::lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();
+    return lfr::lf::LightFieldFile::parse(
+               std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
+        .value();
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+struct Image {
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> depth;
+  std::vector<std::uint8_t> mask;
+  explicit Image(std::size_t n) : rgb(n * 3), depth(n), mask(n) {}
+  lfr::lf::ViewBuffers buffers() { return {rgb, depth, mask}; }
+};
+
+struct Scores {
+  double psnr_union;     // dB over pixels either image covers
+  double psnr_interior;  // dB over pixels both cover
+  double iou;
+  double mean_depth_error;  // metres, where both cover
+};
+
+Scores compare(const Image& truth, const Image& view) {
+  double se = 0;
+  double se_in = 0;
+  std::size_t n = 0;
+  std::size_t both = 0;
+  double depth_error = 0;
+  for (std::size_t i = 0; i < truth.mask.size(); ++i) {
+    const bool a = truth.mask[i] != 0;
+    const bool b = view.mask[i] != 0;
+    if (!a && !b) {
+      continue;
+    }
+    ++n;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double d = double(truth.rgb[i * 3 + c]) - double(view.rgb[i * 3 + c]);
+      se += d * d;
+      se_in += a && b ? d * d : 0.0;
+    }
+    if (a && b) {
+      ++both;
+      depth_error += double(std::abs(truth.depth[i] - view.depth[i]));
+    }
+  }
+  auto db = [](double s, std::size_t k) { return 10.0 * std::log10(255.0 * 255.0 * double(k) / std::max(s, 1e-9)); };
+  return {db(se, n * 3), db(se_in, both * 3), double(both) / double(n),
+          depth_error / double(std::max<std::size_t>(both, 1))};
+}
+
+lfr::lf::Pose view_from(const glm::vec3& dir, float distance) {
+  const glm::vec3 c = fixture().file.info().centre;
+  return lfr::lf::Pose::look_at(c + distance * glm::normalize(dir), c, {0, 1, 0});
+}
+
+lfr::lf::Intrinsics intrinsics(std::uint32_t size) {
+  return {90.0f * float(size) / 64.0f, 90.0f * float(size) / 64.0f, float(size) / 2.0f,
+          float(size) / 2.0f, size, size};
+}
+
+class RendererView : public ::testing::TestWithParam<int> {};
+
+TEST_P(RendererView, PaperAndFastMatchTheMeshAndNaiveGhosts) {
+  const auto& f = fixture();
+  const auto renderer = CpuRenderer::create(f.file).value();
+  const lfr::lf::MeshRenderer truth_renderer(f.mesh);
+  const glm::vec3 dirs[] = {{0, 0, -1}, {1, 0.3f, 0.2f}, {-0.4f, -1, 0.5f}, {0.2f, 0.7f, 1}};
+  const auto pose = view_from(dirs[GetParam()], 0.4f);
+  const auto k = intrinsics(64);
+  Image truth(k.pixels());
+  ASSERT_TRUE(truth_renderer.render(k, pose, truth.buffers()));
+  Scores scores[3];
+  for (RenderMode m : {RenderMode::naive, RenderMode::paper, RenderMode::fast}) {
+    Image view(k.pixels());
+    ASSERT_TRUE(renderer.render(k, pose, m, view.buffers()));
+    scores[static_cast<int>(m)] = compare(truth, view);
+  }
+  const auto& naive = scores[0];
+  const auto& paper = scores[1];
+  const auto& fast = scores[2];
+  for (const Scores* s : {&paper, &fast}) {
+    EXPECT_GT(s->psnr_interior, 32.0);
+    // Small 64x64 maps: silhouettes are a texel coarse, hence the modest union figure.
+    EXPECT_GT(s->psnr_union, 24.0);
+    EXPECT_GT(s->iou, 0.97);
+    EXPECT_LT(s->mean_depth_error, 0.01 * 0.1) << "within 1 % of the radius on average";
+  }
+  EXPECT_LT(naive.psnr_interior, paper.psnr_interior - 3.0) << "no depth correction, ghosting";
+  EXPECT_NEAR(fast.psnr_interior, paper.psnr_interior, 2.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Viewpoints, RendererView, ::testing::Range(0, 4));
+
+TEST(CpuRenderer, RefusesBuffersOfTheWrongSize) {
+  const auto renderer = CpuRenderer::create(fixture().file).value();
+  const auto k = intrinsics(32);
+  Image wrong(k.pixels() - 1);
+  EXPECT_EQ(renderer.render(k, view_from({0, 0, -1}, 0.4f), RenderMode::fast, wrong.buffers()).error(),
+            lfr::lf::Error::invalid_argument);
+  lfr::lf::Intrinsics bad = k;
+  bad.fx = 0.0f;
+  Image ok(k.pixels());
+  EXPECT_FALSE(renderer.render(bad, view_from({0, 0, -1}, 0.4f), RenderMode::fast, ok.buffers()));
+}
+
+TEST(CpuRenderer, EmptySpansSkipOutputs) {
+  const auto renderer = CpuRenderer::create(fixture().file).value();
+  const auto k = intrinsics(16);
+  std::vector<std::uint8_t> mask(k.pixels());
+  ASSERT_TRUE(renderer.render(k, view_from({0, 0, -1}, 0.4f), RenderMode::fast, {{}, {}, mask}));
+  EXPECT_EQ(mask[8 * 16 + 8], 255) << "the centre pixel sees the sphere";
+  EXPECT_EQ(mask[0], 0) << "the corner does not";
+}
+
+TEST(CpuRenderer, LookingAwayRendersNothing) {
+  const auto renderer = CpuRenderer::create(fixture().file).value();
+  const auto k = intrinsics(16);
+  const glm::vec3 c = fixture().file.info().centre;
+  // Camera 0.4 m from the centre, looking away from it.
+  const auto pose = lfr::lf::Pose::look_at(c + glm::vec3(0, 0, -0.4f), c + glm::vec3(0, 0, -1), {0, 1, 0});
+  Image view(k.pixels());
+  ASSERT_TRUE(renderer.render(k, pose, RenderMode::paper, view.buffers()));
+  for (auto m : view.mask) {
+    ASSERT_EQ(m, 0);
+  }
+}
+
+TEST(RenderMode, NamesRoundTrip) {
+  for (RenderMode m : {RenderMode::naive, RenderMode::paper, RenderMode::fast}) {
+    EXPECT_EQ(lfr::lf::render_mode_from_name(lfr::lf::render_mode_name(m)), m);
+  }
+  EXPECT_FALSE(lfr::lf::render_mode_from_name("slow").has_value());
+}
+
+TEST(Pose, AxisAngleMatchesLookAtAndCameraCentre) {
+  // A quarter turn about y: the model's +x axis points along the camera's -z... and back.
+  const auto p = lfr::lf::Pose::from_axis_angle({0, 1.5707963f, 0}, {0, 0, 1});
+  const glm::vec3 x = p.rotation * glm::vec3(1, 0, 0);
+  EXPECT_NEAR(x.z, -1.0f, 1e-6f);
+  EXPECT_NEAR(glm::length(p.rotation * p.camera_centre() + p.translation), 0.0f, 1e-6f);
+  const auto q = lfr::lf::Pose::look_at({0, 0, -2}, {0, 0, 0}, {0, 1, 0});
+  EXPECT_NEAR(glm::length(q.rotation * glm::vec3(0, 0, 0) + q.translation - glm::vec3(0, 0, 2)), 0.0f, 1e-6f);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CpuRenderer, ThreadsRenderTheSameImageAsOne) {
+  const auto one = CpuRenderer::create(fixture().file).value();
+  lfr::lf::RenderSettings settings;
+  settings.threads = 3;
+  const auto three = CpuRenderer::create(fixture().file, settings).value();
+  const auto k = intrinsics(48);
+  for (int v = 0; v < 5; ++v) {
+    const auto pose = view_from({std::sin(float(v)), 0.3f, std::cos(float(v))}, 0.4f);
+    Image a(k.pixels());
+    Image b(k.pixels());
+    ASSERT_TRUE(one.render(k, pose, RenderMode::fast, a.buffers()));
+    ASSERT_TRUE(three.render(k, pose, RenderMode::fast, b.buffers()));
+    EXPECT_EQ(a.rgb, b.rgb);
+    EXPECT_EQ(a.depth, b.depth);
+    EXPECT_EQ(a.mask, b.mask);
+  }
+  lfr::lf::RenderSettings none;
+  none.threads = 0;
+  EXPECT_FALSE(CpuRenderer::create(fixture().file, none).has_value());
+}
+
+}  // namespace

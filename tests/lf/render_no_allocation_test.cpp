@@ -1,0 +1,47 @@
+// The light-field renderer allocates nothing per frame (runtime rule: no heap after start).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "lfr/lf/acquisition.hpp"
+#include "lfr/lf/cpu_renderer.hpp"
+#include "lfr/testing/allocation_guard.hpp"
+#include "mesh_support.hpp"
+
+namespace {
+
+TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
+  // init
+  const auto mesh = lfr::testing::sphere_mesh({0, 0, 0}, 0.1f, 3);
+  lfr::lf::AcquisitionOptions o;
+  o.level = 2;
+  o.resolution = 32;
+  const auto lf = lfr::lf::acquire(mesh, o).value();
+  const std::string bytes = lfr::lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();
+  const auto file =
+      lfr::lf::LightFieldFile::parse(std::as_bytes(std::span<const char>(bytes.data(), bytes.size()))).value();
+  lfr::lf::RenderSettings settings;
+  settings.threads = 2;  // the worker pool must not allocate per frame either
+  const auto renderer = lfr::lf::CpuRenderer::create(file, settings).value();
+  const lfr::lf::Intrinsics k{40.0f, 40.0f, 16.0f, 16.0f, 32, 32};
+  std::vector<std::uint8_t> rgb(k.pixels() * 3);
+  std::vector<float> depth(k.pixels());
+  std::vector<std::uint8_t> mask(k.pixels());
+  // start
+  lfr::testing::AllocationGuard guard;
+  std::size_t covered = 0;
+  for (int frame = 0; frame < 100; ++frame) {
+    const float a = 0.06f * static_cast<float>(frame);
+    const auto pose = lfr::lf::Pose::look_at({0.4f * std::sin(a), 0.1f, -0.4f * std::cos(a)}, {0, 0, 0}, {0, 1, 0});
+    for (auto mode : {lfr::lf::RenderMode::naive, lfr::lf::RenderMode::paper, lfr::lf::RenderMode::fast}) {
+      ASSERT_TRUE(renderer.render(k, pose, mode, {rgb, depth, mask}));
+      covered += mask[16 * 32 + 16] != 0 ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(guard.allocations(), 0u);
+  EXPECT_EQ(covered, 300u);
+}
+
+}  // namespace
