@@ -9,6 +9,7 @@ add_custom_target(lfr_git_revision
 
 add_executable(lfr
   src/acquire_command.cpp
+  src/bench_command.cpp
   src/cli_values.cpp
   src/inspect_command.cpp
   src/main.cpp

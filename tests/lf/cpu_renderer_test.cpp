@@ -88,7 +88,9 @@ Scores compare(const Image& truth, const Image& view) {
       depth_error += double(std::abs(truth.depth[i] - view.depth[i]));
     }
   }
-  auto db = [](double s, std::size_t k) { return 10.0 * std::log10(255.0 * 255.0 * double(k) / std::max(s, 1e-9)); };
+  auto db = [](double s, std::size_t k) {
+    return 10.0 * std::log10(255.0 * 255.0 * double(k) / std::max(s, 1e-9));
+  };
   return {db(se, n * 3), db(se_in, both * 3), double(both) / double(n),
           depth_error / double(std::max<std::size_t>(both, 1))};
 }
@@ -99,8 +101,12 @@ lfr::lf::Pose view_from(const glm::vec3& dir, float distance) {
 }
 
 lfr::lf::Intrinsics intrinsics(std::uint32_t size) {
-  return {90.0f * float(size) / 64.0f, 90.0f * float(size) / 64.0f, float(size) / 2.0f,
-          float(size) / 2.0f, size, size};
+  return {90.0f * float(size) / 64.0f,
+          90.0f * float(size) / 64.0f,
+          float(size) / 2.0f,
+          float(size) / 2.0f,
+          size,
+          size};
 }
 
 class RendererView : public ::testing::TestWithParam<int> {};
@@ -140,8 +146,9 @@ TEST(CpuRenderer, RefusesBuffersOfTheWrongSize) {
   const auto renderer = CpuRenderer::create(fixture().file).value();
   const auto k = intrinsics(32);
   Image wrong(k.pixels() - 1);
-  EXPECT_EQ(renderer.render(k, view_from({0, 0, -1}, 0.4f), RenderMode::fast, wrong.buffers()).error(),
-            lfr::lf::Error::invalid_argument);
+  EXPECT_EQ(
+      renderer.render(k, view_from({0, 0, -1}, 0.4f), RenderMode::fast, wrong.buffers()).error(),
+      lfr::lf::Error::invalid_argument);
   lfr::lf::Intrinsics bad = k;
   bad.fx = 0.0f;
   Image ok(k.pixels());
@@ -162,7 +169,8 @@ TEST(CpuRenderer, LookingAwayRendersNothing) {
   const auto k = intrinsics(16);
   const glm::vec3 c = fixture().file.info().centre;
   // Camera 0.4 m from the centre, looking away from it.
-  const auto pose = lfr::lf::Pose::look_at(c + glm::vec3(0, 0, -0.4f), c + glm::vec3(0, 0, -1), {0, 1, 0});
+  const auto pose =
+      lfr::lf::Pose::look_at(c + glm::vec3(0, 0, -0.4f), c + glm::vec3(0, 0, -1), {0, 1, 0});
   Image view(k.pixels());
   ASSERT_TRUE(renderer.render(k, pose, RenderMode::paper, view.buffers()));
   for (auto m : view.mask) {
@@ -184,7 +192,8 @@ TEST(Pose, AxisAngleMatchesLookAtAndCameraCentre) {
   EXPECT_NEAR(x.z, -1.0f, 1e-6f);
   EXPECT_NEAR(glm::length(p.rotation * p.camera_centre() + p.translation), 0.0f, 1e-6f);
   const auto q = lfr::lf::Pose::look_at({0, 0, -2}, {0, 0, 0}, {0, 1, 0});
-  EXPECT_NEAR(glm::length(q.rotation * glm::vec3(0, 0, 0) + q.translation - glm::vec3(0, 0, 2)), 0.0f, 1e-6f);
+  EXPECT_NEAR(glm::length(q.rotation * glm::vec3(0, 0, 0) + q.translation - glm::vec3(0, 0, 2)),
+              0.0f, 1e-6f);
 }
 
 }  // namespace

@@ -20,8 +20,9 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
   o.resolution = 32;
   const auto lf = lfr::lf::acquire(mesh, o).value();
   const std::string bytes = lfr::lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();
-  const auto file =
-      lfr::lf::LightFieldFile::parse(std::as_bytes(std::span<const char>(bytes.data(), bytes.size()))).value();
+  const auto file = lfr::lf::LightFieldFile::parse(
+                        std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
+                        .value();
   lfr::lf::RenderSettings settings;
   settings.threads = 2;  // the worker pool must not allocate per frame either
   const auto renderer = lfr::lf::CpuRenderer::create(file, settings).value();
@@ -34,8 +35,10 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
   std::size_t covered = 0;
   for (int frame = 0; frame < 100; ++frame) {
     const float a = 0.06f * static_cast<float>(frame);
-    const auto pose = lfr::lf::Pose::look_at({0.4f * std::sin(a), 0.1f, -0.4f * std::cos(a)}, {0, 0, 0}, {0, 1, 0});
-    for (auto mode : {lfr::lf::RenderMode::naive, lfr::lf::RenderMode::paper, lfr::lf::RenderMode::fast}) {
+    const auto pose = lfr::lf::Pose::look_at({0.4f * std::sin(a), 0.1f, -0.4f * std::cos(a)},
+                                             {0, 0, 0}, {0, 1, 0});
+    for (auto mode :
+         {lfr::lf::RenderMode::naive, lfr::lf::RenderMode::paper, lfr::lf::RenderMode::fast}) {
       ASSERT_TRUE(renderer.render(k, pose, mode, {rgb, depth, mask}));
       covered += mask[16 * 32 + 16] != 0 ? 1 : 0;
     }

@@ -52,3 +52,17 @@ foreach(model IN LISTS sample_models)
   set_tests_properties(cli_acquire_model_${dir} PROPERTIES LABELS cli TIMEOUT 300
     SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing")
 endforeach()
+
+# Rendering, quality and benchmark commands on a small synthetic-free light field made by
+# the acquire test of the duck (tests run in any order, so this one makes its own).
+add_test(NAME cli_bench_render
+  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DMODEL=${LFR_DATA_DIR}/models/duck/duck.obj"
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_duck.lf "-DEMULATOR=${LFR_EMULATOR}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_render.cmake)
+set_tests_properties(cli_bench_render PROPERTIES LABELS cli TIMEOUT 300
+  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing")
+lfr_cli_test(render_refuses_bad_sizes ARGS "render --lf x.lf --size 12 --out x.png" RC 2
+  REGEX "--size must be WIDTHxHEIGHT")
+lfr_cli_test(render_reports_missing_files ARGS "render --lf /nonexistent.lf --out x.png" RC 1
+  REGEX "could not be opened")
+lfr_cli_test(bench_needs_a_subcommand ARGS "bench" RC 106 REGEX "subcommand")

@@ -1,5 +1,6 @@
-# lfr acquire on one real model, then lfr inspect on the result: the file must load and
-# its cameras must actually see the object.
+# lfr acquire on one real model, then lfr inspect, lfr render and lfr lf-quality on the
+# result: the file must load, its cameras must see the object, and its views must look like
+# the mesh.
 #   -DLFR=<lfr> -DMODEL=<path> -DOUT=<file.lf> [-DEMULATOR=...]
 separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
 if(NOT EXISTS "${MODEL}")
@@ -37,4 +38,31 @@ endif()
 if(NOT EXISTS "${OUT}.png")
   message(FATAL_ERROR "lfr inspect --maps wrote no picture")
 endif()
-message(STATUS "${out}")
+execute_process(COMMAND ${emulator} "${LFR}" render --lf "${OUT}" --size 64x48 --mode fast
+                        --out "${OUT}.view.png" --depth-out "${OUT}.depth.png" --json
+  RESULT_VARIABLE rc OUTPUT_VARIABLE view ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS "${OUT}.view.png" OR NOT EXISTS "${OUT}.depth.png")
+  message(FATAL_ERROR "lfr render failed (${rc}):\n${view}\n${err}")
+endif()
+string(JSON covered GET "${view}" covered_pixels)
+if(covered LESS 100)
+  message(FATAL_ERROR "lfr render shows almost nothing:\n${view}")
+endif()
+execute_process(COMMAND ${emulator} "${LFR}" lf-quality --model "${MODEL}" --lf "${OUT}" --views 2
+                        --size 48x48 --mode fast --json
+  RESULT_VARIABLE rc OUTPUT_VARIABLE quality ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "lfr lf-quality failed (${rc}):\n${quality}\n${err}")
+endif()
+foreach(key mode views psnr_db_mean psnr_db_min coverage_iou)
+  string(JSON value ERROR_VARIABLE json_error GET "${quality}" ${key})
+  if(json_error)
+    message(FATAL_ERROR "lfr lf-quality --json lacks '${key}':\n${quality}")
+  endif()
+endforeach()
+# Even this small light field (42 cameras, 64x64) must clearly resemble the mesh.
+string(JSON iou GET "${quality}" coverage_iou)
+if(iou LESS 0.8)
+  message(FATAL_ERROR "light-field views do not match the mesh:\n${quality}")
+endif()
+message(STATUS "${out}\n${view}\n${quality}")

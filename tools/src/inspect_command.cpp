@@ -74,7 +74,8 @@ int run_inspect(const InspectArgs& a) {
     std::memcpy(&code, depth.data() + i, 2);
     covered += code != lf::kDepthEmpty ? 1 : 0;
   }
-  const double coverage = static_cast<double>(covered) / static_cast<double>(depth.size() / 2);
+  const double texels = static_cast<double>(depth.size()) / 2.0;
+  const double coverage = static_cast<double>(covered) / texels;
   if (a.json) {
     nlohmann::ordered_json j = {
         {"name", std::string(info.object_name())},

@@ -22,10 +22,9 @@ int run(int argc, char** argv) {
                "Print version, git revision, build type and the optional parts compiled in");
   app.add_flag("--json", json, "With --version: print one JSON object instead of text");
   const std::vector<lfr::tools::Subcommand> subcommands = {
-      lfr::tools::add_acquire_command(app),
-      lfr::tools::add_inspect_command(app),
-      lfr::tools::add_render_command(app),
-      lfr::tools::add_quality_command(app),
+      lfr::tools::add_acquire_command(app), lfr::tools::add_inspect_command(app),
+      lfr::tools::add_render_command(app),  lfr::tools::add_quality_command(app),
+      lfr::tools::add_bench_command(app),
   };
 
   try {

@@ -15,5 +15,6 @@ Subcommand add_acquire_command(CLI::App& lfr);
 Subcommand add_inspect_command(CLI::App& lfr);
 Subcommand add_render_command(CLI::App& lfr);
 Subcommand add_quality_command(CLI::App& lfr);
+Subcommand add_bench_command(CLI::App& lfr);
 
 }  // namespace lfr::tools

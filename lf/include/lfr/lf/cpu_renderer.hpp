@@ -104,7 +104,7 @@ class CpuRenderer {
   const std::uint16_t* depth_ = nullptr;
   std::vector<std::uint16_t> depth_copy_;  // only when the mapped section is misaligned
   std::uint32_t res_ = 0;
-  float depth_scale_ = 0.0f;  // metres per depth code
+  float depth_scale_ = 0.0f;    // metres per depth code
   std::unique_ptr<Pool> pool_;  // null for one thread
 };
 

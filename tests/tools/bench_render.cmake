@@ -1,0 +1,27 @@
+# lfr bench render --json on a small light field: the figures it promises are there.
+separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
+if(NOT EXISTS "${MODEL}")
+  if(DEFINED ENV{CI} AND "$ENV{CI}" STREQUAL "true")
+    message(FATAL_ERROR "test data missing in CI: ${MODEL}")
+  endif()
+  message("SKIPPED: test data missing: ${MODEL}")
+  return()
+endif()
+execute_process(COMMAND ${emulator} "${LFR}" acquire --model "${MODEL}" --cameras 42 --res 64
+                        --out "${OUT}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "lfr acquire failed (${rc})")
+endif()
+execute_process(COMMAND ${emulator} "${LFR}" bench render --lf "${OUT}" --size 32x32 --mode fast
+                        --threads 2 --views 200 --json
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "lfr bench render failed (${rc}):\n${out}\n${err}")
+endif()
+foreach(key mode fps ms_median ms_p99)
+  string(JSON value ERROR_VARIABLE json_error GET "${out}" ${key})
+  if(json_error)
+    message(FATAL_ERROR "lfr bench render --json lacks '${key}':\n${out}")
+  endif()
+endforeach()
+message(STATUS "${out}")

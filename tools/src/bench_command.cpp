@@ -1,0 +1,125 @@
+// lfr bench ...: timings of the real-time parts, medians and tails over many runs.
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "cli_values.hpp"
+#include "lfr/lf/cpu_renderer.hpp"
+#include "subcommand.hpp"
+
+namespace lfr::tools {
+namespace {
+
+struct BenchRenderArgs {
+  std::string lf;
+  std::string size = "128x128";
+  std::string mode = "fast";
+  unsigned threads = 1;
+  unsigned views = 300;
+  float distance = 2.0f;
+  std::uint64_t seed = 1;
+  bool json = false;
+};
+
+int run_bench_render(const BenchRenderArgs& a) {
+  const auto size = parse_size(a.size);
+  const auto mode = lf::render_mode_from_name(a.mode);
+  if (!size || !mode) {
+    std::cerr << "lfr bench render: --size must be WIDTHxHEIGHT and --mode naive, paper or fast\n";
+    return 2;
+  }
+  auto file = lf::LightFieldFile::open(a.lf);
+  if (!file) {
+    std::cerr << "lfr bench render: " << a.lf << ": " << lf::message(file.error()) << '\n';
+    return 1;
+  }
+  lf::RenderSettings settings;
+  settings.threads = a.threads;
+  auto renderer = lf::CpuRenderer::create(*file, settings);
+  if (!renderer) {
+    std::cerr << "lfr bench render: " << lf::message(renderer.error()) << '\n';
+    return 1;
+  }
+  const auto& info = file->info();
+  // Views prepared up front so that only rendering is timed.
+  std::mt19937_64 rng(a.seed);
+  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  std::vector<lf::Pose> poses;
+  for (unsigned v = 0; v < a.views; ++v) {
+    glm::vec3 dir(gauss(rng), gauss(rng), gauss(rng));
+    dir = glm::length(dir) > 1e-6f ? dir : glm::vec3(0, 0, -1);
+    poses.push_back(pose_towards_centre(info, dir, a.distance * info.camera_radius));
+  }
+  const lf::Intrinsics k = framing_intrinsics(info, poses.front(), (*size)[0], (*size)[1]);
+  std::vector<std::uint8_t> rgb(k.pixels() * 3);
+  std::vector<float> depth(k.pixels());
+  std::vector<std::uint8_t> mask(k.pixels());
+  // Warm-up: page in the maps.
+  for (unsigned v = 0; v < std::min(a.views, 10u); ++v) {
+    static_cast<void>(renderer->render(k, poses[v], *mode, {rgb, depth, mask}));
+  }
+  std::vector<double> ms;
+  ms.reserve(a.views);
+  const auto start = std::chrono::steady_clock::now();
+  for (const auto& pose : poses) {
+    const auto t0 = std::chrono::steady_clock::now();
+    static_cast<void>(renderer->render(k, pose, *mode, {rgb, depth, mask}));
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::sort(ms.begin(), ms.end());
+  const double median = ms[ms.size() / 2];
+  const double p99 = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+  const double fps = double(a.views) / total;
+  if (a.json) {
+    nlohmann::ordered_json j = {{"mode", a.mode},
+                                {"fps", fps},
+                                {"ms_median", median},
+                                {"ms_p99", p99},
+                                {"views", a.views},
+                                {"threads", a.threads},
+                                {"size", a.size},
+                                {"cameras", info.cameras},
+                                {"resolution", info.resolution}};
+    std::cout << j.dump() << '\n';
+  } else {
+    std::cout << a.mode << " " << a.size << ", " << a.threads << " thread(s), " << info.cameras
+              << " cameras: " << fps << " views/s, median " << median << " ms, p99 " << p99
+              << " ms\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_bench_command(CLI::App& lfr) {
+  CLI::App* bench = lfr.add_subcommand("bench", "Measure the real-time parts");
+  bench->require_subcommand(1);
+  auto args = std::make_shared<BenchRenderArgs>();
+  CLI::App* render =
+      bench->add_subcommand("render", "Light-field rendering speed over random views");
+  render->add_option("--lf", args->lf, "Light field file")->required();
+  render->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  render->add_option("--mode", args->mode, "naive, paper or fast")->capture_default_str();
+  render->add_option("--threads", args->threads, "Rendering threads")
+      ->check(CLI::Range(1u, 256u))
+      ->capture_default_str();
+  render->add_option("--views", args->views, "Random views to time (at least 200)")
+      ->check(CLI::Range(200u, 1000000u))
+      ->capture_default_str();
+  render->add_option("--distance", args->distance, "Viewpoint distance in camera-sphere radii")
+      ->check(CLI::Range(1.0f, 100.0f))
+      ->capture_default_str();
+  render->add_option("--seed", args->seed, "Seed of the random views")->capture_default_str();
+  render->add_flag("--json", args->json, "Print one JSON object");
+  return {bench, [args] { return run_bench_render(*args); }};
+}
+
+}  // namespace lfr::tools
