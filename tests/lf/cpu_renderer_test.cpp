@@ -35,7 +35,7 @@ struct Fixture {
 
   lfr::lf::LightFieldFile make_file() {
     lfr::lf::AcquisitionOptions o;
-    o.level = 3;
+    o.level = 2;  // 162 cameras: enough for the checks, cheap under sanitizers and qemu
     o.resolution = 64;
     const auto lf = lfr::lf::acquire(mesh, o).value();
     bytes = lfr::lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();

@@ -30,6 +30,13 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
   std::vector<std::uint8_t> rgb(k.pixels() * 3);
   std::vector<float> depth(k.pixels());
   std::vector<std::uint8_t> mask(k.pixels());
+  // One warm-up frame per mode belongs to init: the first wake-up of the worker threads may
+  // allocate inside the C library or a sanitizer's interceptors (seen under ASan).
+  for (auto mode :
+       {lfr::lf::RenderMode::naive, lfr::lf::RenderMode::paper, lfr::lf::RenderMode::fast}) {
+    ASSERT_TRUE(renderer.render(k, lfr::lf::Pose::look_at({0, 0, -0.4f}, {0, 0, 0}, {0, 1, 0}),
+                                mode, {rgb, depth, mask}));
+  }
   // start
   lfr::testing::AllocationGuard guard;
   std::size_t covered = 0;
@@ -43,7 +50,7 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
       covered += mask[16 * 32 + 16] != 0 ? 1 : 0;
     }
   }
-  EXPECT_EQ(guard.allocations(), 0u);
+  EXPECT_EQ(guard.allocations(), 0u) << "this thread: " << guard.this_thread_allocations();
   EXPECT_EQ(covered, 300u);
 }
 
