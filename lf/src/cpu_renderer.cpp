@@ -20,6 +20,42 @@ namespace {
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 constexpr int kBisections = 8;
 
+// Bilinear footprint: calls f(texel index, weight) for each of the (up to) four texels around
+// the continuous position `texel` that lie in the map and see the object (depth code not
+// empty); returns the weights' sum, which is 1 inside the object and falls off across its
+// silhouette.
+template <class F>
+float for_each_object_texel(const std::uint16_t* depth_map, std::uint32_t resolution,
+                            const glm::vec2& texel, F&& f) noexcept {
+  const float x = texel.x - 0.5f;
+  const float y = texel.y - 0.5f;
+  const float fx = std::floor(x);
+  const float fy = std::floor(y);
+  const float ax = x - fx;
+  const float ay = y - fy;
+  const auto x0 = static_cast<int>(fx);
+  const auto y0 = static_cast<int>(fy);
+  const int r = static_cast<int>(resolution);
+  float weight = 0.0f;
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < 2; ++i) {
+      const int tx = x0 + i;
+      const int ty = y0 + j;
+      if (tx < 0 || ty < 0 || tx >= r || ty >= r) {
+        continue;
+      }
+      const auto t = static_cast<std::size_t>(ty * r + tx);
+      if (depth_map[t] == kDepthEmpty) {
+        continue;
+      }
+      const float w = (i == 0 ? 1.0f - ax : ax) * (j == 0 ? 1.0f - ay : ay);
+      f(t, w);
+      weight += w;
+    }
+  }
+  return weight;
+}
+
 std::uint8_t to_u8(float c) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
 }
@@ -151,35 +187,10 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
 }
 
 float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept {
-  // Bilinear over the texels that see the object, renormalised.
-  const float x = texel.x - 0.5f;
-  const float y = texel.y - 0.5f;
-  const float fx = std::floor(x);
-  const float fy = std::floor(y);
-  const float ax = x - fx;
-  const float ay = y - fy;
-  const auto x0 = static_cast<int>(fx);
-  const auto y0 = static_cast<int>(fy);
-  const int r = static_cast<int>(res_);
   const std::uint16_t* map = depth_ + std::size_t{cam} * res_ * res_;
   float sum = 0.0f;
-  float weight = 0.0f;
-  for (int j = 0; j < 2; ++j) {
-    for (int i = 0; i < 2; ++i) {
-      const int tx = x0 + i;
-      const int ty = y0 + j;
-      if (tx < 0 || ty < 0 || tx >= r || ty >= r) {
-        continue;
-      }
-      const std::uint16_t code = map[ty * r + tx];
-      if (code == kDepthEmpty) {
-        continue;
-      }
-      const float w = (i == 0 ? 1.0f - ax : ax) * (j == 0 ? 1.0f - ay : ay);
-      sum += w * static_cast<float>(code);
-      weight += w;
-    }
-  }
+  const float weight = for_each_object_texel(
+      map, res_, texel, [&](std::size_t t, float w) { sum += w * static_cast<float>(map[t]); });
   // Less than half the bilinear footprint on the object: outside its silhouette (the
   // silhouette then sits where the map's coverage crosses one half, as in the acquisition).
   if (weight < 0.5f) {
@@ -190,34 +201,14 @@ float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noe
 
 bool CpuRenderer::colour_at(std::uint32_t cam, const glm::vec2& texel,
                             glm::vec3& out) const noexcept {
-  const float x = texel.x - 0.5f;
-  const float y = texel.y - 0.5f;
-  const float fx = std::floor(x);
-  const float fy = std::floor(y);
-  const float ax = x - fx;
-  const float ay = y - fy;
-  const auto x0 = static_cast<int>(fx);
-  const auto y0 = static_cast<int>(fy);
-  const int r = static_cast<int>(res_);
   const std::size_t base = std::size_t{cam} * res_ * res_;
+  const std::uint8_t* map = colour_ + base * 3;
   glm::vec3 sum(0.0f);
-  float weight = 0.0f;
-  for (int j = 0; j < 2; ++j) {
-    for (int i = 0; i < 2; ++i) {
-      const int tx = x0 + i;
-      const int ty = y0 + j;
-      if (tx < 0 || ty < 0 || tx >= r || ty >= r) {
-        continue;
-      }
-      const std::size_t t = base + static_cast<std::size_t>(ty * r + tx);
-      if (depth_[t] == kDepthEmpty) {
-        continue;  // background texels would darken silhouettes
-      }
-      const float w = (i == 0 ? 1.0f - ax : ax) * (j == 0 ? 1.0f - ay : ay);
-      sum += w * glm::vec3(colour_[t * 3], colour_[t * 3 + 1], colour_[t * 3 + 2]);
-      weight += w;
-    }
-  }
+  // Background texels are left out: they would darken the silhouettes.
+  const float weight =
+      for_each_object_texel(depth_ + base, res_, texel, [&](std::size_t t, float w) {
+        sum += w * glm::vec3(map[t * 3], map[t * 3 + 1], map[t * 3 + 2]);
+      });
   if (weight <= 1e-6f) {
     return false;
   }

@@ -2,26 +2,16 @@
 # result: the file must load, its cameras must see the object, and its views must look like
 # the mesh.
 #   -DLFR=<lfr> -DMODEL=<path> -DOUT=<file.lf> [-DEMULATOR=...]
+include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
 separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
-if(NOT EXISTS "${MODEL}")
-  if(DEFINED ENV{CI} AND "$ENV{CI}" STREQUAL "true")
-    message(FATAL_ERROR "test data missing in CI: ${MODEL}")
-  endif()
-  message("SKIPPED: test data missing: ${MODEL}")
-  return()
-endif()
+lfr_require_data("${MODEL}")
 execute_process(COMMAND ${emulator} "${LFR}" acquire --model "${MODEL}" --cameras 42 --res 64
                         --out "${OUT}" --json
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "lfr acquire failed (${rc}):\n${out}\n${err}")
 endif()
-foreach(key cameras resolution codec bytes seconds)
-  string(JSON value ERROR_VARIABLE json_error GET "${out}" ${key})
-  if(json_error)
-    message(FATAL_ERROR "lfr acquire --json lacks '${key}':\n${out}")
-  endif()
-endforeach()
+lfr_expect_json_keys("lfr acquire" "${out}" cameras resolution codec bytes seconds)
 string(JSON cameras GET "${out}" cameras)
 if(NOT cameras EQUAL 42)
   message(FATAL_ERROR "expected 42 cameras:\n${out}")
@@ -54,12 +44,7 @@ execute_process(COMMAND ${emulator} "${LFR}" lf-quality --model "${MODEL}" --lf 
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "lfr lf-quality failed (${rc}):\n${quality}\n${err}")
 endif()
-foreach(key mode views psnr_db_mean psnr_db_min coverage_iou)
-  string(JSON value ERROR_VARIABLE json_error GET "${quality}" ${key})
-  if(json_error)
-    message(FATAL_ERROR "lfr lf-quality --json lacks '${key}':\n${quality}")
-  endif()
-endforeach()
+lfr_expect_json_keys("lfr lf-quality" "${quality}" mode views psnr_db_mean psnr_db_min coverage_iou)
 # Even this small light field (42 cameras, 64x64) must clearly resemble the mesh.
 string(JSON iou GET "${quality}" coverage_iou)
 if(iou LESS 0.8)

@@ -47,13 +47,10 @@ int run_bench_render(const BenchRenderArgs& a) {
   }
   const auto& info = file->info();
   // Views prepared up front so that only rendering is timed.
-  std::mt19937_64 rng(a.seed);
-  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  RandomViews views(a.seed);
   std::vector<lf::Pose> poses;
   for (unsigned v = 0; v < a.views; ++v) {
-    glm::vec3 dir(gauss(rng), gauss(rng), gauss(rng));
-    dir = glm::length(dir) > 1e-6f ? dir : glm::vec3(0, 0, -1);
-    poses.push_back(pose_towards_centre(info, dir, a.distance * info.camera_radius));
+    poses.push_back(views.next(info, a.distance));
   }
   const lf::Intrinsics k = framing_intrinsics(info, poses.front(), (*size)[0], (*size)[1]);
   std::vector<std::uint8_t> rgb(k.pixels() * 3);

@@ -61,6 +61,12 @@ lf::Pose pose_towards_centre(const lf::LightFieldInfo& info, const glm::vec3& di
   return lf::Pose::look_at(eye, info.centre, glm::vec3(0.0f, 1.0f, 0.0f));
 }
 
+lf::Pose RandomViews::next(const lf::LightFieldInfo& info, float distance) {
+  glm::vec3 dir(gauss_(rng_), gauss_(rng_), gauss_(rng_));
+  dir = glm::length(dir) > 1e-6f ? dir : glm::vec3(0, 0, -1);
+  return pose_towards_centre(info, dir, distance * info.camera_radius);
+}
+
 lf::Intrinsics framing_intrinsics(const lf::LightFieldInfo& info, const lf::Pose& pose,
                                   std::uint32_t width, std::uint32_t height) {
   const glm::vec3 centre_cam = pose.rotation * info.centre + pose.translation;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <random>
 #include <span>
 #include <string>
 
@@ -23,6 +24,17 @@ template <std::size_t N>
 // frame), looking at the centre.
 [[nodiscard]] lf::Pose pose_towards_centre(const lf::LightFieldInfo& info,
                                            const glm::vec3& direction, float distance);
+// Viewpoints in uniformly random directions, `distance` camera-sphere radii from the object
+// centre, looking at it: the views of lf-quality and bench render, the same for a seed.
+class RandomViews {
+ public:
+  explicit RandomViews(std::uint64_t seed) : rng_(seed) {}
+  [[nodiscard]] lf::Pose next(const lf::LightFieldInfo& info, float distance);
+
+ private:
+  std::mt19937_64 rng_;
+  std::normal_distribution<float> gauss_{0.0f, 1.0f};
+};
 // Intrinsics whose image shows the whole bounding sphere seen from `pose`, with a margin.
 [[nodiscard]] lf::Intrinsics framing_intrinsics(const lf::LightFieldInfo& info,
                                                 const lf::Pose& pose, std::uint32_t width,

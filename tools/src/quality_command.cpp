@@ -129,8 +129,7 @@ int run_quality(const QualityArgs& a) {
     return 1;
   }
   const lf::MeshRenderer truth(*mesh);
-  std::mt19937_64 rng(a.seed);
-  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  RandomViews views(a.seed);
   const std::uint32_t w = (*size)[0];
   const std::uint32_t h = (*size)[1];
   std::vector<double> psnrs;
@@ -140,9 +139,7 @@ int run_quality(const QualityArgs& a) {
   double iou_sum = 0.0;
   double ms_sum = 0.0;
   for (unsigned v = 0; v < a.views; ++v) {
-    glm::vec3 dir(gauss(rng), gauss(rng), gauss(rng));
-    dir = glm::length(dir) > 1e-6f ? glm::normalize(dir) : glm::vec3(0, 0, -1);
-    const lf::Pose pose = pose_towards_centre(info, dir, a.distance * info.camera_radius);
+    const lf::Pose pose = views.next(info, a.distance);
     const lf::Intrinsics k = framing_intrinsics(info, pose, w, h);
     Image gt(k.pixels());
     Image view(k.pixels());

@@ -1,0 +1,24 @@
+# Shared pieces of the ctest scripts (run with cmake -P).
+
+# Test data from ../shared/data: a missing file fails in CI (CI=true) and skips elsewhere
+# (ctest marks the test skipped through SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing").
+# A macro, so that its return() ends the calling script.
+macro(lfr_require_data path)
+  if(NOT EXISTS "${path}")
+    if(DEFINED ENV{CI} AND "$ENV{CI}" STREQUAL "true")
+      message(FATAL_ERROR "test data missing in CI: ${path}")
+    endif()
+    message("SKIPPED: test data missing: ${path}")
+    return()
+  endif()
+endmacro()
+
+# `json` must be one JSON object holding every key in the remaining arguments.
+function(lfr_expect_json_keys what json)
+  foreach(key IN LISTS ARGN)
+    string(JSON value ERROR_VARIABLE json_error GET "${json}" ${key})
+    if(json_error)
+      message(FATAL_ERROR "${what}: JSON lacks '${key}' (${json_error}):\n${json}")
+    endif()
+  endforeach()
+endfunction()
