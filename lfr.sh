@@ -16,7 +16,7 @@ packages_build=(build-essential cmake ninja-build pkg-config git file googletest
 packages_parts=(libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libaravis-dev libusb-1.0-0-dev libgpiod-dev)
 # Offline tools: the lfr program.
-packages_tools=(libopencv-dev libassimp-dev libcli11-dev nlohmann-json3-dev)
+packages_tools=(libopencv-dev libassimp-dev libcli11-dev nlohmann-json3-dev libsquish-dev)
 # The aarch64 cross build and its tests under emulation.
 packages_cross=(g++-aarch64-linux-gnu qemu-user)
 # Lint, and fuzzing with clang's libFuzzer.

@@ -1,4 +1,16 @@
-# The lfr command-line program.
+# The offline tools: a library of the pieces the lfr program and its tests share, and the
+# lfr command-line program.
+add_library(lfr_offline STATIC
+  src/cli_values.cpp
+  src/codec_encoder.cpp
+  src/mesh_loader.cpp
+  src/progress_bar.cpp)
+target_include_directories(lfr_offline PUBLIC src)
+target_link_libraries(lfr_offline PUBLIC
+  lfr::platform lfr::lf
+  assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs lfr_squish)
+lfr_target_warnings(lfr_offline)
+
 set(git_revision_cpp "${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp")
 add_custom_target(lfr_git_revision
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${git_revision_cpp}
@@ -10,20 +22,15 @@ add_custom_target(lfr_git_revision
 add_executable(lfr
   src/acquire_command.cpp
   src/bench_command.cpp
-  src/cli_values.cpp
   src/inspect_command.cpp
   src/main.cpp
-  src/mesh_loader.cpp
-  src/progress_bar.cpp
   src/quality_command.cpp
   src/render_command.cpp
   src/version.cpp
   ${git_revision_cpp})
 add_dependencies(lfr lfr_git_revision)
-target_include_directories(lfr PRIVATE src)
 target_link_libraries(lfr PRIVATE
-  lfr::platform lfr::hal lfr::lf lfr::recog
-  CLI11::CLI11 nlohmann_json::nlohmann_json
-  assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
+  lfr_offline lfr::hal lfr::recog
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
 lfr_target_warnings(lfr)
 install(TARGETS lfr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

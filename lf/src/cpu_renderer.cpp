@@ -152,9 +152,6 @@ CpuRenderer::~CpuRenderer() = default;
 
 expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
                                                  RenderSettings settings) {
-  if (lf.info().codec != Codec::raw) {
-    return unexpected(Error::unsupported_codec);
-  }
   if (!(settings.step > 0.0f) || !(settings.tolerance > 0.0f) ||
       !(settings.discard_factor >= 1.0f) || settings.threads < 1 || settings.threads > 256) {
     return unexpected(Error::invalid_argument);
@@ -166,13 +163,24 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
   CpuRenderer r(lf, settings, std::move(*sphere));
   r.res_ = r.info_.resolution;
   r.depth_scale_ = (r.info_.depth_far - r.info_.depth_near) / static_cast<float>(kDepthMaxCode);
-  r.colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
   const auto depth = lf.depth();
-  if (reinterpret_cast<std::uintptr_t>(depth.data()) % alignof(std::uint16_t) == 0) {
+  const bool in_place =
+      r.info_.codec == Codec::raw &&
+      reinterpret_cast<std::uintptr_t>(depth.data()) % alignof(std::uint16_t) == 0;
+  if (in_place) {
+    r.colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
     r.depth_ = reinterpret_cast<const std::uint16_t*>(depth.data());
   } else {
-    r.depth_copy_.resize(depth.size() / 2);
-    std::memcpy(r.depth_copy_.data(), depth.data(), depth.size());
+    // Block codecs (and a misaligned raw section) are decoded once, here.
+    const std::size_t texels = std::size_t{r.res_} * r.res_;
+    r.colour_copy_.resize(texels * 3 * r.info_.cameras);
+    r.depth_copy_.resize(texels * r.info_.cameras);
+    for (std::uint32_t cam = 0; cam < r.info_.cameras; ++cam) {
+      decode_maps(r.info_.codec, r.res_, lf.colour_map(cam), lf.depth_map(cam),
+                  std::span(r.colour_copy_).subspan(cam * texels * 3, texels * 3),
+                  std::span(r.depth_copy_).subspan(cam * texels, texels));
+    }
+    r.colour_ = r.colour_copy_.data();
     r.depth_ = r.depth_copy_.data();
   }
   r.cameras_.reserve(r.info_.cameras);

@@ -204,6 +204,8 @@ expected<LightFieldFile, Error> LightFieldFile::parse(std::span<const std::byte>
   file.info_ = info;
   file.file_bytes_ = bytes.size();
   std::uint64_t previous_end = table_end;
+  bool seen_colour = false;
+  bool seen_depth = false;
   for (std::uint32_t i = 0; i < h.section_count; ++i) {
     DiskSection s{};
     std::memcpy(&s, table.data() + i * sizeof(DiskSection), sizeof(s));
@@ -219,23 +221,27 @@ expected<LightFieldFile, Error> LightFieldFile::parse(std::span<const std::byte>
     }
     const auto data = bytes.subspan(s.offset, s.length);
     std::span<const std::byte>* target = nullptr;
+    bool* seen = nullptr;
     if (s.type == static_cast<std::uint32_t>(SectionType::colour)) {
       target = &file.colour_;
+      seen = &seen_colour;
     } else if (s.type == static_cast<std::uint32_t>(SectionType::depth)) {
       target = &file.depth_;
+      seen = &seen_depth;
     } else {
       return unexpected(Error::invalid_header);  // no other section types in version 1
     }
-    if (!target->empty() || s.length != section_bytes(info, static_cast<SectionType>(s.type))) {
+    if (*seen || s.length != section_bytes(info, static_cast<SectionType>(s.type))) {
       return unexpected(Error::invalid_header);
     }
     if (!checksum_matches(s.crc, data)) {
       return unexpected(Error::checksum_mismatch);
     }
     *target = data;
+    *seen = true;
     previous_end = s.offset + s.length;
   }
-  if (file.colour_.empty() || file.depth_.empty()) {
+  if (!seen_colour || !seen_depth) {
     return unexpected(Error::invalid_header);
   }
   if (previous_end != bytes.size()) {

@@ -1,3 +1,5 @@
+lfr_add_test(lfr_tools_tests SOURCES codec_test.cpp LIBS lfr_offline LABEL tools)
+
 # The lfr program behaves as documented: help, version (text and JSON), clear usage errors.
 function(lfr_cli_test name)
   cmake_parse_arguments(ARG "" "RC;REGEX" "ARGS;JSON_KEYS" ${ARGN})

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "codec_encoder.hpp"
 #include "lfr/lf/acquisition.hpp"
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
@@ -47,7 +48,8 @@ int run_acquire(const AcquireArgs& a) {
   }
   const auto codec = lf::codec_from_name(a.codec);
   if (!codec) {
-    std::cerr << "lfr acquire: unknown --codec '" << a.codec << "' (available: raw)\n";
+    std::cerr << "lfr acquire: unknown --codec '" << a.codec
+              << "' (available: raw, dxt3, bc1_bc4)\n";
     return 2;
   }
   const auto start = std::chrono::steady_clock::now();
@@ -59,7 +61,7 @@ int run_acquire(const AcquireArgs& a) {
   lf::AcquisitionOptions options;
   options.level = level;
   options.resolution = a.resolution;
-  options.codec = *codec;
+  options.codec = lf::Codec::raw;  // acquired raw, then encoded
   options.camera_distance = a.camera_distance;
   options.depth_noise = a.depth_noise;
   options.seed = a.seed;
@@ -77,7 +79,20 @@ int run_acquire(const AcquireArgs& a) {
     std::cerr << "lfr acquire: " << lf::message(lf.error()) << '\n';
     return 1;
   }
-  if (auto written = lf::write_light_field(a.out, lf->info, lf->colour, lf->depth); !written) {
+  lf::LightFieldInfo info_out = lf->info;
+  EncodedMaps maps;
+  double encode_seconds = 0.0;
+  if (*codec != lf::Codec::raw) {
+    const auto t0 = std::chrono::steady_clock::now();
+    maps = encode_maps(*codec, lf->info.resolution, lf->info.cameras, lf->colour, lf->depth,
+                       a.threads);
+    encode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    info_out.codec = *codec;
+  } else {
+    maps.colour = std::move(lf->colour);
+    maps.depth = std::move(lf->depth);
+  }
+  if (auto written = lf::write_light_field(a.out, info_out, maps.colour, maps.depth); !written) {
     std::cerr << "lfr acquire: cannot write " << a.out << ": " << lf::message(written.error())
               << '\n';
     return 1;
@@ -85,7 +100,7 @@ int run_acquire(const AcquireArgs& a) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto bytes = std::filesystem::file_size(a.out);
-  const auto& info = lf->info;
+  const auto& info = info_out;
   if (a.json) {
     nlohmann::ordered_json j = {
         {"cameras", info.cameras},
@@ -93,6 +108,7 @@ int run_acquire(const AcquireArgs& a) {
         {"codec", std::string(lf::codec_name(info.codec))},
         {"bytes", bytes},
         {"seconds", seconds},
+        {"encode_seconds", encode_seconds},
         {"name", std::string(info.object_name())},
         {"object_radius_m", info.object_radius},
         {"camera_radius_m", info.camera_radius},
@@ -124,7 +140,8 @@ Subcommand add_acquire_command(CLI::App& lfr) {
         return std::stoul(v) % 4 == 0 ? std::string() : std::string("must be a multiple of 4");
       })
       ->capture_default_str();
-  app->add_option("--codec", args->codec, "Map codec: raw")->capture_default_str();
+  app->add_option("--codec", args->codec, "Map codec: raw, dxt3 (the paper) or bc1_bc4")
+      ->capture_default_str();
   app->add_option("--out", args->out, "Output light field file")->required();
   app->add_option("--camera-distance", args->camera_distance,
                   "Camera-sphere radius in object radii (> 1)")

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 #include "lfr/lf/codec.hpp"
 #include "lfr/lf/light_field_file.hpp"
@@ -23,6 +24,20 @@ struct InspectArgs {
 
 // Colour map above its depth map (near = bright, empty = blue), for `count` cameras spread
 // over the file, in a grid.
+// One camera's maps decoded to RGB8 + uint16 depth codes, whatever the codec.
+struct DecodedMaps {
+  std::vector<std::uint8_t> rgb;
+  std::vector<std::uint16_t> depth;
+};
+
+DecodedMaps decode_camera(const lf::LightFieldFile& file, std::uint32_t cam) {
+  const std::size_t texels = std::size_t{file.info().resolution} * file.info().resolution;
+  DecodedMaps m{std::vector<std::uint8_t>(texels * 3), std::vector<std::uint16_t>(texels)};
+  lf::decode_maps(file.info().codec, file.info().resolution, file.colour_map(cam),
+                  file.depth_map(cam), m.rgb, m.depth);
+  return m;
+}
+
 bool write_mosaic(const lf::LightFieldFile& file, const std::string& path, std::uint32_t count) {
   const auto& info = file.info();
   const int r = static_cast<int>(info.resolution);
@@ -33,8 +48,7 @@ bool write_mosaic(const lf::LightFieldFile& file, const std::string& path, std::
   for (std::uint32_t k = 0; k < count; ++k) {
     const std::uint32_t cam =
         static_cast<std::uint32_t>(static_cast<std::uint64_t>(k) * info.cameras / count);
-    const auto colour = file.colour_map(cam);
-    const auto depth = file.depth_map(cam);
+    const DecodedMaps maps = decode_camera(file, cam);
     const int ox = static_cast<int>(k) % columns * r;
     const int oy = static_cast<int>(k) / columns * 2 * r;
     for (int y = 0; y < r; ++y) {
@@ -42,11 +56,8 @@ bool write_mosaic(const lf::LightFieldFile& file, const std::string& path, std::
         const std::size_t i =
             static_cast<std::size_t>(y) * static_cast<std::size_t>(r) + static_cast<std::size_t>(x);
         auto& c = mosaic.at<cv::Vec3b>(oy + y, ox + x);
-        c = cv::Vec3b(static_cast<std::uint8_t>(colour[i * 3 + 2]),
-                      static_cast<std::uint8_t>(colour[i * 3 + 1]),
-                      static_cast<std::uint8_t>(colour[i * 3 + 0]));
-        std::uint16_t code = 0;
-        std::memcpy(&code, depth.data() + i * 2, 2);
+        c = cv::Vec3b(maps.rgb[i * 3 + 2], maps.rgb[i * 3 + 1], maps.rgb[i * 3 + 0]);
+        const std::uint16_t code = maps.depth[i];
         auto& d = mosaic.at<cv::Vec3b>(oy + r + y, ox + x);
         if (code == lf::kDepthEmpty) {
           d = cv::Vec3b(90, 30, 0);
@@ -68,14 +79,15 @@ int run_inspect(const InspectArgs& a) {
   }
   const auto& info = file->info();
   std::uint64_t covered = 0;
-  const auto depth = file->depth();
-  for (std::size_t i = 0; i + 1 < depth.size(); i += 2) {
-    std::uint16_t code = 0;
-    std::memcpy(&code, depth.data() + i, 2);
-    covered += code != lf::kDepthEmpty ? 1 : 0;
+  std::uint64_t texels = 0;
+  for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
+    const DecodedMaps maps = decode_camera(*file, cam);
+    for (const std::uint16_t code : maps.depth) {
+      covered += code != lf::kDepthEmpty ? 1 : 0;
+    }
+    texels += maps.depth.size();
   }
-  const double texels = static_cast<double>(depth.size()) / 2.0;
-  const double coverage = static_cast<double>(covered) / texels;
+  const double coverage = static_cast<double>(covered) / static_cast<double>(texels);
   if (a.json) {
     nlohmann::ordered_json j = {
         {"name", std::string(info.object_name())},

@@ -10,7 +10,8 @@
 //          cameras that disagree there are discarded and the weights renormalised;
 //   fast   the same surface, found by a coarse march that watches each camera's depth
 //          residual change sign, refined by bisection.
-// The light field is used in place (raw codec); render() allocates nothing.
+// A raw light field is used in place, block codecs are decoded once at create(); render()
+// allocates nothing.
 
 #include <cstdint>
 #include <memory>
@@ -102,7 +103,9 @@ class CpuRenderer {
   std::vector<Camera> cameras_;
   const std::uint8_t* colour_ = nullptr;
   const std::uint16_t* depth_ = nullptr;
-  std::vector<std::uint16_t> depth_copy_;  // only when the mapped section is misaligned
+  // Decoded maps, for block codecs (and a misaligned raw section); empty when used in place.
+  std::vector<std::uint8_t> colour_copy_;
+  std::vector<std::uint16_t> depth_copy_;
   std::uint32_t res_ = 0;
   float depth_scale_ = 0.0f;    // metres per depth code
   std::unique_ptr<Pool> pool_;  // null for one thread

@@ -1,0 +1,181 @@
+// Block codecs: lfr's own decoders (lf, runtime) against libsquish (the offline encoder and
+// an oracle), and what each codec costs.
+#include <squish.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "codec_encoder.hpp"
+#include "lfr/lf/codec.hpp"
+#include "lfr/lf/cpu_renderer.hpp"
+#include "lfr/lf/light_field_file.hpp"
+
+namespace {
+
+using lfr::lf::Codec;
+
+TEST(Bc1Decoder, MatchesLibsquishOnRandomBlocks) {
+  std::mt19937 rng(3);
+  for (int n = 0; n < 2000; ++n) {
+    std::uint8_t block[8];
+    for (auto& b : block) {
+      b = static_cast<std::uint8_t>(rng());
+    }
+    if (n % 2 == 0) {  // keep both palette modes covered
+      std::swap(block[0], block[2]);
+      std::swap(block[1], block[3]);
+    }
+    std::uint8_t ours[16][3];
+    lfr::lf::decode_bc1_block(reinterpret_cast<const std::byte*>(block), ours);
+    std::uint8_t theirs[64];
+    squish::Decompress(theirs, block, squish::kDxt1);
+    for (int i = 0; i < 16; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        // libsquish rounds the 1/3 and 2/3 points; the hardware formula truncates: <= 1 apart.
+        ASSERT_NEAR(ours[i][k], theirs[i * 4 + k], 1) << "block " << n << " texel " << i;
+      }
+    }
+  }
+}
+
+TEST(Bc4Decoder, ReproducesEncodedValuesAndKeepsEmptyExact) {
+  std::mt19937 rng(4);
+  for (int n = 0; n < 500; ++n) {
+    std::uint8_t rgba[64] = {};
+    const int base = static_cast<int>(rng() % 200);
+    for (int i = 0; i < 16; ++i) {
+      const bool empty = n % 3 == 0 && rng() % 4 == 0;
+      rgba[i * 4] = empty ? 255 : static_cast<std::uint8_t>(base + static_cast<int>(rng() % 40));
+    }
+    std::uint8_t block[8];
+    squish::CompressImage(rgba, 4, 4, block, squish::kBc4);
+    std::uint8_t values[16];
+    lfr::lf::decode_bc4_block(reinterpret_cast<const std::byte*>(block), values);
+    for (int i = 0; i < 16; ++i) {
+      if (rgba[i * 4] == 255) {
+        ASSERT_EQ(values[i], 255) << "an empty texel must stay empty";
+      } else {
+        ASSERT_NEAR(values[i], rgba[i * 4], 6) << "block " << n;
+      }
+    }
+  }
+}
+
+// Smooth synthetic maps with a disk of "object" in each, like parabolic maps.
+struct Maps {
+  std::uint32_t r = 32;
+  std::uint32_t cameras = 12;
+  std::vector<std::byte> rgb;
+  std::vector<std::byte> depth;
+  Maps() {
+    rgb.resize(std::size_t{cameras} * r * r * 3);
+    depth.resize(std::size_t{cameras} * r * r * 2);
+    for (std::uint32_t c = 0; c < cameras; ++c) {
+      for (std::uint32_t y = 0; y < r; ++y) {
+        for (std::uint32_t x = 0; x < r; ++x) {
+          const std::size_t t = (std::size_t{c} * r + y) * r + x;
+          const float dx = (float(x) + 0.5f) / float(r) - 0.5f;
+          const float dy = (float(y) + 0.5f) / float(r) - 0.5f;
+          const bool inside = dx * dx + dy * dy < 0.16f;
+          std::uint16_t code = lfr::lf::kDepthEmpty;
+          if (inside) {
+            code = static_cast<std::uint16_t>(30000 + 20000 * (dx * dx + dy * dy) + 500 * c);
+          }
+          std::memcpy(depth.data() + t * 2, &code, 2);
+          rgb[t * 3 + 0] = static_cast<std::byte>(inside ? 128 + 100 * dx : 0);
+          rgb[t * 3 + 1] = static_cast<std::byte>(inside ? 128 + 100 * dy : 0);
+          rgb[t * 3 + 2] = static_cast<std::byte>(inside ? 40 + 10 * c : 0);
+        }
+      }
+    }
+  }
+};
+
+class CodecRoundTrip : public ::testing::TestWithParam<Codec> {};
+
+TEST_P(CodecRoundTrip, DecodesCloseToTheRawMapsAndKeepsCoverage) {
+  const Maps m;
+  const Codec codec = GetParam();
+  const auto enc = lfr::tools::encode_maps(codec, m.r, m.cameras, m.rgb, m.depth, 2);
+  ASSERT_EQ(enc.colour.size(), lfr::lf::colour_map_bytes(codec, m.r) * m.cameras);
+  ASSERT_EQ(enc.depth.size(), lfr::lf::depth_map_bytes(codec, m.r) * m.cameras);
+  const std::size_t texels = std::size_t{m.r} * m.r;
+  double colour_error = 0.0;
+  double depth_error = 0.0;
+  std::size_t coverage_mismatch = 0;
+  std::size_t covered = 0;
+  for (std::uint32_t c = 0; c < m.cameras; ++c) {
+    std::vector<std::uint8_t> rgb(texels * 3);
+    std::vector<std::uint16_t> depth(texels);
+    lfr::lf::decode_maps(codec, m.r,
+                         std::span(enc.colour)
+                             .subspan(c * lfr::lf::colour_map_bytes(codec, m.r),
+                                      lfr::lf::colour_map_bytes(codec, m.r)),
+                         std::span(enc.depth).subspan(c * lfr::lf::depth_map_bytes(codec, m.r),
+                                                      lfr::lf::depth_map_bytes(codec, m.r)),
+                         rgb, depth);
+    for (std::size_t t = 0; t < texels; ++t) {
+      std::uint16_t raw = 0;
+      std::memcpy(&raw, m.depth.data() + (c * texels + t) * 2, 2);
+      const bool was = raw != lfr::lf::kDepthEmpty;
+      const bool is = depth[t] != lfr::lf::kDepthEmpty;
+      coverage_mismatch += was != is ? 1 : 0;
+      if (was && is) {
+        ++covered;
+        depth_error += std::abs(double(raw) - double(depth[t])) / lfr::lf::kDepthMaxCode;
+        for (std::size_t k = 0; k < 3; ++k) {
+          colour_error +=
+              std::abs(double(rgb[t * 3 + k]) -
+                       double(static_cast<std::uint8_t>(m.rgb[(c * texels + t) * 3 + k])));
+        }
+      }
+    }
+  }
+  EXPECT_EQ(coverage_mismatch, 0u) << "empty texels are coded exactly in every codec";
+  EXPECT_LT(colour_error / double(covered * 3), 4.0);
+  // Mean depth error as a fraction of the depth range: 4-bit (dxt3) vs 8-bit (bc4) vs 16-bit.
+  const double limit =
+      codec == Codec::dxt3 ? 1.0 / 28.0 : (codec == Codec::bc1_bc4 ? 1.0 / 200.0 : 1e-9);
+  EXPECT_LT(depth_error / double(covered), limit);
+}
+
+INSTANTIATE_TEST_SUITE_P(Codecs, CodecRoundTrip,
+                         ::testing::Values(Codec::raw, Codec::dxt3, Codec::bc1_bc4));
+
+TEST(CodecFile, EncodedLightFieldsLoadAndRender) {
+  const Maps m;
+  for (Codec codec : {Codec::dxt3, Codec::bc1_bc4}) {
+    lfr::lf::LightFieldInfo info;
+    info.level = 0;
+    info.cameras = 12;
+    info.resolution = m.r;
+    info.codec = codec;
+    info.max_angle = 0.6f;
+    info.camera_radius = 0.4f;
+    info.object_radius = 0.2f;
+    info.depth_near = 0.2f;
+    info.depth_far = 0.6f;
+    const auto enc = lfr::tools::encode_maps(codec, m.r, m.cameras, m.rgb, m.depth, 1);
+    const std::string bytes = lfr::lf::serialise_light_field(info, enc.colour, enc.depth).value();
+    const auto file = lfr::lf::LightFieldFile::parse(
+                          std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
+                          .value();
+    EXPECT_EQ(file.info().codec, codec);
+    EXPECT_EQ(file.colour().size() + file.depth().size(), std::size_t{12} * m.r * m.r)
+        << "one byte per texel";
+    EXPECT_TRUE(lfr::lf::CpuRenderer::create(file).has_value());
+  }
+}
+
+TEST(Codec, NamesRoundTrip) {
+  for (Codec c : {Codec::raw, Codec::dxt3, Codec::bc1_bc4}) {
+    EXPECT_EQ(lfr::lf::codec_from_name(lfr::lf::codec_name(c)), c);
+  }
+  EXPECT_FALSE(lfr::lf::codec_from_name("etc2").has_value());
+}
+
+}  // namespace
