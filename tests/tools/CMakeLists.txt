@@ -68,3 +68,7 @@ lfr_cli_test(render_refuses_bad_sizes ARGS "render --lf x.lf --size 12 --out x.p
 lfr_cli_test(render_reports_missing_files ARGS "render --lf /nonexistent.lf --out x.png" RC 1
   REGEX "could not be opened")
 lfr_cli_test(bench_needs_a_subcommand ARGS "bench" RC 106 REGEX "subcommand")
+add_test(NAME cli_acquire_ply_with_vertex_colours
+  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/ply
+          "-DEMULATOR=${LFR_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/acquire_ply.cmake)
+set_tests_properties(cli_acquire_ply_with_vertex_colours PROPERTIES LABELS cli)
