@@ -109,11 +109,13 @@ void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept 
   std::array<int, 8> palette{a0, a1, 0, 0, 0, 0, 0, 0};
   if (a0 > a1) {
     for (int i = 1; i < 7; ++i) {
-      palette[static_cast<std::size_t>(i + 1)] = ((7 - i) * a0 + i * a1) / 7;
+      const auto slot = static_cast<std::size_t>(i) + 1;
+      palette[slot] = ((7 - i) * a0 + i * a1) / 7;
     }
   } else {
     for (int i = 1; i < 5; ++i) {
-      palette[static_cast<std::size_t>(i + 1)] = ((5 - i) * a0 + i * a1) / 5;
+      const auto slot = static_cast<std::size_t>(i) + 1;
+      palette[slot] = ((5 - i) * a0 + i * a1) / 5;
     }
     palette[6] = 0;
     palette[7] = 255;
@@ -126,7 +128,7 @@ void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept 
 }
 
 void decode_dxt3_alpha(const std::byte* block, std::uint8_t alpha4[16]) noexcept {
-  for (int i = 0; i < 8; ++i) {
+  for (std::size_t i = 0; i < 8; ++i) {
     const auto b = static_cast<unsigned>(block[i]);
     alpha4[2 * i] = static_cast<std::uint8_t>(b & 0x0F);
     alpha4[2 * i + 1] = static_cast<std::uint8_t>(b >> 4);
@@ -165,8 +167,8 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
         }
       }
       for (int i = 0; i < 16; ++i) {
-        const std::size_t x = bx * 4 + static_cast<std::size_t>(i % 4);
-        const std::size_t y = by * 4 + static_cast<std::size_t>(i / 4);
+        const std::size_t x = std::size_t{bx} * 4 + static_cast<std::size_t>(i % 4);
+        const std::size_t y = std::size_t{by} * 4 + static_cast<std::size_t>(i / 4);
         const std::size_t t = y * r + x;
         std::memcpy(rgb_out.data() + t * 3, rgb[i], 3);
         depth_out[t] = d[i];

@@ -44,7 +44,8 @@ float for_each_object_texel(const std::uint16_t* depth_map, std::uint32_t resolu
       if (tx < 0 || ty < 0 || tx >= r || ty >= r) {
         continue;
       }
-      const auto t = static_cast<std::size_t>(ty * r + tx);
+      const std::size_t t =
+          static_cast<std::size_t>(ty) * resolution + static_cast<std::size_t>(tx);
       if (depth_map[t] == kDepthEmpty) {
         continue;
       }

@@ -52,7 +52,7 @@ foreach(model IN LISTS sample_models)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${dir}.lf "-DEMULATOR=${LFR_EMULATOR}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/acquire_model.cmake)
   set_tests_properties(cli_acquire_model_${dir} PROPERTIES LABELS cli TIMEOUT 300
-    SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing")
+    SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
 endforeach()
 
 # Rendering, quality and benchmark commands on a small synthetic-free light field made by
@@ -62,7 +62,7 @@ add_test(NAME cli_bench_render
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_duck.lf "-DEMULATOR=${LFR_EMULATOR}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_render.cmake)
 set_tests_properties(cli_bench_render PROPERTIES LABELS cli TIMEOUT 300
-  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing")
+  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
 lfr_cli_test(render_refuses_bad_sizes ARGS "render --lf x.lf --size 12 --out x.png" RC 2
   REGEX "--size must be WIDTHxHEIGHT")
 lfr_cli_test(render_reports_missing_files ARGS "render --lf /nonexistent.lf --out x.png" RC 1
@@ -71,4 +71,5 @@ lfr_cli_test(bench_needs_a_subcommand ARGS "bench" RC 106 REGEX "subcommand")
 add_test(NAME cli_acquire_ply_with_vertex_colours
   COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/ply
           "-DEMULATOR=${LFR_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/acquire_ply.cmake)
-set_tests_properties(cli_acquire_ply_with_vertex_colours PROPERTIES LABELS cli)
+set_tests_properties(cli_acquire_ply_with_vertex_colours PROPERTIES LABELS cli
+  ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
