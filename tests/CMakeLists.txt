@@ -55,7 +55,9 @@ if(LFR_SANITIZE)
   target_link_libraries(lfr_sanitizer_canary PRIVATE lfr_sanitizer_options Threads::Threads)
   set(canaries "")
   if(LFR_SANITIZE MATCHES "address")
-    list(APPEND canaries "heap-overflow|AddressSanitizer: heap-buffer-overflow"
+    # Optimised builds may let UBSan's object-size check see the overflow first: either
+    # report will do, as long as there is one.
+    list(APPEND canaries "heap-overflow|(AddressSanitizer: heap-buffer-overflow|insufficient space for an object)"
                          "leak|LeakSanitizer: detected memory leaks")
   endif()
   if(LFR_SANITIZE MATCHES "undefined")

@@ -327,8 +327,14 @@ expected<std::string, Error> serialise_light_field(const LightFieldInfo& info,
   std::string out(sections[1].offset + depth.size(), '\0');
   std::memcpy(out.data(), &h, sizeof(h));
   std::memcpy(out.data() + kHeaderBytes, sections, sizeof(sections));
-  std::memcpy(out.data() + sections[0].offset, colour.data(), colour.size());
-  std::memcpy(out.data() + sections[1].offset, depth.data(), depth.size());
+  // memcpy from an empty span's null pointer is undefined even for 0 bytes (dxt3 has no
+  // depth section payload).
+  if (!colour.empty()) {
+    std::memcpy(out.data() + sections[0].offset, colour.data(), colour.size());
+  }
+  if (!depth.empty()) {
+    std::memcpy(out.data() + sections[1].offset, depth.data(), depth.size());
+  }
   return out;
 }
 
