@@ -53,23 +53,25 @@ endfunction()
 if(LFR_SANITIZE)
   add_executable(lfr_sanitizer_canary support/src/sanitizer_canary.cpp)
   target_link_libraries(lfr_sanitizer_canary PRIVATE lfr_sanitizer_options Threads::Threads)
-  set(canaries "")
+  # Parallel lists: the broken mode to run, and the report it must produce.
+  set(modes "")
+  set(reports "")
   if(LFR_SANITIZE MATCHES "address")
     # Optimised builds may let UBSan's object-size check see the overflow first: either
     # report will do, as long as there is one.
-    list(APPEND canaries "heap-overflow|(AddressSanitizer: heap-buffer-overflow|insufficient space for an object)"
-                         "leak|LeakSanitizer: detected memory leaks")
+    list(APPEND modes heap-overflow leak)
+    list(APPEND reports "(AddressSanitizer: heap-buffer-overflow|insufficient space for an object)"
+                        "LeakSanitizer: detected memory leaks")
   endif()
   if(LFR_SANITIZE MATCHES "undefined")
-    list(APPEND canaries "signed-overflow|runtime error: signed integer overflow")
+    list(APPEND modes signed-overflow)
+    list(APPEND reports "runtime error: signed integer overflow")
   endif()
   if(LFR_SANITIZE MATCHES "thread")
-    list(APPEND canaries "data-race|ThreadSanitizer: data race")
+    list(APPEND modes data-race)
+    list(APPEND reports "ThreadSanitizer: data race")
   endif()
-  foreach(canary IN LISTS canaries)
-    string(REPLACE "|" ";" canary "${canary}")
-    list(GET canary 0 mode)
-    list(GET canary 1 report)
+  foreach(mode report IN ZIP_LISTS modes reports)
     add_test(NAME sanitizer_catches_${mode}
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:lfr_sanitizer_canary> -DARGS=${mode}
               -DEXPECT_RC=nonzero "-DEXPECT_REGEX=${report}"
