@@ -4,6 +4,7 @@ lfr_add_room(lf
     src/camera_frame.cpp
     src/codec.cpp
     src/cpu_renderer.cpp
+    src/depth_pyramid.cpp
     src/error.cpp
     src/icosphere.cpp
     src/icosphere_locate.cpp

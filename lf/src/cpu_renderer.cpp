@@ -18,7 +18,12 @@ namespace lfr::lf {
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
-constexpr int kBisections = 8;
+// Stretch lengths (in samples) that `fast` tries to skip whole: it starts and grows up to
+// kLongestStretch, halves near a surface, and samples a stretch of kShortestStretch or fewer.
+constexpr std::uint32_t kLongestStretch = 64;
+constexpr std::uint32_t kShortestStretch = 8;
+// Slack in depth codes for rounding differences between a bound and a sample.
+constexpr float kCodeSlack = 0.5f;
 
 // Bilinear footprint: calls f(texel index, weight) for each of the (up to) four texels around
 // the continuous position `texel` that lie in the map and see the object (depth code not
@@ -184,15 +189,64 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
     r.colour_ = r.colour_copy_.data();
     r.depth_ = r.depth_copy_.data();
   }
+  auto pyramid = DepthPyramid::create(
+      std::span(r.depth_, std::size_t{r.res_} * r.res_ * r.info_.cameras), r.res_, r.info_.cameras);
+  if (!pyramid) {
+    return unexpected(pyramid.error());
+  }
+  r.pyramid_ = std::move(*pyramid);
+  r.tolerance_ = settings.tolerance * r.info_.object_radius;
+  r.texels_per_q_ = 0.5f * r.map_.scale() * static_cast<float>(r.res_);
+  r.half_res_ = 0.5f * static_cast<float>(r.res_);
+  r.codes_per_metre_ = 1.0f / r.depth_scale_;
   r.cameras_.reserve(r.info_.cameras);
   for (const glm::vec3& v : r.sphere_.vertices()) {
     const CameraFrame f = make_camera_frame(v, r.info_.centre, r.info_.camera_radius);
     r.cameras_.push_back({f.position, f.to_camera});
   }
+  r.fit_box();
   if (settings.threads > 1) {
     r.pool_ = std::make_unique<Pool>(settings.threads - 1);
   }
   return r;
+}
+
+void CpuRenderer::fit_box() noexcept {
+  // Every texel's surface point: the texel directions are the same in every camera's frame.
+  const std::size_t texels = std::size_t{res_} * res_;
+  glm::vec3 lo(kInfinity);
+  glm::vec3 hi(-kInfinity);
+  for (std::uint32_t cam = 0; cam < info_.cameras; ++cam) {
+    const Camera& c = cameras_[cam];
+    const glm::mat3 to_model = glm::transpose(c.to_camera);
+    const std::uint16_t* map = depth_ + cam * texels;
+    for (std::uint32_t y = 0; y < res_; ++y) {
+      for (std::uint32_t x = 0; x < res_; ++x) {
+        const std::uint16_t code = map[std::size_t{y} * res_ + x];
+        if (code == kDepthEmpty) {
+          continue;
+        }
+        const glm::vec2 uv((static_cast<float>(x) + 0.5f) / static_cast<float>(res_),
+                           (static_cast<float>(y) + 0.5f) / static_cast<float>(res_));
+        const float d = info_.depth_near + static_cast<float>(code) * depth_scale_;
+        const glm::vec3 p = c.position + d * (to_model * map_.to_direction(uv));
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
+    }
+  }
+  if (lo.x > hi.x) {  // no object at all: an empty box that every ray misses
+    box_min_ = glm::vec3(1.0f);
+    box_max_ = glm::vec3(-1.0f);
+    return;
+  }
+  // An agreement is within the tolerance of a depth interpolated between texels up to a
+  // bilinear footprint away (a texel spans at most 4 / (k res) radians, the map being a
+  // stereographic projection): widen by both, generously.
+  const float texel_angle = 4.0f / (map_.scale() * static_cast<float>(res_));
+  const float widen = 2.0f * (tolerance_ + 2.0f * texel_angle * info_.depth_far);
+  box_min_ = lo - widen;
+  box_max_ = hi + widen;
 }
 
 float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept {
@@ -225,20 +279,23 @@ bool CpuRenderer::colour_at(std::uint32_t cam, const glm::vec2& texel,
   return true;
 }
 
-CpuRenderer::Sample CpuRenderer::probe(std::uint32_t cam, const glm::vec3& x) const noexcept {
+// With local = R (x - c) and l = |x - c|, the unit direction is local / l and the map's disk
+// coordinate q = d.xy / (1 + d.z) = local.xy / (l + local.z): one division, no normalisation.
+CpuRenderer::Projection CpuRenderer::project(std::uint32_t cam, const glm::vec3& x) const noexcept {
   const Camera& c = cameras_[cam];
   const glm::vec3 v = x - c.position;
-  Sample s{};
-  s.distance = glm::length(v);
-  const glm::vec3 local = c.to_camera * (v / s.distance);
-  s.covered = map_.covers(local);
-  if (!s.covered) {
-    s.depth = kInfinity;
-    return s;
-  }
-  s.texel = map_.to_uv(local) * static_cast<float>(res_);
-  s.depth = depth_at(cam, s.texel);
-  return s;
+  const glm::vec3 local = c.to_camera * v;
+  Projection p{};
+  p.distance = glm::length(v);
+  p.covered = local.z >= map_.cos_max_angle() * p.distance;
+  const float s = texels_per_q_ / (p.distance + local.z);
+  p.texel = glm::vec2(half_res_ + s * local.x, half_res_ + s * local.y);
+  return p;
+}
+
+CpuRenderer::Sample CpuRenderer::probe(std::uint32_t cam, const glm::vec3& x) const noexcept {
+  const Projection p = project(cam, x);
+  return {p.covered ? depth_at(cam, p.texel) : kInfinity, p.distance, p.texel, p.covered};
 }
 
 CpuRenderer::Hit CpuRenderer::shade(const SphericalHit& cams, const glm::vec3& x,
@@ -269,6 +326,104 @@ CpuRenderer::Hit CpuRenderer::shade(const SphericalHit& cams, const glm::vec3& x
   return h;
 }
 
+bool CpuRenderer::agrees(std::uint32_t cam, const Projection& p) const noexcept {
+  return p.covered && std::abs(depth_at(cam, p.texel) - p.distance) <= tolerance_;
+}
+
+// How far from ta no sample of the ray can agree with the camera, looking at the stretch
+// ta .. tb (projected to a and b): +inf when no sample in it can, ta when nothing is known.
+// A sample agrees when the camera's bilinear depth D there is within the tolerance of its
+// distance r, and D is a weighted mean of the object texels around the sample's projection,
+// so it lies in their [min, max]. The stretch's projection into the map is an arc of a
+// circle (the map is a stereographic projection, which takes the line's great circle to a
+// circle of radius at least texels_per_q_), so it stays within the sagitta C^2 / (4 rho) of
+// its chord C; the rectangle around the chord widened by that and the bilinear footprint
+// holds every texel the samples can read. r over the stretch lies between the ray's nearest
+// approach to the camera (clamped to the stretch) and the farther end, and grows by at most
+// the distance travelled: samples before ta + (min D - tolerance - r(ta)) are still in front
+// of every surface the camera sees there.
+float CpuRenderer::clear_until(const RayToCamera& rc, float ta, float tb, const Projection& a,
+                               const Projection& b) const noexcept {
+  if (!a.covered || !b.covered) {
+    return ta;  // rare (a stretch at the cone's edge): sample it
+  }
+  const float chord = glm::length(a.texel - b.texel);
+  if (chord > texels_per_q_) {
+    return ta;
+  }
+  const float margin = chord * chord / (4.0f * texels_per_q_) + 0.5f;
+  const glm::vec2 lo = glm::min(a.texel, b.texel) - margin;
+  const glm::vec2 hi = glm::max(a.texel, b.texel) + margin;
+  const DepthPyramid::Range range = pyramid_.bounds(
+      rc.cam, static_cast<int>(std::floor(lo.x)), static_cast<int>(std::floor(lo.y)),
+      static_cast<int>(std::floor(hi.x)), static_cast<int>(std::floor(hi.y)));
+  if (range.empty()) {
+    return kInfinity;  // every sample sees nothing: infinite depth
+  }
+  const float d_min =
+      info_.depth_near + (static_cast<float>(range.min) - kCodeSlack) * depth_scale_;
+  const float d_max =
+      info_.depth_near + (static_cast<float>(range.max) + kCodeSlack) * depth_scale_;
+  const float off = std::clamp(rc.t_nearest, ta, tb) - rc.t_nearest;
+  const float r_min = std::sqrt(rc.nearest2 + off * off);
+  const float r_max = std::max(a.distance, b.distance);
+  if (d_max < r_min - tolerance_ || d_min > r_max + tolerance_) {
+    return kInfinity;
+  }
+  // The first agreement usually sits right at this bound (the camera looks along the ray,
+  // so r grows at nearly one metre per metre): a sixteenth of a step keeps rounding from
+  // pushing the bound past it.
+  return ta + std::max(d_min - tolerance_ - a.distance - rc.margin, 0.0f);
+}
+
+// The first sample in [begin, end) where camera `cam` agrees, or `end`. Stretches [i, i + n]
+// share their ends, so a test that skips projects one new point.
+std::uint32_t CpuRenderer::first_agreement(std::uint32_t cam, const Ray& ray, std::uint32_t begin,
+                                           std::uint32_t end) const noexcept {
+  const glm::vec3 oc = cameras_[cam].position - ray.origin;
+  const float t_nearest = glm::dot(oc, ray.direction);
+  const RayToCamera rc{cam, t_nearest, std::max(glm::dot(oc, oc) - t_nearest * t_nearest, 0.0f),
+                       ray.step / 16.0f};
+  std::uint32_t i = begin;
+  std::uint32_t n = kLongestStretch;
+  Projection start = project(cam, ray.point(i));
+  while (i < end) {
+    n = std::min(n, end - i);
+    const Projection stop = project(cam, ray.point(i + n));
+    const float t_clear = clear_until(rc, ray.t(i), ray.t(i + n), start, stop);
+    if (t_clear == kInfinity) {
+      i += n;
+      start = stop;
+      n = std::min(2 * n, kLongestStretch);
+      continue;
+    }
+    // The first sample not proven clear.
+    const float ahead = static_cast<float>(i) + std::ceil((t_clear - ray.t(i)) / ray.step);
+    if (ahead > static_cast<float>(i)) {
+      i = std::min(static_cast<std::uint32_t>(ahead), i + n);
+      if (i >= end) {
+        break;
+      }
+      start = project(cam, ray.point(i));
+      continue;
+    }
+    // Nothing proven clear at the stretch's start: a surface is near. Sample the next few.
+    const std::uint32_t m = std::min(kShortestStretch, end - i);
+    if (agrees(cam, start)) {
+      return i;
+    }
+    for (std::uint32_t j = i + 1; j < i + m; ++j) {
+      if (agrees(cam, project(cam, ray.point(j)))) {
+        return j;
+      }
+    }
+    i += m;
+    start = project(cam, ray.point(i));
+    n = 2 * kShortestStretch;
+  }
+  return end;
+}
+
 CpuRenderer::Hit CpuRenderer::trace(const glm::vec3& o, const glm::vec3& d,
                                     RenderMode mode) const noexcept {
   const Hit miss{glm::vec3(0.0f), glm::vec3(0.0f), false};
@@ -294,61 +449,62 @@ CpuRenderer::Hit CpuRenderer::trace(const glm::vec3& o, const glm::vec3& d,
   if (mode == RenderMode::naive) {
     return shade(cams, o + t_enter * d, false);
   }
-  const float tol = settings_.tolerance * info_.object_radius;
-  const float step =
-      settings_.step * info_.object_radius * (mode == RenderMode::fast ? kFastStepFactor : 1.0f);
-  // Per camera, the residual e = seen depth - distance: > 0 before the surface it sees,
-  // 0 on it, < 0 behind it.
-  float previous[3] = {kInfinity, kInfinity, kInfinity};
-  float t_previous = t_enter;
-  for (float t = t_enter; t <= t_exit + step; t += step) {
-    const float tc = std::min(t, t_exit);
-    const glm::vec3 x = o + tc * d;
-    for (std::size_t k = 0; k < 3; ++k) {
-      if (cams.weights[k] <= 0.0f) {
-        continue;
-      }
-      const Sample s = probe(cams.vertices[k], x);
-      const float e = s.depth - s.distance;
-      if (mode == RenderMode::paper) {
-        if (std::abs(e) <= tol) {
+  const float step = settings_.step * info_.object_radius;
+  Ray ray{o,    d,      t_enter,
+          step, t_exit, static_cast<std::uint32_t>(std::ceil((t_exit - t_enter) / step))};
+  // Samples outside the object's box cannot agree: start at the box, stop after it.
+  float box_in = t_enter;
+  float box_out = t_exit;
+  for (int a = 0; a < 3; ++a) {
+    const float inv = 1.0f / d[a];
+    float t1 = (box_min_[a] - o[a]) * inv;
+    float t2 = (box_max_[a] - o[a]) * inv;
+    if (t1 > t2) {
+      std::swap(t1, t2);
+    }
+    box_in = std::max(box_in, t1);
+    box_out = std::min(box_out, t2);
+  }
+  if (!(box_in <= box_out)) {
+    return miss;
+  }
+  const auto box_first =
+      static_cast<std::uint32_t>(std::max(std::floor((box_in - t_enter) / step), 0.0f));
+  const auto box_last = std::min(
+      static_cast<std::uint32_t>(std::max(std::ceil((box_out - t_enter) / step), 0.0f)), ray.last);
+  if (mode == RenderMode::paper) {
+    // The first sample where one camera sees the surface within the tolerance.
+    for (std::uint32_t i = box_first; i <= box_last; ++i) {
+      const glm::vec3 x = ray.point(i);
+      for (std::size_t k = 0; k < 3; ++k) {
+        if (cams.weights[k] > 0.0f && agrees(cams.vertices[k], project(cams.vertices[k], x))) {
           const Hit h = shade(cams, x, true);
           if (h.found) {
             return h;
           }
-        }
-        continue;
-      }
-      // fast: a sample on the surface is taken as it is; otherwise a sign change between
-      // two samples brackets the surface of camera k.
-      if (std::abs(e) <= tol) {
-        const Hit h = shade(cams, x, true);
-        if (h.found) {
-          return h;
-        }
-      } else if (e < 0.0f && previous[k] > 0.0f && tc > t_enter) {
-        float lo = t_previous;
-        float hi = tc;
-        for (int i = 0; i < kBisections; ++i) {
-          const float mid = 0.5f * (lo + hi);
-          const Sample m = probe(cams.vertices[k], o + mid * d);
-          (m.depth - m.distance > 0.0f ? lo : hi) = mid;
-        }
-        const float t_hit = 0.5f * (lo + hi);
-        const Sample at = probe(cams.vertices[k], o + t_hit * d);
-        if (std::abs(at.depth - at.distance) <= tol) {
-          const Hit h = shade(cams, o + t_hit * d, true);
-          if (h.found) {
-            return h;
-          }
+          break;
         }
       }
-      previous[k] = e;
     }
-    t_previous = tc;
-    if (tc >= t_exit) {
+    return miss;
+  }
+  // fast: the same first sample, as the earliest of each camera's first agreement.
+  std::uint32_t begin = box_first;
+  while (begin <= box_last) {
+    std::uint32_t first = box_last + 1;
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (cams.weights[k] > 0.0f) {
+        first = first_agreement(cams.vertices[k], ray, begin, first);
+      }
+    }
+    if (first > box_last) {
       break;
     }
+    const Hit h = shade(cams, ray.point(first), true);
+    if (h.found) {
+      return h;
+    }
+    begin = first + 1;
   }
   return miss;
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -137,10 +138,60 @@ TEST_P(RendererView, PaperAndFastMatchTheMeshAndNaiveGhosts) {
     EXPECT_LT(s->mean_depth_error, 0.01 * 0.1) << "within 1 % of the radius on average";
   }
   EXPECT_LT(naive.psnr_interior, paper.psnr_interior - 3.0) << "no depth correction, ghosting";
-  EXPECT_NEAR(fast.psnr_interior, paper.psnr_interior, 2.0);
+  EXPECT_EQ(fast.psnr_union, paper.psnr_union) << "fast finds paper's surface";
 }
 
 INSTANTIATE_TEST_SUITE_P(Viewpoints, RendererView, ::testing::Range(0, 4));
+
+// Three balls that hide one another from many viewpoints: depth discontinuities, occlusion
+// and rays that pass between the parts.
+lfr::lf::LightFieldFile three_balls(std::string& bytes) {
+  auto mesh = lfr::testing::sphere_mesh({0.0f, 0.0f, 0.0f}, 0.06f, 3);
+  lfr::testing::append_mesh(mesh, lfr::testing::sphere_mesh({0.07f, 0.02f, 0.03f}, 0.035f, 3));
+  lfr::testing::append_mesh(mesh, lfr::testing::sphere_mesh({-0.05f, 0.06f, -0.04f}, 0.03f, 3));
+  lfr::lf::AcquisitionOptions o;
+  o.level = 2;
+  o.resolution = 64;
+  const auto lf = lfr::lf::acquire(mesh, o).value();
+  bytes = lfr::lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();
+  return lfr::lf::LightFieldFile::parse(
+             std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
+      .value();
+}
+
+// `fast` is `paper` with the work it can prove useless skipped: the same first depth
+// agreement, hence the same image, byte for byte, from any viewpoint.
+TEST(CpuRenderer, FastRendersExactlyWhatPaperRenders) {
+  std::string balls_bytes;
+  const auto balls = three_balls(balls_bytes);
+  const lfr::lf::LightFieldFile* files[] = {&fixture().file, &balls};
+  const auto k = intrinsics(64);
+  int compared = 0;
+  for (const auto* file : files) {
+    const auto renderer = CpuRenderer::create(*file).value();
+    const glm::vec3 c = file->info().centre;
+    const float r = file->info().object_radius;
+    for (int v = 0; v < 12; ++v) {
+      // Directions spread over the sphere, distances from just outside the camera sphere to
+      // far away, one view from inside the bounding sphere's reach.
+      const float a = 2.39996f * float(v);
+      const float z = 1.0f - 2.0f * (float(v) + 0.5f) / 12.0f;
+      const glm::vec3 dir(std::cos(a) * std::sqrt(1 - z * z), std::sin(a) * std::sqrt(1 - z * z),
+                          z);
+      const float distance = r * (v == 0 ? 1.3f : 2.0f + 0.5f * float(v % 5));
+      const auto pose = lfr::lf::Pose::look_at(c + distance * dir, c, {0.3f, 1, 0.1f});
+      Image paper(k.pixels());
+      Image fast(k.pixels());
+      ASSERT_TRUE(renderer.render(k, pose, RenderMode::paper, paper.buffers()));
+      ASSERT_TRUE(renderer.render(k, pose, RenderMode::fast, fast.buffers()));
+      EXPECT_EQ(paper.rgb, fast.rgb) << "view " << v;
+      EXPECT_EQ(paper.mask, fast.mask) << "view " << v;
+      EXPECT_EQ(paper.depth, fast.depth) << "view " << v;
+      compared += std::count(paper.mask.begin(), paper.mask.end(), 255);
+    }
+  }
+  EXPECT_GT(compared, 12 * 64 * 64 / 10) << "the views must show the objects";
+}
 
 TEST(CpuRenderer, RefusesBuffersOfTheWrongSize) {
   const auto renderer = CpuRenderer::create(fixture().file).value();

@@ -25,4 +25,16 @@ inline lf::Mesh sphere_mesh(const glm::vec3& centre, float radius, int level = 4
   return m;
 }
 
+// Appends `b` to `a` (one mesh of several parts, e.g. objects that occlude each other).
+inline void append_mesh(lf::Mesh& a, const lf::Mesh& b) {
+  const auto base = static_cast<std::uint32_t>(a.positions.size());
+  a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
+  a.colours.insert(a.colours.end(), b.colours.begin(), b.colours.end());
+  for (std::size_t i = 0; i < b.triangles.size(); ++i) {
+    const auto& t = b.triangles[i];
+    a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    a.triangle_materials.push_back(b.triangle_materials[i]);
+  }
+}
+
 }  // namespace lfr::testing

@@ -8,11 +8,14 @@
 //          three cameras' depth maps say where they see the surface along their own rays;
 //          the first sample that one camera confirms (within a tolerance) is the surface,
 //          cameras that disagree there are discarded and the weights renormalised;
-//   fast   the same surface, found by a coarse march that watches each camera's depth
-//          residual change sign, refined by bisection.
+//   fast   exactly paper's answer (the same samples along the ray, the same first agreement)
+//          with far less work: per camera, stretches of the ray that a min/max depth
+//          pyramid proves cannot agree are skipped whole, growing while they can be skipped
+//          and halving near the surface, and only the stretches left are sampled.
 // A raw light field is used in place, block codecs are decoded once at create(); render()
 // allocates nothing.
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -22,6 +25,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "lfr/lf/depth_pyramid.hpp"
 #include "lfr/lf/error.hpp"
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
@@ -32,8 +36,7 @@
 namespace lfr::lf {
 
 struct RenderSettings {
-  // Ray-march step of `paper` mode as a fraction of the object radius; `fast` marches at
-  // kFastStepFactor times this and bisects.
+  // Ray-march step of `paper` and `fast` as a fraction of the object radius.
   float step = 1.0f / 128.0f;
   // Depth agreement tolerance as a fraction of the object radius.
   float tolerance = 1.0f / 64.0f;
@@ -46,8 +49,6 @@ struct RenderSettings {
 
 class CpuRenderer {
  public:
-  static constexpr float kFastStepFactor = 8.0f;
-
   // `lf` must outlive the renderer (its maps are read in place).
   static expected<CpuRenderer, Error> create(const LightFieldFile& lf,
                                              RenderSettings settings = {});
@@ -73,6 +74,19 @@ class CpuRenderer {
     glm::vec3 position;
     glm::mat3 to_camera;
   };
+  // Where a point falls in one camera's map.
+  struct Projection {
+    glm::vec2 texel;  // continuous texel coordinates
+    float distance;   // metres from the camera
+    bool covered;     // inside the camera's cone
+  };
+  // One camera's view of one ray: the ray's nearest approach to the camera.
+  struct RayToCamera {
+    std::uint32_t cam;
+    float t_nearest;
+    float nearest2;  // squared distance at t_nearest
+    float margin;    // metres taken off every clear stretch, against rounding
+  };
   struct Sample {
     float depth;      // metres from the camera along its ray; +inf where it sees nothing
     float distance;   // metres from the camera to the probed point
@@ -85,15 +99,39 @@ class CpuRenderer {
     bool found;
   };
 
+  // The samples along one ray: t_i = min(t0 + i step, t_end), i = 0 .. last.
+  struct Ray {
+    glm::vec3 origin;
+    glm::vec3 direction;
+    float t0;
+    float step;
+    float t_end;
+    std::uint32_t last;
+    [[nodiscard]] float t(std::uint32_t i) const noexcept {
+      return std::min(t0 + static_cast<float>(i) * step, t_end);
+    }
+    [[nodiscard]] glm::vec3 point(std::uint32_t i) const noexcept {
+      return origin + t(i) * direction;
+    }
+  };
+
   struct Pool;
 
+  void fit_box() noexcept;
   CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere);
+  [[nodiscard]] Projection project(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] float depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept;
   [[nodiscard]] bool colour_at(std::uint32_t cam, const glm::vec2& texel,
                                glm::vec3& out) const noexcept;
   [[nodiscard]] Hit shade(const SphericalHit& cams, const glm::vec3& x,
                           bool check_depth) const noexcept;
+  [[nodiscard]] bool agrees(std::uint32_t cam, const Projection& p) const noexcept;
+  [[nodiscard]] float clear_until(const RayToCamera& rc, float ta, float tb, const Projection& a,
+                                  const Projection& b) const noexcept;
+  [[nodiscard]] std::uint32_t first_agreement(std::uint32_t cam, const Ray& ray,
+                                              std::uint32_t begin,
+                                              std::uint32_t end) const noexcept;
   [[nodiscard]] Hit trace(const glm::vec3& o, const glm::vec3& d, RenderMode mode) const noexcept;
 
   LightFieldInfo info_;
@@ -107,7 +145,18 @@ class CpuRenderer {
   std::vector<std::uint8_t> colour_copy_;
   std::vector<std::uint16_t> depth_copy_;
   std::uint32_t res_ = 0;
-  float depth_scale_ = 0.0f;    // metres per depth code
+  float depth_scale_ = 0.0f;  // metres per depth code
+  float tolerance_ = 0.0f;    // metres
+  // Texels per unit of the parabolic disk coordinate q: the radius of the smallest circle a
+  // straight line's image in a map can lie on (see cannot_agree).
+  float texels_per_q_ = 0.0f;
+  // Where the maps see the object (model frame), widened by what a depth agreement can be
+  // off: rays that miss it cannot agree anywhere, and the rest start sampling at it.
+  glm::vec3 box_min_{0.0f};
+  glm::vec3 box_max_{0.0f};
+  float half_res_ = 0.0f;
+  float codes_per_metre_ = 0.0f;
+  DepthPyramid pyramid_;
   std::unique_ptr<Pool> pool_;  // null for one thread
 };
 

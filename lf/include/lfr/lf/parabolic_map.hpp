@@ -30,6 +30,8 @@ class ParabolicMap {
   // Scale k from the disk of tan(theta/2) to the unit disk.
   [[nodiscard]] float scale() const noexcept { return k_; }
 
+  [[nodiscard]] float cos_max_angle() const noexcept { return cos_max_; }
+
   // True when the camera-local unit direction lies inside the mapped cone.
   [[nodiscard]] bool covers(const glm::vec3& d) const noexcept { return d.z >= cos_max_; }
 
