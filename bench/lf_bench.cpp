@@ -1,4 +1,5 @@
-// Micro-benchmarks of the light-field geometry: direction -> spherical triangle lookup.
+// Micro-benchmarks of the light-field geometry (direction -> spherical triangle lookup) and
+// of the two ground-truth mesh renderers (ray casting and rasterising).
 //   build/release/bench/lfr_lf_bench --benchmark_repetitions=10
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -9,6 +10,8 @@
 #include <glm/geometric.hpp>
 
 #include "lfr/lf/icosphere.hpp"
+#include "lfr/lf/mesh_rasteriser.hpp"
+#include "lfr/lf/mesh_renderer.hpp"
 
 namespace {
 
@@ -44,6 +47,48 @@ void BM_Icosphere_LocateBruteForce(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Icosphere_LocateBruteForce)->DenseRange(2, 5);
+
+// A ball of 20 480 triangles (icosphere level 5) filling most of a 640 x 480 view.
+lfr::lf::Mesh ball() {
+  const auto ico = lfr::lf::Icosphere::create(5).value();
+  lfr::lf::Mesh m;
+  for (const glm::vec3& v : ico.vertices()) {
+    m.positions.push_back(0.1f * v);
+    m.colours.push_back(0.5f * v + 0.5f);
+  }
+  for (const auto& t : ico.triangles()) {
+    m.triangles.push_back(t.v);
+    m.triangle_materials.push_back(0);
+  }
+  m.materials.push_back({});
+  return m;
+}
+
+const lfr::lf::Intrinsics kVga{500.0f, 500.0f, 320.0f, 240.0f, 640, 480};
+
+void BM_Mesh_RayCast(benchmark::State& state) {
+  const auto mesh = ball();
+  const lfr::lf::MeshRenderer rays(mesh);
+  std::vector<std::uint8_t> rgb(kVga.pixels() * 3);
+  std::vector<float> depth(kVga.pixels());
+  const auto pose = lfr::lf::Pose::look_at({0.1f, 0.1f, -0.3f}, {0, 0, 0}, {0, 1, 0});
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(rays.render(kVga, pose, {rgb, depth, {}}));
+  }
+}
+BENCHMARK(BM_Mesh_RayCast)->Unit(benchmark::kMillisecond);
+
+void BM_Mesh_Rasterise(benchmark::State& state) {
+  const auto mesh = ball();
+  auto raster = lfr::lf::MeshRasteriser::create(mesh, kVga.width, kVga.height).value();
+  std::vector<std::uint8_t> rgb(kVga.pixels() * 3);
+  std::vector<float> depth(kVga.pixels());
+  const auto pose = lfr::lf::Pose::look_at({0.1f, 0.1f, -0.3f}, {0, 0, 0}, {0, 1, 0});
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(raster.render(kVga, pose, {rgb, depth, {}}));
+  }
+}
+BENCHMARK(BM_Mesh_Rasterise)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -5,7 +5,7 @@
 # SECTIONS="1 4" runs only those parts (default: all).
 set -euo pipefail
 cd "$(dirname "$(readlink -f "$0")")/.."
-lfr=build/release/tools/lfr
+lfr=${LFR:-build/release/tools/lfr}  # LFR=copy: keep measuring while the tree rebuilds
 data=../shared/data/models
 work=${1:-/tmp/lfr-sweep}
 mkdir -p "$work"
@@ -27,10 +27,12 @@ done
 # 2. Where the limit is: map resolution and camera count (duck, fast and paper).
 want 2 && for cams in 162 642 2562; do
   for res in 128 256 512; do
-    [ "$cams" = 2562 ] && [ "$res" = 512 ] && continue  # 3.4 GB raw: left for a compressed codec
-    $lfr acquire --model "$data/duck/duck.obj" --cameras $cams --res $res --out "$work/duck_${cams}_$res.lf" --json 2>/dev/null | tag duck acquire
+    # 2562 x 512 is 3.4 GB raw: stored as bc1_bc4 (672 MB), which costs 0.3 dB in fast mode.
+    codec=raw
+    [ "$cams" = 2562 ] && [ "$res" = 512 ] && codec=bc1_bc4
+    $lfr acquire --model "$data/duck/duck.obj" --cameras $cams --res $res --codec $codec --out "$work/duck_${cams}_$res.lf" --json 2>/dev/null | tag duck acquire
     for mode in paper fast; do
-      $lfr lf-quality --model "$data/duck/duck.obj" --lf "$work/duck_${cams}_$res.lf" --views 20 --mode $mode --json | tag duck "cameras_res"
+      $lfr lf-quality --model "$data/duck/duck.obj" --lf "$work/duck_${cams}_$res.lf" --views 20 --mode $mode --json | sed "s/^{/{\"codec\":\"$codec\",/" | tag duck "cameras_res"
     done
     rm -f "$work/duck_${cams}_$res.lf"
   done

@@ -11,6 +11,7 @@ lfr_add_room(lf
     src/light_field_file.cpp
     src/mesh.cpp
     src/mesh_bvh.cpp
+    src/mesh_rasteriser.cpp
     src/mesh_renderer.cpp
     src/parabolic_map.cpp
     src/view.cpp

@@ -7,6 +7,7 @@
 
 #include "lfr/lf/acquisition.hpp"
 #include "lfr/lf/cpu_renderer.hpp"
+#include "lfr/lf/mesh_rasteriser.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 #include "mesh_support.hpp"
 
@@ -52,6 +53,26 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
   }
   EXPECT_EQ(guard.allocations(), 0u) << "this thread: " << guard.this_thread_allocations();
   EXPECT_EQ(covered, 300u);
+}
+
+TEST(MeshRasteriserRealTime, FramesAllocateNothing) {
+  const auto mesh = lfr::testing::sphere_mesh({0, 0, 0}, 0.1f, 3);
+  auto raster = lfr::lf::MeshRasteriser::create(mesh, 64, 48, 2).value();
+  const lfr::lf::Intrinsics k{60.0f, 60.0f, 32.0f, 24.0f, 64, 48};
+  std::vector<std::uint8_t> rgb(k.pixels() * 3);
+  std::vector<float> depth(k.pixels());
+  std::vector<std::uint8_t> mask(k.pixels());
+  lfr::testing::AllocationGuard guard;
+  std::size_t covered = 0;
+  for (int frame = 0; frame < 50; ++frame) {
+    const float a = 0.1f * static_cast<float>(frame);
+    const auto pose = lfr::lf::Pose::look_at({0.4f * std::sin(a), 0.1f, -0.4f * std::cos(a)},
+                                             {0, 0, 0}, {0, 1, 0});
+    ASSERT_TRUE(raster.render(k, pose, {rgb, depth, mask}, 1 + frame % 2));
+    covered += mask[24 * 64 + 32] != 0 ? 1 : 0;
+  }
+  EXPECT_EQ(guard.allocations(), 0u);
+  EXPECT_EQ(covered, 50u);
 }
 
 }  // namespace
