@@ -40,7 +40,7 @@ expected<DepthPyramid, Error> DepthPyramid::create(std::span<const std::uint16_t
     Range* block = p.cells_.data() + std::size_t{m} * p.per_map_;
     const Level& l0 = p.levels_[0];
     for (std::uint32_t y = 0; y < resolution; ++y) {
-      Range* row = block + l0.offset + (y / first) * l0.cells;
+      Range* row = block + l0.offset + std::size_t{y / first} * l0.cells;
       for (std::uint32_t x = 0; x < resolution; ++x) {
         const std::uint16_t code = map[std::size_t{y} * resolution + x];
         if (code != kDepthEmpty) {

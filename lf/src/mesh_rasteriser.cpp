@@ -120,7 +120,8 @@ expected<void, Error> MeshRasteriser::render(const Intrinsics& k, const Pose& po
       int hits = 0;
       for (std::uint32_t sy = 0; sy < s; ++sy) {
         for (std::uint32_t sx = 0; sx < s; ++sx) {
-          const Fragment& f = fragments_[std::size_t{y * s + sy} * width_ + x * s + sx];
+          const Fragment& f =
+              fragments_[std::size_t{y * s + sy} * width_ + std::size_t{x * s + sx}];
           if (f.z < kInfinity) {
             colour += mesh_->surface_colour(f.triangle, f.b1, f.b2);
             ++hits;
