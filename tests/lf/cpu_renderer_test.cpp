@@ -31,19 +31,10 @@ lfr::lf::Mesh striped_sphere() {
 
 struct Fixture {
   lfr::lf::Mesh mesh = striped_sphere();
-  std::string bytes;
-  lfr::lf::LightFieldFile file = make_file();
-
-  lfr::lf::LightFieldFile make_file() {
-    lfr::lf::AcquisitionOptions o;
-    o.level = 2;  // 162 cameras: enough for the checks, cheap under sanitizers and qemu
-    o.resolution = 64;
-    const auto lf = lfr::lf::acquire(mesh, o).value();
-    bytes = lfr::lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();
-    return lfr::lf::LightFieldFile::parse(
-               std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
-        .value();
-  }
+  // 162 cameras: enough for the checks, cheap under sanitizers and qemu.
+  std::unique_ptr<lfr::testing::AcquiredLightField> acquired =
+      lfr::testing::acquire_file(mesh, 2, 64);
+  const lfr::lf::LightFieldFile& file = acquired->file();
 };
 
 const Fixture& fixture() {
@@ -51,13 +42,7 @@ const Fixture& fixture() {
   return f;
 }
 
-struct Image {
-  std::vector<std::uint8_t> rgb;
-  std::vector<float> depth;
-  std::vector<std::uint8_t> mask;
-  explicit Image(std::size_t n) : rgb(n * 3), depth(n), mask(n) {}
-  lfr::lf::ViewBuffers buffers() { return {rgb, depth, mask}; }
-};
+using lfr::testing::Image;
 
 struct Scores {
   double psnr_union;     // dB over pixels either image covers
@@ -145,26 +130,18 @@ INSTANTIATE_TEST_SUITE_P(Viewpoints, RendererView, ::testing::Range(0, 4));
 
 // Three balls that hide one another from many viewpoints: depth discontinuities, occlusion
 // and rays that pass between the parts.
-lfr::lf::LightFieldFile three_balls(std::string& bytes) {
+std::unique_ptr<lfr::testing::AcquiredLightField> three_balls() {
   auto mesh = lfr::testing::sphere_mesh({0.0f, 0.0f, 0.0f}, 0.06f, 3);
   lfr::testing::append_mesh(mesh, lfr::testing::sphere_mesh({0.07f, 0.02f, 0.03f}, 0.035f, 3));
   lfr::testing::append_mesh(mesh, lfr::testing::sphere_mesh({-0.05f, 0.06f, -0.04f}, 0.03f, 3));
-  lfr::lf::AcquisitionOptions o;
-  o.level = 2;
-  o.resolution = 64;
-  const auto lf = lfr::lf::acquire(mesh, o).value();
-  bytes = lfr::lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();
-  return lfr::lf::LightFieldFile::parse(
-             std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
-      .value();
+  return lfr::testing::acquire_file(mesh, 2, 64);
 }
 
 // `fast` is `paper` with the work it can prove useless skipped: the same first depth
 // agreement, hence the same image, byte for byte, from any viewpoint.
 TEST(CpuRenderer, FastRendersExactlyWhatPaperRenders) {
-  std::string balls_bytes;
-  const auto balls = three_balls(balls_bytes);
-  const lfr::lf::LightFieldFile* files[] = {&fixture().file, &balls};
+  const auto balls = three_balls();
+  const lfr::lf::LightFieldFile* files[] = {&fixture().file, &balls->file()};
   const auto k = intrinsics(64);
   int compared = 0;
   for (const auto* file : files) {

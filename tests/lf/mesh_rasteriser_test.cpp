@@ -13,13 +13,7 @@ namespace {
 
 using lfr::lf::MeshRasteriser;
 
-struct Image {
-  std::vector<std::uint8_t> rgb;
-  std::vector<float> depth;
-  std::vector<std::uint8_t> mask;
-  explicit Image(std::size_t n) : rgb(n * 3), depth(n), mask(n) {}
-  lfr::lf::ViewBuffers buffers() { return {rgb, depth, mask}; }
-};
+using lfr::testing::Image;
 
 struct Agreement {
   double mask_agree;     // fraction of pixels with the same mask

@@ -1,10 +1,19 @@
 #pragma once
 // Meshes with known answers for the light-field tests.
 
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
 #include <glm/geometric.hpp>
 
+#include "lfr/lf/acquisition.hpp"
 #include "lfr/lf/icosphere.hpp"
+#include "lfr/lf/light_field_file.hpp"
 #include "lfr/lf/mesh.hpp"
+#include "lfr/lf/view.hpp"
 
 namespace lfr::testing {
 
@@ -36,5 +45,36 @@ inline void append_mesh(lf::Mesh& a, const lf::Mesh& b) {
     a.triangle_materials.push_back(b.triangle_materials[i]);
   }
 }
+
+// A mesh's light field as the bytes of a .lf file and the file parsed in place (held by
+// pointer, so the parsed view never outlives or loses its bytes).
+struct AcquiredLightField {
+  std::string bytes;
+  std::optional<lf::LightFieldFile> parsed;
+  [[nodiscard]] const lf::LightFieldFile& file() const { return *parsed; }
+};
+
+inline std::unique_ptr<AcquiredLightField> acquire_file(const lf::Mesh& mesh, int level,
+                                                        std::uint32_t resolution) {
+  lf::AcquisitionOptions o;
+  o.level = level;
+  o.resolution = resolution;
+  const auto lf = lf::acquire(mesh, o).value();
+  auto out = std::make_unique<AcquiredLightField>();
+  out->bytes = lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();
+  out->parsed = lf::LightFieldFile::parse(
+                    std::as_bytes(std::span<const char>(out->bytes.data(), out->bytes.size())))
+                    .value();
+  return out;
+}
+
+// Colour, depth and mask of one rendered view.
+struct Image {
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> depth;
+  std::vector<std::uint8_t> mask;
+  explicit Image(std::size_t n) : rgb(n * 3), depth(n), mask(n) {}
+  lf::ViewBuffers buffers() { return {rgb, depth, mask}; }
+};
 
 }  // namespace lfr::testing

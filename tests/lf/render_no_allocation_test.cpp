@@ -16,14 +16,8 @@ namespace {
 TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
   // init
   const auto mesh = lfr::testing::sphere_mesh({0, 0, 0}, 0.1f, 3);
-  lfr::lf::AcquisitionOptions o;
-  o.level = 2;
-  o.resolution = 32;
-  const auto lf = lfr::lf::acquire(mesh, o).value();
-  const std::string bytes = lfr::lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();
-  const auto file = lfr::lf::LightFieldFile::parse(
-                        std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
-                        .value();
+  const auto acquired = lfr::testing::acquire_file(mesh, 2, 32);
+  const auto& file = acquired->file();
   lfr::lf::RenderSettings settings;
   settings.threads = 2;  // the worker pool must not allocate per frame either
   const auto renderer = lfr::lf::CpuRenderer::create(file, settings).value();
