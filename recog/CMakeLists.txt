@@ -1,4 +1,8 @@
 lfr_add_room(recog
   SOURCES
+    src/colour_feature.cpp
     src/error.cpp
-  PUBLIC_DEPS lfr::platform lfr::lf lfr::hal)
+    src/octave_pyramid.cpp
+    src/paper_forest.cpp
+    src/paper_tree.cpp
+  PUBLIC_DEPS lfr::platform lfr::lf lfr::hal glm::glm)

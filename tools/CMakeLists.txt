@@ -3,11 +3,13 @@
 add_library(lfr_offline STATIC
   src/cli_values.cpp
   src/codec_encoder.cpp
+  src/coil_dataset.cpp
   src/mesh_loader.cpp
+  src/prestage_configs.cpp
   src/progress_bar.cpp)
 target_include_directories(lfr_offline PUBLIC src)
 target_link_libraries(lfr_offline PUBLIC
-  lfr::platform lfr::lf
+  lfr::platform lfr::lf lfr::recog
   assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs lfr_squish)
 lfr_target_warnings(lfr_offline)
 
@@ -22,6 +24,7 @@ add_custom_target(lfr_git_revision
 add_executable(lfr
   src/acquire_command.cpp
   src/bench_command.cpp
+  src/eval_command.cpp
   src/inspect_command.cpp
   src/main.cpp
   src/quality_command.cpp

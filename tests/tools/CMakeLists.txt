@@ -73,3 +73,15 @@ add_test(NAME cli_acquire_ply_with_vertex_colours
           "-DEMULATOR=${LFR_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/acquire_ply.cmake)
 set_tests_properties(cli_acquire_ply_with_vertex_colours PROPERTIES LABELS cli
   ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+
+# The pre-stage evaluation on COIL-100 (issue 4).
+add_test(NAME cli_eval_coil_table1
+  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DDIR=${LFR_DATA_DIR}/coil-100"
+          "-DEMULATOR=${LFR_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_coil.cmake)
+set_tests_properties(cli_eval_coil_table1 PROPERTIES LABELS cli TIMEOUT 600
+  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+lfr_cli_test(eval_reports_missing_folders ARGS "eval coil --dir /nonexistent" RC 1
+  REGEX "not a folder")
+lfr_cli_test(eval_refuses_unknown_methods ARGS "eval coil --dir . --method magic" RC 105
+  REGEX "--method: magic not in")
+lfr_cli_test(eval_needs_a_subcommand ARGS "eval" RC 106 REGEX "subcommand")

@@ -16,5 +16,6 @@ Subcommand add_inspect_command(CLI::App& lfr);
 Subcommand add_render_command(CLI::App& lfr);
 Subcommand add_quality_command(CLI::App& lfr);
 Subcommand add_bench_command(CLI::App& lfr);
+Subcommand add_eval_command(CLI::App& lfr);
 
 }  // namespace lfr::tools

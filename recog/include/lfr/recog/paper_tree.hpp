@@ -1,0 +1,65 @@
+#pragma once
+// The paper's decision tree (section 3.1). Feature: the mean RGB of the low-passed image.
+// Training: the feature points of each class form a cluster whose centre of gravity is the
+// class centre; the class set is split recursively in two halves, and every inner node
+// keeps the centres of gravity of its two halves (the means of their class centres), so
+// that a node "decides between two centres of gravity". Classification descends from the
+// root to the nearer centre at each node: O(log N) for N classes.
+//
+// Readings where the paper is vague (also in the README):
+//   - how a node halves its class set: along the principal axis of its class centres (the
+//     direction of their largest spread), the lower half of the projections to one side;
+//     halves differ by at most one class;
+//   - leaves hold one class each (the tree is built completely);
+//   - the distance the forest's quorum compares is the Euclidean distance from the feature
+//     to the leaf's class centre, in RGB units of 0..1.
+// Training allocates (offline); classify() does not.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "lfr/platform/expected.hpp"
+#include "lfr/recog/error.hpp"
+
+namespace lfr::recog {
+
+struct TreeResult {
+  std::uint16_t class_id = 0;
+  float distance = 0.0f;  // from the feature to the leaf's class centre
+};
+
+class PaperTree {
+ public:
+  struct Node {
+    glm::vec3 centre;        // centre of gravity of the classes below
+    std::int32_t left = -1;  // children (inner node) or -1 (leaf)
+    std::int32_t right = -1;
+    std::uint16_t class_id = 0;  // leaf only
+  };
+
+  // One feature and its class per training image; class ids are any values below 65535.
+  static expected<PaperTree, Error> train(std::span<const glm::vec3> features,
+                                          std::span<const std::uint16_t> classes);
+
+  [[nodiscard]] TreeResult classify(const glm::vec3& feature) const noexcept;
+  // The nearest class centre over all leaves, O(N): what the descent approximates (a
+  // reference for tests and the evaluation, not for the real-time path).
+  [[nodiscard]] TreeResult nearest_centre(const glm::vec3& feature) const noexcept;
+
+  [[nodiscard]] std::span<const Node> nodes() const noexcept { return nodes_; }
+  [[nodiscard]] std::size_t classes() const noexcept { return (nodes_.size() + 1) / 2; }
+  // Depth of the deepest leaf (root = 0).
+  [[nodiscard]] int depth() const noexcept { return depth_; }
+
+ private:
+  std::int32_t build(std::span<std::uint32_t> members, const std::vector<glm::vec3>& centres,
+                     const std::vector<std::uint16_t>& ids, int depth);
+
+  std::vector<Node> nodes_;  // nodes_[0] is the root
+  int depth_ = 0;
+};
+
+}  // namespace lfr::recog

@@ -1,0 +1,19 @@
+#include "lfr/recog/colour_feature.hpp"
+
+namespace lfr::recog {
+
+glm::vec3 mean_rgb(const PyramidLevel& level) noexcept {
+  if (level.channels != 3 || level.width == 0 || level.height == 0) {
+    return glm::vec3(0.0f);
+  }
+  glm::vec3 sum(0.0f);
+  for (std::uint32_t y = 0; y < level.height; ++y) {
+    const float* row = level.row(y);
+    for (std::uint32_t x = 0; x < level.width; ++x) {
+      sum += glm::vec3(row[x * 3], row[x * 3 + 1], row[x * 3 + 2]);
+    }
+  }
+  return sum / (255.0f * static_cast<float>(level.width) * static_cast<float>(level.height));
+}
+
+}  // namespace lfr::recog

@@ -1,0 +1,37 @@
+# lfr eval coil on the shared COIL-100 folder: the 12 rows of Table 1 with both protocols,
+# the JSON the issue promises, and what the paper claims of forests (they beat single trees).
+include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
+separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
+lfr_require_data("${DIR}/obj1__0.png")
+foreach(protocol paper heldout)
+  execute_process(COMMAND ${emulator} "${LFR}" eval coil --dir "${DIR}" --stage prestage
+                          --method paper --config table1 --protocol ${protocol} --json
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "lfr eval coil failed (${rc}):\n${out}\n${err}")
+  endif()
+  lfr_expect_json_keys("lfr eval coil" "${out}" method protocol objects rows single_tree_avg
+                       forest_avg ms_per_image)
+  string(JSON rows LENGTH "${out}" rows)
+  string(JSON objects GET "${out}" objects)
+  if(NOT rows EQUAL 12 OR objects LESS 80)
+    message(FATAL_ERROR "expected 12 rows on at least 80 objects, got ${rows} on ${objects}")
+  endif()
+  string(JSON single GET "${out}" single_tree_avg)
+  string(JSON forest GET "${out}" forest_avg)
+  string(JSON ten GET "${out}" rows 11 accuracy)
+  string(JSON paper_ten GET "${out}" rows 11 paper_accuracy)
+  if(NOT paper_ten STREQUAL "0.7722")
+    message(FATAL_ERROR "row 12 must carry the paper's 77.22 %, got ${paper_ten}")
+  endif()
+  # Chance is 1/80; the forests must beat the single trees, as the paper reports.
+  if(single LESS 0.2 OR NOT forest GREATER single OR ten LESS 0.5)
+    message(FATAL_ERROR "implausible accuracies: single ${single}, forest ${forest}, 10 trees ${ten}")
+  endif()
+  message(STATUS "${protocol}: single trees ${single}, forests ${forest}, 10 trees ${ten}")
+endforeach()
+# heldout: the row trained on every view has nothing left to test.
+string(JSON first TYPE "${out}" rows 0 accuracy)
+if(NOT first STREQUAL "NULL")
+  message(FATAL_ERROR "heldout row 1 (all views trained) must have no accuracy, got ${first}")
+endif()

@@ -1,0 +1,105 @@
+#include "coil_dataset.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <regex>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "lfr/recog/colour_feature.hpp"
+#include "lfr/recog/octave_pyramid.hpp"
+
+namespace lfr::tools {
+namespace {
+
+// 128 -> 64 -> 32 -> 16: the paper does not say how far it reduces; the mean barely depends
+// on it (the binomial filter keeps the mean), 16 x 16 is where a small image is still an image.
+constexpr int kLevels = 4;
+
+struct Entry {
+  std::uint16_t object;
+  std::uint16_t angle;
+  std::string path;
+};
+
+}  // namespace
+
+expected<CoilDataset, std::string> load_coil(
+    const std::string& dir, const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    return unexpected("not a folder: " + dir);
+  }
+  const std::regex name(R"(obj([0-9]{1,4})__([0-9]{1,3})\.png)");
+  std::vector<Entry> entries;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    std::smatch m;
+    const std::string file = e.path().filename().string();
+    if (!std::regex_match(file, m, name)) {
+      continue;
+    }
+    const int object = std::stoi(m[1].str());
+    const int angle = std::stoi(m[2].str());
+    if (object < 1 || object > 65534 || angle % 5 != 0 || angle > 355) {
+      return unexpected("unexpected object number or angle in " + file);
+    }
+    entries.push_back(
+        {static_cast<std::uint16_t>(object), static_cast<std::uint16_t>(angle), e.path().string()});
+  }
+  if (ec) {
+    return unexpected("cannot read " + dir + ": " + ec.message());
+  }
+  if (entries.empty()) {
+    return unexpected("no objN__A.png images in " + dir);
+  }
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return a.object < b.object || (a.object == b.object && a.angle < b.angle);
+  });
+  CoilDataset out;
+  std::vector<double> ms;
+  std::optional<recog::OctavePyramid> pyramid;
+  cv::Size size;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const cv::Mat bgr = cv::imread(entries[i].path, cv::IMREAD_COLOR);
+    if (bgr.empty()) {
+      return unexpected("cannot read image " + entries[i].path);
+    }
+    if (!pyramid) {
+      size = bgr.size();
+      auto p = recog::OctavePyramid::create(static_cast<std::uint32_t>(size.width),
+                                            static_cast<std::uint32_t>(size.height), kLevels, 3);
+      if (!p) {
+        return unexpected("unsupported image size in " + entries[i].path);
+      }
+      pyramid = std::move(*p);
+    } else if (bgr.size() != size) {
+      return unexpected("image size differs from the first image's: " + entries[i].path);
+    }
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto built = pyramid->build_rgb8(rgb.data, static_cast<std::uint32_t>(rgb.cols),
+                                           static_cast<std::uint32_t>(rgb.rows), rgb.step[0]);
+    if (!built) {
+      return unexpected("cannot reduce " + entries[i].path);
+    }
+    const glm::vec3 f = recog::mean_rgb(pyramid->level(pyramid->levels() - 1));
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    out.images.push_back({entries[i].object, entries[i].angle, f});
+    if (out.objects.empty() || out.objects.back() != entries[i].object) {
+      out.objects.push_back(entries[i].object);
+    }
+    if (progress) {
+      progress(i + 1, entries.size());
+    }
+  }
+  std::nth_element(ms.begin(), ms.begin() + static_cast<std::ptrdiff_t>(ms.size() / 2), ms.end());
+  out.ms_feature_median = ms[ms.size() / 2];
+  return out;
+}
+
+}  // namespace lfr::tools

@@ -1,0 +1,34 @@
+#pragma once
+// A COIL-100-style folder: objN__A.png, object N seen at turntable yaw A degrees (multiples
+// of 5 in 0 .. 355). Loaded once with OpenCV, each image reduced to the pre-stage features.
+// Works on any subset of objects (the shared data holds objects 1 .. 80; the full library
+// has 100) and reports unreadable or mis-sized files by name.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "lfr/platform/expected.hpp"
+
+namespace lfr::tools {
+
+struct CoilImage {
+  std::uint16_t object = 0;  // N of objN
+  std::uint16_t angle = 0;   // degrees
+  glm::vec3 mean_rgb{0.0f};  // the paper's feature
+};
+
+struct CoilDataset {
+  std::vector<CoilImage> images;       // sorted by object, then angle
+  std::vector<std::uint16_t> objects;  // the distinct N, ascending
+  double ms_feature_median = 0.0;      // pyramid + feature, per image
+};
+
+// `progress(done, total)` is called while loading.
+expected<CoilDataset, std::string> load_coil(
+    const std::string& dir, const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace lfr::tools

@@ -1,0 +1,239 @@
+// lfr eval coil: the pre-stage on a COIL-100 folder, the paper's Table 1 and the sparse
+// training configurations (issue 4).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "coil_dataset.hpp"
+#include "lfr/recog/paper_forest.hpp"
+#include "prestage_configs.hpp"
+#include "progress_bar.hpp"
+#include "subcommand.hpp"
+
+namespace lfr::tools {
+namespace {
+
+struct EvalArgs {
+  std::string dir;
+  std::string stage = "prestage";
+  std::string method = "paper";
+  std::string config = "table1";
+  std::string protocol = "paper";
+  bool json = false;
+};
+
+struct RowResult {
+  double accuracy = 0.0;
+  double nearest_centre_accuracy = 0.0;
+  std::size_t tested = 0;
+  std::vector<double> classify_ms;
+};
+
+RowResult evaluate(const CoilDataset& data, const ForestConfig& config, bool heldout) {
+  std::vector<recog::PaperTree> trees;
+  std::set<std::uint16_t> trained_angles;
+  for (const auto& angles : config.trees) {
+    const std::set<std::uint16_t> want(angles.begin(), angles.end());
+    trained_angles.insert(angles.begin(), angles.end());
+    std::vector<glm::vec3> features;
+    std::vector<std::uint16_t> classes;
+    for (const auto& im : data.images) {
+      if (want.count(im.angle) != 0) {
+        features.push_back(im.mean_rgb);
+        classes.push_back(im.object);
+      }
+    }
+    trees.push_back(recog::PaperTree::train(features, classes).value());
+  }
+  const auto forest = recog::PaperForest::create(std::move(trees)).value();
+  RowResult r;
+  std::size_t correct = 0;
+  std::size_t correct_exhaustive = 0;
+  for (const auto& im : data.images) {
+    if (heldout && trained_angles.count(im.angle) != 0) {
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto result = forest.classify(im.mean_rgb);
+    r.classify_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    correct += result.class_id == im.object ? 1 : 0;
+    correct_exhaustive += forest.nearest_centre(im.mean_rgb).class_id == im.object ? 1U : 0U;
+    ++r.tested;
+  }
+  r.accuracy = r.tested > 0 ? double(correct) / double(r.tested) : 0.0;
+  r.nearest_centre_accuracy = r.tested > 0 ? double(correct_exhaustive) / double(r.tested) : 0.0;
+  return r;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) {
+    return 0.0;
+  }
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// Mean and sample standard deviation (n - 1), as the paper's Table 1 gives them.
+std::pair<double, double> mean_std(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (const double x : v) {
+    sum += x;
+  }
+  const double mean = sum / double(v.size());
+  double ss = 0.0;
+  for (const double x : v) {
+    ss += (x - mean) * (x - mean);
+  }
+  return {mean, v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) : 0.0};
+}
+
+int run_eval(const EvalArgs& a) {
+  ProgressBar bar("lfr eval coil: loading", "images");
+  auto data =
+      load_coil(a.dir, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+  bar.finish();
+  if (!data) {
+    std::cerr << "lfr eval coil: " << data.error() << '\n';
+    return 1;
+  }
+  std::vector<ForestConfig> configs;
+  if (a.config == "table1") {
+    configs = table1_configs();
+  } else {
+    configs.push_back(every_config(a.config == "every35" ? 35 : 90));
+  }
+  const bool heldout = a.protocol == "heldout";
+  nlohmann::json rows = nlohmann::json::array();
+  nlohmann::json readings = nlohmann::json::array();
+  std::vector<double> single;
+  std::vector<double> forests;
+  std::vector<double> classify_ms;
+  if (!a.json) {
+    std::cout << "pre-stage, method " << a.method << ", protocol " << a.protocol << ", "
+              << data->objects.size() << " objects, " << data->images.size() << " images\n"
+              << "trees  accuracy  nearest  paper   training angles\n"
+              << "(nearest: the class of the nearest centre over all leaves, which the tree's "
+                 "O(log N) descent approximates)\n";
+  }
+  for (const auto& c : configs) {
+    const RowResult r = evaluate(*data, c, heldout);
+    classify_ms.insert(classify_ms.end(), r.classify_ms.begin(), r.classify_ms.end());
+    // A row whose trees saw every view has nothing to test under heldout: no figure, and
+    // it stays out of the averages.
+    if (r.tested > 0) {
+      (c.trees.size() == 1 ? single : forests).push_back(r.accuracy);
+    }
+    nlohmann::json row = {{"trees", c.trees.size()},
+                          {"angles", angles_text(c.trees)},
+                          {"label", c.label},
+                          {"tested", r.tested}};
+    row["accuracy"] = r.tested > 0 ? nlohmann::json(r.accuracy) : nullptr;
+    row["nearest_centre_accuracy"] =
+        r.tested > 0 ? nlohmann::json(r.nearest_centre_accuracy) : nullptr;
+    row["paper_accuracy"] = c.paper_accuracy >= 0.0 ? nlohmann::json(c.paper_accuracy) : nullptr;
+    if (!c.reading.empty()) {
+      row["reading"] = c.reading;
+      readings.push_back(c.label + ": " + c.reading);
+    }
+    rows.push_back(row);
+    if (!a.json) {
+      std::cout << std::setw(5) << c.trees.size() << "  " << std::fixed << std::setprecision(2);
+      if (r.tested > 0) {
+        std::cout << std::setw(7) << 100.0 * r.accuracy << "%  " << std::setw(7)
+                  << 100.0 * r.nearest_centre_accuracy << "%  ";
+      } else {
+        std::cout << "  (none)   (none)  ";
+      }
+      if (c.paper_accuracy >= 0.0) {
+        std::cout << std::setw(5) << 100.0 * c.paper_accuracy << "%";
+      } else {
+        std::cout << "     -";
+      }
+      std::cout << "  " << c.label << '\n';
+    }
+  }
+  const double ms = data->ms_feature_median + median(classify_ms);
+  nlohmann::json out = {{"method", a.method},
+                        {"stage", a.stage},
+                        {"protocol", a.protocol},
+                        {"config", a.config},
+                        {"objects", data->objects.size()},
+                        {"images", data->images.size()},
+                        {"rows", rows},
+                        {"readings", readings},
+                        {"ms_feature_median", data->ms_feature_median},
+                        {"ms_classify_median", median(classify_ms)},
+                        {"ms_per_image", ms}};
+  out["single_tree_avg"] = nullptr;
+  out["single_tree_std"] = nullptr;
+  out["forest_avg"] = nullptr;
+  out["forest_std"] = nullptr;
+  if (!single.empty()) {
+    const auto [m, s] = mean_std(single);
+    out["single_tree_avg"] = m;
+    out["single_tree_std"] = s;
+  }
+  if (!forests.empty()) {
+    const auto [m, s] = mean_std(forests);
+    out["forest_avg"] = m;
+    out["forest_std"] = s;
+  }
+  if (a.json) {
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  if (!single.empty()) {
+    std::cout << "single trees: " << 100.0 * out["single_tree_avg"].get<double>() << "% +- "
+              << 100.0 * out["single_tree_std"].get<double>() << "%"
+              << (a.config == "table1" ? "  (paper: 65.67% +- 3.44%)" : "") << '\n';
+  }
+  if (!forests.empty()) {
+    std::cout << "forests:      " << 100.0 * out["forest_avg"].get<double>() << "% +- "
+              << 100.0 * out["forest_std"].get<double>() << "%  (paper: 74.72% +- 3.38%)\n";
+  }
+  for (const auto& r : readings) {
+    std::cout << "reading: " << r.get<std::string>() << '\n';
+  }
+  std::cout << "time per image: " << std::setprecision(4) << ms << " ms (features "
+            << data->ms_feature_median << " ms, classification " << median(classify_ms)
+            << " ms; medians)\n";
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_eval_command(CLI::App& lfr) {
+  auto* eval = lfr.add_subcommand("eval", "Evaluate recognition stages on image sets");
+  eval->require_subcommand(1);
+  auto* coil = eval->add_subcommand(
+      "coil", "Pre-stage classification on a COIL-100 folder (objN__A.png): the paper's Table 1");
+  auto args = std::make_shared<EvalArgs>();
+  coil->add_option("--dir", args->dir, "Folder of objN__A.png images")->required();
+  coil->add_option("--stage", args->stage, "Stage to evaluate")
+      ->check(CLI::IsMember({"prestage"}))
+      ->capture_default_str();
+  coil->add_option("--method", args->method, "The paper's decision trees and forests")
+      ->check(CLI::IsMember({"paper"}))
+      ->capture_default_str();
+  coil->add_option("--config", args->config,
+                   "Training angles: the 12 rows of Table 1, or one tree on views every 35 or "
+                   "90 degrees")
+      ->check(CLI::IsMember({"table1", "every35", "every90"}))
+      ->capture_default_str();
+  coil->add_option("--protocol", args->protocol,
+                   "Test on all 72 views of each object (paper) or only on views no tree was "
+                   "trained on (heldout)")
+      ->check(CLI::IsMember({"paper", "heldout"}))
+      ->capture_default_str();
+  coil->add_flag("--json", args->json, "Print one JSON object");
+  return {eval, [args] { return run_eval(*args); }};
+}
+
+}  // namespace lfr::tools
