@@ -1,7 +1,9 @@
 lfr_add_room(recog
   SOURCES
     src/colour_feature.cpp
+    src/colour_histogram.cpp
     src/error.cpp
+    src/histogram_prestage.cpp
     src/octave_pyramid.cpp
     src/paper_forest.cpp
     src/paper_tree.cpp

@@ -10,7 +10,8 @@ glm::vec3 mean_rgb(const PyramidLevel& level) noexcept {
   for (std::uint32_t y = 0; y < level.height; ++y) {
     const float* row = level.row(y);
     for (std::uint32_t x = 0; x < level.width; ++x) {
-      sum += glm::vec3(row[x * 3], row[x * 3 + 1], row[x * 3 + 2]);
+      const std::size_t i = std::size_t{x} * 3;
+      sum += glm::vec3(row[i], row[i + 1], row[i + 2]);
     }
   }
   return sum / (255.0f * static_cast<float>(level.width) * static_cast<float>(level.height));

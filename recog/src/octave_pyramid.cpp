@@ -109,7 +109,7 @@ void OctavePyramid::reduce(int from) noexcept {
         for (std::size_t ch = 0; ch < c; ++ch) {
           float sum = 0.0f;
           for (int k = -2; k <= 2; ++k) {
-            sum += kTaps[k + 2] * row[clamp_index(std::int64_t{2 * x} + k, w) * c + ch];
+            sum += kTaps[k + 2] * row[clamp_index(2 * std::int64_t{x} + k, w) * c + ch];
           }
           s[x * c + ch] = sum;
         }
@@ -122,7 +122,7 @@ void OctavePyramid::reduce(int from) noexcept {
         float sum = 0.0f;
         for (int k = -2; k <= 2; ++k) {
           sum += kTaps[k + 2] *
-                 scratch_[std::size_t{clamp_index(std::int64_t{2 * y} + k, h)} * ow * c + x];
+                 scratch_[std::size_t{clamp_index(2 * std::int64_t{y} + k, h)} * ow * c + x];
         }
         o[x] = sum;
       }

@@ -23,6 +23,7 @@ lfr_add_test(lfr_alloc_guard_tests
     allocation_guard_test.cpp
     no_allocation_test.cpp
     ../lf/render_no_allocation_test.cpp
-  LIBS lfr::platform lfr::lf lfr::alloc_guard
+    ../recog/prestage_no_allocation_test.cpp
+  LIBS lfr::platform lfr::lf lfr::recog lfr::alloc_guard
   LABEL platform)
 target_include_directories(lfr_alloc_guard_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../lf)

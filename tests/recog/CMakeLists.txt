@@ -2,6 +2,7 @@ lfr_add_test(lfr_recog_tests
   SOURCES
     error_test.cpp
     octave_pyramid_test.cpp
+    histogram_prestage_test.cpp
     paper_tree_test.cpp
   LIBS lfr::recog
   LABEL recog)

@@ -35,3 +35,27 @@ string(JSON first TYPE "${out}" rows 0 accuracy)
 if(NOT first STREQUAL "NULL")
   message(FATAL_ERROR "heldout row 1 (all views trained) must have no accuracy, got ${first}")
 endif()
+
+# The improved pre-stage on sparse training views, held-out test views: the short candidate
+# list holds the right class (the recorded figures are in bench/RESULTS.md; the bounds here
+# leave room below them).
+foreach(config every35 every90)
+  execute_process(COMMAND ${emulator} "${LFR}" eval coil --dir "${DIR}" --method improved
+                          --config ${config} --protocol heldout --json
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "lfr eval coil --method improved failed (${rc}):\n${out}\n${err}")
+  endif()
+  lfr_expect_json_keys("lfr eval coil --method improved" "${out}" topk ms_per_image
+                       yaw_error_deg_median)
+  string(JSON top1 GET "${out}" topk 1)
+  string(JSON top5 GET "${out}" topk 5)
+  string(JSON top10 GET "${out}" topk 10)
+  message(STATUS "improved ${config}: top-1 ${top1}, top-5 ${top5}, top-10 ${top10}")
+  if(config STREQUAL "every35" AND (top1 LESS 0.98 OR top5 LESS 0.995))
+    message(FATAL_ERROR "every35: top-1 ${top1}, top-5 ${top5}")
+  endif()
+  if(config STREQUAL "every90" AND top10 LESS 0.99)
+    message(FATAL_ERROR "every90: top-10 ${top10}")
+  endif()
+endforeach()

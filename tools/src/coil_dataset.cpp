@@ -25,6 +25,11 @@ struct Entry {
   std::string path;
 };
 
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
 
 expected<CoilDataset, std::string> load_coil(
@@ -60,6 +65,7 @@ expected<CoilDataset, std::string> load_coil(
   });
   CoilDataset out;
   std::vector<double> ms;
+  std::vector<double> ms_histogram;
   std::optional<recog::OctavePyramid> pyramid;
   cv::Size size;
   for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -89,7 +95,16 @@ expected<CoilDataset, std::string> load_coil(
     const glm::vec3 f = recog::mean_rgb(pyramid->level(pyramid->levels() - 1));
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    out.images.push_back({entries[i].object, entries[i].angle, f});
+    const auto t1 = std::chrono::steady_clock::now();
+    auto histogram =
+        recog::ColourHistogram::compute(rgb.data, static_cast<std::uint32_t>(rgb.cols),
+                                        static_cast<std::uint32_t>(rgb.rows), rgb.step[0]);
+    ms_histogram.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
+    if (!histogram) {
+      return unexpected("cannot take the histogram of " + entries[i].path);
+    }
+    out.images.push_back({entries[i].object, entries[i].angle, f, *histogram});
     if (out.objects.empty() || out.objects.back() != entries[i].object) {
       out.objects.push_back(entries[i].object);
     }
@@ -97,8 +112,8 @@ expected<CoilDataset, std::string> load_coil(
       progress(i + 1, entries.size());
     }
   }
-  std::nth_element(ms.begin(), ms.begin() + static_cast<std::ptrdiff_t>(ms.size() / 2), ms.end());
-  out.ms_feature_median = ms[ms.size() / 2];
+  out.ms_feature_median = median(ms);
+  out.ms_histogram_median = median(ms_histogram);
   return out;
 }
 

@@ -12,19 +12,22 @@
 #include <glm/vec3.hpp>
 
 #include "lfr/platform/expected.hpp"
+#include "lfr/recog/colour_histogram.hpp"
 
 namespace lfr::tools {
 
 struct CoilImage {
-  std::uint16_t object = 0;  // N of objN
-  std::uint16_t angle = 0;   // degrees
-  glm::vec3 mean_rgb{0.0f};  // the paper's feature
+  std::uint16_t object = 0;          // N of objN
+  std::uint16_t angle = 0;           // degrees
+  glm::vec3 mean_rgb{0.0f};          // the paper's feature
+  recog::ColourHistogram histogram;  // the improved pre-stage's
 };
 
 struct CoilDataset {
   std::vector<CoilImage> images;       // sorted by object, then angle
   std::vector<std::uint16_t> objects;  // the distinct N, ascending
-  double ms_feature_median = 0.0;      // pyramid + feature, per image
+  double ms_feature_median = 0.0;      // pyramid + mean RGB, per image
+  double ms_histogram_median = 0.0;    // colour histogram, per image
 };
 
 // `progress(done, total)` is called while loading.

@@ -1,6 +1,7 @@
 // lfr eval coil: the pre-stage on a COIL-100 folder, the paper's Table 1 and the sparse
 // training configurations (issue 4).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "coil_dataset.hpp"
+#include "lfr/recog/histogram_prestage.hpp"
 #include "lfr/recog/paper_forest.hpp"
 #include "prestage_configs.hpp"
 #include "progress_bar.hpp"
@@ -28,14 +30,22 @@ struct EvalArgs {
   bool json = false;
 };
 
+constexpr std::size_t kTopK[4] = {1, 3, 5, 10};
+
 struct RowResult {
   double accuracy = 0.0;
-  double nearest_centre_accuracy = 0.0;
+  double nearest_centre_accuracy = 0.0;  // paper method
+  double topk[4] = {};                   // improved method: recall at kTopK
+  std::vector<double> yaw_error_deg;     // improved: top candidate right, its yaw's error
   std::size_t tested = 0;
   std::vector<double> classify_ms;
 };
 
-RowResult evaluate(const CoilDataset& data, const ForestConfig& config, bool heldout) {
+double since_ms(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bool heldout) {
   std::vector<recog::PaperTree> trees;
   std::set<std::uint16_t> trained_angles;
   for (const auto& angles : config.trees) {
@@ -61,14 +71,60 @@ RowResult evaluate(const CoilDataset& data, const ForestConfig& config, bool hel
     }
     const auto t0 = std::chrono::steady_clock::now();
     const auto result = forest.classify(im.mean_rgb);
-    r.classify_ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    r.classify_ms.push_back(since_ms(t0));
     correct += result.class_id == im.object ? 1 : 0;
     correct_exhaustive += forest.nearest_centre(im.mean_rgb).class_id == im.object ? 1U : 0U;
     ++r.tested;
   }
   r.accuracy = r.tested > 0 ? double(correct) / double(r.tested) : 0.0;
   r.nearest_centre_accuracy = r.tested > 0 ? double(correct_exhaustive) / double(r.tested) : 0.0;
+  return r;
+}
+
+// The improved pre-stage learns from every training view of the row at once (it is not a
+// forest: each view keeps its own histogram and yaw).
+RowResult evaluate_improved(const CoilDataset& data, const ForestConfig& config, bool heldout) {
+  std::set<std::uint16_t> trained_angles;
+  for (const auto& angles : config.trees) {
+    trained_angles.insert(angles.begin(), angles.end());
+  }
+  std::vector<recog::TrainingView> views;
+  for (const auto& im : data.images) {
+    if (trained_angles.count(im.angle) != 0) {
+      views.push_back({im.histogram, im.object, im.angle});
+    }
+  }
+  auto model = recog::HistogramPrestage::train(views).value();
+  RowResult r;
+  std::size_t hits[4] = {};
+  std::array<recog::Candidate, 10> top{};
+  for (const auto& im : data.images) {
+    if (heldout && trained_angles.count(im.angle) != 0) {
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = model.classify(im.histogram, top);
+    r.classify_ms.push_back(since_ms(t0));
+    std::size_t rank = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (top[i].class_id == im.object) {
+        rank = i;
+        break;
+      }
+    }
+    for (std::size_t k = 0; k < 4; ++k) {
+      hits[k] += rank < kTopK[k] ? 1U : 0U;
+    }
+    if (rank == 0) {
+      const int d = std::abs(int(top[0].yaw) - int(im.angle)) % 360;
+      r.yaw_error_deg.push_back(double(std::min(d, 360 - d)));
+    }
+    ++r.tested;
+  }
+  for (std::size_t k = 0; k < 4; ++k) {
+    r.topk[k] = r.tested > 0 ? double(hits[k]) / double(r.tested) : 0.0;
+  }
+  r.accuracy = r.topk[0];
   return r;
 }
 
@@ -110,6 +166,9 @@ int run_eval(const EvalArgs& a) {
     configs.push_back(every_config(a.config == "every35" ? 35 : 90));
   }
   const bool heldout = a.protocol == "heldout";
+  const bool improved = a.method == "improved";
+  nlohmann::json topk_all;  // the last row's, for the single-row configurations
+  std::vector<double> yaw_errors;
   nlohmann::json rows = nlohmann::json::array();
   nlohmann::json readings = nlohmann::json::array();
   std::vector<double> single;
@@ -118,12 +177,14 @@ int run_eval(const EvalArgs& a) {
   if (!a.json) {
     std::cout << "pre-stage, method " << a.method << ", protocol " << a.protocol << ", "
               << data->objects.size() << " objects, " << data->images.size() << " images\n"
-              << "trees  accuracy  nearest  paper   training angles\n"
-              << "(nearest: the class of the nearest centre over all leaves, which the tree's "
-                 "O(log N) descent approximates)\n";
+              << (improved ? "trees  top-1     top-10   paper   training angles\n"
+                           : "trees  accuracy  nearest  paper   training angles\n"
+                             "(nearest: the class of the nearest centre over all leaves, "
+                             "which the tree's O(log N) descent approximates)\n");
   }
   for (const auto& c : configs) {
-    const RowResult r = evaluate(*data, c, heldout);
+    const RowResult r =
+        improved ? evaluate_improved(*data, c, heldout) : evaluate_paper(*data, c, heldout);
     classify_ms.insert(classify_ms.end(), r.classify_ms.begin(), r.classify_ms.end());
     // A row whose trees saw every view has nothing to test under heldout: no figure, and
     // it stays out of the averages.
@@ -135,8 +196,21 @@ int run_eval(const EvalArgs& a) {
                           {"label", c.label},
                           {"tested", r.tested}};
     row["accuracy"] = r.tested > 0 ? nlohmann::json(r.accuracy) : nullptr;
-    row["nearest_centre_accuracy"] =
-        r.tested > 0 ? nlohmann::json(r.nearest_centre_accuracy) : nullptr;
+    if (improved) {
+      nlohmann::json topk;
+      for (std::size_t k = 0; k < 4; ++k) {
+        topk[std::to_string(kTopK[k])] = r.tested > 0 ? nlohmann::json(r.topk[k]) : nullptr;
+      }
+      row["topk"] = topk;
+      row["yaw_error_deg_median"] = r.yaw_error_deg.empty()
+                                        ? nlohmann::json(nullptr)
+                                        : nlohmann::json(median(r.yaw_error_deg));
+      topk_all = topk;
+      yaw_errors.insert(yaw_errors.end(), r.yaw_error_deg.begin(), r.yaw_error_deg.end());
+    } else {
+      row["nearest_centre_accuracy"] =
+          r.tested > 0 ? nlohmann::json(r.nearest_centre_accuracy) : nullptr;
+    }
     row["paper_accuracy"] = c.paper_accuracy >= 0.0 ? nlohmann::json(c.paper_accuracy) : nullptr;
     if (!c.reading.empty()) {
       row["reading"] = c.reading;
@@ -147,7 +221,7 @@ int run_eval(const EvalArgs& a) {
       std::cout << std::setw(5) << c.trees.size() << "  " << std::fixed << std::setprecision(2);
       if (r.tested > 0) {
         std::cout << std::setw(7) << 100.0 * r.accuracy << "%  " << std::setw(7)
-                  << 100.0 * r.nearest_centre_accuracy << "%  ";
+                  << 100.0 * (improved ? r.topk[3] : r.nearest_centre_accuracy) << "%  ";
       } else {
         std::cout << "  (none)   (none)  ";
       }
@@ -159,7 +233,8 @@ int run_eval(const EvalArgs& a) {
       std::cout << "  " << c.label << '\n';
     }
   }
-  const double ms = data->ms_feature_median + median(classify_ms);
+  const double ms_feature = improved ? data->ms_histogram_median : data->ms_feature_median;
+  const double ms = ms_feature + median(classify_ms);
   nlohmann::json out = {{"method", a.method},
                         {"stage", a.stage},
                         {"protocol", a.protocol},
@@ -168,9 +243,14 @@ int run_eval(const EvalArgs& a) {
                         {"images", data->images.size()},
                         {"rows", rows},
                         {"readings", readings},
-                        {"ms_feature_median", data->ms_feature_median},
+                        {"ms_feature_median", ms_feature},
                         {"ms_classify_median", median(classify_ms)},
                         {"ms_per_image", ms}};
+  if (improved) {
+    out["topk"] = topk_all;
+    out["yaw_error_deg_median"] =
+        yaw_errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(median(yaw_errors));
+  }
   out["single_tree_avg"] = nullptr;
   out["single_tree_std"] = nullptr;
   out["forest_avg"] = nullptr;
@@ -198,12 +278,22 @@ int run_eval(const EvalArgs& a) {
     std::cout << "forests:      " << 100.0 * out["forest_avg"].get<double>() << "% +- "
               << 100.0 * out["forest_std"].get<double>() << "%  (paper: 74.72% +- 3.38%)\n";
   }
+  if (improved && configs.size() == 1) {
+    std::cout << "top-k recall:";
+    for (const std::size_t k : kTopK) {
+      std::cout << "  top-" << k << " " << 100.0 * topk_all[std::to_string(k)].get<double>() << "%";
+    }
+    std::cout << '\n';
+  }
+  if (improved && !yaw_errors.empty()) {
+    std::cout << "yaw of the best view, where the class is right: median error "
+              << median(yaw_errors) << " degrees\n";
+  }
   for (const auto& r : readings) {
     std::cout << "reading: " << r.get<std::string>() << '\n';
   }
-  std::cout << "time per image: " << std::setprecision(4) << ms << " ms (features "
-            << data->ms_feature_median << " ms, classification " << median(classify_ms)
-            << " ms; medians)\n";
+  std::cout << "time per image: " << std::setprecision(4) << ms << " ms (features " << ms_feature
+            << " ms, classification " << median(classify_ms) << " ms; medians)\n";
   return 0;
 }
 
@@ -219,8 +309,10 @@ Subcommand add_eval_command(CLI::App& lfr) {
   coil->add_option("--stage", args->stage, "Stage to evaluate")
       ->check(CLI::IsMember({"prestage"}))
       ->capture_default_str();
-  coil->add_option("--method", args->method, "The paper's decision trees and forests")
-      ->check(CLI::IsMember({"paper"}))
+  coil->add_option("--method", args->method,
+                   "The paper's decision trees and forests, or the improved pre-stage (colour "
+                   "histograms, top-k candidates with a coarse yaw)")
+      ->check(CLI::IsMember({"paper", "improved"}))
       ->capture_default_str();
   coil->add_option("--config", args->config,
                    "Training angles: the 12 rows of Table 1, or one tree on views every 35 or "
