@@ -4,6 +4,7 @@ lfr_add_room(recog
     src/colour_histogram.cpp
     src/error.cpp
     src/histogram_prestage.cpp
+    src/model_file.cpp
     src/octave_pyramid.cpp
     src/paper_forest.cpp
     src/paper_tree.cpp

@@ -58,17 +58,6 @@ struct DiskSection {
 };
 static_assert(sizeof(DiskSection) == 32);
 
-bool checksum_matches(std::uint32_t stored, std::span<const std::byte> data) {
-#if defined(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
-  // Fuzzing: a mutated byte would fail its checksum and hide every check behind it.
-  static_cast<void>(stored);
-  static_cast<void>(data);
-  return true;
-#else
-  return crc32c(data) == stored;
-#endif
-}
-
 bool all_zero(std::span<const std::byte> bytes) {
   for (std::byte b : bytes) {
     if (b != std::byte{0}) {
@@ -162,7 +151,7 @@ expected<LightFieldFile, Error> LightFieldFile::parse(std::span<const std::byte>
   if (h.version != kLightFieldVersion) {
     return unexpected(Error::unsupported_version);
   }
-  if (!checksum_matches(h.header_crc, bytes.first(offsetof(DiskHeader, header_crc)))) {
+  if (!crc32c_matches(h.header_crc, bytes.first(offsetof(DiskHeader, header_crc)))) {
     return unexpected(Error::checksum_mismatch);
   }
   if (h.header_size != kHeaderBytes || !all_zero(std::as_bytes(std::span(h.reserved)))) {
@@ -196,7 +185,7 @@ expected<LightFieldFile, Error> LightFieldFile::parse(std::span<const std::byte>
     return unexpected(Error::truncated);
   }
   const auto table = bytes.subspan(kHeaderBytes, table_end - kHeaderBytes);
-  if (!checksum_matches(h.table_crc, table)) {
+  if (!crc32c_matches(h.table_crc, table)) {
     return unexpected(Error::checksum_mismatch);
   }
 
@@ -234,7 +223,7 @@ expected<LightFieldFile, Error> LightFieldFile::parse(std::span<const std::byte>
     if (*seen || s.length != section_bytes(info, static_cast<SectionType>(s.type))) {
       return unexpected(Error::invalid_header);
     }
-    if (!checksum_matches(s.crc, data)) {
+    if (!crc32c_matches(s.crc, data)) {
       return unexpected(Error::checksum_mismatch);
     }
     *target = data;

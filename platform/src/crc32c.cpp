@@ -54,4 +54,14 @@ std::uint32_t crc32c(std::span<const std::byte> data, std::uint32_t crc) noexcep
   return ~c;
 }
 
+bool crc32c_matches(std::uint32_t stored, std::span<const std::byte> data) noexcept {
+#if defined(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+  static_cast<void>(stored);
+  static_cast<void>(data);
+  return true;
+#else
+  return crc32c(data) == stored;
+#endif
+}
+
 }  // namespace lfr

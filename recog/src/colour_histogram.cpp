@@ -44,9 +44,10 @@ expected<ColourHistogram, Error> ColourHistogram::compute(const std::uint8_t* rg
   for (std::uint32_t y = 0; y < height; y += kStep) {
     const std::uint8_t* row = rgb + y * stride;
     for (std::uint32_t x = 0; x < width; x += kStep) {
-      const unsigned r = row[x * 3];
-      const unsigned g = row[x * 3 + 1];
-      const unsigned b = row[x * 3 + 2];
+      const std::uint8_t* px = row + std::size_t{x} * 3;
+      const unsigned r = px[0];
+      const unsigned g = px[1];
+      const unsigned b = px[2];
       if (r + g + b < static_cast<unsigned>(kBackgroundSum)) {
         continue;
       }

@@ -115,6 +115,44 @@ TreeResult PaperTree::classify(const glm::vec3& feature) const noexcept {
 
 namespace lfr::recog {
 
+expected<PaperTree, Error> PaperTree::from_nodes(std::vector<Node> nodes) {
+  const std::size_t n = nodes.size();
+  if (n == 0 || n % 2 == 0 || n > (1U << 20)) {
+    return unexpected(Error::bad_model_file);
+  }
+  std::vector<std::uint8_t> parents(n, 0);
+  std::vector<int> depth(n, 0);
+  std::vector<bool> seen_class(0x10000, false);
+  PaperTree t;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Node& node = nodes[i];
+    const bool leaf = node.left < 0 && node.right < 0;
+    if (leaf) {
+      if (node.left != -1 || node.right != -1 || node.class_id == 0xFFFF ||
+          seen_class[node.class_id]) {
+        return unexpected(Error::bad_model_file);
+      }
+      seen_class[node.class_id] = true;
+      continue;
+    }
+    for (const std::int32_t child : {node.left, node.right}) {
+      if (child <= static_cast<std::int32_t>(i) || static_cast<std::size_t>(child) >= n ||
+          parents[static_cast<std::size_t>(child)]++ != 0) {
+        return unexpected(Error::bad_model_file);
+      }
+      depth[static_cast<std::size_t>(child)] = depth[i] + 1;
+      t.depth_ = std::max(t.depth_, depth[i] + 1);
+    }
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    if (parents[i] != 1) {
+      return unexpected(Error::bad_model_file);
+    }
+  }
+  t.nodes_ = std::move(nodes);
+  return t;
+}
+
 TreeResult PaperTree::nearest_centre(const glm::vec3& feature) const noexcept {
   TreeResult best{0, std::numeric_limits<float>::infinity()};
   for (const Node& n : nodes_) {

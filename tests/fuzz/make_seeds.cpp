@@ -6,6 +6,7 @@
 
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
+#include "lfr/recog/model_file.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -33,5 +34,27 @@ int main(int argc, char** argv) {
     }
     std::ofstream(dir + "/level" + std::to_string(level) + ".lf", std::ios::binary) << *bytes;
   }
+  // Model files: a small forest and a few histogram views.
+  std::vector<glm::vec3> features = {{0.1f, 0.2f, 0.3f}, {0.8f, 0.1f, 0.1f}, {0.2f, 0.9f, 0.4f}};
+  std::vector<std::uint16_t> classes = {1, 2, 3};
+  auto tree = lfr::recog::PaperTree::train(features, classes);
+  if (!tree) {
+    return 1;
+  }
+  auto forest = lfr::recog::PaperForest::create({*tree});
+  if (!forest) {
+    return 1;
+  }
+  std::ofstream(dir + "/forest.lfm", std::ios::binary) << lfr::recog::serialise_forest(*forest);
+  std::vector<lfr::recog::TrainingView> views;
+  for (std::uint16_t v = 0; v < 3; ++v) {
+    std::vector<std::uint8_t> img(12 * 12 * 3, static_cast<std::uint8_t>(60 + 60 * v));
+    auto h = lfr::recog::ColourHistogram::compute(img.data(), 12, 12, 36);
+    if (!h) {
+      return 1;
+    }
+    views.push_back({*h, v, static_cast<std::uint16_t>(30 * v)});
+  }
+  std::ofstream(dir + "/views.lfm", std::ios::binary) << lfr::recog::serialise_views(views);
   return 0;
 }

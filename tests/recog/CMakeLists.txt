@@ -3,6 +3,7 @@ lfr_add_test(lfr_recog_tests
     error_test.cpp
     octave_pyramid_test.cpp
     histogram_prestage_test.cpp
+    model_file_test.cpp
     paper_tree_test.cpp
   LIBS lfr::recog
   LABEL recog)

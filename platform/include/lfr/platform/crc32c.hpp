@@ -11,4 +11,9 @@ namespace lfr {
 // `crc` continues a previous call (pass the previous result); start with 0.
 [[nodiscard]] std::uint32_t crc32c(std::span<const std::byte> data, std::uint32_t crc = 0) noexcept;
 
+// Whether `data` has the stored checksum: what every loader asks. In fuzzing builds
+// (FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION) always true, because a mutated byte would fail
+// its checksum and hide every check behind it from the fuzzer.
+[[nodiscard]] bool crc32c_matches(std::uint32_t stored, std::span<const std::byte> data) noexcept;
+
 }  // namespace lfr

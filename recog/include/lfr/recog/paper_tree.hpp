@@ -44,6 +44,11 @@ class PaperTree {
   static expected<PaperTree, Error> train(std::span<const glm::vec3> features,
                                           std::span<const std::uint16_t> classes);
 
+  // A tree from stored nodes (model files), checked: node 0 is the root, every other node
+  // has exactly one parent with a smaller index (so the descent always ends), a node is a
+  // leaf exactly when it has no children, and no class appears in two leaves.
+  static expected<PaperTree, Error> from_nodes(std::vector<Node> nodes);
+
   [[nodiscard]] TreeResult classify(const glm::vec3& feature) const noexcept;
   // The nearest class centre over all leaves, O(N): what the descent approximates (a
   // reference for tests and the evaluation, not for the real-time path).

@@ -1,0 +1,26 @@
+// libFuzzer target: the model-file loaders must reject any malformed input with an error
+// value and never crash, read out of bounds or hang; what they accept must be usable.
+// Built by the `fuzz` preset (clang), where checksums are not enforced so that mutations
+// reach the checks behind them.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "lfr/recog/model_file.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto bytes = std::as_bytes(std::span(data, size));
+  static_cast<void>(lfr::recog::model_kind(bytes));
+  if (const auto forest = lfr::recog::parse_forest(bytes)) {
+    static_cast<void>(forest->classify({0.5f, 0.25f, 0.75f}));
+  }
+  if (auto views = lfr::recog::parse_views(bytes)) {
+    auto model = lfr::recog::HistogramPrestage::train(*views);
+    if (model) {
+      std::array<lfr::recog::Candidate, 4> top{};
+      static_cast<void>(model->classify(views->front().histogram, top));
+    }
+  }
+  return 0;
+}
