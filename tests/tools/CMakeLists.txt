@@ -85,3 +85,14 @@ lfr_cli_test(eval_reports_missing_folders ARGS "eval coil --dir /nonexistent" RC
 lfr_cli_test(eval_refuses_unknown_methods ARGS "eval coil --dir . --method magic" RC 105
   REGEX "--method: magic not in")
 lfr_cli_test(eval_needs_a_subcommand ARGS "eval" RC 106 REGEX "subcommand")
+
+# ... and on a full 100-object folder.
+add_executable(lfr_make_coil_folder make_coil_folder.cpp)
+target_link_libraries(lfr_make_coil_folder PRIVATE opencv_core opencv_imgcodecs)
+lfr_target_warnings(lfr_make_coil_folder RELAXED)
+add_test(NAME cli_eval_coil_100_objects
+  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> -DMAKE_FOLDER=$<TARGET_FILE:lfr_make_coil_folder>
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/coil100 "-DEMULATOR=${LFR_EMULATOR}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_coil_100.cmake)
+set_tests_properties(cli_eval_coil_100_objects PROPERTIES LABELS cli TIMEOUT 600
+  ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")

@@ -34,7 +34,7 @@ struct TreeResult {
 class PaperTree {
  public:
   struct Node {
-    glm::vec3 centre;        // centre of gravity of the classes below
+    glm::vec3 centre{0.0f};  // centre of gravity of the classes below
     std::int32_t left = -1;  // children (inner node) or -1 (leaf)
     std::int32_t right = -1;
     std::uint16_t class_id = 0;  // leaf only
