@@ -4,7 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
-#include <regex>
+#include <string>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -18,6 +18,28 @@ namespace {
 // 128 -> 64 -> 32 -> 16: the paper does not say how far it reduces; the mean barely depends
 // on it (the binomial filter keeps the mean), 16 x 16 is where a small image is still an image.
 constexpr int kLevels = 4;
+
+// "objN__A.png" -> (N, A); anything else is not a COIL image. Digits only, at most 5 and 3.
+bool parse_name(const std::string& name, int& object, int& angle) {
+  const auto digits = [&](std::size_t& at, std::size_t max, int& value) {
+    const std::size_t start = at;
+    value = 0;
+    while (at < name.size() && at - start < max && name[at] >= '0' && name[at] <= '9') {
+      value = value * 10 + (name[at] - '0');
+      ++at;
+    }
+    return at > start;
+  };
+  if (name.rfind("obj", 0) != 0) {
+    return false;
+  }
+  std::size_t at = 3;
+  if (!digits(at, 5, object) || name.compare(at, 2, "__") != 0) {
+    return false;
+  }
+  at += 2;
+  return digits(at, 3, angle) && name.compare(at, std::string::npos, ".png") == 0;
+}
 
 struct Entry {
   std::uint16_t object;
@@ -38,16 +60,14 @@ expected<CoilDataset, std::string> load_coil(
   if (!std::filesystem::is_directory(dir, ec)) {
     return unexpected("not a folder: " + dir);
   }
-  const std::regex name(R"(obj([0-9]{1,4})__([0-9]{1,3})\.png)");
   std::vector<Entry> entries;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    std::smatch m;
     const std::string file = e.path().filename().string();
-    if (!std::regex_match(file, m, name)) {
+    int object = 0;
+    int angle = 0;
+    if (!parse_name(file, object, angle)) {
       continue;
     }
-    const int object = std::stoi(m[1].str());
-    const int angle = std::stoi(m[2].str());
     if (object < 1 || object > 65534 || angle % 5 != 0 || angle > 355) {
       return unexpected("unexpected object number or angle in " + file);
     }
