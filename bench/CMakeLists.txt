@@ -7,3 +7,7 @@ lfr_target_warnings(lfr_platform_bench RELAXED)
 add_executable(lfr_lf_bench lf_bench.cpp)
 target_link_libraries(lfr_lf_bench PRIVATE lfr::lf benchmark::benchmark)
 lfr_target_warnings(lfr_lf_bench RELAXED)
+
+add_executable(lfr_recog_bench recog_match_bench.cpp)
+target_link_libraries(lfr_recog_bench PRIVATE lfr::recog benchmark::benchmark)
+lfr_target_warnings(lfr_recog_bench RELAXED)

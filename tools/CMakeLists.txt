@@ -6,11 +6,12 @@ add_library(lfr_offline STATIC
   src/coil_dataset.cpp
   src/mesh_loader.cpp
   src/prestage_configs.cpp
-  src/progress_bar.cpp)
+  src/progress_bar.cpp
+  src/sift_runs.cpp)
 target_include_directories(lfr_offline PUBLIC src)
 target_link_libraries(lfr_offline PUBLIC
   lfr::platform lfr::lf lfr::recog
-  assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs lfr_squish)
+  assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d lfr_squish)
 lfr_target_warnings(lfr_offline)
 
 set(git_revision_cpp "${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp")
@@ -29,6 +30,8 @@ add_executable(lfr
   src/main.cpp
   src/quality_command.cpp
   src/render_command.cpp
+  src/sift_bench_command.cpp
+  src/sift_eval_command.cpp
   src/version.cpp
   ${git_revision_cpp})
 add_dependencies(lfr lfr_git_revision)

@@ -23,6 +23,8 @@ lfr_add_test(lfr_alloc_guard_tests
     allocation_guard_test.cpp
     no_allocation_test.cpp
     ../lf/render_no_allocation_test.cpp
+    ../recog/matching_no_allocation_test.cpp
+    ../recog/sift_no_allocation_test.cpp
     ../recog/prestage_no_allocation_test.cpp
   LIBS lfr::platform lfr::lf lfr::recog lfr::alloc_guard
   LABEL platform)

@@ -5,5 +5,8 @@ lfr_add_test(lfr_recog_tests
     histogram_prestage_test.cpp
     model_file_test.cpp
     paper_tree_test.cpp
+    sift_test.cpp
+    descriptor_database_test.cpp
+    pose_clusters_test.cpp
   LIBS lfr::recog
   LABEL recog)

@@ -86,6 +86,25 @@ lfr_cli_test(eval_refuses_unknown_methods ARGS "eval coil --dir . --method magic
   REGEX "--method: magic not in")
 lfr_cli_test(eval_needs_a_subcommand ARGS "eval" RC 106 REGEX "subcommand")
 
+# SIFT against the references and OpenCV (issue 5).
+add_test(NAME cli_eval_sift
+  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DDIR=${LFR_DATA_DIR}/sift"
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/eval_sift "-DEMULATOR=${LFR_EMULATOR}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_sift.cmake)
+set_tests_properties(cli_eval_sift PROPERTIES LABELS cli TIMEOUT 600
+  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+add_test(NAME cli_bench_sift
+  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DIMAGE=${LFR_DATA_DIR}/sift/graf1.png"
+          "-DEMULATOR=${LFR_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_sift.cmake)
+set_tests_properties(cli_bench_sift PROPERTIES LABELS cli TIMEOUT 300
+  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+lfr_cli_test(eval_sift_reports_missing_files ARGS "eval sift --dir /nonexistent" RC 1
+  REGEX "box.pgm is missing")
+lfr_cli_test(bench_sift_reports_unreadable_images ARGS "bench sift --image /nonexistent.png" RC 1
+  REGEX "cannot read")
+lfr_cli_test(bench_sift_refuses_bad_sizes ARGS "bench sift --image x.png --size 4x4" RC 2
+  REGEX "--size must be WIDTHxHEIGHT")
+
 # ... and on a full 100-object folder.
 add_executable(lfr_make_coil_folder make_coil_folder.cpp)
 target_link_libraries(lfr_make_coil_folder PRIVATE opencv_core opencv_imgcodecs)

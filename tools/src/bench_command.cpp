@@ -10,6 +10,7 @@
 
 #include "cli_values.hpp"
 #include "lfr/lf/cpu_renderer.hpp"
+#include "sift_bench_command.hpp"
 #include "subcommand.hpp"
 
 namespace lfr::tools {
@@ -116,7 +117,9 @@ Subcommand add_bench_command(CLI::App& lfr) {
       ->capture_default_str();
   render->add_option("--seed", args->seed, "Seed of the random views")->capture_default_str();
   render->add_flag("--json", args->json, "Print one JSON object");
-  return {bench, [args] { return run_bench_render(*args); }};
+  const Subcommand sift = add_bench_sift_command(*bench);
+  return {bench,
+          [args, sift] { return sift.app->parsed() ? sift.run() : run_bench_render(*args); }};
 }
 
 }  // namespace lfr::tools

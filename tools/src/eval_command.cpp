@@ -16,6 +16,7 @@
 #include "lfr/recog/paper_forest.hpp"
 #include "prestage_configs.hpp"
 #include "progress_bar.hpp"
+#include "sift_eval_command.hpp"
 #include "subcommand.hpp"
 
 namespace lfr::tools {
@@ -325,7 +326,8 @@ Subcommand add_eval_command(CLI::App& lfr) {
       ->check(CLI::IsMember({"paper", "heldout"}))
       ->capture_default_str();
   coil->add_flag("--json", args->json, "Print one JSON object");
-  return {eval, [args] { return run_eval(*args); }};
+  const Subcommand sift = add_eval_sift_command(*eval);
+  return {eval, [args, sift] { return sift.app->parsed() ? sift.run() : run_eval(*args); }};
 }
 
 }  // namespace lfr::tools

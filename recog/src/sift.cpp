@@ -1,0 +1,296 @@
+#include "lfr/recog/sift.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "float_vector.hpp"
+#include "gaussian_filter.hpp"
+#include "sift_internal.hpp"
+
+// The scale space (create, octaves, DoG) and the keypoint budget; extrema and refinement
+// are in sift_extrema.cpp, orientations and descriptors in sift_descriptor.cpp.
+
+namespace lfr::recog {
+
+using namespace detail;  // NOLINT(google-build-using-namespace): this room's own constants
+
+namespace {
+
+std::uint32_t octave_count(std::uint32_t w, std::uint32_t h, const SiftOptions& o) noexcept {
+  std::uint32_t n = 0;
+  const auto min_side = static_cast<std::uint32_t>(o.min_octave_size);
+  while (std::min(w, h) >= min_side && (o.max_octaves == 0 || n < std::uint32_t(o.max_octaves))) {
+    ++n;
+    w /= 2;
+    h /= 2;
+  }
+  return n;
+}
+
+bool valid(const SiftOptions& o) noexcept {
+  return o.levels_per_octave >= 1 && o.levels_per_octave <= kMaxLevels - 3 && o.sigma > 0.3f &&
+         o.sigma < 8.0f && o.input_blur >= 0.0f && o.input_blur < o.sigma &&
+         o.contrast_threshold >= 0.0f && o.edge_threshold > 1.0f && o.max_octaves >= 0 &&
+         o.min_octave_size >= 2 * kBorder + 2 && o.min_octave_size <= 4096;
+}
+
+void subtract(const float* a, const float* b, float* out, std::size_t n, bool simd) noexcept {
+  std::size_t i = 0;
+  if (simd) {
+    for (; i + detail::kLanes <= n; i += detail::kLanes) {
+      detail::store4(out + i, detail::load4(a + i) - detail::load4(b + i));
+    }
+  }
+  for (; i < n; ++i) {
+    out[i] = a[i] - b[i];
+  }
+}
+
+}  // namespace
+
+Sift::Sift(std::uint32_t max_width, std::uint32_t max_height, std::size_t capacity,
+           const SiftOptions& options)
+    : options_(options),
+      max_width_(max_width),
+      max_height_(max_height),
+      candidates_(capacity),
+      keypoints_(capacity),
+      descriptors_(capacity) {}
+
+expected<Sift, Error> Sift::create(std::uint32_t max_width, std::uint32_t max_height,
+                                   std::size_t capacity, const SiftOptions& options) {
+  if (!valid(options) || max_width < 1 || max_height < 1 || max_width > 8192 || max_height > 8192 ||
+      capacity < 1 || capacity > (std::size_t{1} << 20)) {
+    return unexpected(Error::invalid_input);
+  }
+  const std::uint32_t scale = options.upsample ? 2 : 1;
+  const std::uint32_t base_w = max_width * scale;
+  const std::uint32_t base_h = max_height * scale;
+  const std::uint32_t n = octave_count(base_w, base_h, options);
+  if (n == 0) {
+    return unexpected(Error::invalid_input);
+  }
+  Sift s(max_width, max_height, capacity, options);
+  const auto gauss = static_cast<std::size_t>(options.levels_per_octave) + 3;
+  const auto dogs = static_cast<std::size_t>(options.levels_per_octave) + 2;
+  std::size_t total = 0;
+  std::uint32_t w = base_w;
+  std::uint32_t h = base_h;
+  std::vector<std::size_t> offsets;
+  for (std::uint32_t o = 0; o < n; ++o) {
+    offsets.push_back(total);
+    total += (gauss + dogs) * w * h;
+    w /= 2;
+    h /= 2;
+  }
+  s.pixels_.resize(total);
+  s.octaves_.resize(n);
+  w = base_w;
+  h = base_h;
+  for (std::uint32_t o = 0; o < n; ++o) {
+    s.octaves_[o].gauss = s.pixels_.data() + offsets[o];
+    s.octaves_[o].dog = s.octaves_[o].gauss + gauss * w * h;
+    w /= 2;
+    h /= 2;
+  }
+  s.scratch_.resize(std::size_t{base_w} * base_h + base_w + 2 * std::size_t{detail::kMaxTaps} + 16);
+  s.flags_.resize(base_w);
+  s.gradient_.resize(2 * std::size_t{kWindowRow});
+  // Level 0's blur takes the (possibly upsampled) input from input_blur to sigma; level i
+  // from sigma k^(i-1) to sigma k^i.
+  s.kernels_.resize(gauss * detail::kMaxTaps);
+  s.kernel_radius_.resize(gauss);
+  const double k = std::pow(2.0, 1.0 / options.levels_per_octave);
+  const double blur = double(options.input_blur) * double(scale);
+  double sigmas[kMaxLevels];
+  sigmas[0] = std::sqrt(std::max(double(options.sigma) * options.sigma - blur * blur, 0.01));
+  for (std::size_t i = 1; i < gauss; ++i) {
+    const double before = options.sigma * std::pow(k, double(i) - 1.0);
+    sigmas[i] = std::sqrt(before * k * before * k - before * before);
+  }
+  for (std::size_t i = 0; i < gauss; ++i) {
+    s.kernel_radius_[i] = detail::gaussian_taps(
+        static_cast<float>(sigmas[i]),
+        std::span<float>(s.kernels_.data() + i * detail::kMaxTaps, detail::kMaxTaps));
+  }
+  return s;
+}
+
+expected<SiftStats, Error> Sift::extract(GreyView<std::uint8_t> image,
+                                         GreyView<std::uint8_t> mask) noexcept {
+  if (image.data == nullptr || image.width < 1 || image.height < 1 || image.width > max_width_ ||
+      image.height > max_height_ || image.stride < image.width) {
+    return unexpected(Error::invalid_input);
+  }
+  width_ = image.width;
+  height_ = image.height;
+  // The input goes to octave 0's first DoG plane (free until the DoGs are built), is
+  // upsampled or copied into level 0 and blurred there.
+  float* in = octaves_[0].dog;
+  for (std::uint32_t y = 0; y < height_; ++y) {
+    const std::uint8_t* row = image.data + std::size_t{y} * image.stride;
+    for (std::uint32_t x = 0; x < width_; ++x) {
+      in[std::size_t{y} * width_ + x] = static_cast<float>(row[x]) * (1.0f / 255.0f);
+    }
+  }
+  return run(mask);
+}
+
+expected<SiftStats, Error> Sift::extract(GreyView<float> image,
+                                         GreyView<std::uint8_t> mask) noexcept {
+  if (image.data == nullptr || image.width < 1 || image.height < 1 || image.width > max_width_ ||
+      image.height > max_height_ || image.stride < image.width) {
+    return unexpected(Error::invalid_input);
+  }
+  width_ = image.width;
+  height_ = image.height;
+  float* in = octaves_[0].dog;
+  for (std::uint32_t y = 0; y < height_; ++y) {
+    const float* row = image.data + std::size_t{y} * image.stride;
+    std::copy(row, row + width_, in + std::size_t{y} * width_);
+  }
+  return run(mask);
+}
+
+expected<SiftStats, Error> Sift::run(GreyView<std::uint8_t> mask) noexcept {
+  if (mask.data != nullptr &&
+      (mask.width != width_ || mask.height != height_ || mask.stride < mask.width)) {
+    return unexpected(Error::invalid_input);
+  }
+  first_octave_ = options_.upsample ? -1 : 0;
+  const std::uint32_t scale = options_.upsample ? 2 : 1;
+  octave_count_ = static_cast<int>(octave_count(width_ * scale, height_ * scale, options_));
+  if (octave_count_ == 0) {
+    return unexpected(Error::invalid_input);
+  }
+  std::uint32_t w = width_ * scale;
+  std::uint32_t h = height_ * scale;
+  for (int o = 0; o < octave_count_; ++o) {
+    octaves_[static_cast<std::size_t>(o)].width = w;
+    octaves_[static_cast<std::size_t>(o)].height = h;
+    w /= 2;
+    h /= 2;
+  }
+  build_octaves();
+  candidate_count_ = 0;
+  truncated_ = false;
+  std::size_t passed = 0;
+  find_candidates(mask, passed);
+  keep_strongest();
+  describe();
+  SiftStats stats;
+  stats.keypoints = count_;
+  stats.candidates = passed;
+  stats.truncated = truncated_;
+  stats.octaves = octave_count_;
+  return stats;
+}
+
+void Sift::build_octaves() noexcept {
+  const int s = options_.levels_per_octave;
+  const bool simd = options_.simd;
+  Octave& first = octaves_[0];
+  const float* in = first.dog;
+  if (options_.upsample) {
+    // Even pixels are the input's, odd ones the mean of their two (or four) neighbours, so
+    // pixel c of the upsampled octave lies exactly at input coordinate c / 2.
+    const std::uint32_t w = width_;
+    const std::uint32_t h = height_;
+    float* out = first.gauss;
+    const std::size_t ow = first.width;
+    for (std::uint32_t y = 0; y < h; ++y) {
+      const float* r0 = in + std::size_t{y} * w;
+      const float* r1 = in + std::size_t{std::min(y + 1, h - 1)} * w;
+      float* o0 = out + 2 * std::size_t{y} * ow;
+      float* o1 = o0 + ow;
+      for (std::uint32_t x = 0; x < w; ++x) {
+        const std::uint32_t x1 = std::min(x + 1, w - 1);
+        o0[2 * std::size_t{x}] = r0[x];
+        o0[2 * std::size_t{x} + 1] = 0.5f * (r0[x] + r0[x1]);
+        o1[2 * std::size_t{x}] = 0.5f * (r0[x] + r1[x]);
+        o1[2 * std::size_t{x} + 1] = 0.25f * (r0[x] + r0[x1] + r1[x] + r1[x1]);
+      }
+    }
+  } else {
+    std::copy(in, in + std::size_t{width_} * height_, first.gauss);
+  }
+  for (int o = 0; o < octave_count_; ++o) {
+    Octave& oct = octaves_[static_cast<std::size_t>(o)];
+    const std::size_t plane = std::size_t{oct.width} * oct.height;
+    if (o > 0) {
+      // Level 0 of an octave is level s of the previous one (blur 2 sigma there, sigma here),
+      // every second pixel.
+      const Octave& prev = octaves_[static_cast<std::size_t>(o) - 1];
+      const float* src = prev.gauss + static_cast<std::size_t>(s) * prev.width * prev.height;
+      for (std::uint32_t y = 0; y < oct.height; ++y) {
+        for (std::uint32_t x = 0; x < oct.width; ++x) {
+          oct.gauss[std::size_t{y} * oct.width + x] =
+              src[2 * std::size_t{y} * prev.width + 2 * std::size_t{x}];
+        }
+      }
+    } else {
+      detail::gaussian_blur(
+          oct.gauss, oct.gauss, oct.width, oct.height,
+          std::span<const float>(kernels_.data(), static_cast<std::size_t>(kernel_radius_[0]) + 1),
+          scratch_.data(), simd);
+    }
+    for (int i = 1; i < s + 3; ++i) {
+      const auto taps = std::span<const float>(
+          kernels_.data() + static_cast<std::size_t>(i) * detail::kMaxTaps,
+          static_cast<std::size_t>(kernel_radius_[static_cast<std::size_t>(i)]) + 1);
+      detail::gaussian_blur(oct.gauss + (static_cast<std::size_t>(i) - 1) * plane,
+                            oct.gauss + static_cast<std::size_t>(i) * plane, oct.width, oct.height,
+                            taps, scratch_.data(), simd);
+    }
+    for (int i = 0; i < s + 2; ++i) {
+      subtract(oct.gauss + (static_cast<std::size_t>(i) + 1) * plane,
+               oct.gauss + static_cast<std::size_t>(i) * plane,
+               oct.dog + static_cast<std::size_t>(i) * plane, plane, simd);
+    }
+  }
+}
+
+void Sift::push(const Candidate& c) noexcept {
+  // A min-heap on response of at most `capacity` keypoints: once full, a new keypoint
+  // replaces the weakest if it is stronger, so the strongest are kept in fixed memory.
+  const auto weaker = [](const Candidate& a, const Candidate& b) {
+    return a.kp.response > b.kp.response;
+  };
+  const auto begin = candidates_.begin();
+  if (candidate_count_ < candidates_.size()) {
+    candidates_[candidate_count_++] = c;
+    std::push_heap(begin, begin + static_cast<std::ptrdiff_t>(candidate_count_), weaker);
+    return;
+  }
+  truncated_ = true;
+  if (c.kp.response <= candidates_[0].kp.response) {
+    return;
+  }
+  std::pop_heap(begin, begin + static_cast<std::ptrdiff_t>(candidate_count_), weaker);
+  candidates_[candidate_count_ - 1] = c;
+  std::push_heap(begin, begin + static_cast<std::ptrdiff_t>(candidate_count_), weaker);
+}
+
+void Sift::keep_strongest() noexcept {
+  // Strongest first; ties broken by position so the order never depends on the heap.
+  std::sort(candidates_.begin(),
+            candidates_.begin() + static_cast<std::ptrdiff_t>(candidate_count_),
+            [](const Candidate& a, const Candidate& b) {
+              if (a.kp.response != b.kp.response) {
+                return a.kp.response > b.kp.response;
+              }
+              if (a.kp.y != b.kp.y) {
+                return a.kp.y < b.kp.y;
+              }
+              if (a.kp.x != b.kp.x) {
+                return a.kp.x < b.kp.x;
+              }
+              return a.kp.orientation < b.kp.orientation;
+            });
+  count_ = candidate_count_;
+  for (std::size_t i = 0; i < count_; ++i) {
+    keypoints_[i] = candidates_[i].kp;
+  }
+}
+
+}  // namespace lfr::recog

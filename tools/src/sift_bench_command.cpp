@@ -1,0 +1,132 @@
+// lfr bench sift: lfr's SIFT against OpenCV's on the same image, one thread, both timed in
+// the same run (alternating, so drifts in clock or load hit both), medians of many runs.
+#include <algorithm>
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <optional>
+
+#include "cli_values.hpp"
+#include "sift_bench_command.hpp"
+#include "sift_runs.hpp"
+
+namespace lfr::tools {
+namespace {
+
+struct BenchSiftArgs {
+  std::string image;
+  std::string size;  // empty: the image's own
+  unsigned runs = 30;
+  bool upsample = false;
+  bool json = false;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+int run_bench_sift(const BenchSiftArgs& a) {
+  std::optional<std::array<std::uint32_t, 2>> size;
+  if (!a.size.empty()) {
+    size = parse_size(a.size);
+    if (!size || (*size)[0] < 16 || (*size)[1] < 16 || (*size)[0] > 8192 || (*size)[1] > 8192) {
+      std::cerr << "lfr bench sift: --size must be WIDTHxHEIGHT, 16 .. 8192 each\n";
+      return 2;
+    }
+  }
+  cv::Mat grey = load_grey(a.image);
+  if (grey.empty()) {
+    std::cerr << "lfr bench sift: cannot read " << a.image << " as an image\n";
+    return 1;
+  }
+  if (size) {
+    cv::Mat resized;
+    cv::resize(grey, resized, cv::Size(int((*size)[0]), int((*size)[1])), 0, 0, cv::INTER_AREA);
+    grey = resized;
+  }
+  cv::setNumThreads(1);
+  recog::SiftOptions options;
+  options.upsample = a.upsample;
+  auto ours = recog::Sift::create(static_cast<std::uint32_t>(grey.cols),
+                                  static_cast<std::uint32_t>(grey.rows), 50000, options);
+  if (!ours) {
+    std::cerr << "lfr bench sift: " << recog::message(ours.error()) << '\n';
+    return 1;
+  }
+  const recog::GreyView<std::uint8_t> view{grey.data, static_cast<std::uint32_t>(grey.cols),
+                                           static_cast<std::uint32_t>(grey.rows), grey.step[0]};
+  auto theirs = cv::SIFT::create();
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;
+  std::vector<double> ours_ms;
+  std::vector<double> opencv_ms;
+  std::size_t ours_keypoints = 0;
+  // One untimed round each: first-touch page faults and OpenCV's lazy initialisation.
+  for (unsigned r = 0; r <= a.runs; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    const auto stats = ours->extract(view);
+    auto t1 = std::chrono::steady_clock::now();
+    if (!stats) {
+      std::cerr << "lfr bench sift: " << recog::message(stats.error()) << '\n';
+      return 1;
+    }
+    ours_keypoints = stats->keypoints;
+    keypoints.clear();
+    auto t2 = std::chrono::steady_clock::now();
+    theirs->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
+    auto t3 = std::chrono::steady_clock::now();
+    if (r > 0) {
+      ours_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      opencv_ms.push_back(std::chrono::duration<double, std::milli>(t3 - t2).count());
+    }
+  }
+  const double ours_median = median(ours_ms);
+  const double opencv_median = median(opencv_ms);
+  const std::string measured = std::to_string(grey.cols) + "x" + std::to_string(grey.rows);
+  if (a.json) {
+    const nlohmann::ordered_json j = {{"size", measured},
+                                      {"ours_ms", ours_median},
+                                      {"opencv_ms", opencv_median},
+                                      {"ratio", opencv_median / ours_median},
+                                      {"ours_keypoints", ours_keypoints},
+                                      {"opencv_keypoints", keypoints.size()},
+                                      {"upsample", a.upsample},
+                                      {"runs", a.runs},
+                                      {"threads", 1},
+                                      {"opencv", CV_VERSION},
+                                      {"cpu", cpu_name()}};
+    std::cout << j.dump() << '\n';
+  } else {
+    std::cout << std::fixed << std::setprecision(2) << measured << (a.upsample ? " upsampled" : "")
+              << ": ours " << ours_median << " ms (" << ours_keypoints << " keypoints), OpenCV "
+              << CV_VERSION << " " << opencv_median << " ms (" << keypoints.size()
+              << " keypoints): " << opencv_median / ours_median << "x; medians of " << a.runs
+              << " runs, one thread\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_bench_sift_command(CLI::App& bench) {
+  auto args = std::make_shared<BenchSiftArgs>();
+  CLI::App* sift =
+      bench.add_subcommand("sift", "lfr's SIFT against OpenCV's on the same image, one thread");
+  sift->add_option("--image", args->image, "Image file (read as grey)")->required();
+  sift->add_option("--size", args->size, "Resize to WIDTHxHEIGHT first (area interpolation)");
+  sift->add_option("--runs", args->runs, "Timed runs of each")
+      ->check(CLI::Range(5u, 100000u))
+      ->capture_default_str();
+  sift->add_flag("--upsample", args->upsample,
+                 "Ours with the upsampled first octave (Lowe's full method; OpenCV always has it)");
+  sift->add_flag("--json", args->json, "Print one JSON object");
+  return {sift, [args] { return run_bench_sift(*args); }};
+}
+
+}  // namespace lfr::tools

@@ -1,0 +1,362 @@
+// lfr eval sift: lfr's SIFT against the references (issue 5): David Lowe's own keypoints for
+// box.pgm, the graffiti pair under its ground-truth homography, and verified inliers on
+// box -> box_in_scene and roofs1 -> roofs2, with OpenCV's cv::SIFT through the same matcher
+// and verification side by side.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/persistence.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "lfr/recog/pose_clusters.hpp"
+#include "sift_eval_command.hpp"
+#include "sift_runs.hpp"
+
+namespace lfr::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr float kRatio = 0.8f;
+// Lowe's keypoints are found again within 1.5 px and 20 % of their scale (issue 5).
+constexpr float kLoweRadius = 1.5f;
+constexpr float kLoweScale = 0.2f;
+// Graffiti correspondences: position under H within 2.5 px, scale within half an octave of
+// the homography's local scale.
+constexpr double kGrafRadius = 2.5;
+constexpr double kGrafOctaves = 0.5;
+
+struct EvalSiftArgs {
+  std::string dir;
+  std::string png;
+  bool json = false;
+};
+
+struct LoweKeypoint {
+  float x, y, sigma, orientation;
+};
+
+// box.sift: "N 128", then per keypoint "row col scale orientation" and 128 integers.
+std::optional<std::vector<LoweKeypoint>> read_lowe(const fs::path& path, std::string& error) {
+  std::ifstream in(path);
+  std::size_t n = 0;
+  int length = 0;
+  if (!(in >> n >> length) || length != 128 || n > 1000000) {
+    error = "expected a header 'N 128'";
+    return std::nullopt;
+  }
+  std::vector<LoweKeypoint> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    LoweKeypoint& k = out[i];
+    if (!(in >> k.y >> k.x >> k.sigma >> k.orientation)) {
+      error = "keypoint " + std::to_string(i) + " is cut short";
+      return std::nullopt;
+    }
+    for (int b = 0; b < 128; ++b) {
+      int v = 0;
+      if (!(in >> v) || v < 0 || v > 255) {
+        error = "descriptor " + std::to_string(i) + " is cut short or out of range";
+        return std::nullopt;
+      }
+    }
+  }
+  return out;
+}
+
+bool near_lowe(const LoweKeypoint& l, const recog::Keypoint& k) {
+  return std::hypot(k.x - l.x, k.y - l.y) <= kLoweRadius &&
+         std::fabs(k.sigma - l.sigma) <= kLoweScale * l.sigma;
+}
+
+json lowe_box(const std::vector<LoweKeypoint>& lowe, const SiftFeatures& ours) {
+  std::size_t found = 0;
+  for (const auto& l : lowe) {
+    found += std::any_of(ours.keypoints.begin(), ours.keypoints.end(),
+                         [&](const recog::Keypoint& k) { return near_lowe(l, k); })
+                 ? 1U
+                 : 0U;
+  }
+  std::size_t his = 0;
+  for (const auto& k : ours.keypoints) {
+    his += std::any_of(lowe.begin(), lowe.end(),
+                       [&](const LoweKeypoint& l) { return near_lowe(l, k); })
+               ? 1U
+               : 0U;
+  }
+  return {{"recall", lowe.empty() ? 0.0 : double(found) / double(lowe.size())},
+          {"precision", ours.keypoints.empty() ? 0.0 : double(his) / double(ours.keypoints.size())},
+          {"keypoints", ours.keypoints.size()},
+          {"lowe_keypoints", lowe.size()}};
+}
+
+struct Homography {
+  cv::Matx33d h;
+  cv::Matx33d inverse;
+};
+
+cv::Point2d apply(const cv::Matx33d& h, double x, double y) {
+  const cv::Vec3d p = h * cv::Vec3d(x, y, 1.0);
+  return {p[0] / p[2], p[1] / p[2]};
+}
+
+// sqrt |det| of the homography's Jacobian at (x, y): how much it scales lengths there.
+double local_scale(const cv::Matx33d& h, double x, double y) {
+  const double w = h(2, 0) * x + h(2, 1) * y + h(2, 2);
+  const cv::Point2d p = apply(h, x, y);
+  const double j00 = (h(0, 0) - p.x * h(2, 0)) / w;
+  const double j01 = (h(0, 1) - p.x * h(2, 1)) / w;
+  const double j10 = (h(1, 0) - p.y * h(2, 0)) / w;
+  const double j11 = (h(1, 1) - p.y * h(2, 1)) / w;
+  return std::sqrt(std::fabs(j00 * j11 - j01 * j10));
+}
+
+bool corresponds(const Homography& h, const recog::Keypoint& a, const recog::Keypoint& b) {
+  const cv::Point2d p = apply(h.h, a.x, a.y);
+  if (std::hypot(p.x - b.x, p.y - b.y) > kGrafRadius) {
+    return false;
+  }
+  const double expected_sigma = a.sigma * local_scale(h.h, a.x, a.y);
+  return std::fabs(std::log2(b.sigma / expected_sigma)) <= kGrafOctaves;
+}
+
+bool inside(const cv::Point2d& p, const cv::Mat& image) {
+  return p.x >= 0 && p.y >= 0 && p.x <= image.cols - 1 && p.y <= image.rows - 1;
+}
+
+// Repeatability and matching score (Mikolajczyk et al. 2005, with the position and scale
+// criteria above) over the keypoints of the part both images see.
+json graffiti(const SiftFeatures& a, const cv::Mat& image_a, const SiftFeatures& b,
+              const cv::Mat& image_b, const Homography& h) {
+  SiftFeatures common_a;
+  SiftFeatures common_b;
+  for (std::size_t i = 0; i < a.keypoints.size(); ++i) {
+    if (inside(apply(h.h, a.keypoints[i].x, a.keypoints[i].y), image_b)) {
+      common_a.keypoints.push_back(a.keypoints[i]);
+      common_a.descriptors.push_back(a.descriptors[i]);
+    }
+  }
+  for (std::size_t i = 0; i < b.keypoints.size(); ++i) {
+    if (inside(apply(h.inverse, b.keypoints[i].x, b.keypoints[i].y), image_a)) {
+      common_b.keypoints.push_back(b.keypoints[i]);
+      common_b.descriptors.push_back(b.descriptors[i]);
+    }
+  }
+  const double denominator = double(
+      std::max<std::size_t>(1, std::min(common_a.keypoints.size(), common_b.keypoints.size())));
+  std::size_t repeated = 0;
+  for (const auto& ka : common_a.keypoints) {
+    repeated += std::any_of(common_b.keypoints.begin(), common_b.keypoints.end(),
+                            [&](const recog::Keypoint& kb) { return corresponds(h, ka, kb); })
+                    ? 1U
+                    : 0U;
+  }
+  std::size_t matches = 0;
+  std::size_t correct = 0;
+  if (auto database = database_of(common_b, image_b.cols, image_b.rows)) {
+    for (const auto& m : ratio_matches(common_a, *database, kRatio)) {
+      ++matches;
+      correct += corresponds(h, common_a.keypoints[m.query], database->keypoint(m.entry)) ? 1U : 0U;
+    }
+  }
+  return {{"keypoints", a.keypoints.size()},
+          {"keypoints_common", common_a.keypoints.size()},
+          {"repeatability", double(repeated) / denominator},
+          {"matching_score", double(correct) / denominator},
+          {"matches", matches},
+          {"correct_matches", correct}};
+}
+
+struct Verified {
+  std::size_t inliers = 0;
+  std::vector<cv::DMatch> shown;  // the best hypothesis's inliers, for the picture
+};
+
+// Object (database) -> scene (query): ratio-test matches, then Hough clusters and affine
+// verification; the best hypothesis's inlier count.
+Verified verify(const SiftFeatures& object, const cv::Mat& object_image,
+                const SiftFeatures& scene) {
+  Verified v;
+  auto database = database_of(object, object_image.cols, object_image.rows);
+  if (!database) {
+    return v;
+  }
+  const auto matches = ratio_matches(scene, *database, kRatio);
+  recog::PoseClusterCapacity capacity;
+  capacity.max_matches = std::max<std::size_t>(matches.size(), 1);
+  auto clusters = recog::PoseClusters::create({}, capacity);
+  if (!clusters) {
+    return v;
+  }
+  std::array<recog::PoseHypothesis, 8> hypotheses{};
+  const auto found = clusters->verify(scene.keypoints, matches, *database, hypotheses);
+  if (!found || *found == 0) {
+    return v;
+  }
+  v.inliers = hypotheses[0].inliers;
+  for (const std::uint32_t i : clusters->inliers(hypotheses[0])) {
+    v.shown.emplace_back(static_cast<int>(matches[i].entry), static_cast<int>(matches[i].query),
+                         0.0f);
+  }
+  return v;
+}
+
+std::vector<cv::KeyPoint> cv_keypoints(const SiftFeatures& f) {
+  std::vector<cv::KeyPoint> out;
+  for (const auto& k : f.keypoints) {
+    out.emplace_back(k.x, k.y, 2.0f * k.sigma, k.orientation * 57.29578f);
+  }
+  return out;
+}
+
+void draw(const fs::path& path, const cv::Mat& a, const SiftFeatures& fa, const cv::Mat& b,
+          const SiftFeatures& fb, const Verified& v) {
+  cv::Mat out;
+  cv::drawMatches(a, cv_keypoints(fa), b, cv_keypoints(fb), v.shown, out, cv::Scalar(0, 255, 0),
+                  cv::Scalar(0, 0, 255), {}, cv::DrawMatchesFlags::DEFAULT);
+  cv::imwrite(path.string(), out);
+}
+
+int run_eval_sift(const EvalSiftArgs& args) {
+  const fs::path dir(args.dir);
+  const char* names[] = {"box.pgm",   "box.sift",   "box.png",    "box_in_scene.png", "graf1.png",
+                         "graf3.png", "H1to3p.xml", "roofs1.jpg", "roofs2.jpg"};
+  for (const char* name : names) {
+    if (!fs::exists(dir / name)) {
+      std::cerr << "lfr eval sift: " << (dir / name).string() << " is missing\n";
+      return 1;
+    }
+  }
+  std::map<std::string, cv::Mat> images;
+  for (const char* name : {"box.pgm", "box.png", "box_in_scene.png", "graf1.png", "graf3.png",
+                           "roofs1.jpg", "roofs2.jpg"}) {
+    images[name] = load_grey((dir / name).string());
+    if (images[name].empty()) {
+      std::cerr << "lfr eval sift: cannot read " << (dir / name).string() << " as an image\n";
+      return 1;
+    }
+  }
+  std::string error;
+  const auto lowe = read_lowe(dir / "box.sift", error);
+  if (!lowe) {
+    std::cerr << "lfr eval sift: " << (dir / "box.sift").string() << ": " << error << '\n';
+    return 1;
+  }
+  Homography h;
+  {
+    cv::FileStorage fs_h;
+    cv::Mat m;
+    try {
+      fs_h.open((dir / "H1to3p.xml").string(), cv::FileStorage::READ);
+      fs_h["H13"] >> m;
+    } catch (const cv::Exception&) {
+      m.release();
+    }
+    if (m.rows != 3 || m.cols != 3 || m.type() != CV_64F) {
+      std::cerr << "lfr eval sift: " << (dir / "H1to3p.xml").string()
+                << ": expected a 3x3 matrix of doubles named H13\n";
+      return 1;
+    }
+    h.h = cv::Matx33d(m.ptr<double>());
+    h.inverse = h.h.inv();
+  }
+
+  // Ours: the default (recognition-trimmed: no upsampled octave) and Lowe's full method with
+  // the upsampled first octave. OpenCV always upsamples.
+  recog::SiftOptions trimmed;
+  recog::SiftOptions full;
+  full.upsample = true;
+  struct Side {
+    std::string name;
+    std::function<SiftFeatures(const cv::Mat&)> run;
+  };
+  const std::vector<Side> sides = {
+      {"ours", [&](const cv::Mat& m) { return run_ours(m, trimmed); }},
+      {"ours_upsampled", [&](const cv::Mat& m) { return run_ours(m, full); }},
+      {"opencv", [](const cv::Mat& m) { return run_opencv(m); }},
+  };
+  json out;
+  out["lowe_box"] = lowe_box(*lowe, run_ours(images["box.pgm"], full));
+  out["lowe_box"]["options"] = "upsampled";
+  out["lowe_box_trimmed"] = lowe_box(*lowe, run_ours(images["box.pgm"], trimmed));
+  out["lowe_box_opencv"] = lowe_box(*lowe, run_opencv(images["box.pgm"]));
+  const struct {
+    const char* key;
+    const char* object;
+    const char* scene;
+  } pairs[] = {{"box_scene", "box.png", "box_in_scene.png"}, {"roofs", "roofs1.jpg", "roofs2.jpg"}};
+  for (const Side& side : sides) {
+    const SiftFeatures g1 = side.run(images["graf1.png"]);
+    const SiftFeatures g3 = side.run(images["graf3.png"]);
+    out["graf13"][side.name] = graffiti(g1, images["graf1.png"], g3, images["graf3.png"], h);
+    for (const auto& p : pairs) {
+      const SiftFeatures object = side.run(images[p.object]);
+      const SiftFeatures scene = side.run(images[p.scene]);
+      const Verified v = verify(object, images[p.object], scene);
+      out[p.key][side.name + "_inliers"] = v.inliers;
+      out[p.key][side.name + "_keypoints"] = {object.keypoints.size(), scene.keypoints.size()};
+      if (!args.png.empty()) {
+        fs::create_directories(args.png);
+        draw(fs::path(args.png) / (std::string(p.key) + "_" + side.name + ".png"), images[p.object],
+             object, images[p.scene], scene, v);
+      }
+    }
+  }
+  out["ratio"] = kRatio;
+  if (args.json) {
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::cout << std::fixed << std::setprecision(3);
+  std::cout << "Lowe's box keypoints (" << lowe->size() << "): recall "
+            << out["lowe_box"]["recall"].get<double>() << ", precision "
+            << out["lowe_box"]["precision"].get<double>() << " (ours, upsampled); recall "
+            << out["lowe_box_trimmed"]["recall"].get<double>() << " (ours, trimmed), "
+            << out["lowe_box_opencv"]["recall"].get<double>() << " (OpenCV)\n";
+  std::cout << "graf1 -> graf3          repeatability  matching score  keypoints\n";
+  for (const Side& side : sides) {
+    const json& g = out["graf13"][side.name];
+    std::cout << "  " << std::left << std::setw(20) << side.name << std::right << std::setw(15)
+              << g["repeatability"].get<double>() << std::setw(16)
+              << g["matching_score"].get<double>() << std::setw(11)
+              << g["keypoints"].get<std::size_t>() << '\n';
+  }
+  for (const auto& p : pairs) {
+    std::cout << p.object << " -> " << p.scene << " verified inliers:";
+    for (const Side& side : sides) {
+      std::cout << ' ' << side.name << ' ' << out[p.key][side.name + "_inliers"].get<std::size_t>();
+    }
+    std::cout << '\n';
+  }
+  if (!args.png.empty()) {
+    std::cout << "pictures of the verified matches in " << args.png << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_eval_sift_command(CLI::App& eval) {
+  auto args = std::make_shared<EvalSiftArgs>();
+  auto* sift = eval.add_subcommand(
+      "sift",
+      "lfr's SIFT against Lowe's keypoints, the graffiti homography and verified "
+      "inliers, side by side with OpenCV's");
+  sift->add_option("--dir", args->dir, "The reference folder (../shared/data/sift)")->required();
+  sift->add_option("--png", args->png, "Write pictures of the verified matches to this folder");
+  sift->add_flag("--json", args->json, "Print one JSON object");
+  return {sift, [args] { return run_eval_sift(*args); }};
+}
+
+}  // namespace lfr::tools
