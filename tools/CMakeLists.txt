@@ -4,6 +4,7 @@ add_library(lfr_offline STATIC
   src/cli_values.cpp
   src/codec_encoder.cpp
   src/coil_dataset.cpp
+  src/coil_sift_eval.cpp
   src/mesh_loader.cpp
   src/prestage_configs.cpp
   src/progress_bar.cpp

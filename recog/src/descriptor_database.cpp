@@ -111,21 +111,29 @@ i32x4 dots(const WideQuery* q, const std::uint8_t* row) noexcept {
 
 struct NearestTwo {
   std::uint32_t best = kNone;
-  std::uint32_t second = kNone;
+  std::uint32_t second = kNone;  // the second nearest of all
+  std::uint32_t other = kNone;   // the nearest of a class other than the best's
   std::uint32_t entry = 0;
+  std::uint32_t best_class = kNone;
 };
 
 // A tie with the best becomes the second (ratio 1: rejected), and the first entry found,
-// the lowest index, stays the best.
-void keep(NearestTwo& n, std::uint32_t d, std::uint32_t entry) noexcept {
-  if (d < n.second) {
-    if (d < n.best) {
-      n.second = n.best;
-      n.best = d;
-      n.entry = entry;
-    } else {
-      n.second = d;
+// the lowest index, stays the best. When the best changes class, the old best is the
+// nearest of every other class (it was the nearest of all), so `other` stays exact.
+void keep(NearestTwo& n, std::uint32_t d, std::uint32_t entry, std::uint32_t klass) noexcept {
+  if (d < n.best) {
+    if (klass != n.best_class) {
+      n.other = n.best;
     }
+    n.second = n.best;
+    n.best = d;
+    n.entry = entry;
+    n.best_class = klass;
+    return;
+  }
+  n.second = std::min(n.second, d);
+  if (klass != n.best_class) {
+    n.other = std::min(n.other, d);
   }
 }
 
@@ -369,6 +377,21 @@ std::size_t DescriptorDatabase::search(std::span<const Descriptor> query, float 
     }
   }
   const std::span<const Range> ranges(ranges_.data(), range_count_);
+  // Lowe's second neighbour comes from another class when there is one to search (with
+  // several views of one object, the nearest and second nearest are often the same feature
+  // seen twice); with a single class, it is the second nearest of all.
+  std::uint32_t first_class = kNone;
+  bool several_classes = false;
+  for (std::size_t v = 0; v < selected_.size() && !several_classes; ++v) {
+    if (selected_[v] != 0 && view_begin_[v] < view_begin_[v + 1]) {
+      const std::uint32_t c = view_class_[v];
+      several_classes = first_class != kNone && c != first_class;
+      first_class = c;
+    }
+  }
+  const auto second_of = [several_classes](const NearestTwo& n) {
+    return several_classes ? n.other : n.second;
+  };
   // Squared distances are integers below 2^24, exact in float.
   const float ratio2 = ratio * ratio;
   std::size_t written = 0;
@@ -384,7 +407,7 @@ std::size_t DescriptorDatabase::search(std::span<const Descriptor> query, float 
         widen_query(q, wide[k]);
         query_norm[k] = static_cast<std::int32_t>(norm(q.data()));
       }
-      // Each lane's second best so far: most rows are farther than it for every query of the
+      // Each lane's second so far: most rows are farther than it for every query of the
       // block, and one vector comparison skips them.
       i32x4 second = i32x4{} + std::numeric_limits<std::int32_t>::max();
       for (const Range r : ranges) {
@@ -394,27 +417,30 @@ std::size_t DescriptorDatabase::search(std::span<const Descriptor> query, float 
           if ((closer[0] | closer[1]) == 0) {
             continue;
           }
+          const std::uint32_t klass = view_class_[entry_view_[e]];
           for (std::size_t k = 0; k < kBlock; ++k) {
-            keep(near[k], static_cast<std::uint32_t>(dist[k]), e);
-            second[k] = static_cast<std::int32_t>(
-                std::min<std::uint32_t>(near[k].second, std::numeric_limits<std::int32_t>::max()));
+            keep(near[k], static_cast<std::uint32_t>(dist[k]), e, klass);
+            second[k] = static_cast<std::int32_t>(std::min<std::uint32_t>(
+                second_of(near[k]), std::numeric_limits<std::int32_t>::max()));
           }
         }
       }
     } else {
       for (const Range r : ranges) {
         for (std::uint32_t e = r.begin; e < r.end; ++e) {
+          const std::uint32_t klass = view_class_[entry_view_[e]];
           for (std::size_t k = 0; k < count; ++k) {
             keep(near[k], squared_distance_scalar(query[first + k].data(), rows_[e].bytes.data()),
-                 e);
+                 e, klass);
           }
         }
       }
     }
     for (std::size_t k = 0; k < count && written < out.size(); ++k) {
       const NearestTwo& m = near[k];
-      if (m.second != kNone && static_cast<float>(m.best) < ratio2 * static_cast<float>(m.second)) {
-        out[written++] = {static_cast<std::uint32_t>(first + k), m.entry, m.best, m.second};
+      const std::uint32_t d2 = second_of(m);
+      if (d2 != kNone && static_cast<float>(m.best) < ratio2 * static_cast<float>(d2)) {
+        out[written++] = {static_cast<std::uint32_t>(first + k), m.entry, m.best, d2};
       }
     }
   }

@@ -16,6 +16,8 @@ constexpr char kMagic[8] = {'L', 'F', 'R', 'M', 'O', 'D', 'E', 'L'};
 constexpr std::size_t kHeaderBytes = 64;
 constexpr std::size_t kNodeBytes = 24;
 constexpr std::size_t kViewBytes = 8;
+constexpr std::size_t kExtentBytes = 12;
+constexpr std::size_t kFeatureBytes = 172;
 // Far beyond any real model, small enough that counts times sizes cannot overflow.
 constexpr std::uint32_t kMaxRecords = 1U << 24;
 
@@ -94,7 +96,7 @@ expected<Header, Error> read_header(std::span<const std::byte> bytes,
       return unexpected(Error::bad_model_file);
     }
   }
-  if ((h.kind != 1 && h.kind != 2) || h.records == 0 || h.records > kMaxRecords ||
+  if (h.kind < 1 || h.kind > 3 || h.records == 0 || h.records > kMaxRecords ||
       h.nodes > kMaxRecords || h.payload_bytes != bytes.size() - kHeaderBytes ||
       !crc32c_matches(h.payload_crc, bytes.subspan(kHeaderBytes))) {
     return unexpected(Error::bad_model_file);
@@ -105,6 +107,11 @@ expected<Header, Error> read_header(std::span<const std::byte> bytes,
 
 bool finite(const glm::vec3& v) noexcept {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// Finite and within `limit` in magnitude: positions, scales and sizes of any real image.
+bool plausible(float v, float limit) noexcept {
+  return std::isfinite(v) && std::fabs(v) <= limit;
 }
 
 }  // namespace
@@ -144,6 +151,37 @@ std::string serialise_views(std::span<const TrainingView> views) {
   }
   return with_header(ModelKind::histogram_views, static_cast<std::uint32_t>(views.size()), 0,
                      payload);
+}
+
+std::string serialise_database(const DescriptorDatabase& database) {
+  std::string payload;
+  for (std::uint32_t v = 0; v < database.views(); ++v) {
+    const ViewExtent e = database.view_extent(v);
+    put(payload, e.class_id);
+    put(payload, e.view_id);
+    put(payload, e.width);
+    put(payload, e.height);
+  }
+  for (std::size_t i = 0; i < database.size(); ++i) {
+    const Keypoint k = database.keypoint(i);
+    const glm::vec3 p = database.point3d(i);
+    put(payload, database.class_of(i));
+    put(payload, database.view_id_of(i));
+    put(payload, database.yaw_of(i));
+    put(payload, static_cast<std::uint8_t>(database.has_point(i) ? 1 : 0));
+    put(payload, std::uint8_t{0});
+    for (const float f : {k.x, k.y, k.sigma, k.orientation, k.response}) {
+      put(payload, f);
+    }
+    put(payload, k.octave);
+    put(payload, k.level);
+    put(payload, p.x);
+    put(payload, p.y);
+    put(payload, p.z);
+    payload.append(reinterpret_cast<const char*>(database.descriptor(i)), 128);
+  }
+  return with_header(ModelKind::descriptor_database, static_cast<std::uint32_t>(database.size()),
+                     static_cast<std::uint32_t>(database.views()), payload);
 }
 
 expected<ModelKind, Error> model_kind(std::span<const std::byte> bytes) noexcept {
@@ -231,6 +269,57 @@ expected<std::vector<TrainingView>, Error> parse_views(std::span<const std::byte
     return unexpected(Error::bad_model_file);
   }
   return views;
+}
+
+expected<DescriptorDatabase, Error> parse_database(std::span<const std::byte> bytes) {
+  std::span<const std::byte> payload;
+  auto h = read_header(bytes, payload);
+  if (!h) {
+    return unexpected(h.error());
+  }
+  if (h->kind != static_cast<std::uint32_t>(ModelKind::descriptor_database) ||
+      payload.size() !=
+          std::size_t{h->nodes} * kExtentBytes + std::size_t{h->records} * kFeatureBytes) {
+    return unexpected(Error::model_mismatch);
+  }
+  constexpr float kMaxPixels = 1e6f;
+  constexpr float kMaxPoint = 1e6f;  // metres
+  Reader r(payload);
+  std::vector<ViewExtent> extents(h->nodes);
+  for (ViewExtent& e : extents) {
+    if (!r.get(e.class_id) || !r.get(e.view_id) || !r.get(e.width) || !r.get(e.height) ||
+        !plausible(e.width, kMaxPixels) || !plausible(e.height, kMaxPixels) || e.width <= 0.0f ||
+        e.height <= 0.0f) {
+      return unexpected(Error::bad_model_file);
+    }
+  }
+  std::vector<TrainingFeature> features(h->records);
+  for (TrainingFeature& f : features) {
+    std::uint8_t has_point = 2;
+    std::uint8_t zero = 1;
+    Keypoint& k = f.keypoint;
+    if (!r.get(f.class_id) || !r.get(f.view_id) || !r.get(f.yaw) || !r.get(has_point) ||
+        !r.get(zero) || !r.get(k.x) || !r.get(k.y) || !r.get(k.sigma) || !r.get(k.orientation) ||
+        !r.get(k.response) || !r.get(k.octave) || !r.get(k.level) || !r.get(f.point.x) ||
+        !r.get(f.point.y) || !r.get(f.point.z) || !r.get(f.descriptor) || zero != 0 ||
+        has_point > 1 || f.yaw >= 360 || !plausible(k.x, kMaxPixels) ||
+        !plausible(k.y, kMaxPixels) || !plausible(k.sigma, kMaxPixels) || k.sigma <= 0.0f ||
+        !(k.orientation >= 0.0f && k.orientation <= 7.0f) || !plausible(k.response, 1e6f) ||
+        !plausible(f.point.x, kMaxPoint) || !plausible(f.point.y, kMaxPoint) ||
+        !plausible(f.point.z, kMaxPoint)) {
+      return unexpected(Error::bad_model_file);
+    }
+    f.has_point = has_point == 1;
+  }
+  if (!r.done()) {
+    return unexpected(Error::bad_model_file);
+  }
+  // Views, extents and yaws must agree with each other: build() checks that.
+  auto database = DescriptorDatabase::build(features, extents);
+  if (!database) {
+    return unexpected(Error::bad_model_file);
+  }
+  return database;
 }
 
 }  // namespace lfr::recog

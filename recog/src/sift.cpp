@@ -192,23 +192,47 @@ void Sift::build_octaves() noexcept {
   Octave& first = octaves_[0];
   const float* in = first.dog;
   if (options_.upsample) {
-    // Even pixels are the input's, odd ones the mean of their two (or four) neighbours, so
-    // pixel c of the upsampled octave lies exactly at input coordinate c / 2.
-    const std::uint32_t w = width_;
-    const std::uint32_t h = height_;
+    const auto w = static_cast<std::ptrdiff_t>(width_);
+    const auto h = static_cast<std::ptrdiff_t>(height_);
     float* out = first.gauss;
-    const std::size_t ow = first.width;
-    for (std::uint32_t y = 0; y < h; ++y) {
-      const float* r0 = in + std::size_t{y} * w;
-      const float* r1 = in + std::size_t{std::min(y + 1, h - 1)} * w;
-      float* o0 = out + 2 * std::size_t{y} * ow;
-      float* o1 = o0 + ow;
-      for (std::uint32_t x = 0; x < w; ++x) {
-        const std::uint32_t x1 = std::min(x + 1, w - 1);
-        o0[2 * std::size_t{x}] = r0[x];
-        o0[2 * std::size_t{x} + 1] = 0.5f * (r0[x] + r0[x1]);
-        o1[2 * std::size_t{x}] = 0.5f * (r0[x] + r1[x]);
-        o1[2 * std::size_t{x} + 1] = 0.25f * (r0[x] + r0[x1] + r1[x] + r1[x1]);
+    const auto ow = static_cast<std::ptrdiff_t>(first.width);
+    if (options_.doubling == Doubling::lowe) {
+      // Even pixels are the input's, odd ones the mean of their two (or four) neighbours:
+      // pixel c lies at input c / 2.
+      for (std::ptrdiff_t y = 0; y < h; ++y) {
+        const float* r0 = in + y * w;
+        const float* r1 = in + std::min<std::ptrdiff_t>(y + 1, h - 1) * w;
+        float* o0 = out + 2 * y * ow;
+        float* o1 = o0 + ow;
+        for (std::ptrdiff_t x = 0; x < w; ++x) {
+          const std::ptrdiff_t x1 = std::min<std::ptrdiff_t>(x + 1, w - 1);
+          o0[2 * x] = r0[x];
+          o0[2 * x + 1] = 0.5f * (r0[x] + r0[x1]);
+          o1[2 * x] = 0.5f * (r0[x] + r1[x]);
+          o1[2 * x + 1] = 0.25f * (r0[x] + r0[x1] + r1[x] + r1[x1]);
+        }
+      }
+    } else {
+      // Bilinear with every output pixel alike: pixel c samples the input at c / 2 - 1/4
+      // (taps 3/4 and 1/4 in each direction, the edge repeated).
+      float* row = scratch_.data();
+      for (std::ptrdiff_t y = 0; y < h; ++y) {
+        const float* mid = in + y * w;
+        const float* up = in + std::max<std::ptrdiff_t>(y - 1, 0) * w;
+        const float* down = in + std::min<std::ptrdiff_t>(y + 1, h - 1) * w;
+        for (int half = 0; half < 2; ++half) {  // output rows 2y (towards up) and 2y + 1
+          const float* other = half == 0 ? up : down;
+          for (std::ptrdiff_t x = 0; x < w; ++x) {
+            row[x] = 0.75f * mid[x] + 0.25f * other[x];
+          }
+          float* o = out + (2 * y + half) * ow;
+          for (std::ptrdiff_t x = 0; x < w; ++x) {
+            const float left = row[std::max<std::ptrdiff_t>(x - 1, 0)];
+            const float right = row[std::min<std::ptrdiff_t>(x + 1, w - 1)];
+            o[2 * x] = 0.75f * row[x] + 0.25f * left;
+            o[2 * x + 1] = 0.75f * row[x] + 0.25f * right;
+          }
+        }
       }
     }
   } else {

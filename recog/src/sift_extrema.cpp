@@ -119,6 +119,10 @@ void Sift::find_candidates(GreyView<std::uint8_t> mask, std::size_t& passed) noe
     const int h = static_cast<int>(oct.height);
     const auto plane = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
     const float to_input = std::ldexp(1.0f, o + first_octave_);
+    // A bilinear doubling puts upsampled pixel c at input c / 2 - 1/4; every octave above
+    // inherits the shift.
+    const float shift =
+        first_octave_ < 0 && options_.doubling == Doubling::bilinear ? -0.25f : 0.0f;
     for (int layer = 1; layer <= s; ++layer) {
       const float* d = oct.dog + static_cast<std::size_t>(layer) * plane;
       for (int y = kBorder; y < h - kBorder; ++y) {
@@ -198,8 +202,8 @@ void Sift::find_candidates(GreyView<std::uint8_t> mask, std::size_t& passed) noe
           cand.oy = static_cast<float>(cy) + off[1];
           cand.octave_sigma =
               options_.sigma * std::exp2((static_cast<float>(cl) + off[2]) / static_cast<float>(s));
-          cand.kp.x = cand.ox * to_input;
-          cand.kp.y = cand.oy * to_input;
+          cand.kp.x = cand.ox * to_input + shift;
+          cand.kp.y = cand.oy * to_input + shift;
           cand.kp.sigma = cand.octave_sigma * to_input;
           cand.kp.response = std::fabs(contrast);
           cand.kp.octave = static_cast<std::int16_t>(o + first_octave_);

@@ -56,5 +56,29 @@ int main(int argc, char** argv) {
     views.push_back({*h, v, static_cast<std::uint16_t>(30 * v)});
   }
   std::ofstream(dir + "/views.lfm", std::ios::binary) << lfr::recog::serialise_views(views);
+  // A descriptor database: two classes, two views each, three features per view.
+  std::vector<lfr::recog::TrainingFeature> sift;
+  for (std::uint16_t c = 1; c <= 2; ++c) {
+    for (std::uint16_t v = 0; v < 2; ++v) {
+      for (int k = 0; k < 3; ++k) {
+        lfr::recog::TrainingFeature f;
+        f.class_id = c;
+        f.view_id = v;
+        f.yaw = static_cast<std::uint16_t>(90 * v);
+        f.keypoint.x = static_cast<float>(10 * k);
+        f.keypoint.y = static_cast<float>(5 * v);
+        f.keypoint.sigma = 1.6f + static_cast<float>(k);
+        f.descriptor.fill(static_cast<std::uint8_t>(20 * c + 7 * v + k));
+        f.has_point = k == 1;
+        sift.push_back(f);
+      }
+    }
+  }
+  auto database = lfr::recog::DescriptorDatabase::build(sift);
+  if (!database) {
+    return 1;
+  }
+  std::ofstream(dir + "/database.lfm", std::ios::binary)
+      << lfr::recog::serialise_database(*database);
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 
 #include "lfr/recog/model_file.hpp"
@@ -21,6 +22,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::array<lfr::recog::Candidate, 4> top{};
       static_cast<void>(model->classify(views->front().histogram, top));
     }
+  }
+  if (auto database = lfr::recog::parse_database(bytes)) {
+    std::array<lfr::recog::Descriptor, 1> query{};
+    std::memcpy(query[0].data(), database->descriptor(0), query[0].size());
+    std::array<lfr::recog::Match, 1> out{};
+    static_cast<void>(database->match(query, {}, 0.8f, out));
   }
   return 0;
 }

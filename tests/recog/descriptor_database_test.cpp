@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <random>
+#include <set>
 #include <vector>
 
 namespace {
@@ -61,31 +62,40 @@ std::uint32_t reference_distance(const std::uint8_t* a, const std::uint8_t* b) {
   return s;
 }
 
-// Brute force over the entries `searched` accepts, with the same tie rule (first found wins,
-// an equal second counts as second).
+// Brute force over the entries `searched` accepts, with the same rules: the first entry at
+// the smallest distance is the nearest; the second neighbour is the nearest entry of another
+// class when the searched entries span several classes, else the nearest entry but the best.
 std::vector<Match> reference_match(const DescriptorDatabase& db,
                                    const std::vector<Descriptor>& query, float ratio,
                                    const std::function<bool(std::size_t)>& searched) {
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::set<std::uint16_t> classes;
+  for (std::size_t e = 0; e < db.size(); ++e) {
+    if (searched(e)) {
+      classes.insert(db.class_of(e));
+    }
+  }
   std::vector<Match> out;
   for (std::size_t q = 0; q < query.size(); ++q) {
-    std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
-    std::uint32_t second = best;
+    std::uint32_t best = none;
     std::uint32_t entry = 0;
     for (std::size_t e = 0; e < db.size(); ++e) {
-      if (!searched(e)) {
-        continue;
-      }
-      const std::uint32_t d = reference_distance(query[q].data(), db.descriptor(e));
+      const std::uint32_t d =
+          searched(e) ? reference_distance(query[q].data(), db.descriptor(e)) : none;
       if (d < best) {
-        second = best;
         best = d;
         entry = std::uint32_t(e);
-      } else if (d < second) {
-        second = d;
       }
     }
-    if (second != std::numeric_limits<std::uint32_t>::max() &&
-        double(best) < double(ratio) * double(ratio) * double(second)) {
+    std::uint32_t second = none;
+    for (std::size_t e = 0; e < db.size() && best != none; ++e) {
+      if (!searched(e) || e == entry ||
+          (classes.size() > 1 && db.class_of(e) == db.class_of(entry))) {
+        continue;
+      }
+      second = std::min(second, reference_distance(query[q].data(), db.descriptor(e)));
+    }
+    if (second != none && double(best) < double(ratio) * double(ratio) * double(second)) {
       out.push_back({std::uint32_t(q), entry, best, second});
     }
   }
@@ -349,7 +359,7 @@ TEST(DescriptorDatabase, SimdKernelEqualsScalarTwin) {
   EXPECT_EQ(simd[1].best, 0u);
 }
 
-TEST(DescriptorDatabase, RatioTestTakesTheSecondOverAllSearchedClasses) {
+TEST(DescriptorDatabase, RatioTestTakesTheSecondFromAnotherClass) {
   std::mt19937 rng(10);
   auto features = random_features(rng, 2, 1, 20, 100);
   // The query lies 10 units (in one byte) from an entry of class 10 and 12 units from one of
@@ -380,6 +390,27 @@ TEST(DescriptorDatabase, RatioTestTakesTheSecondOverAllSearchedClasses) {
     ASSERT_EQ(db.match(query, only_a, 0.8f, out), 1u) << "distinct within class 10 alone";
     EXPECT_EQ(out[0].best, 100u);
     EXPECT_GT(out[0].second, 10000u);
+  }
+  // The same feature in two views of class 10 (a plain second would reject it, d1 / d2 ~ 1)
+  // and nothing near in class 13: distinctive, kept.
+  auto twice = random_features(rng, 2, 2, 20, 100);
+  const auto first_view = [&](int view) {
+    return std::find_if(twice.begin(), twice.end(), [&](const TrainingFeature& t) {
+      return t.class_id == 10 && t.view_id == view;
+    });
+  };
+  first_view(0)->descriptor = q;
+  first_view(0)->descriptor[0] = 190;  // 100 from the query
+  first_view(1)->descriptor = q;
+  first_view(1)->descriptor[1] = 189;  // 121: the same feature, seen again
+  auto db2 = DescriptorDatabase::build(twice).value();
+  for (const auto kernel : {DistanceKernel::simd, DistanceKernel::scalar}) {
+    db2.set_kernel(kernel);
+    ASSERT_EQ(db2.match(query, {}, 0.8f, out), 1u);
+    EXPECT_EQ(out[0].best, 100u);
+    EXPECT_GT(out[0].second, 10000u);  // class 13's nearest, a random descriptor
+    const auto want = reference_match(db2, query, 0.8f, [](std::size_t) { return true; });
+    expect_same(want, {out.data(), 1});
   }
   // One searched entry: no second, no match.
   std::vector<TrainingFeature> one(1);

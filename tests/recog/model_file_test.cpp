@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -50,6 +51,97 @@ std::vector<lfr::recog::TrainingView> small_views() {
   return views;
 }
 
+lfr::recog::DescriptorDatabase small_database() {
+  std::mt19937 rng(6);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::uniform_real_distribution<float> u(0.0f, 100.0f);
+  std::vector<lfr::recog::TrainingFeature> features;
+  std::vector<lfr::recog::ViewExtent> extents;
+  for (std::uint16_t c = 1; c <= 3; ++c) {
+    for (std::uint16_t v = 0; v < 2; ++v) {
+      extents.push_back({c, v, 128.0f, 96.0f + float(v)});
+      for (int k = 0; k < 5; ++k) {
+        lfr::recog::TrainingFeature f;
+        f.class_id = c;
+        f.view_id = v;
+        f.yaw = std::uint16_t(180 * v);
+        f.keypoint = {u(rng), u(rng), 1.0f + u(rng) / 10.0f, u(rng) / 20.0f, 0.03f, -1, 2};
+        for (auto& b : f.descriptor) {
+          b = std::uint8_t(byte(rng));
+        }
+        f.point = {u(rng), -u(rng), 0.5f};
+        f.has_point = k % 2 == 0;
+        features.push_back(f);
+      }
+    }
+  }
+  return lfr::recog::DescriptorDatabase::build(features, extents).value();
+}
+
+// Replaces the payload's and the header's checksums, so that a test reaches the checks
+// behind them.
+void rechecksum(std::string& bytes) {
+  const std::uint32_t payload = lfr::crc32c(as_bytes(bytes).subspan(64));
+  std::memcpy(bytes.data() + 24, &payload, 4);
+  const std::uint32_t header = lfr::crc32c(as_bytes(bytes).first(60));
+  std::memcpy(bytes.data() + 60, &header, 4);
+}
+
+TEST(ModelFile, DatabaseRoundTripKeepsEveryEntry) {
+  const auto db = small_database();
+  const std::string bytes = lfr::recog::serialise_database(db);
+  EXPECT_EQ(bytes.size(), 64u + 6 * 12 + 30 * 172);
+  EXPECT_EQ(lfr::recog::model_kind(as_bytes(bytes)).value(),
+            lfr::recog::ModelKind::descriptor_database);
+  const auto loaded = lfr::recog::parse_database(as_bytes(bytes)).value();
+  ASSERT_EQ(loaded.size(), db.size());
+  ASSERT_EQ(loaded.views(), db.views());
+  for (std::size_t e = 0; e < db.size(); ++e) {
+    EXPECT_EQ(loaded.class_of(e), db.class_of(e));
+    EXPECT_EQ(loaded.view_id_of(e), db.view_id_of(e));
+    EXPECT_EQ(loaded.yaw_of(e), db.yaw_of(e));
+    EXPECT_EQ(loaded.x(e), db.x(e));
+    EXPECT_EQ(loaded.sigma(e), db.sigma(e));
+    EXPECT_EQ(loaded.keypoint(e).octave, -1);
+    EXPECT_EQ(loaded.has_point(e), db.has_point(e));
+    EXPECT_EQ(loaded.point3d(e), db.point3d(e));
+    EXPECT_EQ(std::memcmp(loaded.descriptor(e), db.descriptor(e), 128), 0);
+  }
+  for (std::uint32_t v = 0; v < db.views(); ++v) {
+    EXPECT_EQ(loaded.view_extent(v).height, db.view_extent(v).height);
+  }
+  // Saving what was loaded gives the same bytes.
+  EXPECT_EQ(lfr::recog::serialise_database(loaded), bytes);
+  // The other loaders see another kind.
+  EXPECT_EQ(lfr::recog::parse_forest(as_bytes(bytes)).error(), Error::model_mismatch);
+  EXPECT_EQ(
+      lfr::recog::parse_database(as_bytes(lfr::recog::serialise_views(small_views()))).error(),
+      Error::model_mismatch);
+}
+
+TEST(ModelFile, DatabaseValuesAreCheckedBehindTheChecksum) {
+  const std::string good = lfr::recog::serialise_database(small_database());
+  const std::size_t first_feature = 64 + 6 * 12;
+  const auto corrupt = [&](std::size_t at, const auto& value) {
+    std::string bad = good;
+    std::memcpy(bad.data() + at, &value, sizeof(value));
+    rechecksum(bad);
+    return lfr::recog::parse_database(as_bytes(bad));
+  };
+  EXPECT_TRUE(corrupt(first_feature, std::uint16_t{1}));  // the same class id: still fine
+  EXPECT_EQ(corrupt(first_feature + 4, std::uint16_t{360}).error(), Error::bad_model_file);  // yaw
+  EXPECT_EQ(corrupt(first_feature + 6, std::uint8_t{2}).error(),
+            Error::bad_model_file);  // has point
+  EXPECT_EQ(corrupt(first_feature + 7, std::uint8_t{1}).error(), Error::bad_model_file);  // zero
+  EXPECT_EQ(corrupt(first_feature + 16, -1.0f).error(), Error::bad_model_file);           // sigma
+  EXPECT_EQ(corrupt(first_feature + 20, 9.0f).error(), Error::bad_model_file);  // orientation
+  EXPECT_EQ(corrupt(first_feature + 8, std::numeric_limits<float>::quiet_NaN()).error(),
+            Error::bad_model_file);                                 // x
+  EXPECT_EQ(corrupt(64 + 4, 0.0f).error(), Error::bad_model_file);  // a view's width
+  // A second yaw within one view: every value plausible, the database inconsistent.
+  EXPECT_EQ(corrupt(first_feature + 4, std::uint16_t{90}).error(), Error::bad_model_file);
+}
+
 TEST(ModelFile, ForestRoundTripClassifiesTheSame) {
   const auto forest = small_forest();
   const std::string bytes = lfr::recog::serialise_forest(forest);
@@ -92,18 +184,21 @@ TEST(ModelFile, ViewsRoundTripTrainTheSameModel) {
 
 TEST(ModelFile, EveryTruncationAndFlippedBitIsRefused) {
   for (const std::string& bytes :
-       {lfr::recog::serialise_forest(small_forest()), lfr::recog::serialise_views(small_views())}) {
+       {lfr::recog::serialise_forest(small_forest()), lfr::recog::serialise_views(small_views()),
+        lfr::recog::serialise_database(small_database())}) {
     for (std::size_t n = 0; n < bytes.size(); ++n) {
       const auto cut = as_bytes(bytes).first(n);
       EXPECT_FALSE(lfr::recog::model_kind(cut)) << n;
       EXPECT_FALSE(lfr::recog::parse_forest(cut)) << n;
       EXPECT_FALSE(lfr::recog::parse_views(cut)) << n;
+      EXPECT_FALSE(lfr::recog::parse_database(cut)) << n;
     }
     for (std::size_t bit = 0; bit < bytes.size() * 8; bit += 7) {
       std::string bad = bytes;
       bad[bit / 8] = char(bad[bit / 8] ^ (1 << (bit % 8)));
       EXPECT_FALSE(lfr::recog::parse_forest(as_bytes(bad))) << bit;
       EXPECT_FALSE(lfr::recog::parse_views(as_bytes(bad))) << bit;
+      EXPECT_FALSE(lfr::recog::parse_database(as_bytes(bad))) << bit;
     }
   }
 }

@@ -98,6 +98,15 @@ add_test(NAME cli_bench_sift
           "-DEMULATOR=${LFR_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_sift.cmake)
 set_tests_properties(cli_bench_sift PROPERTIES LABELS cli TIMEOUT 300
   SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+add_test(NAME cli_eval_coil_sift_stages
+  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DDIR=${LFR_DATA_DIR}/coil-100"
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/eval_coil_sift "-DEMULATOR=${LFR_EMULATOR}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_coil_sift.cmake)
+set_tests_properties(cli_eval_coil_sift_stages PROPERTIES LABELS cli TIMEOUT 600
+  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+lfr_cli_test(eval_coil_sift_needs_sparse_heldout
+  ARGS "eval coil --dir . --stage full --config table1" RC 2
+  REGEX "needs --config every35 or every90 and --protocol heldout")
 lfr_cli_test(eval_sift_reports_missing_files ARGS "eval sift --dir /nonexistent" RC 1
   REGEX "box.pgm is missing")
 lfr_cli_test(bench_sift_reports_unreadable_images ARGS "bench sift --image /nonexistent.png" RC 1

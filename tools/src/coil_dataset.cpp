@@ -42,8 +42,8 @@ bool parse_name(const std::string& name, int& object, int& angle) {
 }
 
 struct Entry {
-  std::uint16_t object;
-  std::uint16_t angle;
+  std::uint16_t object = 0;
+  std::uint16_t angle = 0;
   std::string path;
 };
 
@@ -55,7 +55,8 @@ double median(std::vector<double> v) {
 }  // namespace
 
 expected<CoilDataset, std::string> load_coil(
-    const std::string& dir, const std::function<void(std::size_t, std::size_t)>& progress) {
+    const std::string& dir, const std::function<void(std::size_t, std::size_t)>& progress,
+    const CoilLoadOptions& options) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
     return unexpected("not a folder: " + dir);
@@ -83,6 +84,18 @@ expected<CoilDataset, std::string> load_coil(
   std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
     return a.object < b.object || (a.object == b.object && a.angle < b.angle);
   });
+  if (options.max_objects > 0) {
+    std::size_t objects = 0;
+    std::size_t keep = 0;
+    for (; keep < entries.size(); ++keep) {
+      if (keep == 0 || entries[keep].object != entries[keep - 1].object) {
+        if (++objects > options.max_objects) {
+          break;
+        }
+      }
+    }
+    entries.resize(keep);
+  }
   CoilDataset out;
   std::vector<double> ms;
   std::vector<double> ms_histogram;
@@ -124,7 +137,12 @@ expected<CoilDataset, std::string> load_coil(
     if (!histogram) {
       return unexpected("cannot take the histogram of " + entries[i].path);
     }
-    out.images.push_back({entries[i].object, entries[i].angle, f, *histogram});
+    out.images.push_back({entries[i].object, entries[i].angle, f, *histogram, {}});
+    if (options.grey) {
+      cv::Mat grey;
+      cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+      out.images.back().grey.assign(grey.datastart, grey.dataend);
+    }
     if (out.objects.empty() || out.objects.back() != entries[i].object) {
       out.objects.push_back(entries[i].object);
     }
@@ -132,6 +150,8 @@ expected<CoilDataset, std::string> load_coil(
       progress(i + 1, entries.size());
     }
   }
+  out.width = static_cast<std::uint32_t>(size.width);
+  out.height = static_cast<std::uint32_t>(size.height);
   out.ms_feature_median = median(ms);
   out.ms_histogram_median = median(ms_histogram);
   return out;

@@ -21,17 +21,26 @@ struct CoilImage {
   std::uint16_t angle = 0;           // degrees
   glm::vec3 mean_rgb{0.0f};          // the paper's feature
   recog::ColourHistogram histogram;  // the improved pre-stage's
+  std::vector<std::uint8_t> grey;    // the image in grey (SIFT), when asked for
 };
 
 struct CoilDataset {
   std::vector<CoilImage> images;       // sorted by object, then angle
   std::vector<std::uint16_t> objects;  // the distinct N, ascending
-  double ms_feature_median = 0.0;      // pyramid + mean RGB, per image
-  double ms_histogram_median = 0.0;    // colour histogram, per image
+  std::uint32_t width = 0;             // every image's size
+  std::uint32_t height = 0;
+  double ms_feature_median = 0.0;    // pyramid + mean RGB, per image
+  double ms_histogram_median = 0.0;  // colour histogram, per image
+};
+
+struct CoilLoadOptions {
+  bool grey = false;            // keep each image in grey too
+  std::size_t max_objects = 0;  // 0: all; else the first (lowest numbered) N objects
 };
 
 // `progress(done, total)` is called while loading.
 expected<CoilDataset, std::string> load_coil(
-    const std::string& dir, const std::function<void(std::size_t, std::size_t)>& progress = {});
+    const std::string& dir, const std::function<void(std::size_t, std::size_t)>& progress = {},
+    const CoilLoadOptions& options = {});
 
 }  // namespace lfr::tools

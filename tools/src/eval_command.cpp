@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "coil_dataset.hpp"
+#include "coil_sift_eval.hpp"
 #include "lfr/recog/histogram_prestage.hpp"
 #include "lfr/recog/paper_forest.hpp"
 #include "prestage_configs.hpp"
@@ -28,6 +29,12 @@ struct EvalArgs {
   std::string method = "paper";
   std::string config = "table1";
   std::string protocol = "paper";
+  std::size_t candidates = 10;
+  std::size_t objects = 0;
+  float ratio = 0.9f;
+  std::size_t vote_margin = 3;
+  std::string database_out;
+  bool upsample_query = false;
   bool json = false;
 };
 
@@ -151,14 +158,92 @@ std::pair<double, double> mean_std(const std::vector<double>& v) {
   return {mean, v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) : 0.0};
 }
 
+void print_method(const char* name, const nlohmann::ordered_json& j) {
+  std::cout << "  " << std::left << std::setw(10) << name << std::right << std::fixed
+            << std::setprecision(2) << std::setw(7) << 100.0 * j["accuracy"].get<double>() << "%  "
+            << std::setprecision(3) << std::setw(8) << j["ms_per_image"].get<double>() << " ms";
+  if (j.contains("match_ms_per_image")) {
+    std::cout << std::setw(9) << j["match_ms_per_image"].get<double>() << " ms";
+  } else {
+    std::cout << "             ";
+  }
+  if (j.contains("yaw_err_deg_median")) {
+    std::cout << std::setprecision(1) << std::setw(8) << j["yaw_err_deg_median"].get<double>()
+              << " deg";
+  }
+  std::cout << '\n';
+}
+
+// --stage sift (SIFT over every class) and full (also the two stages together), beside the
+// pre-stage alone.
+int run_eval_sift_stages(const EvalArgs& a, const CoilDataset& data) {
+  CoilSiftSettings settings;
+  settings.step = a.config == "every35" ? 35 : 90;
+  settings.candidates = a.candidates;
+  settings.upsample_query = a.upsample_query;
+  settings.ratio = a.ratio;
+  settings.vote_margin = a.vote_margin;
+  settings.database_out = a.database_out;
+  ProgressBar bar("lfr eval coil: matching", "images");
+  const auto result = evaluate_coil_sift(
+      data, settings, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+  bar.finish();
+  if (!result) {
+    std::cerr << "lfr eval coil: " << result.error() << '\n';
+    return 1;
+  }
+  const auto& out = *result;
+  if (a.stage == "sift") {
+    auto trimmed = out;
+    trimmed.erase("two_stage");
+    if (a.json) {
+      std::cout << trimmed.dump() << '\n';
+      return 0;
+    }
+  } else if (a.json) {
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::cout << "main stage, " << out["config"].get<std::string>() << ", heldout, "
+            << data.objects.size() << " objects, " << out["database_entries"].get<std::size_t>()
+            << " database descriptors\n"
+            << "  method     top-1     per image     match  yaw error (median)\n";
+  print_method("prestage", out["prestage"]);
+  print_method("sift_all", out["sift_all"]);
+  if (a.stage == "full") {
+    print_method("two_stage", out["two_stage"]);
+    const double gain =
+        out["two_stage"]["accuracy"].get<double>() - out["prestage"]["accuracy"].get<double>();
+    std::cout << "two stages vs the pre-stage alone: " << std::showpos << std::setprecision(2)
+              << 100.0 * gain << std::noshowpos << " points; trimmed matching "
+              << std::setprecision(1)
+              << out["sift_all"]["match_ms_per_image"].get<double>() /
+                     out["two_stage"]["match_ms_per_image"].get<double>()
+              << "x faster than untrimmed (" << a.candidates << " candidate classes)\n";
+  }
+  return 0;
+}
+
 int run_eval(const EvalArgs& a) {
+  const bool sift_stage = a.stage != "prestage";
+  if (sift_stage && (a.config == "table1" || a.protocol != "heldout")) {
+    std::cerr << "lfr eval coil: --stage " << a.stage
+              << " needs --config every35 or every90 and --protocol heldout\n";
+    return 2;
+  }
   ProgressBar bar("lfr eval coil: loading", "images");
-  auto data =
-      load_coil(a.dir, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+  CoilLoadOptions load;
+  load.grey = sift_stage;
+  load.max_objects = a.objects;
+  auto data = load_coil(
+      a.dir, [&](std::size_t done, std::size_t total) { bar.update(done, total); }, load);
   bar.finish();
   if (!data) {
     std::cerr << "lfr eval coil: " << data.error() << '\n';
     return 1;
+  }
+  if (sift_stage) {
+    return run_eval_sift_stages(a, *data);
   }
   std::vector<ForestConfig> configs;
   if (a.config == "table1") {
@@ -307,9 +392,30 @@ Subcommand add_eval_command(CLI::App& lfr) {
       "coil", "Pre-stage classification on a COIL-100 folder (objN__A.png): the paper's Table 1");
   auto args = std::make_shared<EvalArgs>();
   coil->add_option("--dir", args->dir, "Folder of objN__A.png images")->required();
-  coil->add_option("--stage", args->stage, "Stage to evaluate")
-      ->check(CLI::IsMember({"prestage"}))
+  coil->add_option("--stage", args->stage,
+                   "The pre-stage; SIFT over every class (sift); or also the two stages "
+                   "together, SIFT trimmed to the pre-stage's candidates (full)")
+      ->check(CLI::IsMember({"prestage", "sift", "full"}))
       ->capture_default_str();
+  coil->add_option("--candidates", args->candidates,
+                   "--stage full: the pre-stage's candidate classes that SIFT searches")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000}))
+      ->capture_default_str();
+  coil->add_option("--objects", args->objects, "Only the first N objects (0: all)")
+      ->capture_default_str();
+  coil->add_option("--ratio", args->ratio,
+                   "--stage sift|full: Lowe's ratio test (second neighbour from another class)")
+      ->check(CLI::Range(0.1f, 1.0f))
+      ->capture_default_str();
+  coil->add_option("--database-out", args->database_out,
+                   "--stage sift|full: save the training views' SIFT database (.lfm)");
+  coil->add_option("--vote-margin", args->vote_margin,
+                   "--stage full, nothing verified: ratio-test matches a candidate needs over "
+                   "the pre-stage's first to replace it")
+      ->capture_default_str();
+  coil->add_flag("--upsample-query", args->upsample_query,
+                 "--stage sift|full: the query's SIFT with the upsampled octave (training "
+                 "views always have it)");
   coil->add_option("--method", args->method,
                    "The paper's decision trees and forests, or the improved pre-stage (colour "
                    "histograms, top-k candidates with a coarse yaw)")

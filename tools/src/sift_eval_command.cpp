@@ -287,8 +287,13 @@ int run_eval_sift(const EvalSiftArgs& args) {
       {"opencv", [](const cv::Mat& m) { return run_opencv(m); }},
   };
   json out;
-  out["lowe_box"] = lowe_box(*lowe, run_ours(images["box.pgm"], full));
-  out["lowe_box"]["options"] = "upsampled";
+  // Lowe's keypoints come from his own doubling of the image: ours with the same one, and
+  // with the (default) bilinear doubling.
+  recog::SiftOptions like_lowe = full;
+  like_lowe.doubling = recog::Doubling::lowe;
+  out["lowe_box"] = lowe_box(*lowe, run_ours(images["box.pgm"], like_lowe));
+  out["lowe_box"]["options"] = "upsampled, Lowe's doubling";
+  out["lowe_box_bilinear"] = lowe_box(*lowe, run_ours(images["box.pgm"], full));
   out["lowe_box_trimmed"] = lowe_box(*lowe, run_ours(images["box.pgm"], trimmed));
   out["lowe_box_opencv"] = lowe_box(*lowe, run_opencv(images["box.pgm"]));
   const struct {
@@ -321,7 +326,8 @@ int run_eval_sift(const EvalSiftArgs& args) {
   std::cout << std::fixed << std::setprecision(3);
   std::cout << "Lowe's box keypoints (" << lowe->size() << "): recall "
             << out["lowe_box"]["recall"].get<double>() << ", precision "
-            << out["lowe_box"]["precision"].get<double>() << " (ours, upsampled); recall "
+            << out["lowe_box"]["precision"].get<double>() << " (ours, upsampled like Lowe); recall "
+            << out["lowe_box_bilinear"]["recall"].get<double>() << " (ours, bilinear doubling), "
             << out["lowe_box_trimmed"]["recall"].get<double>() << " (ours, trimmed), "
             << out["lowe_box_opencv"]["recall"].get<double>() << " (OpenCV)\n";
   std::cout << "graf1 -> graf3          repeatability  matching score  keypoints\n";

@@ -12,9 +12,12 @@
 // extensions (SSE2 on x86-64 baseline, NEON on aarch64) and a scalar twin; both give the
 // same integers, which the tests check.
 //
-// Lowe's ratio test takes the second-nearest over the whole searched set, all searched
-// classes together: a feature that looks alike in two candidate classes is ambiguous and is
-// dropped, as in Lowe's paper (a per-class second would keep it for both).
+// Lowe's ratio test takes as second neighbour the nearest entry of a class other than the
+// nearest's, among all searched classes (Lowe 2004, section 7.1): with several training
+// views of one object, the nearest and second nearest are often the same physical feature
+// seen twice, and a plain second would reject exactly the reliable matches. A feature that
+// looks alike in two candidate classes is still ambiguous and dropped. When only one class
+// is searched, the second is the second nearest of all (the single-image ratio test).
 //
 // Buffers are sized at build(); match() allocates nothing. One caller at a time (match()
 // uses the database's scratch).
@@ -58,7 +61,7 @@ struct Match {
   std::uint32_t query = 0;   // index into the query descriptors
   std::uint32_t entry = 0;   // database entry index
   std::uint32_t best = 0;    // squared distance to `entry`
-  std::uint32_t second = 0;  // squared distance to the second nearest in the searched set
+  std::uint32_t second = 0;  // squared distance to the second neighbour (see match())
 };
 
 // Searches class_id only among its views whose yaw lies within +-window_deg of yaw
@@ -85,8 +88,8 @@ class DescriptorDatabase {
 
   // For each query descriptor, its nearest entry among the given classes (empty: all;
   // unknown ids are ignored, repeated ones count once), kept when best < ratio^2 * second
-  // (squared distances; Lowe's d1/d2 < ratio). A query with fewer than two searched entries
-  // has no second and no match. Matches are written in query order, at most out.size();
+  // (squared distances; Lowe's d1/d2 < ratio; the second as above). A query with no second
+  // (one searched entry) has no match. Matches are written in query order, at most out.size();
   // returns how many.
   std::size_t match(std::span<const Descriptor> query, std::span<const std::uint16_t> classes,
                     float ratio, std::span<Match> out) noexcept;

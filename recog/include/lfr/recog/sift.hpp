@@ -31,6 +31,13 @@
 
 namespace lfr::recog {
 
+// How the upsampled first octave doubles the input. `bilinear` treats every output pixel
+// alike (OpenCV's resize); `lowe` keeps the input's pixels on the even ones and averages
+// between them (Lowe's and VLFeat's doubling), which reproduces Lowe's own keypoints more
+// closely (box.pgm: 84.5 % of his found against 74.8 %) but leaves a grid pattern the finest
+// DoG level sees (fewer verified inliers: box_in_scene 74 against 80, roofs 439 against 455).
+enum class Doubling : std::uint8_t { bilinear, lowe };
+
 struct SiftOptions {
   int levels_per_octave = 3;         // Lowe's s
   float sigma = 1.6f;                // blur of each octave's first level
@@ -38,9 +45,10 @@ struct SiftOptions {
   float contrast_threshold = 0.04f;  // on images scaled to 0..1, divided by the levels
   float edge_threshold = 10.0f;      // Lowe's r
   bool upsample = false;             // a first octave at twice the input size
-  int max_octaves = 0;               // 0: as many as leave >= min_octave_size pixels
-  int min_octave_size = 16;          // the smallest side an octave may have
-  bool simd = true;                  // false: the scalar twin (tests compare both)
+  Doubling doubling = Doubling::bilinear;
+  int max_octaves = 0;       // 0: as many as leave >= min_octave_size pixels
+  int min_octave_size = 16;  // the smallest side an octave may have
+  bool simd = true;          // false: the scalar twin (tests compare both)
 };
 
 struct Keypoint {
