@@ -116,8 +116,21 @@ expected<Sift, Error> Sift::create(std::uint32_t max_width, std::uint32_t max_he
   return s;
 }
 
-expected<SiftStats, Error> Sift::extract(GreyView<std::uint8_t> image,
-                                         GreyView<std::uint8_t> mask) noexcept {
+// The input to 0 .. 1 floats, rows packed.
+template <typename T>
+void copy_input(GreyView<T> image, float scale, float* out) noexcept {
+  for (std::uint32_t y = 0; y < image.height; ++y) {
+    const T* row = image.data + std::size_t{y} * image.stride;
+    float* o = out + std::size_t{y} * image.width;
+    for (std::uint32_t x = 0; x < image.width; ++x) {
+      o[x] = static_cast<float>(row[x]) * scale;
+    }
+  }
+}
+
+template <typename T>
+expected<SiftStats, Error> Sift::load_and_run(GreyView<T> image, float scale,
+                                              GreyView<std::uint8_t> mask) noexcept {
   if (image.data == nullptr || image.width < 1 || image.height < 1 || image.width > max_width_ ||
       image.height > max_height_ || image.stride < image.width) {
     return unexpected(Error::invalid_input);
@@ -126,30 +139,18 @@ expected<SiftStats, Error> Sift::extract(GreyView<std::uint8_t> image,
   height_ = image.height;
   // The input goes to octave 0's first DoG plane (free until the DoGs are built), is
   // upsampled or copied into level 0 and blurred there.
-  float* in = octaves_[0].dog;
-  for (std::uint32_t y = 0; y < height_; ++y) {
-    const std::uint8_t* row = image.data + std::size_t{y} * image.stride;
-    for (std::uint32_t x = 0; x < width_; ++x) {
-      in[std::size_t{y} * width_ + x] = static_cast<float>(row[x]) * (1.0f / 255.0f);
-    }
-  }
+  copy_input(image, scale, octaves_[0].dog);
   return run(mask);
+}
+
+expected<SiftStats, Error> Sift::extract(GreyView<std::uint8_t> image,
+                                         GreyView<std::uint8_t> mask) noexcept {
+  return load_and_run(image, 1.0f / 255.0f, mask);
 }
 
 expected<SiftStats, Error> Sift::extract(GreyView<float> image,
                                          GreyView<std::uint8_t> mask) noexcept {
-  if (image.data == nullptr || image.width < 1 || image.height < 1 || image.width > max_width_ ||
-      image.height > max_height_ || image.stride < image.width) {
-    return unexpected(Error::invalid_input);
-  }
-  width_ = image.width;
-  height_ = image.height;
-  float* in = octaves_[0].dog;
-  for (std::uint32_t y = 0; y < height_; ++y) {
-    const float* row = image.data + std::size_t{y} * image.stride;
-    std::copy(row, row + width_, in + std::size_t{y} * width_);
-  }
-  return run(mask);
+  return load_and_run(image, 1.0f, mask);
 }
 
 expected<SiftStats, Error> Sift::run(GreyView<std::uint8_t> mask) noexcept {

@@ -35,14 +35,18 @@ file(READ "${WORK}/every35.lfm" magic LIMIT 8 HEX)
 if(NOT magic STREQUAL "4c46524d4f44454c")  # "LFRMODEL"
   message(FATAL_ERROR "--database-out wrote no model file")
 endif()
-# --stage sift: SIFT over every class beside the pre-stage, no two-stage figure.
+# --stage sift: SIFT over every class beside the pre-stage, no two-stage figure; a budget.
 execute_process(COMMAND ${emulator} "${LFR}" eval coil --dir "${DIR}" --stage sift
-                        --config every90 --protocol heldout --objects 4 --json
+                        --config every90 --protocol heldout --objects 4 --budget 30 --json
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "lfr eval coil --stage sift failed (${rc}):\n${out}\n${err}")
 endif()
 lfr_expect_json_keys("lfr eval coil --stage sift" "${out}" prestage sift_all)
+string(JSON budget GET "${out}" budget)
+if(NOT budget EQUAL 30)
+  message(FATAL_ERROR "--budget 30 reported as ${budget}")
+endif()
 string(JSON has_two ERROR_VARIABLE missing GET "${out}" two_stage)
 if(NOT missing)
   message(FATAL_ERROR "--stage sift reported a two-stage figure")

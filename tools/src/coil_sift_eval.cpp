@@ -103,7 +103,9 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
   query_options.upsample = settings.upsample_query;
   auto train_sift =
       recog::Sift::create(data.width, data.height, kCapacity, training_options).value();
-  auto sift = recog::Sift::create(data.width, data.height, kCapacity, query_options).value();
+  // The query's keypoint budget: the strongest `budget` are kept (0: no budget).
+  const std::size_t budget = settings.budget > 0 ? std::min(settings.budget, kCapacity) : kCapacity;
+  auto sift = recog::Sift::create(data.width, data.height, budget, query_options).value();
 
   // Training: every training view's SIFT features and colour histogram.
   std::vector<recog::TrainingFeature> features;
@@ -259,6 +261,7 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
                                 {"candidates", settings.candidates},
                                 {"upsample_training", settings.upsample_training},
                                 {"upsample_query", settings.upsample_query},
+                                {"budget", settings.budget},
                                 {"prestage", pre.json()}};
   if (settings.sift_all) {
     out["sift_all"] = all.json();

@@ -21,6 +21,7 @@ struct CoilSiftSettings {
   float ratio = 0.9f;             // Lowe's ratio test (second neighbour from another class)
   std::size_t vote_margin = 3;    // unverified: matches a candidate needs over the first's
   std::string database_out;       // when set, the training database is saved there (.lfm)
+  std::size_t budget = 0;         // the query's keypoints, strongest first (0: all)
 };
 
 // The JSON of `lfr eval coil --stage sift|full`: config, protocol, objects, and per method

@@ -34,6 +34,7 @@ struct EvalArgs {
   float ratio = 0.9f;
   std::size_t vote_margin = 3;
   std::string database_out;
+  std::size_t budget = 0;
   bool upsample_query = false;
   bool json = false;
 };
@@ -184,6 +185,7 @@ int run_eval_sift_stages(const EvalArgs& a, const CoilDataset& data) {
   settings.ratio = a.ratio;
   settings.vote_margin = a.vote_margin;
   settings.database_out = a.database_out;
+  settings.budget = a.budget;
   ProgressBar bar("lfr eval coil: matching", "images");
   const auto result = evaluate_coil_sift(
       data, settings, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
@@ -406,6 +408,9 @@ Subcommand add_eval_command(CLI::App& lfr) {
   coil->add_option("--ratio", args->ratio,
                    "--stage sift|full: Lowe's ratio test (second neighbour from another class)")
       ->check(CLI::Range(0.1f, 1.0f))
+      ->capture_default_str();
+  coil->add_option("--budget", args->budget,
+                   "--stage sift|full: keep only the query's N strongest keypoints (0: all)")
       ->capture_default_str();
   coil->add_option("--database-out", args->database_out,
                    "--stage sift|full: save the training views' SIFT database (.lfm)");

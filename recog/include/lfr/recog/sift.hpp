@@ -121,6 +121,9 @@ class Sift {
 
   Sift(std::uint32_t max_width, std::uint32_t max_height, std::size_t capacity,
        const SiftOptions& options);
+  template <typename T>
+  expected<SiftStats, Error> load_and_run(GreyView<T> image, float scale,
+                                          GreyView<std::uint8_t> mask) noexcept;
   expected<SiftStats, Error> run(GreyView<std::uint8_t> mask) noexcept;
   void build_octaves() noexcept;
   void find_candidates(GreyView<std::uint8_t> mask, std::size_t& passed) noexcept;
