@@ -144,8 +144,10 @@ void Sift::describe() noexcept {
       wx[i + radius] = std::exp(ax * ax * exp_scale);
       wy[i + radius] = std::exp(ay * ay * exp_scale);
     }
-    float hist[(d + 2) * (d + 2) * (n + 2)] = {};
-    float hist2[(d + 2) * (d + 2) * (n + 2)] = {};
+    // Two histograms in one array (the vector path alternates between them); the first is
+    // the result once the second is added in.
+    constexpr std::ptrdiff_t kHist = (d + 2) * kRow;
+    float hist[2 * kHist] = {};
     const float bins_per_rad = n / kTwoPi;
     float* mag = gradient_.data();
     float* ang = mag + kWindowRow;
@@ -231,7 +233,7 @@ void Sift::describe() noexcept {
             if (inside[l] == 0) {
               continue;
             }
-            float* cell = ((l & 1) != 0 ? hist2 : hist) + idx[l];
+            float* cell = hist + (l & 1) * kHist + idx[l];
             cell[0] += contrib[0][l];
             cell[1] += contrib[1][l];
             cell[kCell] += contrib[2][l];
@@ -281,7 +283,7 @@ void Sift::describe() noexcept {
       }
     }
     for (int i = 0; i < (d + 2) * (d + 2) * (n + 2); ++i) {
-      hist[i] += hist2[i];
+      hist[i] += hist[kHist + i];
     }
     float v[d * d * n];
     float norm2 = 0.0f;
