@@ -10,6 +10,7 @@ lfr_add_room(platform
     src/simulated_clock.cpp
     src/steady_clock.cpp
     src/thread_setup.cpp
+    src/worker_pool.cpp
   PUBLIC_DEPS Threads::Threads)
 # The generated build_config.hpp sits beside the room's own headers.
 target_include_directories(lfr_platform PUBLIC

@@ -85,31 +85,34 @@ void filter_column(const float* const* rows, float* out, std::uint32_t width, co
 
 }  // namespace
 
-void gaussian_blur(const float* in, float* out, std::uint32_t width, std::uint32_t height,
-                   std::span<const float> taps, float* scratch, bool simd) noexcept {
+void blur_rows(const float* in, float* tmp, std::uint32_t width, std::uint32_t y0,
+               std::uint32_t y1, std::span<const float> taps, float* line, bool simd) noexcept {
   const int r = static_cast<int>(taps.size()) - 1;
-  const float* w = taps.data();
-  float* tmp = scratch;
-  float* line = scratch + std::size_t{width} * height;
   float* padded = line + r;
   const auto n = static_cast<std::int64_t>(width);
-  for (std::uint32_t y = 0; y < height; ++y) {
+  for (std::uint32_t y = y0; y < y1; ++y) {
     const float* src = in + std::size_t{y} * width;
     std::copy(src, src + width, padded);
     for (int k = 1; k <= r; ++k) {
       padded[-k] = src[reflect101(-k, n)];
       padded[n - 1 + k] = src[reflect101(n - 1 + k, n)];
     }
-    filter_row(padded, tmp + std::size_t{y} * width, width, w, r, simd);
+    filter_row(padded, tmp + std::size_t{y} * width, width, taps.data(), r, simd);
   }
+}
+
+void blur_columns(const float* tmp, float* out, std::uint32_t width, std::uint32_t height,
+                  std::uint32_t y0, std::uint32_t y1, std::span<const float> taps,
+                  bool simd) noexcept {
+  const int r = static_cast<int>(taps.size()) - 1;
   const float* rows_storage[2 * kMaxTaps + 1];
   const float** rows = rows_storage + kMaxTaps;
   const auto m = static_cast<std::int64_t>(height);
-  for (std::uint32_t y = 0; y < height; ++y) {
+  for (std::uint32_t y = y0; y < y1; ++y) {
     for (int k = -r; k <= r; ++k) {
       rows[k] = tmp + static_cast<std::size_t>(reflect101(std::int64_t{y} + k, m)) * width;
     }
-    filter_column(rows, out + std::size_t{y} * width, width, w, r, simd);
+    filter_column(rows, out + std::size_t{y} * width, width, taps.data(), r, simd);
   }
 }
 

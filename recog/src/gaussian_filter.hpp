@@ -16,10 +16,15 @@ namespace lfr::recog::detail {
 inline constexpr int kMaxTaps = 64;
 int gaussian_taps(float sigma, std::span<float> taps) noexcept;
 
-// out = blur(in), both width x height, rows `width` apart. `scratch` holds width * height
-// + 2 * (radius + 8) floats. `in` and `out` may be the same buffer.
-void gaussian_blur(const float* in, float* out, std::uint32_t width, std::uint32_t height,
-                   std::span<const float> taps, float* scratch, bool simd) noexcept;
+// The blur's two passes, each over rows [y0, y1) so that row bands can run on different
+// threads: blur_rows filters rows of `in` horizontally into `tmp` (both width wide) using
+// `line` (width + 2 * (radius + 8) floats) as its padded row; once every row of `tmp` is
+// done, blur_columns filters them vertically into `out` (which may be `in`).
+void blur_rows(const float* in, float* tmp, std::uint32_t width, std::uint32_t y0,
+               std::uint32_t y1, std::span<const float> taps, float* line, bool simd) noexcept;
+void blur_columns(const float* tmp, float* out, std::uint32_t width, std::uint32_t height,
+                  std::uint32_t y0, std::uint32_t y1, std::span<const float> taps,
+                  bool simd) noexcept;
 
 // Index i reflected into [0, n) (BORDER_REFLECT_101, repeated for i far outside).
 std::int64_t reflect101(std::int64_t i, std::int64_t n) noexcept;

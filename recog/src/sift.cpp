@@ -31,7 +31,8 @@ bool valid(const SiftOptions& o) noexcept {
   return o.levels_per_octave >= 1 && o.levels_per_octave <= kMaxLevels - 3 && o.sigma > 0.3f &&
          o.sigma < 8.0f && o.input_blur >= 0.0f && o.input_blur < o.sigma &&
          o.contrast_threshold >= 0.0f && o.edge_threshold > 1.0f && o.max_octaves >= 0 &&
-         o.min_octave_size >= 2 * kBorder + 2 && o.min_octave_size <= 4096;
+         o.min_octave_size >= 2 * kBorder + 2 && o.min_octave_size <= 4096 && o.threads >= 1 &&
+         o.threads <= int(WorkerPool::kMaxLanes);
 }
 
 void subtract(const float* a, const float* b, float* out, std::size_t n, bool simd) noexcept {
@@ -53,7 +54,6 @@ Sift::Sift(std::uint32_t max_width, std::uint32_t max_height, std::size_t capaci
     : options_(options),
       max_width_(max_width),
       max_height_(max_height),
-      candidates_(capacity),
       keypoints_(capacity),
       descriptors_(capacity) {}
 
@@ -93,9 +93,23 @@ expected<Sift, Error> Sift::create(std::uint32_t max_width, std::uint32_t max_he
     w /= 2;
     h /= 2;
   }
-  s.scratch_.resize(std::size_t{base_w} * base_h + base_w + 2 * std::size_t{detail::kMaxTaps} + 16);
-  s.flags_.resize(base_w);
-  s.gradient_.resize(2 * std::size_t{kWindowRow});
+  s.scratch_.resize(std::size_t{base_w} * base_h);
+  s.lanes_.resize(static_cast<std::size_t>(options.threads));
+  for (Lane& lane : s.lanes_) {
+    // A padded blur row, or the extrema scan's six column rows.
+    lane.line.resize(std::max(std::size_t{base_w} + 2 * std::size_t{detail::kMaxTaps} + 16,
+                              6 * (std::size_t{base_w} + 2)));
+    lane.flags.resize(base_w);
+    lane.gradient.resize(2 * std::size_t{kWindowRow});
+    lane.heap.resize(capacity);
+  }
+  if (options.threads > 1) {
+    auto pool = WorkerPool::create(static_cast<std::size_t>(options.threads), "lfr-sift");
+    if (!pool) {
+      return unexpected(Error::threads_unavailable);
+    }
+    s.pool_ = std::move(*pool);
+  }
   // Level 0's blur takes the (possibly upsampled) input from input_blur to sigma; level i
   // from sigma k^(i-1) to sigma k^i.
   s.kernels_.resize(gauss * detail::kMaxTaps);
@@ -173,34 +187,28 @@ expected<SiftStats, Error> Sift::run(GreyView<std::uint8_t> mask) noexcept {
     h /= 2;
   }
   build_octaves();
-  candidate_count_ = 0;
-  truncated_ = false;
-  std::size_t passed = 0;
-  find_candidates(mask, passed);
+  find_candidates(mask);
   keep_strongest();
   describe();
   SiftStats stats;
   stats.keypoints = count_;
-  stats.candidates = passed;
+  stats.candidates = passed_;
   stats.truncated = truncated_;
   stats.octaves = octave_count_;
   return stats;
 }
 
-void Sift::build_octaves() noexcept {
-  const int s = options_.levels_per_octave;
-  const bool simd = options_.simd;
-  Octave& first = octaves_[0];
-  const float* in = first.dog;
-  if (options_.upsample) {
-    const auto w = static_cast<std::ptrdiff_t>(width_);
-    const auto h = static_cast<std::ptrdiff_t>(height_);
-    float* out = first.gauss;
-    const auto ow = static_cast<std::ptrdiff_t>(first.width);
-    if (options_.doubling == Doubling::lowe) {
-      // Even pixels are the input's, odd ones the mean of their two (or four) neighbours:
-      // pixel c lies at input c / 2.
-      for (std::ptrdiff_t y = 0; y < h; ++y) {
+void Sift::upsample() noexcept {
+  const float* in = octaves_[0].dog;
+  float* out = octaves_[0].gauss;
+  const auto w = static_cast<std::ptrdiff_t>(width_);
+  const auto h = static_cast<std::ptrdiff_t>(height_);
+  const auto ow = static_cast<std::ptrdiff_t>(octaves_[0].width);
+  if (options_.doubling == Doubling::lowe) {
+    // Even pixels are the input's, odd ones the mean of their two (or four) neighbours:
+    // pixel c lies at input c / 2.
+    parallel_rows(height_, [&](std::uint32_t y0, std::uint32_t y1, Lane&) {
+      for (std::ptrdiff_t y = y0; y < y1; ++y) {
         const float* r0 = in + y * w;
         const float* r1 = in + std::min<std::ptrdiff_t>(y + 1, h - 1) * w;
         float* o0 = out + 2 * y * ow;
@@ -213,93 +221,124 @@ void Sift::build_octaves() noexcept {
           o1[2 * x + 1] = 0.25f * (r0[x] + r0[x1] + r1[x] + r1[x1]);
         }
       }
-    } else {
-      // Bilinear with every output pixel alike: pixel c samples the input at c / 2 - 1/4
-      // (taps 3/4 and 1/4 in each direction, the edge repeated).
-      float* row = scratch_.data();
-      for (std::ptrdiff_t y = 0; y < h; ++y) {
-        const float* mid = in + y * w;
-        const float* up = in + std::max<std::ptrdiff_t>(y - 1, 0) * w;
-        const float* down = in + std::min<std::ptrdiff_t>(y + 1, h - 1) * w;
-        for (int half = 0; half < 2; ++half) {  // output rows 2y (towards up) and 2y + 1
-          const float* other = half == 0 ? up : down;
-          for (std::ptrdiff_t x = 0; x < w; ++x) {
-            row[x] = 0.75f * mid[x] + 0.25f * other[x];
-          }
-          float* o = out + (2 * y + half) * ow;
-          for (std::ptrdiff_t x = 0; x < w; ++x) {
-            const float left = row[std::max<std::ptrdiff_t>(x - 1, 0)];
-            const float right = row[std::min<std::ptrdiff_t>(x + 1, w - 1)];
-            o[2 * x] = 0.75f * row[x] + 0.25f * left;
-            o[2 * x + 1] = 0.75f * row[x] + 0.25f * right;
-          }
+    });
+    return;
+  }
+  // Bilinear with every output pixel alike: pixel c samples the input at c / 2 - 1/4
+  // (taps 3/4 and 1/4 in each direction, the edge repeated).
+  parallel_rows(height_, [&](std::uint32_t y0, std::uint32_t y1, Lane& lane) {
+    float* row = lane.line.data();
+    for (std::ptrdiff_t y = y0; y < y1; ++y) {
+      const float* mid = in + y * w;
+      const float* up = in + std::max<std::ptrdiff_t>(y - 1, 0) * w;
+      const float* down = in + std::min<std::ptrdiff_t>(y + 1, h - 1) * w;
+      for (int half = 0; half < 2; ++half) {  // output rows 2y (towards up) and 2y + 1
+        const float* other = half == 0 ? up : down;
+        for (std::ptrdiff_t x = 0; x < w; ++x) {
+          row[x] = 0.75f * mid[x] + 0.25f * other[x];
+        }
+        float* o = out + (2 * y + half) * ow;
+        for (std::ptrdiff_t x = 0; x < w; ++x) {
+          const float left = row[std::max<std::ptrdiff_t>(x - 1, 0)];
+          const float right = row[std::min<std::ptrdiff_t>(x + 1, w - 1)];
+          o[2 * x] = 0.75f * row[x] + 0.25f * left;
+          o[2 * x + 1] = 0.75f * row[x] + 0.25f * right;
         }
       }
     }
+  });
+}
+
+void Sift::build_octaves() noexcept {
+  const int s = options_.levels_per_octave;
+  const bool simd = options_.simd;
+  if (options_.upsample) {
+    upsample();
   } else {
-    std::copy(in, in + std::size_t{width_} * height_, first.gauss);
+    std::copy(octaves_[0].dog, octaves_[0].dog + std::size_t{width_} * height_, octaves_[0].gauss);
   }
+  float* tmp = scratch_.data();
   for (int o = 0; o < octave_count_; ++o) {
     Octave& oct = octaves_[static_cast<std::size_t>(o)];
-    const std::size_t plane = std::size_t{oct.width} * oct.height;
+    const std::uint32_t w = oct.width;
+    const std::size_t plane = std::size_t{w} * oct.height;
     if (o > 0) {
       // Level 0 of an octave is level s of the previous one (blur 2 sigma there, sigma here),
       // every second pixel.
       const Octave& prev = octaves_[static_cast<std::size_t>(o) - 1];
       const float* src = prev.gauss + static_cast<std::size_t>(s) * prev.width * prev.height;
-      for (std::uint32_t y = 0; y < oct.height; ++y) {
-        for (std::uint32_t x = 0; x < oct.width; ++x) {
-          oct.gauss[std::size_t{y} * oct.width + x] =
-              src[2 * std::size_t{y} * prev.width + 2 * std::size_t{x}];
+      parallel_rows(oct.height, [&](std::uint32_t y0, std::uint32_t y1, Lane&) {
+        for (std::uint32_t y = y0; y < y1; ++y) {
+          for (std::uint32_t x = 0; x < w; ++x) {
+            oct.gauss[std::size_t{y} * w + x] =
+                src[2 * std::size_t{y} * prev.width + 2 * std::size_t{x}];
+          }
         }
-      }
-    } else {
-      detail::gaussian_blur(
-          oct.gauss, oct.gauss, oct.width, oct.height,
-          std::span<const float>(kernels_.data(), static_cast<std::size_t>(kernel_radius_[0]) + 1),
-          scratch_.data(), simd);
+      });
     }
-    for (int i = 1; i < s + 3; ++i) {
-      const auto taps = std::span<const float>(
-          kernels_.data() + static_cast<std::size_t>(i) * detail::kMaxTaps,
-          static_cast<std::size_t>(kernel_radius_[static_cast<std::size_t>(i)]) + 1);
-      detail::gaussian_blur(oct.gauss + (static_cast<std::size_t>(i) - 1) * plane,
-                            oct.gauss + static_cast<std::size_t>(i) * plane, oct.width, oct.height,
-                            taps, scratch_.data(), simd);
-    }
-    for (int i = 0; i < s + 2; ++i) {
-      subtract(oct.gauss + (static_cast<std::size_t>(i) + 1) * plane,
-               oct.gauss + static_cast<std::size_t>(i) * plane,
-               oct.dog + static_cast<std::size_t>(i) * plane, plane, simd);
+    // Level i from level i - 1 (octave 0's level 0 in place from the input), and DoG i - 1
+    // row by row as level i's rows are done. Every row is computed the same way whichever
+    // band or thread it falls in.
+    for (int i = o == 0 ? 0 : 1; i < s + 3; ++i) {
+      const auto level = static_cast<std::size_t>(i);
+      const auto taps = std::span<const float>(kernels_.data() + level * detail::kMaxTaps,
+                                               static_cast<std::size_t>(kernel_radius_[level]) + 1);
+      const float* in = oct.gauss + (i == 0 ? 0 : (level - 1) * plane);
+      float* out = oct.gauss + level * plane;
+      parallel_rows(oct.height, [&](std::uint32_t y0, std::uint32_t y1, Lane& lane) {
+        detail::blur_rows(in, tmp, w, y0, y1, taps, lane.line.data(), simd);
+      });
+      parallel_rows(oct.height, [&](std::uint32_t y0, std::uint32_t y1, Lane&) {
+        detail::blur_columns(tmp, out, w, oct.height, y0, y1, taps, simd);
+        if (i > 0) {
+          const std::size_t first = std::size_t{y0} * w;
+          subtract(out + first, in + first, oct.dog + (level - 1) * plane + first,
+                   std::size_t{y1 - y0} * w, simd);
+        }
+      });
     }
   }
 }
 
-void Sift::push(const Candidate& c) noexcept {
+void Sift::push(Lane& lane, const Candidate& c) noexcept {
   // A min-heap on response of at most `capacity` keypoints: once full, a new keypoint
   // replaces the weakest if it is stronger, so the strongest are kept in fixed memory.
   const auto weaker = [](const Candidate& a, const Candidate& b) {
     return a.kp.response > b.kp.response;
   };
-  const auto begin = candidates_.begin();
-  if (candidate_count_ < candidates_.size()) {
-    candidates_[candidate_count_++] = c;
-    std::push_heap(begin, begin + static_cast<std::ptrdiff_t>(candidate_count_), weaker);
+  const auto begin = lane.heap.begin();
+  if (lane.count < lane.heap.size()) {
+    lane.heap[lane.count++] = c;
+    std::push_heap(begin, begin + static_cast<std::ptrdiff_t>(lane.count), weaker);
     return;
   }
-  truncated_ = true;
-  if (c.kp.response <= candidates_[0].kp.response) {
+  lane.truncated = true;
+  if (c.kp.response <= lane.heap[0].kp.response) {
     return;
   }
-  std::pop_heap(begin, begin + static_cast<std::ptrdiff_t>(candidate_count_), weaker);
-  candidates_[candidate_count_ - 1] = c;
-  std::push_heap(begin, begin + static_cast<std::ptrdiff_t>(candidate_count_), weaker);
+  std::pop_heap(begin, begin + static_cast<std::ptrdiff_t>(lane.count), weaker);
+  lane.heap[lane.count - 1] = c;
+  std::push_heap(begin, begin + static_cast<std::ptrdiff_t>(lane.count), weaker);
 }
 
 void Sift::keep_strongest() noexcept {
-  // Strongest first; ties broken by position so the order never depends on the heap.
-  std::sort(candidates_.begin(),
-            candidates_.begin() + static_cast<std::ptrdiff_t>(candidate_count_),
+  // Every lane kept the strongest of what it found, so the strongest of those are the
+  // strongest of all.
+  Lane& first = lanes_[0];
+  truncated_ = first.truncated;
+  passed_ = first.passed;
+  for (std::size_t l = 1; l < lanes_.size(); ++l) {
+    const Lane& lane = lanes_[l];
+    truncated_ = truncated_ || lane.truncated;
+    passed_ += lane.passed;
+    for (std::size_t i = 0; i < lane.count; ++i) {
+      push(first, lane.heap[i]);
+    }
+  }
+  truncated_ = truncated_ || first.truncated;
+  // Strongest first; ties broken by position so the order depends neither on the heap nor
+  // on the lanes.
+  std::sort(first.heap.begin(), first.heap.begin() + static_cast<std::ptrdiff_t>(first.count),
             [](const Candidate& a, const Candidate& b) {
               if (a.kp.response != b.kp.response) {
                 return a.kp.response > b.kp.response;
@@ -310,11 +349,14 @@ void Sift::keep_strongest() noexcept {
               if (a.kp.x != b.kp.x) {
                 return a.kp.x < b.kp.x;
               }
-              return a.kp.orientation < b.kp.orientation;
+              if (a.kp.orientation != b.kp.orientation) {
+                return a.kp.orientation < b.kp.orientation;
+              }
+              return a.kp.sigma < b.kp.sigma;
             });
-  count_ = candidate_count_;
+  count_ = first.count;
   for (std::size_t i = 0; i < count_; ++i) {
-    keypoints_[i] = candidates_[i].kp;
+    keypoints_[i] = first.heap[i].kp;
   }
 }
 

@@ -108,117 +108,147 @@ bool solve3(const float h[3][3], const float b[3], float x[3]) noexcept {
 
 using namespace detail;  // NOLINT(google-build-using-namespace): this room's own constants
 
-void Sift::find_candidates(GreyView<std::uint8_t> mask, std::size_t& passed) noexcept {
+void Sift::find_candidates(GreyView<std::uint8_t> mask) noexcept {
+  for (Lane& lane : lanes_) {
+    lane.count = 0;
+    lane.passed = 0;
+    lane.truncated = false;
+  }
+  // Tasks: bands of rows of each DoG layer of each octave, in scan order.
+  const int s = options_.levels_per_octave;
+  const std::size_t lanes = lanes_.size();
+  int bands[32] = {};
+  int band_rows[32] = {};
+  std::size_t tasks = 0;
+  for (int o = 0; o < octave_count_; ++o) {
+    const int rows = static_cast<int>(octaves_[static_cast<std::size_t>(o)].height) - 2 * kBorder;
+    band_rows[o] = lanes == 1 ? std::max(rows, 1)
+                              : std::max(8, (rows + 4 * int(lanes) - 1) / (4 * int(lanes)));
+    bands[o] = rows <= 0 ? 0 : (rows + band_rows[o] - 1) / band_rows[o];
+    tasks += static_cast<std::size_t>(bands[o] * s);
+  }
+  auto task = [&](std::size_t index, std::size_t lane) {
+    int i = static_cast<int>(index);
+    int o = 0;
+    while (i >= bands[o] * s) {
+      i -= bands[o] * s;
+      ++o;
+    }
+    const int layer = 1 + i / bands[o];
+    const int y0 = kBorder + (i % bands[o]) * band_rows[o];
+    const int h = static_cast<int>(octaves_[static_cast<std::size_t>(o)].height);
+    scan(o, layer, y0, std::min(y0 + band_rows[o], h - kBorder), mask, lanes_[lane]);
+  };
+  parallel(tasks, task);
+}
+
+void Sift::scan(int o, int layer, int y0, int y1, GreyView<std::uint8_t> mask,
+                Lane& lane) noexcept {
   const int s = options_.levels_per_octave;
   const float prefilter = 0.5f * options_.contrast_threshold / static_cast<float>(s);
   const float r = options_.edge_threshold;
   const float edge_limit = (r + 1.0f) * (r + 1.0f) / r;
-  for (int o = 0; o < octave_count_; ++o) {
-    const Octave& oct = octaves_[static_cast<std::size_t>(o)];
-    const int w = static_cast<int>(oct.width);
-    const int h = static_cast<int>(oct.height);
-    const auto plane = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-    const float to_input = std::ldexp(1.0f, o + first_octave_);
-    // A bilinear doubling puts upsampled pixel c at input c / 2 - 1/4; every octave above
-    // inherits the shift.
-    const float shift =
-        first_octave_ < 0 && options_.doubling == Doubling::bilinear ? -0.25f : 0.0f;
-    for (int layer = 1; layer <= s; ++layer) {
-      const float* d = oct.dog + static_cast<std::size_t>(layer) * plane;
-      for (int y = kBorder; y < h - kBorder; ++y) {
-        const float* row = d + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-        extrema_row(row, w, static_cast<std::ptrdiff_t>(plane), kBorder, w - kBorder, prefilter,
-                    options_.simd, scratch_.data(), flags_.data());
-        for (int x = kBorder; x < w - kBorder; ++x) {
-          if (flags_[static_cast<std::size_t>(x)] == 0) {
-            continue;
-          }
-          // Sub-pixel, sub-scale refinement: Newton steps on the DoG's quadratic model,
-          // moving to the neighbouring sample while the offset exceeds half a sample.
-          int cx = x;
-          int cy = y;
-          int cl = layer;
-          float off[3] = {};
-          float grad[3] = {};
-          float hess[3][3] = {};
-          bool converged = false;
-          for (int step = 0; step < kMaxRefineSteps; ++step) {
-            const float* c = oct.dog + static_cast<std::size_t>(cl) * plane +
-                             static_cast<std::size_t>(cy) * static_cast<std::size_t>(w) +
-                             static_cast<std::size_t>(cx);
-            const auto sw = static_cast<std::ptrdiff_t>(w);
-            const auto sp = static_cast<std::ptrdiff_t>(plane);
-            grad[0] = 0.5f * (c[1] - c[-1]);
-            grad[1] = 0.5f * (c[sw] - c[-sw]);
-            grad[2] = 0.5f * (c[sp] - c[-sp]);
-            const float v2 = 2.0f * c[0];
-            hess[0][0] = c[1] + c[-1] - v2;
-            hess[1][1] = c[sw] + c[-sw] - v2;
-            hess[2][2] = c[sp] + c[-sp] - v2;
-            hess[0][1] = hess[1][0] = 0.25f * (c[sw + 1] - c[sw - 1] - c[-sw + 1] + c[-sw - 1]);
-            hess[0][2] = hess[2][0] = 0.25f * (c[sp + 1] - c[sp - 1] - c[-sp + 1] + c[-sp - 1]);
-            hess[1][2] = hess[2][1] = 0.25f * (c[sp + sw] - c[sp - sw] - c[-sp + sw] + c[-sp - sw]);
-            float x3[3];
-            if (!solve3(hess, grad, x3)) {
-              break;
-            }
-            off[0] = -x3[0];
-            off[1] = -x3[1];
-            off[2] = -x3[2];
-            if (std::fabs(off[0]) < 0.5f && std::fabs(off[1]) < 0.5f && std::fabs(off[2]) < 0.5f) {
-              converged = true;
-              break;
-            }
-            if (std::fabs(off[0]) > 1e4f || std::fabs(off[1]) > 1e4f || std::fabs(off[2]) > 1e4f) {
-              break;
-            }
-            cx += static_cast<int>(std::lround(off[0]));
-            cy += static_cast<int>(std::lround(off[1]));
-            cl += static_cast<int>(std::lround(off[2]));
-            if (cl < 1 || cl > s || cx < kBorder || cx >= w - kBorder || cy < kBorder ||
-                cy >= h - kBorder) {
-              break;
-            }
-          }
-          if (!converged) {
-            continue;
-          }
-          const float* c = oct.dog + static_cast<std::size_t>(cl) * plane +
-                           static_cast<std::size_t>(cy) * static_cast<std::size_t>(w) +
-                           static_cast<std::size_t>(cx);
-          const float contrast =
-              c[0] + 0.5f * (grad[0] * off[0] + grad[1] * off[1] + grad[2] * off[2]);
-          if (std::fabs(contrast) * static_cast<float>(s) < options_.contrast_threshold) {
-            continue;
-          }
-          const float trace = hess[0][0] + hess[1][1];
-          const float det = hess[0][0] * hess[1][1] - hess[0][1] * hess[0][1];
-          if (det <= 0.0f || trace * trace >= edge_limit * det) {
-            continue;
-          }
-          Candidate cand;
-          cand.octave = o;
-          cand.ox = static_cast<float>(cx) + off[0];
-          cand.oy = static_cast<float>(cy) + off[1];
-          cand.octave_sigma =
-              options_.sigma * std::exp2((static_cast<float>(cl) + off[2]) / static_cast<float>(s));
-          cand.kp.x = cand.ox * to_input + shift;
-          cand.kp.y = cand.oy * to_input + shift;
-          cand.kp.sigma = cand.octave_sigma * to_input;
-          cand.kp.response = std::fabs(contrast);
-          cand.kp.octave = static_cast<std::int16_t>(o + first_octave_);
-          cand.kp.level = static_cast<std::int16_t>(cl);
-          if (mask.data != nullptr) {
-            const long mx = std::lround(cand.kp.x);
-            const long my = std::lround(cand.kp.y);
-            if (mx < 0 || my < 0 || mx >= long(width_) || my >= long(height_) ||
-                mask.data[std::size_t(my) * mask.stride + std::size_t(mx)] == 0) {
-              continue;
-            }
-          }
-          add_orientations(cand, cx, cy, passed);
+  const Octave& oct = octaves_[static_cast<std::size_t>(o)];
+  const int w = static_cast<int>(oct.width);
+  const int h = static_cast<int>(oct.height);
+  const auto plane = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const float to_input = std::ldexp(1.0f, o + first_octave_);
+  // A bilinear doubling puts upsampled pixel c at input c / 2 - 1/4; every octave above
+  // inherits the shift.
+  const float shift = first_octave_ < 0 && options_.doubling == Doubling::bilinear ? -0.25f : 0.0f;
+  const float* d = oct.dog + static_cast<std::size_t>(layer) * plane;
+  for (int y = y0; y < y1; ++y) {
+    const float* row = d + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    extrema_row(row, w, static_cast<std::ptrdiff_t>(plane), kBorder, w - kBorder, prefilter,
+                options_.simd, lane.line.data(), lane.flags.data());
+    for (int x = kBorder; x < w - kBorder; ++x) {
+      if (lane.flags[static_cast<std::size_t>(x)] == 0) {
+        continue;
+      }
+      // Sub-pixel, sub-scale refinement: Newton steps on the DoG's quadratic model,
+      // moving to the neighbouring sample while the offset exceeds half a sample.
+      int cx = x;
+      int cy = y;
+      int cl = layer;
+      float off[3] = {};
+      float grad[3] = {};
+      float hess[3][3] = {};
+      bool converged = false;
+      for (int step = 0; step < kMaxRefineSteps; ++step) {
+        const float* c = oct.dog + static_cast<std::size_t>(cl) * plane +
+                         static_cast<std::size_t>(cy) * static_cast<std::size_t>(w) +
+                         static_cast<std::size_t>(cx);
+        const auto sw = static_cast<std::ptrdiff_t>(w);
+        const auto sp = static_cast<std::ptrdiff_t>(plane);
+        grad[0] = 0.5f * (c[1] - c[-1]);
+        grad[1] = 0.5f * (c[sw] - c[-sw]);
+        grad[2] = 0.5f * (c[sp] - c[-sp]);
+        const float v2 = 2.0f * c[0];
+        hess[0][0] = c[1] + c[-1] - v2;
+        hess[1][1] = c[sw] + c[-sw] - v2;
+        hess[2][2] = c[sp] + c[-sp] - v2;
+        hess[0][1] = hess[1][0] = 0.25f * (c[sw + 1] - c[sw - 1] - c[-sw + 1] + c[-sw - 1]);
+        hess[0][2] = hess[2][0] = 0.25f * (c[sp + 1] - c[sp - 1] - c[-sp + 1] + c[-sp - 1]);
+        hess[1][2] = hess[2][1] = 0.25f * (c[sp + sw] - c[sp - sw] - c[-sp + sw] + c[-sp - sw]);
+        float x3[3];
+        if (!solve3(hess, grad, x3)) {
+          break;
+        }
+        off[0] = -x3[0];
+        off[1] = -x3[1];
+        off[2] = -x3[2];
+        if (std::fabs(off[0]) < 0.5f && std::fabs(off[1]) < 0.5f && std::fabs(off[2]) < 0.5f) {
+          converged = true;
+          break;
+        }
+        if (std::fabs(off[0]) > 1e4f || std::fabs(off[1]) > 1e4f || std::fabs(off[2]) > 1e4f) {
+          break;
+        }
+        cx += static_cast<int>(std::lround(off[0]));
+        cy += static_cast<int>(std::lround(off[1]));
+        cl += static_cast<int>(std::lround(off[2]));
+        if (cl < 1 || cl > s || cx < kBorder || cx >= w - kBorder || cy < kBorder ||
+            cy >= h - kBorder) {
+          break;
         }
       }
+      if (!converged) {
+        continue;
+      }
+      const float* c = oct.dog + static_cast<std::size_t>(cl) * plane +
+                       static_cast<std::size_t>(cy) * static_cast<std::size_t>(w) +
+                       static_cast<std::size_t>(cx);
+      const float contrast =
+          c[0] + 0.5f * (grad[0] * off[0] + grad[1] * off[1] + grad[2] * off[2]);
+      if (std::fabs(contrast) * static_cast<float>(s) < options_.contrast_threshold) {
+        continue;
+      }
+      const float trace = hess[0][0] + hess[1][1];
+      const float det = hess[0][0] * hess[1][1] - hess[0][1] * hess[0][1];
+      if (det <= 0.0f || trace * trace >= edge_limit * det) {
+        continue;
+      }
+      Candidate cand;
+      cand.octave = o;
+      cand.ox = static_cast<float>(cx) + off[0];
+      cand.oy = static_cast<float>(cy) + off[1];
+      cand.octave_sigma =
+          options_.sigma * std::exp2((static_cast<float>(cl) + off[2]) / static_cast<float>(s));
+      cand.kp.x = cand.ox * to_input + shift;
+      cand.kp.y = cand.oy * to_input + shift;
+      cand.kp.sigma = cand.octave_sigma * to_input;
+      cand.kp.response = std::fabs(contrast);
+      cand.kp.octave = static_cast<std::int16_t>(o + first_octave_);
+      cand.kp.level = static_cast<std::int16_t>(cl);
+      if (mask.data != nullptr) {
+        const long mx = std::lround(cand.kp.x);
+        const long my = std::lround(cand.kp.y);
+        if (mx < 0 || my < 0 || mx >= long(width_) || my >= long(height_) ||
+            mask.data[std::size_t(my) * mask.stride + std::size_t(mx)] == 0) {
+          continue;
+        }
+      }
+      add_orientations(cand, cx, cy, lane);
     }
   }
 }

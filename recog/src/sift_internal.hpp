@@ -2,9 +2,12 @@
 // What the SIFT's translation units share: the method's constants (Lowe's and OpenCV's
 // values) and the row kernels, each with its vector path and scalar twin.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
+
+#include "lfr/recog/sift.hpp"
 
 namespace lfr::recog::detail {
 
@@ -39,3 +42,34 @@ void gradients(const float* row, std::ptrdiff_t w, int x0, int n, float* mag, fl
                bool simd) noexcept;
 
 }  // namespace lfr::recog::detail
+
+namespace lfr::recog {
+
+template <typename Body>
+void Sift::parallel(std::size_t count, Body& body) noexcept {
+  if (pool_ != nullptr) {
+    pool_->run(count, body);
+    return;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    body(i, std::size_t{0});
+  }
+}
+
+template <typename Body>
+void Sift::parallel_rows(std::uint32_t rows, Body&& body) noexcept {
+  // A few bands per lane, so that lanes finishing early take another.
+  const std::size_t lanes = lanes_.size();
+  const std::uint32_t band =
+      lanes == 1 ? rows
+                 : std::max<std::uint32_t>(8, (rows + 4 * std::uint32_t(lanes) - 1) /
+                                                  (4 * std::uint32_t(lanes)));
+  const std::size_t bands = band == 0 ? 0 : (rows + band - 1) / band;
+  auto task = [&](std::size_t i, std::size_t lane) {
+    const auto y0 = static_cast<std::uint32_t>(i) * band;
+    body(y0, std::min(rows, y0 + band), lanes_[lane]);
+  };
+  parallel(bands, task);
+}
+
+}  // namespace lfr::recog

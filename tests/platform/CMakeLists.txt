@@ -14,6 +14,7 @@ lfr_add_test(lfr_platform_tests
     spsc_queue_test.cpp
     telemetry_test.cpp
     thread_setup_test.cpp
+    worker_pool_test.cpp
   LIBS lfr::platform
   LABEL platform)
 

@@ -1,5 +1,5 @@
 // SIFT allocates nothing per frame (runtime rule: no heap after start), with and without the
-// upsampled octave, a mask and a budget that truncates.
+// upsampled octave, a mask, a budget that truncates and worker threads.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,10 +23,12 @@ std::vector<std::uint8_t> textured_frame(int seed) {
 }
 
 TEST(SiftRealTime, FramesAllocateNothing) {
-  for (const bool upsample : {false, true}) {
+  for (const int setting : {0, 1, 2}) {
+    const bool upsample = setting != 0;
     // init
     lfr::recog::SiftOptions options;
     options.upsample = upsample;
+    options.threads = setting == 2 ? 2 : 1;  // the worker threads allocate nothing either
     auto sift = lfr::recog::Sift::create(160, 120, 64, options).value();
     std::vector<std::vector<std::uint8_t>> frames;
     for (int f = 0; f < 4; ++f) {
@@ -51,7 +53,7 @@ TEST(SiftRealTime, FramesAllocateNothing) {
       total += stats->keypoints;
       truncated = truncated || stats->truncated;
     }
-    EXPECT_EQ(guard.allocations(), 0u) << upsample;
+    EXPECT_EQ(guard.allocations(), 0u) << setting;
     EXPECT_GT(total, 40u);
     EXPECT_TRUE(truncated);
   }

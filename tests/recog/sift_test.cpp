@@ -128,6 +128,11 @@ TEST(Sift, CreateRefusesNonsense) {
   bad = {};
   bad.input_blur = 2.0f;  // more than sigma: no level 0 could be made
   EXPECT_FALSE(Sift::create(64, 64, 10, bad));
+  bad = {};
+  bad.threads = 0;
+  EXPECT_FALSE(Sift::create(64, 64, 10, bad));
+  bad.threads = 65;
+  EXPECT_FALSE(Sift::create(64, 64, 10, bad));
 }
 
 TEST(Sift, ExtractRefusesWrongSizes) {
@@ -345,6 +350,50 @@ TEST(Sift, VectorPathEqualsScalarTwin) {
       }
     }
     EXPECT_GE(same, n - n / 100 - 1) << upsample;
+  }
+}
+
+TEST(Sift, ThreadsChangeNothing) {
+  const auto blobs = random_blobs(200, 240.0f, 180.0f, 11);
+  const Image img = render(blobs, 240, 180);
+  std::vector<std::uint8_t> mask(std::size_t(240) * 180, 0);
+  for (std::size_t y = 30; y < 150; ++y) {
+    for (std::size_t x = 20; x < 200; ++x) {
+      mask[y * 240 + x] = 1;
+    }
+  }
+  const GreyView<std::uint8_t> mask_view{mask.data(), 240, 180, 240};
+  struct Case {
+    bool upsample;
+    std::size_t capacity;
+    bool masked;
+  };
+  for (const Case c : {Case{false, 4000, false}, Case{true, 4000, false}, Case{true, 40, false},
+                       Case{false, 4000, true}}) {
+    SiftOptions one;
+    one.upsample = c.upsample;
+    const Result a = extract(img, one, c.capacity, c.masked ? mask_view : GreyView<std::uint8_t>{});
+    ASSERT_GT(a.keypoints.size(), 30u);
+    for (const int threads : {2, 3}) {
+      SiftOptions many = one;
+      many.threads = threads;
+      const Result b =
+          extract(img, many, c.capacity, c.masked ? mask_view : GreyView<std::uint8_t>{});
+      const auto where = ::testing::Message() << "upsample " << c.upsample << " capacity "
+                                              << c.capacity << " threads " << threads;
+      EXPECT_EQ(b.stats.candidates, a.stats.candidates) << where;
+      EXPECT_EQ(b.stats.truncated, a.stats.truncated) << where;
+      ASSERT_EQ(b.keypoints.size(), a.keypoints.size()) << where;
+      for (std::size_t i = 0; i < a.keypoints.size(); ++i) {
+        const Keypoint& p = a.keypoints[i];
+        const Keypoint& q = b.keypoints[i];
+        ASSERT_TRUE(p.x == q.x && p.y == q.y && p.sigma == q.sigma &&
+                    p.orientation == q.orientation && p.response == q.response &&
+                    p.octave == q.octave && p.level == q.level)
+            << where << " keypoint " << i;
+        ASSERT_EQ(a.descriptors[i], b.descriptors[i]) << where << " descriptor " << i;
+      }
+    }
   }
 }
 

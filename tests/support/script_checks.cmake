@@ -22,3 +22,16 @@ function(lfr_expect_json_keys what json)
     endif()
   endforeach()
 endfunction()
+
+# Runs lfr (under ${EMULATOR}, if set) with the remaining arguments and sets `out` to what
+# it printed; a non-zero exit fails the script with the command and both of its outputs.
+function(lfr_run out)
+  separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
+  execute_process(COMMAND ${emulator} "${LFR}" ${ARGN}
+    RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+  if(NOT rc EQUAL 0)
+    string(REPLACE ";" " " command "${ARGN}")
+    message(FATAL_ERROR "lfr ${command} failed (${rc}):\n${stdout}\n${stderr}")
+  endif()
+  set(${out} "${stdout}" PARENT_SCOPE)
+endfunction()

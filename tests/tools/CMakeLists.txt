@@ -15,6 +15,27 @@ function(lfr_cli_test name)
   set_tests_properties(cli_${name} PROPERTIES LABELS cli ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
 endfunction()
 
+# A test that runs tests/tools/<SCRIPT>.cmake against lfr, with each of DEFINES as a -D
+# option. DATA: it reads ../shared/data, and skips where that is missing (fails in CI).
+function(lfr_script_test name)
+  cmake_parse_arguments(ARG "DATA" "SCRIPT;TIMEOUT" "DEFINES" ${ARGN})
+  set(defines)
+  foreach(define IN LISTS ARG_DEFINES)
+    list(APPEND defines "-D${define}")
+  endforeach()
+  add_test(NAME cli_${name}
+    COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DEMULATOR=${LFR_EMULATOR}" ${defines}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_SCRIPT}.cmake)
+  set_tests_properties(cli_${name} PROPERTIES LABELS cli ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+  if(ARG_TIMEOUT)
+    set_tests_properties(cli_${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  endif()
+  if(ARG_DATA)
+    set_tests_properties(cli_${name} PROPERTIES
+      SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing")
+  endif()
+endfunction()
+
 lfr_cli_test(help ARGS --help RC 0 REGEX "Usage: lfr.*--version")
 lfr_cli_test(no_arguments_prints_help ARGS "" RC 0 REGEX "Usage: lfr")
 lfr_cli_test(version ARGS --version RC 0
@@ -47,39 +68,25 @@ set(sample_models
   ycb_scissors/textured_simple_reoriented.obj)
 foreach(model IN LISTS sample_models)
   get_filename_component(dir "${model}" DIRECTORY)
-  add_test(NAME cli_acquire_model_${dir}
-    COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DMODEL=${LFR_DATA_DIR}/models/${model}"
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${dir}.lf "-DEMULATOR=${LFR_EMULATOR}"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/acquire_model.cmake)
-  set_tests_properties(cli_acquire_model_${dir} PROPERTIES LABELS cli TIMEOUT 300
-    SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+  lfr_script_test(acquire_model_${dir} SCRIPT acquire_model DATA TIMEOUT 300
+    DEFINES "MODEL=${LFR_DATA_DIR}/models/${model}" "OUT=${CMAKE_CURRENT_BINARY_DIR}/${dir}.lf")
 endforeach()
 
 # Rendering, quality and benchmark commands on a small synthetic-free light field made by
 # the acquire test of the duck (tests run in any order, so this one makes its own).
-add_test(NAME cli_bench_render
-  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DMODEL=${LFR_DATA_DIR}/models/duck/duck.obj"
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_duck.lf "-DEMULATOR=${LFR_EMULATOR}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_render.cmake)
-set_tests_properties(cli_bench_render PROPERTIES LABELS cli TIMEOUT 300
-  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+lfr_script_test(bench_render SCRIPT bench_render DATA TIMEOUT 300
+  DEFINES "MODEL=${LFR_DATA_DIR}/models/duck/duck.obj" "OUT=${CMAKE_CURRENT_BINARY_DIR}/bench_duck.lf")
 lfr_cli_test(render_refuses_bad_sizes ARGS "render --lf x.lf --size 12 --out x.png" RC 2
   REGEX "--size must be WIDTHxHEIGHT")
 lfr_cli_test(render_reports_missing_files ARGS "render --lf /nonexistent.lf --out x.png" RC 1
   REGEX "could not be opened")
 lfr_cli_test(bench_needs_a_subcommand ARGS "bench" RC 106 REGEX "subcommand")
-add_test(NAME cli_acquire_ply_with_vertex_colours
-  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/ply
-          "-DEMULATOR=${LFR_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/acquire_ply.cmake)
-set_tests_properties(cli_acquire_ply_with_vertex_colours PROPERTIES LABELS cli
-  ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+lfr_script_test(acquire_ply_with_vertex_colours SCRIPT acquire_ply
+  DEFINES "WORK=${CMAKE_CURRENT_BINARY_DIR}/ply")
 
 # The pre-stage evaluation on COIL-100 (issue 4).
-add_test(NAME cli_eval_coil_table1
-  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DDIR=${LFR_DATA_DIR}/coil-100"
-          "-DEMULATOR=${LFR_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_coil.cmake)
-set_tests_properties(cli_eval_coil_table1 PROPERTIES LABELS cli TIMEOUT 600
-  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+lfr_script_test(eval_coil_table1 SCRIPT eval_coil DATA TIMEOUT 600
+  DEFINES "DIR=${LFR_DATA_DIR}/coil-100")
 lfr_cli_test(eval_reports_missing_folders ARGS "eval coil --dir /nonexistent" RC 1
   REGEX "not a folder")
 lfr_cli_test(eval_refuses_unknown_methods ARGS "eval coil --dir . --method magic" RC 105
@@ -87,23 +94,12 @@ lfr_cli_test(eval_refuses_unknown_methods ARGS "eval coil --dir . --method magic
 lfr_cli_test(eval_needs_a_subcommand ARGS "eval" RC 106 REGEX "subcommand")
 
 # SIFT against the references and OpenCV (issue 5).
-add_test(NAME cli_eval_sift
-  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DDIR=${LFR_DATA_DIR}/sift"
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/eval_sift "-DEMULATOR=${LFR_EMULATOR}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_sift.cmake)
-set_tests_properties(cli_eval_sift PROPERTIES LABELS cli TIMEOUT 600
-  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
-add_test(NAME cli_bench_sift
-  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DIMAGE=${LFR_DATA_DIR}/sift/graf1.png"
-          "-DEMULATOR=${LFR_EMULATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_sift.cmake)
-set_tests_properties(cli_bench_sift PROPERTIES LABELS cli TIMEOUT 300
-  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
-add_test(NAME cli_eval_coil_sift_stages
-  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> "-DDIR=${LFR_DATA_DIR}/coil-100"
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/eval_coil_sift "-DEMULATOR=${LFR_EMULATOR}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_coil_sift.cmake)
-set_tests_properties(cli_eval_coil_sift_stages PROPERTIES LABELS cli TIMEOUT 600
-  SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing" ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+lfr_script_test(eval_sift SCRIPT eval_sift DATA TIMEOUT 600
+  DEFINES "DIR=${LFR_DATA_DIR}/sift" "WORK=${CMAKE_CURRENT_BINARY_DIR}/eval_sift")
+lfr_script_test(bench_sift SCRIPT bench_sift DATA TIMEOUT 300
+  DEFINES "IMAGE=${LFR_DATA_DIR}/sift/graf1.png")
+lfr_script_test(eval_coil_sift_stages SCRIPT eval_coil_sift DATA TIMEOUT 600
+  DEFINES "DIR=${LFR_DATA_DIR}/coil-100" "WORK=${CMAKE_CURRENT_BINARY_DIR}/eval_coil_sift")
 lfr_cli_test(eval_coil_sift_needs_sparse_heldout
   ARGS "eval coil --dir . --stage full --config table1" RC 2
   REGEX "needs --config every35 or every90 and --protocol heldout")
@@ -118,9 +114,5 @@ lfr_cli_test(bench_sift_refuses_bad_sizes ARGS "bench sift --image x.png --size 
 add_executable(lfr_make_coil_folder make_coil_folder.cpp)
 target_link_libraries(lfr_make_coil_folder PRIVATE opencv_core opencv_imgcodecs)
 lfr_target_warnings(lfr_make_coil_folder RELAXED)
-add_test(NAME cli_eval_coil_100_objects
-  COMMAND ${CMAKE_COMMAND} -DLFR=$<TARGET_FILE:lfr> -DMAKE_FOLDER=$<TARGET_FILE:lfr_make_coil_folder>
-          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/coil100 "-DEMULATOR=${LFR_EMULATOR}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_coil_100.cmake)
-set_tests_properties(cli_eval_coil_100_objects PROPERTIES LABELS cli TIMEOUT 600
-  ENVIRONMENT "${LFR_TEST_ENVIRONMENT}")
+lfr_script_test(eval_coil_100_objects SCRIPT eval_coil_100 TIMEOUT 600
+  DEFINES "MAKE_FOLDER=$<TARGET_FILE:lfr_make_coil_folder>" "DIR=${CMAKE_CURRENT_BINARY_DIR}/coil100")

@@ -3,24 +3,14 @@
 # the mesh.
 #   -DLFR=<lfr> -DMODEL=<path> -DOUT=<file.lf> [-DEMULATOR=...]
 include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
-separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
 lfr_require_data("${MODEL}")
-execute_process(COMMAND ${emulator} "${LFR}" acquire --model "${MODEL}" --cameras 42 --res 64
-                        --out "${OUT}" --json
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "lfr acquire failed (${rc}):\n${out}\n${err}")
-endif()
+lfr_run(out acquire --model "${MODEL}" --cameras 42 --res 64 --out "${OUT}" --json)
 lfr_expect_json_keys("lfr acquire" "${out}" cameras resolution codec bytes seconds)
 string(JSON cameras GET "${out}" cameras)
 if(NOT cameras EQUAL 42)
   message(FATAL_ERROR "expected 42 cameras:\n${out}")
 endif()
-execute_process(COMMAND ${emulator} "${LFR}" inspect --lf "${OUT}" --json --maps "${OUT}.png"
-  RESULT_VARIABLE rc OUTPUT_VARIABLE info ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "lfr inspect failed (${rc}):\n${info}\n${err}")
-endif()
+lfr_run(info inspect --lf "${OUT}" --json --maps "${OUT}.png")
 string(JSON coverage GET "${info}" texel_coverage)
 if(coverage LESS 0.05)
   message(FATAL_ERROR "the cameras hardly see the object (coverage ${coverage}):\n${info}")
@@ -28,22 +18,17 @@ endif()
 if(NOT EXISTS "${OUT}.png")
   message(FATAL_ERROR "lfr inspect --maps wrote no picture")
 endif()
-execute_process(COMMAND ${emulator} "${LFR}" render --lf "${OUT}" --size 64x48 --mode fast
-                        --out "${OUT}.view.png" --depth-out "${OUT}.depth.png" --json
-  RESULT_VARIABLE rc OUTPUT_VARIABLE view ERROR_VARIABLE err)
-if(NOT rc EQUAL 0 OR NOT EXISTS "${OUT}.view.png" OR NOT EXISTS "${OUT}.depth.png")
-  message(FATAL_ERROR "lfr render failed (${rc}):\n${view}\n${err}")
+lfr_run(view render --lf "${OUT}" --size 64x48 --mode fast --out "${OUT}.view.png"
+        --depth-out "${OUT}.depth.png" --json)
+if(NOT EXISTS "${OUT}.view.png" OR NOT EXISTS "${OUT}.depth.png")
+  message(FATAL_ERROR "lfr render wrote no pictures:\n${view}")
 endif()
 string(JSON covered GET "${view}" covered_pixels)
 if(covered LESS 100)
   message(FATAL_ERROR "lfr render shows almost nothing:\n${view}")
 endif()
-execute_process(COMMAND ${emulator} "${LFR}" lf-quality --model "${MODEL}" --lf "${OUT}" --views 2
-                        --size 48x48 --mode fast --json
-  RESULT_VARIABLE rc OUTPUT_VARIABLE quality ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "lfr lf-quality failed (${rc}):\n${quality}\n${err}")
-endif()
+lfr_run(quality lf-quality --model "${MODEL}" --lf "${OUT}" --views 2 --size 48x48 --mode fast
+        --json)
 lfr_expect_json_keys("lfr lf-quality" "${quality}" mode views psnr_db_mean psnr_db_min coverage_iou)
 # Even this small light field (42 cameras, 64x64) must clearly resemble the mesh.
 string(JSON iou GET "${quality}" coverage_iou)

@@ -1,15 +1,10 @@
 # lfr eval coil on the shared COIL-100 folder: the 12 rows of Table 1 with both protocols,
 # the JSON the issue promises, and what the paper claims of forests (they beat single trees).
 include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
-separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
 lfr_require_data("${DIR}/obj1__0.png")
 foreach(protocol paper heldout)
-  execute_process(COMMAND ${emulator} "${LFR}" eval coil --dir "${DIR}" --stage prestage
-                          --method paper --config table1 --protocol ${protocol} --json
-    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "lfr eval coil failed (${rc}):\n${out}\n${err}")
-  endif()
+  lfr_run(out eval coil --dir "${DIR}" --stage prestage
+          --method paper --config table1 --protocol ${protocol} --json)
   lfr_expect_json_keys("lfr eval coil" "${out}" method protocol objects rows single_tree_avg
                        forest_avg ms_per_image)
   string(JSON rows LENGTH "${out}" rows)
@@ -40,12 +35,8 @@ endif()
 # list holds the right class (the recorded figures are in bench/RESULTS.md; the bounds here
 # leave room below them).
 foreach(config every35 every90)
-  execute_process(COMMAND ${emulator} "${LFR}" eval coil --dir "${DIR}" --method improved
-                          --config ${config} --protocol heldout --json
-    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "lfr eval coil --method improved failed (${rc}):\n${out}\n${err}")
-  endif()
+  lfr_run(out eval coil --dir "${DIR}" --method improved
+          --config ${config} --protocol heldout --json)
   lfr_expect_json_keys("lfr eval coil --method improved" "${out}" topk ms_per_image
                        yaw_error_deg_median)
   string(JSON top1 GET "${out}" topk 1)

@@ -14,12 +14,8 @@ foreach(method paper improved)
   else()
     set(config every35)
   endif()
-  execute_process(COMMAND ${emulator} "${LFR}" eval coil --dir "${DIR}" --method ${method}
-                          --config ${config} --protocol heldout --json
-    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "lfr eval coil --method ${method} failed (${rc}):\n${out}\n${err}")
-  endif()
+  lfr_run(out eval coil --dir "${DIR}" --method ${method}
+          --config ${config} --protocol heldout --json)
   string(JSON objects GET "${out}" objects)
   string(JSON images GET "${out}" images)
   if(NOT objects EQUAL 100 OR NOT images EQUAL 7200)

@@ -2,16 +2,11 @@
 # JSON the issue promises, the two stages at least as good as either alone, and the training
 # database saved as a model file. The full 80-object figures are in bench/RESULTS.md.
 include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
-separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
 lfr_require_data("${DIR}/obj1__0.png")
 file(MAKE_DIRECTORY "${WORK}")
-execute_process(COMMAND ${emulator} "${LFR}" eval coil --dir "${DIR}" --stage full
-                        --config every35 --protocol heldout --objects 12
-                        --database-out "${WORK}/every35.lfm" --json
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "lfr eval coil --stage full failed (${rc}):\n${out}\n${err}")
-endif()
+lfr_run(out eval coil --dir "${DIR}" --stage full
+        --config every35 --protocol heldout --objects 12
+        --database-out "${WORK}/every35.lfm" --json)
 lfr_expect_json_keys("lfr eval coil --stage full" "${out}" config protocol objects prestage
                      sift_all two_stage)
 string(JSON objects GET "${out}" objects)
@@ -36,12 +31,8 @@ if(NOT magic STREQUAL "4c46524d4f44454c")  # "LFRMODEL"
   message(FATAL_ERROR "--database-out wrote no model file")
 endif()
 # --stage sift: SIFT over every class beside the pre-stage, no two-stage figure; a budget.
-execute_process(COMMAND ${emulator} "${LFR}" eval coil --dir "${DIR}" --stage sift
-                        --config every90 --protocol heldout --objects 4 --budget 30 --json
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "lfr eval coil --stage sift failed (${rc}):\n${out}\n${err}")
-endif()
+lfr_run(out eval coil --dir "${DIR}" --stage sift
+        --config every90 --protocol heldout --objects 4 --budget 30 --json)
 lfr_expect_json_keys("lfr eval coil --stage sift" "${out}" prestage sift_all)
 string(JSON budget GET "${out}" budget)
 if(NOT budget EQUAL 30)

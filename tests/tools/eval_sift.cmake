@@ -3,13 +3,8 @@
 # same matcher and verification. Figures are in bench/RESULTS.md; the bounds here are the
 # targets where they are met and regression guards a little below the figures otherwise.
 include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
-separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
 lfr_require_data("${DIR}/box.sift")
-execute_process(COMMAND ${emulator} "${LFR}" eval sift --dir "${DIR}" --png "${WORK}" --json
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "lfr eval sift failed (${rc}):\n${out}\n${err}")
-endif()
+lfr_run(out eval sift --dir "${DIR}" --png "${WORK}" --json)
 lfr_expect_json_keys("lfr eval sift" "${out}" lowe_box graf13 box_scene roofs)
 string(JSON recall GET "${out}" lowe_box recall)
 string(JSON precision GET "${out}" lowe_box precision)

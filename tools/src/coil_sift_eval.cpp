@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <opencv2/imgproc.hpp>
 
 #include "lfr/recog/descriptor_database.hpp"
 #include "lfr/recog/histogram_prestage.hpp"
@@ -91,6 +92,35 @@ int estimated_yaw(std::span<const recog::PoseHypothesis> found, const recog::Des
   return yaw;
 }
 
+// Non-zero on the object: grey above the black background, dilated so that keypoints whose
+// window spans the silhouette stay.
+void object_mask(const CoilImage& im, std::uint32_t width, std::uint32_t height,
+                 std::vector<std::uint8_t>& out) {
+  constexpr double kBackground = 20.0;  // COIL's background is black (grey < 10 or so)
+  constexpr int kDilation = 9;
+  const cv::Mat grey(static_cast<int>(height), static_cast<int>(width), CV_8UC1,
+                     const_cast<std::uint8_t*>(im.grey.data()));
+  cv::Mat object;
+  cv::threshold(grey, object, kBackground, 255.0, cv::THRESH_BINARY);
+  cv::Mat dilated(static_cast<int>(height), static_cast<int>(width), CV_8UC1, out.data());
+  cv::dilate(object, dilated, cv::getStructuringElement(cv::MORPH_RECT, {kDilation, kDilation}));
+}
+
+// The image squeezed horizontally by t about its centre (area interpolation, so no aliasing),
+// on the black background.
+void squeeze(const CoilImage& im, std::uint32_t width, std::uint32_t height, float t,
+             std::vector<std::uint8_t>& out) {
+  const cv::Mat grey(static_cast<int>(height), static_cast<int>(width), CV_8UC1,
+                     const_cast<std::uint8_t*>(im.grey.data()));
+  cv::Mat result(static_cast<int>(height), static_cast<int>(width), CV_8UC1, out.data());
+  result.setTo(0);
+  const int narrow = std::max(1, static_cast<int>(std::lround(t * static_cast<float>(width))));
+  cv::Mat small;
+  cv::resize(grey, small, cv::Size(narrow, static_cast<int>(height)), 0, 0, cv::INTER_AREA);
+  small.copyTo(result(cv::Rect((static_cast<int>(width) - narrow) / 2, 0, narrow,
+                               static_cast<int>(height))));
+}
+
 }  // namespace
 
 expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
@@ -101,6 +131,7 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
   training_options.upsample = settings.upsample_training;
   recog::SiftOptions query_options;
   query_options.upsample = settings.upsample_query;
+  query_options.max_octaves = settings.max_octaves;
   auto train_sift =
       recog::Sift::create(data.width, data.height, kCapacity, training_options).value();
   // The query's keypoint budget: the strongest `budget` are kept (0: no budget).
@@ -112,17 +143,14 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
   std::vector<recog::ViewExtent> extents;
   std::vector<recog::TrainingView> views;
   std::map<std::uint16_t, std::uint16_t> view_ids;  // per class, the next view id
-  for (const CoilImage& im : data.images) {
-    if (!trained(im.angle)) {
-      continue;
-    }
+  std::vector<std::uint8_t> squeezed(std::size_t{data.width} * data.height);
+  const auto add_view = [&](const CoilImage& im, const std::uint8_t* grey) {
     const std::uint16_t view = view_ids[im.object]++;
     extents.push_back({im.object, view, float(data.width), float(data.height)});
-    views.push_back({im.histogram, im.object, im.angle});
     const auto stats = train_sift.extract(
-        recog::GreyView<std::uint8_t>{im.grey.data(), data.width, data.height, data.width});
+        recog::GreyView<std::uint8_t>{grey, data.width, data.height, data.width});
     if (!stats) {
-      continue;
+      return;
     }
     for (std::size_t k = 0; k < stats->keypoints; ++k) {
       recog::TrainingFeature f;
@@ -132,6 +160,17 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
       f.keypoint = train_sift.keypoints()[k];
       f.descriptor = train_sift.descriptors()[k];
       features.push_back(f);
+    }
+  };
+  for (const CoilImage& im : data.images) {
+    if (!trained(im.angle)) {
+      continue;
+    }
+    views.push_back({im.histogram, im.object, im.angle});
+    add_view(im, im.grey.data());
+    for (const float t : settings.tilts) {
+      squeeze(im, data.width, data.height, t, squeezed);
+      add_view(im, squeezed.data());
     }
   }
   auto database = recog::DescriptorDatabase::build(features, extents).value();
@@ -154,6 +193,7 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
   std::array<recog::PoseHypothesis, kHypotheses> hypotheses{};
   std::vector<recog::Candidate> top(std::max<std::size_t>(settings.candidates, 1));
   std::vector<std::uint16_t> classes;
+  std::vector<std::uint8_t> mask(std::size_t{data.width} * data.height);
   std::size_t tests = 0;
   for (const CoilImage& im : data.images) {
     tests += trained(im.angle) ? 0U : 1U;
@@ -173,10 +213,16 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
       ++pre.correct;
       pre.yaw_error_deg.push_back(yaw_error(top[0].yaw, im.angle));
     }
-    // The query's SIFT, shared by both SIFT methods.
+    // The query's SIFT, shared by both SIFT methods; the mask is an input, like the image.
+    if (settings.mask) {
+      object_mask(im, data.width, data.height, mask);
+    }
     const auto t_sift = Clock::now();
     const auto stats = sift.extract(
-        recog::GreyView<std::uint8_t>{im.grey.data(), data.width, data.height, data.width});
+        recog::GreyView<std::uint8_t>{im.grey.data(), data.width, data.height, data.width},
+        settings.mask ? recog::GreyView<std::uint8_t>{mask.data(), data.width, data.height,
+                                                      data.width}
+                      : recog::GreyView<std::uint8_t>{});
     const double sift_ms = ms_since(t_sift);
     const std::size_t kept = stats ? stats->keypoints : 0;
     const std::span<const recog::Keypoint> keypoints = sift.keypoints().first(kept);
@@ -257,11 +303,15 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
                                 {"protocol", "heldout"},
                                 {"objects", data.objects.size()},
                                 {"training_views", views.size()},
+                                {"database_views", extents.size()},
                                 {"database_entries", database.size()},
                                 {"candidates", settings.candidates},
                                 {"upsample_training", settings.upsample_training},
                                 {"upsample_query", settings.upsample_query},
                                 {"budget", settings.budget},
+                                {"max_octaves", settings.max_octaves},
+                                {"mask", settings.mask},
+                                {"tilts", settings.tilts},
                                 {"prestage", pre.json()}};
   if (settings.sift_all) {
     out["sift_all"] = all.json();

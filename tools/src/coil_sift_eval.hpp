@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "coil_dataset.hpp"
 #include "lfr/platform/expected.hpp"
@@ -22,6 +23,14 @@ struct CoilSiftSettings {
   std::size_t vote_margin = 3;    // unverified: matches a candidate needs over the first's
   std::string database_out;       // when set, the training database is saved there (.lfm)
   std::size_t budget = 0;         // the query's keypoints, strongest first (0: all)
+  int max_octaves = 0;            // the query's octaves (0: as many as fit)
+  // The query's keypoints only on the object: COIL's black background thresholded and
+  // dilated, standing in for the segmentation a depth camera gives.
+  bool mask = false;
+  // Simulated views (affine SIFT, Morel and Yu 2009): each training view also squeezed
+  // horizontally by these factors about its centre, as a turn of the turntable by acos(t)
+  // foreshortens the surface facing the camera. Each adds a view to the database.
+  std::vector<float> tilts;
 };
 
 // The JSON of `lfr eval coil --stage sift|full`: config, protocol, objects, and per method

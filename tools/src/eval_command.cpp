@@ -35,6 +35,9 @@ struct EvalArgs {
   std::size_t vote_margin = 3;
   std::string database_out;
   std::size_t budget = 0;
+  int max_octaves = 0;
+  bool mask = false;
+  std::vector<float> tilts;
   bool upsample_query = false;
   bool json = false;
 };
@@ -186,6 +189,9 @@ int run_eval_sift_stages(const EvalArgs& a, const CoilDataset& data) {
   settings.vote_margin = a.vote_margin;
   settings.database_out = a.database_out;
   settings.budget = a.budget;
+  settings.max_octaves = a.max_octaves;
+  settings.mask = a.mask;
+  settings.tilts = a.tilts;
   ProgressBar bar("lfr eval coil: matching", "images");
   const auto result = evaluate_coil_sift(
       data, settings, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
@@ -412,6 +418,19 @@ Subcommand add_eval_command(CLI::App& lfr) {
   coil->add_option("--budget", args->budget,
                    "--stage sift|full: keep only the query's N strongest keypoints (0: all)")
       ->capture_default_str();
+  coil->add_option("--max-octaves", args->max_octaves,
+                   "--stage sift|full: the query's SIFT octaves (0: as many as fit)")
+      ->check(CLI::Range(0, 16))
+      ->capture_default_str();
+  coil->add_flag("--mask", args->mask,
+                 "--stage sift|full: the query's keypoints only on the object (its black "
+                 "background thresholded, as a depth camera's segmentation would give)");
+  coil->add_option("--tilts", args->tilts,
+                   "--stage sift|full: also train on each view squeezed horizontally by these "
+                   "factors (affine SIFT's simulated views; e.g. 0.87,0.71 for 30 and 45 "
+                   "degrees of turn)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.3f, 1.0f));
   coil->add_option("--database-out", args->database_out,
                    "--stage sift|full: save the training views' SIFT database (.lfm)");
   coil->add_option("--vote-margin", args->vote_margin,

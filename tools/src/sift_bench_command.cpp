@@ -1,5 +1,6 @@
-// lfr bench sift: lfr's SIFT against OpenCV's on the same image, one thread, both timed in
-// the same run (alternating, so drifts in clock or load hit both), medians of many runs.
+// lfr bench sift: lfr's SIFT against OpenCV's on the same image, one thread unless asked
+// (then both sides get the same number), both timed in the same run (alternating, so drifts
+// in clock or load hit both), medians of many runs.
 #include <algorithm>
 #include <chrono>
 #include <iomanip>
@@ -23,6 +24,7 @@ struct BenchSiftArgs {
   std::string size;  // empty: the image's own
   unsigned runs = 30;
   bool upsample = false;
+  int threads = 1;
   bool json = false;
 };
 
@@ -50,9 +52,10 @@ int run_bench_sift(const BenchSiftArgs& a) {
     cv::resize(grey, resized, cv::Size(int((*size)[0]), int((*size)[1])), 0, 0, cv::INTER_AREA);
     grey = resized;
   }
-  cv::setNumThreads(1);
+  cv::setNumThreads(a.threads);
   recog::SiftOptions options;
   options.upsample = a.upsample;
+  options.threads = a.threads;
   auto ours = recog::Sift::create(static_cast<std::uint32_t>(grey.cols),
                                   static_cast<std::uint32_t>(grey.rows), 50000, options);
   if (!ours) {
@@ -98,7 +101,7 @@ int run_bench_sift(const BenchSiftArgs& a) {
                                       {"opencv_keypoints", keypoints.size()},
                                       {"upsample", a.upsample},
                                       {"runs", a.runs},
-                                      {"threads", 1},
+                                      {"threads", a.threads},
                                       {"opencv", CV_VERSION},
                                       {"cpu", cpu_name()}};
     std::cout << j.dump() << '\n';
@@ -107,7 +110,7 @@ int run_bench_sift(const BenchSiftArgs& a) {
               << ": ours " << ours_median << " ms (" << ours_keypoints << " keypoints), OpenCV "
               << CV_VERSION << " " << opencv_median << " ms (" << keypoints.size()
               << " keypoints): " << opencv_median / ours_median << "x; medians of " << a.runs
-              << " runs, one thread\n";
+              << " runs, " << a.threads << (a.threads == 1 ? " thread" : " threads") << " each\n";
   }
   return 0;
 }
@@ -117,7 +120,7 @@ int run_bench_sift(const BenchSiftArgs& a) {
 Subcommand add_bench_sift_command(CLI::App& bench) {
   auto args = std::make_shared<BenchSiftArgs>();
   CLI::App* sift =
-      bench.add_subcommand("sift", "lfr's SIFT against OpenCV's on the same image, one thread");
+      bench.add_subcommand("sift", "lfr's SIFT against OpenCV's on the same image, same threads");
   sift->add_option("--image", args->image, "Image file (read as grey)")->required();
   sift->add_option("--size", args->size, "Resize to WIDTHxHEIGHT first (area interpolation)");
   sift->add_option("--runs", args->runs, "Timed runs of each")
@@ -125,6 +128,9 @@ Subcommand add_bench_sift_command(CLI::App& bench) {
       ->capture_default_str();
   sift->add_flag("--upsample", args->upsample,
                  "Ours with the upsampled first octave (Lowe's full method; OpenCV always has it)");
+  sift->add_option("--threads", args->threads, "Threads for each side (ours and OpenCV's)")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
   sift->add_flag("--json", args->json, "Print one JSON object");
   return {sift, [args] { return run_bench_sift(*args); }};
 }

@@ -12,7 +12,8 @@ namespace lfr::recog {
   X(no_candidates, "the pre-stage found no candidate class")                     \
   X(no_match, "no pose cluster passed geometric verification")                   \
   X(bad_model_file, "model or database file is malformed or fails its checksum") \
-  X(model_mismatch, "model was trained for another configuration")
+  X(model_mismatch, "model was trained for another configuration")               \
+  X(threads_unavailable, "the worker threads could not be started")
 
 LFR_DECLARE_ERROR_ENUM(Error, LFR_RECOG_ERRORS);
 

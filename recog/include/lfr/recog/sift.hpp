@@ -23,10 +23,12 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "lfr/platform/expected.hpp"
+#include "lfr/platform/worker_pool.hpp"
 #include "lfr/recog/error.hpp"
 
 namespace lfr::recog {
@@ -49,6 +51,9 @@ struct SiftOptions {
   int max_octaves = 0;       // 0: as many as leave >= min_octave_size pixels
   int min_octave_size = 16;  // the smallest side an octave may have
   bool simd = true;          // false: the scalar twin (tests compare both)
+  // Threads for the scale space, the extrema scan and the descriptors, the caller's
+  // included (1: no threads are started). Threads change the time, never the result.
+  int threads = 1;
 };
 
 struct Keypoint {
@@ -119,18 +124,40 @@ class Sift {
     int octave = 0;             // index into octaves_
   };
 
+  // What one thread needs of its own: rows of scratch, and a keypoint heap of the full
+  // capacity (merged into lane 0's once every lane is done).
+  struct Lane {
+    std::vector<float> line;           // a padded blur row, an upsampled row, extrema rows
+    std::vector<std::uint8_t> flags;   // one row's extrema
+    std::vector<float> gradient;       // one window row's gradient magnitudes and directions
+    std::vector<Candidate> heap;       // the strongest candidates this lane found
+    std::size_t count = 0;             // in heap
+    std::size_t passed = 0;            // candidates found, before the budget
+    bool truncated = false;            // the heap was full once
+  };
+
   Sift(std::uint32_t max_width, std::uint32_t max_height, std::size_t capacity,
        const SiftOptions& options);
   template <typename T>
   expected<SiftStats, Error> load_and_run(GreyView<T> image, float scale,
                                           GreyView<std::uint8_t> mask) noexcept;
   expected<SiftStats, Error> run(GreyView<std::uint8_t> mask) noexcept;
+  // body(task, lane) for every task in [0, count), on the pool's threads when there are any.
+  template <typename Body>
+  void parallel(std::size_t count, Body& body) noexcept;
+  // Rows [0, rows) in bands, body(y0, y1, lane) per band.
+  template <typename Body>
+  void parallel_rows(std::uint32_t rows, Body&& body) noexcept;
+  void upsample() noexcept;
   void build_octaves() noexcept;
-  void find_candidates(GreyView<std::uint8_t> mask, std::size_t& passed) noexcept;
-  void add_orientations(const Candidate& cand, int cx, int cy, std::size_t& passed) noexcept;
-  void push(const Candidate& c) noexcept;
+  void find_candidates(GreyView<std::uint8_t> mask) noexcept;
+  void scan(int octave, int layer, int y0, int y1, GreyView<std::uint8_t> mask,
+            Lane& lane) noexcept;
+  void add_orientations(const Candidate& cand, int cx, int cy, Lane& lane) noexcept;
+  static void push(Lane& lane, const Candidate& c) noexcept;
   void keep_strongest() noexcept;
   void describe() noexcept;
+  void describe_one(const Candidate& cand, Descriptor& out, Lane& lane) const noexcept;
 
   SiftOptions options_;
   std::uint32_t max_width_;
@@ -140,15 +167,14 @@ class Sift {
   int octave_count_ = 0;
   int first_octave_ = 0;  // -1 when upsampling
   std::vector<Octave> octaves_;
-  std::vector<float> pixels_;        // every octave's images
-  std::vector<float> scratch_;       // the blur's intermediate image and padded row
-  std::vector<std::uint8_t> flags_;  // one row's extrema
-  std::vector<float> gradient_;      // one window row's gradient magnitudes and directions
-  std::vector<float> kernels_;       // per level, the incremental Gaussian's taps
+  std::vector<float> pixels_;   // every octave's images
+  std::vector<float> scratch_;  // the blur's intermediate image
+  std::vector<float> kernels_;  // per level, the incremental Gaussian's taps
   std::vector<int> kernel_radius_;
-  std::vector<Candidate> candidates_;
-  std::size_t candidate_count_ = 0;
+  std::vector<Lane> lanes_;  // lanes_[0] is the caller's; its heap holds the result
+  std::unique_ptr<WorkerPool> pool_;  // none for one thread
   bool truncated_ = false;
+  std::size_t passed_ = 0;
   std::vector<Keypoint> keypoints_;
   std::vector<Descriptor> descriptors_;
   std::size_t count_ = 0;
