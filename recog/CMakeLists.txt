@@ -14,4 +14,5 @@ lfr_add_room(recog
     src/sift.cpp
     src/sift_descriptor.cpp
     src/sift_extrema.cpp
+    src/vote_fallback.cpp
   PUBLIC_DEPS lfr::platform lfr::lf lfr::hal glm::glm)

@@ -85,8 +85,8 @@ void filter_column(const float* const* rows, float* out, std::uint32_t width, co
 
 }  // namespace
 
-void blur_rows(const float* in, float* tmp, std::uint32_t width, std::uint32_t y0,
-               std::uint32_t y1, std::span<const float> taps, float* line, bool simd) noexcept {
+void blur_rows(const float* in, float* tmp, std::uint32_t width, std::uint32_t y0, std::uint32_t y1,
+               std::span<const float> taps, float* line, bool simd) noexcept {
   const int r = static_cast<int>(taps.size()) - 1;
   float* padded = line + r;
   const auto n = static_cast<std::int64_t>(width);

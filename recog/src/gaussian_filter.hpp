@@ -20,8 +20,8 @@ int gaussian_taps(float sigma, std::span<float> taps) noexcept;
 // threads: blur_rows filters rows of `in` horizontally into `tmp` (both width wide) using
 // `line` (width + 2 * (radius + 8) floats) as its padded row; once every row of `tmp` is
 // done, blur_columns filters them vertically into `out` (which may be `in`).
-void blur_rows(const float* in, float* tmp, std::uint32_t width, std::uint32_t y0,
-               std::uint32_t y1, std::span<const float> taps, float* line, bool simd) noexcept;
+void blur_rows(const float* in, float* tmp, std::uint32_t width, std::uint32_t y0, std::uint32_t y1,
+               std::span<const float> taps, float* line, bool simd) noexcept;
 void blur_columns(const float* tmp, float* out, std::uint32_t width, std::uint32_t height,
                   std::uint32_t y0, std::uint32_t y1, std::span<const float> taps,
                   bool simd) noexcept;

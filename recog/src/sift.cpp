@@ -207,7 +207,7 @@ void Sift::upsample() noexcept {
   if (options_.doubling == Doubling::lowe) {
     // Even pixels are the input's, odd ones the mean of their two (or four) neighbours:
     // pixel c lies at input c / 2.
-    parallel_rows(height_, [&](std::uint32_t y0, std::uint32_t y1, Lane&) {
+    parallel_rows(height_, width_, [&](std::uint32_t y0, std::uint32_t y1, Lane&) {
       for (std::ptrdiff_t y = y0; y < y1; ++y) {
         const float* r0 = in + y * w;
         const float* r1 = in + std::min<std::ptrdiff_t>(y + 1, h - 1) * w;
@@ -226,7 +226,7 @@ void Sift::upsample() noexcept {
   }
   // Bilinear with every output pixel alike: pixel c samples the input at c / 2 - 1/4
   // (taps 3/4 and 1/4 in each direction, the edge repeated).
-  parallel_rows(height_, [&](std::uint32_t y0, std::uint32_t y1, Lane& lane) {
+  parallel_rows(height_, width_, [&](std::uint32_t y0, std::uint32_t y1, Lane& lane) {
     float* row = lane.line.data();
     for (std::ptrdiff_t y = y0; y < y1; ++y) {
       const float* mid = in + y * w;
@@ -267,7 +267,7 @@ void Sift::build_octaves() noexcept {
       // every second pixel.
       const Octave& prev = octaves_[static_cast<std::size_t>(o) - 1];
       const float* src = prev.gauss + static_cast<std::size_t>(s) * prev.width * prev.height;
-      parallel_rows(oct.height, [&](std::uint32_t y0, std::uint32_t y1, Lane&) {
+      parallel_rows(oct.height, w, [&](std::uint32_t y0, std::uint32_t y1, Lane&) {
         for (std::uint32_t y = y0; y < y1; ++y) {
           for (std::uint32_t x = 0; x < w; ++x) {
             oct.gauss[std::size_t{y} * w + x] =
@@ -285,10 +285,10 @@ void Sift::build_octaves() noexcept {
                                                static_cast<std::size_t>(kernel_radius_[level]) + 1);
       const float* in = oct.gauss + (i == 0 ? 0 : (level - 1) * plane);
       float* out = oct.gauss + level * plane;
-      parallel_rows(oct.height, [&](std::uint32_t y0, std::uint32_t y1, Lane& lane) {
+      parallel_rows(oct.height, w, [&](std::uint32_t y0, std::uint32_t y1, Lane& lane) {
         detail::blur_rows(in, tmp, w, y0, y1, taps, lane.line.data(), simd);
       });
-      parallel_rows(oct.height, [&](std::uint32_t y0, std::uint32_t y1, Lane&) {
+      parallel_rows(oct.height, w, [&](std::uint32_t y0, std::uint32_t y1, Lane&) {
         detail::blur_columns(tmp, out, w, oct.height, y0, y1, taps, simd);
         if (i > 0) {
           const std::size_t first = std::size_t{y0} * w;

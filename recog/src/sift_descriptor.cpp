@@ -249,8 +249,7 @@ void Sift::describe_one(const Candidate& cand, Descriptor& out, Lane& lane) cons
         const f32x4 ox = (static_cast<float>(j) - fx) + step;
         const f32x4 cbin = ox * cos_t + c_at;
         const f32x4 rbin = -ox * sin_t + r_at;
-        const auto inside =
-            (rbin > -1.0f) & (rbin < float(d)) & (cbin > -1.0f) & (cbin < float(d));
+        const auto inside = (rbin > -1.0f) & (rbin < float(d)) & (cbin > -1.0f) & (cbin < float(d));
         const int at = j - j0;
         const f32x4 weighted = detail::load4(mag + at) * detail::load4(wx + j + radius) * wyi;
         f32x4 obin = (detail::load4(ang + at) - cand.kp.orientation) * bins_per_rad;

@@ -122,8 +122,11 @@ void Sift::find_candidates(GreyView<std::uint8_t> mask) noexcept {
   std::size_t tasks = 0;
   for (int o = 0; o < octave_count_; ++o) {
     const int rows = static_cast<int>(octaves_[static_cast<std::size_t>(o)].height) - 2 * kBorder;
-    band_rows[o] = lanes == 1 ? std::max(rows, 1)
-                              : std::max(8, (rows + 4 * int(lanes) - 1) / (4 * int(lanes)));
+    const std::size_t pixels = std::size_t{octaves_[static_cast<std::size_t>(o)].width} *
+                               octaves_[static_cast<std::size_t>(o)].height;
+    band_rows[o] = lanes == 1 || pixels < kMinParallelPixels
+                       ? std::max(rows, 1)
+                       : std::max(8, (rows + 4 * int(lanes) - 1) / (4 * int(lanes)));
     bands[o] = rows <= 0 ? 0 : (rows + band_rows[o] - 1) / band_rows[o];
     tasks += static_cast<std::size_t>(bands[o] * s);
   }
@@ -218,8 +221,7 @@ void Sift::scan(int o, int layer, int y0, int y1, GreyView<std::uint8_t> mask,
       const float* c = oct.dog + static_cast<std::size_t>(cl) * plane +
                        static_cast<std::size_t>(cy) * static_cast<std::size_t>(w) +
                        static_cast<std::size_t>(cx);
-      const float contrast =
-          c[0] + 0.5f * (grad[0] * off[0] + grad[1] * off[1] + grad[2] * off[2]);
+      const float contrast = c[0] + 0.5f * (grad[0] * off[0] + grad[1] * off[1] + grad[2] * off[2]);
       if (std::fabs(contrast) * static_cast<float>(s) < options_.contrast_threshold) {
         continue;
       }

@@ -56,14 +56,19 @@ void Sift::parallel(std::size_t count, Body& body) noexcept {
   }
 }
 
+// Below this many pixels an image's pass runs on the caller alone: waking the workers
+// (some microseconds) costs more than they would save.
+inline constexpr std::size_t kMinParallelPixels = std::size_t{1} << 15;
+
 template <typename Body>
-void Sift::parallel_rows(std::uint32_t rows, Body&& body) noexcept {
+void Sift::parallel_rows(std::uint32_t rows, std::uint32_t width, Body&& body) noexcept {
   // A few bands per lane, so that lanes finishing early take another.
   const std::size_t lanes = lanes_.size();
   const std::uint32_t band =
-      lanes == 1 ? rows
-                 : std::max<std::uint32_t>(8, (rows + 4 * std::uint32_t(lanes) - 1) /
-                                                  (4 * std::uint32_t(lanes)));
+      lanes == 1 || std::size_t{rows} * width < kMinParallelPixels
+          ? rows
+          : std::max<std::uint32_t>(
+                8, (rows + 4 * std::uint32_t(lanes) - 1) / (4 * std::uint32_t(lanes)));
   const std::size_t bands = band == 0 ? 0 : (rows + band - 1) / band;
   auto task = [&](std::size_t i, std::size_t lane) {
     const auto y0 = static_cast<std::uint32_t>(i) * band;

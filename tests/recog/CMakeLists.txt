@@ -8,5 +8,6 @@ lfr_add_test(lfr_recog_tests
     sift_test.cpp
     descriptor_database_test.cpp
     pose_clusters_test.cpp
+    vote_fallback_test.cpp
   LIBS lfr::recog
   LABEL recog)

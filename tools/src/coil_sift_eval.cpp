@@ -13,6 +13,7 @@
 #include "lfr/recog/model_file.hpp"
 #include "lfr/recog/pose_clusters.hpp"
 #include "lfr/recog/sift.hpp"
+#include "lfr/recog/vote_fallback.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -117,8 +118,8 @@ void squeeze(const CoilImage& im, std::uint32_t width, std::uint32_t height, flo
   const int narrow = std::max(1, static_cast<int>(std::lround(t * static_cast<float>(width))));
   cv::Mat small;
   cv::resize(grey, small, cv::Size(narrow, static_cast<int>(height)), 0, 0, cv::INTER_AREA);
-  small.copyTo(result(cv::Rect((static_cast<int>(width) - narrow) / 2, 0, narrow,
-                               static_cast<int>(height))));
+  small.copyTo(result(
+      cv::Rect((static_cast<int>(width) - narrow) / 2, 0, narrow, static_cast<int>(height))));
 }
 
 }  // namespace
@@ -220,9 +221,9 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
     const auto t_sift = Clock::now();
     const auto stats = sift.extract(
         recog::GreyView<std::uint8_t>{im.grey.data(), data.width, data.height, data.width},
-        settings.mask ? recog::GreyView<std::uint8_t>{mask.data(), data.width, data.height,
-                                                      data.width}
-                      : recog::GreyView<std::uint8_t>{});
+        settings.mask
+            ? recog::GreyView<std::uint8_t>{mask.data(), data.width, data.height, data.width}
+            : recog::GreyView<std::uint8_t>{});
     const double sift_ms = ms_since(t_sift);
     const std::size_t kept = stats ? stats->keypoints : 0;
     const std::span<const recog::Keypoint> keypoints = sift.keypoints().first(kept);
@@ -280,18 +281,8 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
       // pre-stage's first, else the pre-stage's first.
       std::optional<recog::Candidate> fallback;
       if (n > 0) {
-        fallback = top[0];
-        std::vector<std::size_t> votes(n, 0);
-        for (std::size_t i = 0; i < m; ++i) {
-          const std::uint16_t c = database.class_of(matches[i].entry);
-          for (std::size_t r = 0; r < n; ++r) {
-            votes[r] += top[r].class_id == c ? 1U : 0U;
-          }
-        }
-        const auto most = std::max_element(votes.begin(), votes.end());
-        if (*most >= votes[0] + settings.vote_margin) {
-          fallback = top[static_cast<std::size_t>(most - votes.begin())];
-        }
+        fallback = top[recog::choose_by_votes(std::span(top).first(n), std::span(matches).first(m),
+                                              database, settings.vote_margin)];
       }
       score(two, found, fallback, pre_ms + sift_ms + ms_since(t0), match_ms);
     }

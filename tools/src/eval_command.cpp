@@ -15,6 +15,7 @@
 #include "coil_sift_eval.hpp"
 #include "lfr/recog/histogram_prestage.hpp"
 #include "lfr/recog/paper_forest.hpp"
+#include "lfr/recog/vote_fallback.hpp"
 #include "prestage_configs.hpp"
 #include "progress_bar.hpp"
 #include "sift_eval_command.hpp"
@@ -407,7 +408,7 @@ Subcommand add_eval_command(CLI::App& lfr) {
       ->capture_default_str();
   coil->add_option("--candidates", args->candidates,
                    "--stage full: the pre-stage's candidate classes that SIFT searches")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1000}))
+      ->check(CLI::Range(std::size_t{1}, recog::kMaxFallbackCandidates))
       ->capture_default_str();
   coil->add_option("--objects", args->objects, "Only the first N objects (0: all)")
       ->capture_default_str();

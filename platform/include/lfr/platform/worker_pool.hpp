@@ -53,7 +53,8 @@ class WorkerPool {
   // The same for a callable `body(index, lane)`, which must not throw.
   template <typename Body>
   void run(std::size_t count, Body& body) noexcept {
-    run([](void* c, std::size_t i, std::size_t lane) noexcept { (*static_cast<Body*>(c))(i, lane); },
+    run([](void* c, std::size_t i,
+           std::size_t lane) noexcept { (*static_cast<Body*>(c))(i, lane); },
         &body, count);
   }
 

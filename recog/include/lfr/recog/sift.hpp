@@ -127,13 +127,13 @@ class Sift {
   // What one thread needs of its own: rows of scratch, and a keypoint heap of the full
   // capacity (merged into lane 0's once every lane is done).
   struct Lane {
-    std::vector<float> line;           // a padded blur row, an upsampled row, extrema rows
-    std::vector<std::uint8_t> flags;   // one row's extrema
-    std::vector<float> gradient;       // one window row's gradient magnitudes and directions
-    std::vector<Candidate> heap;       // the strongest candidates this lane found
-    std::size_t count = 0;             // in heap
-    std::size_t passed = 0;            // candidates found, before the budget
-    bool truncated = false;            // the heap was full once
+    std::vector<float> line;          // a padded blur row, an upsampled row, extrema rows
+    std::vector<std::uint8_t> flags;  // one row's extrema
+    std::vector<float> gradient;      // one window row's gradient magnitudes and directions
+    std::vector<Candidate> heap;      // the strongest candidates this lane found
+    std::size_t count = 0;            // in heap
+    std::size_t passed = 0;           // candidates found, before the budget
+    bool truncated = false;           // the heap was full once
   };
 
   Sift(std::uint32_t max_width, std::uint32_t max_height, std::size_t capacity,
@@ -145,9 +145,9 @@ class Sift {
   // body(task, lane) for every task in [0, count), on the pool's threads when there are any.
   template <typename Body>
   void parallel(std::size_t count, Body& body) noexcept;
-  // Rows [0, rows) in bands, body(y0, y1, lane) per band.
+  // Rows [0, rows) of an image `width` wide in bands, body(y0, y1, lane) per band.
   template <typename Body>
-  void parallel_rows(std::uint32_t rows, Body&& body) noexcept;
+  void parallel_rows(std::uint32_t rows, std::uint32_t width, Body&& body) noexcept;
   void upsample() noexcept;
   void build_octaves() noexcept;
   void find_candidates(GreyView<std::uint8_t> mask) noexcept;
@@ -171,7 +171,7 @@ class Sift {
   std::vector<float> scratch_;  // the blur's intermediate image
   std::vector<float> kernels_;  // per level, the incremental Gaussian's taps
   std::vector<int> kernel_radius_;
-  std::vector<Lane> lanes_;  // lanes_[0] is the caller's; its heap holds the result
+  std::vector<Lane> lanes_;           // lanes_[0] is the caller's; its heap holds the result
   std::unique_ptr<WorkerPool> pool_;  // none for one thread
   bool truncated_ = false;
   std::size_t passed_ = 0;
