@@ -10,6 +10,7 @@
 #include <set>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "coil_dataset.hpp"
 #include "coil_sift_eval.hpp"
@@ -182,6 +183,7 @@ void print_method(const char* name, const nlohmann::ordered_json& j) {
 // --stage sift (SIFT over every class) and full (also the two stages together), beside the
 // pre-stage alone.
 int run_eval_sift_stages(const EvalArgs& a, const CoilDataset& data) {
+  cv::setNumThreads(1);  // --tilts and --mask use OpenCV; its workers are not lfr's to time
   CoilSiftSettings settings;
   settings.step = a.config == "every35" ? 35 : 90;
   settings.candidates = a.candidates;

@@ -47,12 +47,12 @@ int run_bench_sift(const BenchSiftArgs& a) {
     std::cerr << "lfr bench sift: cannot read " << a.image << " as an image\n";
     return 1;
   }
+  cv::setNumThreads(a.threads);
   if (size) {
     cv::Mat resized;
     cv::resize(grey, resized, cv::Size(int((*size)[0]), int((*size)[1])), 0, 0, cv::INTER_AREA);
     grey = resized;
   }
-  cv::setNumThreads(a.threads);
   recog::SiftOptions options;
   options.upsample = a.upsample;
   options.threads = a.threads;

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core/persistence.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -229,6 +230,9 @@ void draw(const fs::path& path, const cv::Mat& a, const SiftFeatures& fa, const 
 }
 
 int run_eval_sift(const EvalSiftArgs& args) {
+  // OpenCV on one thread: the comparison stays like for like, and OpenCV's own worker
+  // threads (not instrumented) would otherwise be reported by ThreadSanitizer builds.
+  cv::setNumThreads(1);
   const fs::path dir(args.dir);
   const char* names[] = {"box.pgm",   "box.sift",   "box.png",    "box_in_scene.png", "graf1.png",
                          "graf3.png", "H1to3p.xml", "roofs1.jpg", "roofs2.jpg"};
