@@ -11,3 +11,7 @@ lfr_target_warnings(lfr_lf_bench RELAXED)
 add_executable(lfr_recog_bench recog_match_bench.cpp)
 target_link_libraries(lfr_recog_bench PRIVATE lfr::recog benchmark::benchmark)
 lfr_target_warnings(lfr_recog_bench RELAXED)
+
+add_executable(lfr_hal_bench hal_tof_bench.cpp)
+target_link_libraries(lfr_hal_bench PRIVATE lfr::hal benchmark::benchmark)
+lfr_target_warnings(lfr_hal_bench RELAXED)

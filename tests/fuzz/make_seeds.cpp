@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "lfr/hal/tof_simulator.hpp"
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
 #include "lfr/recog/model_file.hpp"
@@ -80,5 +81,22 @@ int main(int argc, char** argv) {
   }
   std::ofstream(dir + "/database.lfm", std::ios::binary)
       << lfr::recog::serialise_database(*database);
+  // A ToF frame from the simulator: a slanted plane.
+  auto tof = lfr::hal::TofSimulator::create({}, 16, 12);
+  if (!tof) {
+    return 1;
+  }
+  std::vector<float> distance(16 * 12);
+  for (std::size_t i = 0; i < distance.size(); ++i) {
+    distance[i] = 1.0f + 0.05f * static_cast<float>(i % 16);
+  }
+  const std::vector<float> reflectance(distance.size(), 0.7f);
+  std::vector<std::uint8_t> frame(tof->frame_bytes());
+  if (!tof->synthesise(distance, reflectance, {}, frame)) {
+    return 1;
+  }
+  std::ofstream(dir + "/frame.ltof", std::ios::binary)
+      .write(reinterpret_cast<const char*>(frame.data()),
+             static_cast<std::streamsize>(frame.size()));
   return 0;
 }

@@ -1,0 +1,77 @@
+#include "lfr/hal/frame.hpp"
+
+namespace lfr::hal {
+
+std::size_t bytes_per_pixel(PixelFormat f) noexcept {
+  switch (f) {
+    case PixelFormat::rgb8:
+    case PixelFormat::bgr8:
+      return 3;
+    case PixelFormat::bayer_rg8:
+    case PixelFormat::mono8:
+      return 1;
+    case PixelFormat::mono16:
+    case PixelFormat::depth_mm16:
+      return 2;
+    case PixelFormat::depth_m32f:
+    case PixelFormat::amplitude32f:
+      return 4;
+    case PixelFormat::tof_raw12x4:
+      return 8;
+  }
+  return 0;
+}
+
+const char* name(PixelFormat f) noexcept {
+  switch (f) {
+    case PixelFormat::rgb8:
+      return "rgb8";
+    case PixelFormat::bgr8:
+      return "bgr8";
+    case PixelFormat::bayer_rg8:
+      return "bayer_rg8";
+    case PixelFormat::mono8:
+      return "mono8";
+    case PixelFormat::mono16:
+      return "mono16";
+    case PixelFormat::depth_mm16:
+      return "depth_mm16";
+    case PixelFormat::depth_m32f:
+      return "depth_m32f";
+    case PixelFormat::amplitude32f:
+      return "amplitude32f";
+    case PixelFormat::tof_raw12x4:
+      return "tof_raw12x4";
+  }
+  return "unknown";
+}
+
+const char* name(DropReason r) noexcept {
+  switch (r) {
+    case DropReason::incomplete_transfer:
+      return "incomplete_transfer";
+    case DropReason::bad_checksum:
+      return "bad_checksum";
+    case DropReason::protocol_error:
+      return "protocol_error";
+    case DropReason::sequence_gap:
+      return "sequence_gap";
+    case DropReason::wrong_geometry:
+      return "wrong_geometry";
+    case DropReason::pool_exhausted:
+      return "pool_exhausted";
+    case DropReason::unpaired:
+      return "unpaired";
+  }
+  return "unknown";
+}
+
+std::uint64_t StreamStats::dropped_total() const noexcept {
+  std::uint64_t sum = 0;
+  for (const Counter& c : dropped) {
+    sum += c.value();
+  }
+  return sum;
+}
+
+}  // namespace lfr::hal

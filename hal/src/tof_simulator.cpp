@@ -1,0 +1,93 @@
+#include "lfr/hal/tof_simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "lfr/hal/tof_decoder.hpp"
+
+namespace lfr::hal {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+bool valid(const TofSensorModel& m) noexcept {
+  return m.modulation_hz >= 1'000 && m.modulation_hz <= 500'000'000 && m.amplitude_at_1m >= 0.0f &&
+         m.ambient >= 0.0f && m.dark >= 0.0f && m.dark < float(kTofMaxSample) &&
+         m.electrons_per_unit > 0.0f && m.read_noise >= 0.0f && m.wiggling_m >= 0.0f &&
+         std::isfinite(m.amplitude_at_1m) && std::isfinite(m.ambient) &&
+         std::isfinite(m.wiggling_m);
+}
+
+}  // namespace
+
+expected<TofSimulator, Error> TofSimulator::create(const TofSensorModel& model, std::uint16_t width,
+                                                   std::uint16_t height, std::uint64_t seed) {
+  if (!valid(model) || width < 1 || width > kTofMaxSide || height < 1 || height > kTofMaxSide) {
+    return unexpected(Error::invalid_configuration);
+  }
+  TofSimulator sim(model, width, height, seed);
+  sim.samples_.resize(kTofPhases * std::size_t{width} * height);
+  return sim;
+}
+
+double TofSimulator::expected_distance_m(double d) const noexcept {
+  const double to_phase = 4.0 * kPi * model_.modulation_hz / kSpeedOfLight;
+  const double phase = d * to_phase;
+  double shifted = phase + model_.wiggling_m * to_phase * std::sin(4.0 * phase);
+  shifted = std::fmod(shifted, 2.0 * kPi);
+  shifted = shifted < 0.0 ? shifted + 2.0 * kPi : shifted;
+  return shifted / to_phase;
+}
+
+double TofSimulator::predicted_sigma_m(double d, double reflectance) const noexcept {
+  const double a = double(model_.amplitude_at_1m) * reflectance / (d * d);
+  // I = a0 - a2 and Q = a3 - a1 each carry two samples' noise; their light levels add to
+  // 2 (ambient + A) whatever the phase. Rounding adds 1/12 per sample.
+  const double read = model_.read_noise;
+  const double var =
+      2.0 * (model_.ambient + a) / model_.electrons_per_unit + 2.0 * read * read + 2.0 / 12.0;
+  const double sigma_phase = std::sqrt(var) / (2.0 * a);  // |(I, Q)| = 2 A
+  return sigma_phase * kSpeedOfLight / (4.0 * kPi * model_.modulation_hz);
+}
+
+expected<std::size_t, Error> TofSimulator::synthesise(std::span<const float> distance_m,
+                                                      std::span<const float> reflectance,
+                                                      const TofFrameHeader& stamp,
+                                                      std::span<std::uint8_t> out) noexcept {
+  const std::size_t n = std::size_t{width_} * height_;
+  if (distance_m.size() != n || reflectance.size() != n) {
+    return unexpected(Error::invalid_configuration);
+  }
+  const float to_phase = static_cast<float>(4.0 * kPi * model_.modulation_hz / kSpeedOfLight);
+  const float wiggle = model_.wiggling_m * to_phase;
+  const float shot = 1.0f / model_.electrons_per_unit;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float d = distance_m[i];
+    float a = 0.0f;
+    float phase = 0.0f;
+    if (d > 0.0f && std::isfinite(d)) {
+      a = model_.amplitude_at_1m * std::clamp(reflectance[i], 0.0f, 1.0f) / (d * d);
+      const float p = d * to_phase;
+      phase = p + wiggle * std::sin(4.0f * p);
+    }
+    for (std::size_t k = 0; k < kTofPhases; ++k) {
+      const float light =
+          model_.ambient + a +
+          a * std::cos(phase + static_cast<float>(k) * 0.5f * std::numbers::pi_v<float>);
+      const float sigma =
+          std::sqrt(std::max(light, 0.0f) * shot + model_.read_noise * model_.read_noise);
+      const float level = model_.dark + light + sigma * normal_(rng_);
+      samples_[k * n + i] = static_cast<std::uint16_t>(
+          std::clamp(std::lround(level), 0L, static_cast<long>(kTofMaxSample)));
+    }
+  }
+  TofFrameHeader h = stamp;
+  h.width = width_;
+  h.height = height_;
+  h.modulation_hz = model_.modulation_hz;
+  h.exposure_us = model_.exposure_us;
+  return write_tof_frame(h, samples_, out);
+}
+
+}  // namespace lfr::hal
