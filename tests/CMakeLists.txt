@@ -20,11 +20,20 @@ lfr_target_warnings(lfr_alloc_guard RELAXED)
 
 add_library(lfr_sanitizer_options OBJECT support/src/sanitizer_options.cpp)
 lfr_target_warnings(lfr_sanitizer_options RELAXED)
+if(LFR_SANITIZE)
+  # The sanitizer runtimes are shared libraries: they look these functions up in the
+  # executable's dynamic symbol table, where a plain link does not put them.
+  target_link_options(lfr_sanitizer_options INTERFACE
+    "LINKER:--export-dynamic-symbol=__asan_default_options"
+    "LINKER:--export-dynamic-symbol=__ubsan_default_options"
+    "LINKER:--export-dynamic-symbol=__tsan_default_options"
+    "LINKER:--export-dynamic-symbol=__tsan_default_suppressions")
+endif()
 
 add_library(lfr_test_support INTERFACE)
 target_include_directories(lfr_test_support INTERFACE support/include)
 target_link_libraries(lfr_test_support INTERFACE
-  lfr::platform lfr_sanitizer_options GTest::gtest GTest::gmock GTest::gtest_main)
+  lfr::platform GTest::gtest GTest::gmock GTest::gtest_main)
 
 # The emulator (qemu in a cross build) as one string, for tests driven by cmake -P scripts.
 if(CMAKE_CROSSCOMPILING_EMULATOR)
@@ -33,11 +42,13 @@ else()
   set(LFR_EMULATOR "")
 endif()
 
-# lfr_add_test(<name> SOURCES ... LIBS ... [LABEL <room>])
+# lfr_add_test(<name> SOURCES ... LIBS ... [LABEL <room>] [PROPERTIES <ctest property> <value> ...])
 function(lfr_add_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE lfr_test_support ${ARG_LIBS})
+  # The options object directly: CMake adds an object library's objects only to targets
+  # that link it themselves, not through an interface library.
+  target_link_libraries(${name} PRIVATE lfr_sanitizer_options lfr_test_support ${ARG_LIBS})
   lfr_target_warnings(${name} RELAXED)
   # Sanitizer options come from support/src/sanitizer_options.cpp, built into every test,
   # so a test binary behaves the same under ctest and when run by hand.
@@ -46,7 +57,7 @@ function(lfr_add_test name)
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
     DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${ARG_LABEL}")
+    PROPERTIES LABELS "${ARG_LABEL}" ${ARG_PROPERTIES})
 endfunction()
 
 # In a sanitizer build, prove that the sanitizers are live and that a report fails a test.

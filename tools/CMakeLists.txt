@@ -26,6 +26,7 @@ add_custom_target(lfr_git_revision
 add_executable(lfr
   src/acquire_command.cpp
   src/bench_command.cpp
+  src/camera_command.cpp
   src/eval_command.cpp
   src/inspect_command.cpp
   src/main.cpp

@@ -46,25 +46,7 @@ const char* name(PixelFormat f) noexcept {
   return "unknown";
 }
 
-const char* name(DropReason r) noexcept {
-  switch (r) {
-    case DropReason::incomplete_transfer:
-      return "incomplete_transfer";
-    case DropReason::bad_checksum:
-      return "bad_checksum";
-    case DropReason::protocol_error:
-      return "protocol_error";
-    case DropReason::sequence_gap:
-      return "sequence_gap";
-    case DropReason::wrong_geometry:
-      return "wrong_geometry";
-    case DropReason::pool_exhausted:
-      return "pool_exhausted";
-    case DropReason::unpaired:
-      return "unpaired";
-  }
-  return "unknown";
-}
+LFR_DEFINE_ERROR_ENUM(DropReason, LFR_HAL_DROP_REASONS)
 
 std::uint64_t StreamStats::dropped_total() const noexcept {
   std::uint64_t sum = 0;

@@ -1,6 +1,7 @@
 #include "lfr/hal/tof_decoder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -38,32 +39,26 @@ expected<TofDecoder, Error> TofDecoder::create(const TofDecoderConfig& config) {
   for (std::uint32_t v = 0; v < config.height; ++v) {
     for (std::uint32_t u = 0; u < config.width; ++u) {
       const std::size_t i = std::size_t{v} * config.width + u;
-      // The output pixel's ray, and where the lens images it on the sensor.
-      const double x = (u - double(k.cx)) / k.fx;
-      const double y = (v - double(k.cy)) / k.fy;
+      // The output pixel's ray: a pinhole ray when undistorting (the image is remapped to
+      // the ideal camera), else the sensor pixel's true ray, which passes through its
+      // distorted position.
+      const double xu = (u - double(k.cx)) / k.fx;
+      const double yu = (v - double(k.cy)) / k.fy;
+      const auto [x, y] =
+          config.undistort ? std::array{xu, yu} : hal::undistort(config.distortion, xu, yu);
       dec.z_per_radial_[i] = static_cast<float>(1.0 / std::sqrt(x * x + y * y + 1.0));
       if (!config.undistort || config.distortion.none()) {
         dec.source_[i] = static_cast<std::uint32_t>(i);
         continue;
       }
+      // Where the lens images the ideal ray on the sensor; the nearest sensor pixel, since
+      // depth must not be interpolated across edges.
       const auto [xd, yd] = distort(config.distortion, x, y);
-      // Nearest sensor pixel: depth must not be interpolated across edges.
       const long su = std::lround(xd * k.fx + k.cx);
       const long sv = std::lround(yd * k.fy + k.cy);
       dec.source_[i] = su < 0 || sv < 0 || su >= long(config.width) || sv >= long(config.height)
                            ? kOutside
                            : static_cast<std::uint32_t>(sv * long(config.width) + su);
-    }
-  }
-  if (!config.undistort) {
-    // The sensor's geometry: each pixel's true ray passes through its distorted position.
-    for (std::uint32_t v = 0; v < config.height; ++v) {
-      for (std::uint32_t u = 0; u < config.width; ++u) {
-        const auto [x, y] =
-            hal::undistort(config.distortion, (u - double(k.cx)) / k.fx, (v - double(k.cy)) / k.fy);
-        dec.z_per_radial_[std::size_t{v} * config.width + u] =
-            static_cast<float>(1.0 / std::sqrt(x * x + y * y + 1.0));
-      }
     }
   }
   return dec;

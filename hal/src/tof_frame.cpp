@@ -46,25 +46,7 @@ bool header_in_range(const TofFrameHeader& h) noexcept {
 
 }  // namespace
 
-const char* name(TofFrameError e) noexcept {
-  switch (e) {
-    case TofFrameError::truncated:
-      return "truncated";
-    case TofFrameError::bad_magic:
-      return "bad_magic";
-    case TofFrameError::bad_version:
-      return "bad_version";
-    case TofFrameError::bad_header:
-      return "bad_header";
-    case TofFrameError::header_checksum:
-      return "header_checksum";
-    case TofFrameError::payload_checksum:
-      return "payload_checksum";
-    case TofFrameError::sample_range:
-      return "sample_range";
-  }
-  return "unknown";
-}
+LFR_DEFINE_ERROR_ENUM(TofFrameError, LFR_HAL_TOF_FRAME_ERRORS)
 
 expected<TofFrameView, TofFrameError> parse_tof_frame(
     std::span<const std::uint8_t> bytes) noexcept {

@@ -1,4 +1,5 @@
 #include "lfr/hal/error.hpp"
+#include "lfr/hal/frame.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,4 +7,8 @@
 
 TEST(HalError, EveryValueHasItsOwnNameAndMessage) {
   lfr::testing::expect_complete_error_catalog(lfr::hal::kAllErrors);
+}
+
+TEST(HalDropReason, EveryReasonHasItsOwnNameAndMessage) {
+  lfr::testing::expect_complete_error_catalog(lfr::hal::kAllDropReasons);
 }

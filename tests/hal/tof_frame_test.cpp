@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lfr/platform/crc32c.hpp"
+#include "lfr/testing/error_catalog_checks.hpp"
 
 namespace {
 
@@ -165,10 +166,8 @@ TEST(TofFrame, WriterRefusesWhatTheParserWould) {
   EXPECT_FALSE(lfr::hal::write_tof_frame(h, {}, f.bytes));
 }
 
-TEST(TofFrame, EveryReasonHasAName) {
-  for (std::size_t e = 0; e < lfr::hal::kTofFrameErrors; ++e) {
-    EXPECT_STRNE(lfr::hal::name(static_cast<TofFrameError>(e)), "unknown");
-  }
+TEST(TofFrame, EveryReasonHasItsOwnNameAndMessage) {
+  lfr::testing::expect_complete_error_catalog(lfr::hal::kAllTofFrameErrors);
 }
 
 }  // namespace

@@ -27,6 +27,7 @@ lfr_add_test(lfr_alloc_guard_tests
     ../recog/matching_no_allocation_test.cpp
     ../recog/sift_no_allocation_test.cpp
     ../recog/prestage_no_allocation_test.cpp
+    ../hal/camera_no_allocation_test.cpp
     ../hal/tof_no_allocation_test.cpp
   LIBS lfr::platform lfr::hal lfr::lf lfr::recog lfr::alloc_guard
   LABEL platform)

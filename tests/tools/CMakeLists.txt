@@ -116,3 +116,12 @@ target_link_libraries(lfr_make_coil_folder PRIVATE opencv_core opencv_imgcodecs)
 lfr_target_warnings(lfr_make_coil_folder RELAXED)
 lfr_script_test(eval_coil_100_objects SCRIPT eval_coil_100 TIMEOUT 600
   DEFINES "MAKE_FOLDER=$<TARGET_FILE:lfr_make_coil_folder>" "DIR=${CMAKE_CURRENT_BINARY_DIR}/coil100")
+
+# The simulated GigE rig through lfr camera (takes the GigE Vision port: one at a time).
+if(LFR_WITH_ARAVIS)
+  lfr_script_test(camera_simulated SCRIPT camera_simulated TIMEOUT 120)
+  set_tests_properties(cli_camera_simulated PROPERTIES RESOURCE_LOCK gige_loopback)
+endif()
+lfr_cli_test(camera_needs_a_device_or_simulate ARGS "camera" RC 2 REGEX "--device ADDRESS or --simulate")
+lfr_cli_test(camera_refuses_bad_formats ARGS "camera --simulate --format yuv" RC 2 REGEX "--format one of")
+lfr_cli_test(camera_loss_needs_simulate ARGS "camera --device 10.0.0.9 --loss 0.1" RC 2 REGEX "need --simulate")

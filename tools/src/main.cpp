@@ -25,6 +25,7 @@ int run(int argc, char** argv) {
       lfr::tools::add_acquire_command(app), lfr::tools::add_inspect_command(app),
       lfr::tools::add_render_command(app),  lfr::tools::add_quality_command(app),
       lfr::tools::add_bench_command(app),   lfr::tools::add_eval_command(app),
+      lfr::tools::add_camera_command(app),
   };
 
   try {

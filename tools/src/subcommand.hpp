@@ -17,5 +17,6 @@ Subcommand add_render_command(CLI::App& lfr);
 Subcommand add_quality_command(CLI::App& lfr);
 Subcommand add_bench_command(CLI::App& lfr);
 Subcommand add_eval_command(CLI::App& lfr);
+Subcommand add_camera_command(CLI::App& lfr);
 
 }  // namespace lfr::tools

@@ -21,6 +21,22 @@ const char* __tsan_default_options();
 const char* __tsan_default_options() {
   return "halt_on_error=1:second_deadlock_stack=1";
 }
+const char* __tsan_default_suppressions();
+const char* __tsan_default_suppressions() {
+  // GLib (and so GIO, GObject and Aravis, built on it) synchronises its threads with raw
+  // futexes, which ThreadSanitizer cannot see, so the memory its interceptors watch on
+  // GLib's behalf (eventfd wake-ups, socket reads into stream buffers) looks unsynchronised.
+  // Our own code stays fully checked; only interceptor calls made from these libraries are
+  // not.
+  return "called_from_lib:libglib-2.0.so.0\n"
+         "called_from_lib:libgio-2.0.so.0\n"
+         "called_from_lib:libgobject-2.0.so.0\n"
+         "called_from_lib:libaravis-0.8.so.0\n"
+         "race:libglib-2.0.so.0\n"
+         "race:libgio-2.0.so.0\n"
+         "race:libgobject-2.0.so.0\n"
+         "race:libaravis-0.8.so.0\n";
+}
 // NOLINTEND(bugprone-reserved-identifier)
 
 }  // extern "C"

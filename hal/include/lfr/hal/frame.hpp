@@ -10,6 +10,7 @@
 
 #include "lfr/platform/clock.hpp"
 #include "lfr/platform/counter.hpp"
+#include "lfr/platform/error_enum.hpp"
 
 namespace lfr::hal {
 
@@ -46,18 +47,17 @@ struct FrameInfo {
   FrameStatus status = FrameStatus::complete;
 };
 
-// Why a frame never reached the consumer.
-enum class DropReason : std::uint8_t {
-  incomplete_transfer,  // the transport ended before the whole frame arrived
-  bad_checksum,         // a checksum did not match
-  protocol_error,       // magic, version, a field out of range, a sample out of range
-  sequence_gap,         // never arrived: the next frame's sequence number skipped it
-  wrong_geometry,       // a size or format other than configured
-  pool_exhausted,       // no free buffer (the consumer holds them all)
-  unpaired,             // synchronisation found no partner for it in time
-};
-inline constexpr std::size_t kDropReasons = 7;
-[[nodiscard]] const char* name(DropReason r) noexcept;
+// Why a frame never reached the consumer (names and messages side by side, so none lacks one).
+#define LFR_HAL_DROP_REASONS(X)                                                 \
+  X(incomplete_transfer, "the transport ended before the whole frame arrived")  \
+  X(bad_checksum, "a checksum did not match")                                   \
+  X(protocol_error, "magic, version, a field or a sample out of range")         \
+  X(sequence_gap, "never arrived: the next frame's sequence number skipped it") \
+  X(wrong_geometry, "a size or format other than configured")                   \
+  X(pool_exhausted, "no free buffer (the consumer holds them all)")             \
+  X(unpaired, "synchronisation found no partner for it in time")
+LFR_DECLARE_ERROR_ENUM(DropReason, LFR_HAL_DROP_REASONS);
+inline constexpr std::size_t kDropReasons = kAllDropReasons.size();
 
 // A stream's accounting; counters are safe to read from any thread.
 struct StreamStats {

@@ -1,8 +1,9 @@
 #pragma once
 // A camera's pinhole intrinsics and lens distortion (OpenCV's Brown-Conrady model: radial
 // k1, k2, k3 and tangential p1, p2), and the mapping between distorted and undistorted
-// normalised image points. Used at configure time to build remapping tables, never per pixel
-// on the real-time path.
+// normalised image points. The inverse is for configure time (it iterates); the forward model
+// is a handful of multiply-adds, cheap enough per point where no table can serve (depth
+// registration projects points whose depth is only known per frame).
 
 #include <array>
 

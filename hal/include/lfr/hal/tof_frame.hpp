@@ -62,17 +62,15 @@ struct TofFrameHeader {
 }
 
 // Why a frame was refused: the closed list a ToF stream counts drops by.
-enum class TofFrameError : std::uint8_t {
-  truncated,         // fewer bytes than the header, or than the header says
-  bad_magic,         // not a frame of this protocol
-  bad_version,       // a version this code does not read
-  bad_header,        // a field out of range or inconsistent
-  header_checksum,   // the header's CRC32C does not match
-  payload_checksum,  // the payload's CRC32C does not match
-  sample_range,      // a sample uses more than 12 bits
-};
-inline constexpr std::size_t kTofFrameErrors = 7;
-[[nodiscard]] const char* name(TofFrameError e) noexcept;
+#define LFR_HAL_TOF_FRAME_ERRORS(X)                                    \
+  X(truncated, "fewer bytes than the header, or than the header says") \
+  X(bad_magic, "not a frame of this protocol")                         \
+  X(bad_version, "a version this code does not read")                  \
+  X(bad_header, "a header field out of range or inconsistent")         \
+  X(header_checksum, "the header's CRC32C does not match")             \
+  X(payload_checksum, "the payload's CRC32C does not match")           \
+  X(sample_range, "a sample uses more than 12 bits")
+LFR_DECLARE_ERROR_ENUM(TofFrameError, LFR_HAL_TOF_FRAME_ERRORS);
 
 // A parsed frame: the header and a view of the caller's bytes (valid while they are).
 struct TofFrameView {

@@ -1,0 +1,72 @@
+#pragma once
+// A simulated GigE Vision camera for tests and the HIL runner: Aravis's own fake camera
+// (ArvGvFakeCamera, the real GVCP/GVSP protocols over UDP) with its images written by a
+// scene source, behind a relay that plays the network: it drops GVSP packets at a given
+// ratio and answers the host's packet-resend requests from the packets it has seen.
+//
+//   backend --GVCP--> relay (device_address:3956) --GVCP--> fake camera (camera_address:3956)
+//   backend <--GVSP-- relay (loss, resend cache)  <--GVSP-- fake camera
+//
+// The relay exists because Aravis 0.8's fake camera ignores PACKETRESEND commands ("Unknown
+// command"), so its own gvsp-lost-ratio loses whole frames where a real camera would resend.
+// Clients open `device_address()`. Destroying the simulator is a camera unplugged; creating
+// it again on the same addresses is the camera coming back.
+//
+// Not for the real-time path: it allocates, runs threads of its own and of Aravis's.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "lfr/hal/error.hpp"
+#include "lfr/hal/frame.hpp"
+#include "lfr/platform/expected.hpp"
+
+namespace lfr::hal {
+
+// Writes frame `index` of the scene into `image` (height rows of width * bpp bytes).
+using SceneFill = void (*)(void* context, std::uint64_t index, std::span<std::byte> image,
+                           std::uint32_t width, std::uint32_t height, PixelFormat format);
+
+struct GigeSimulatorOptions {
+  std::string serial = "LFR-SIM-0";
+  std::string camera_address = "127.0.0.1";  // where the fake camera listens
+  std::string device_address = "127.0.0.2";  // where the relay listens: what clients open
+  double packet_loss = 0.0;                  // fraction of GVSP packets lost, resends included
+  std::uint64_t seed = 1;                    // of the loss
+  std::size_t resend_cache_packets = 2048;   // packets kept for resending (~ 9 frames of VGA)
+  SceneFill scene = nullptr;                 // null: fill_test_pattern
+  void* scene_context = nullptr;
+};
+
+struct GigeSimulatorStats {
+  std::uint64_t frames = 0;               // images the scene filled
+  std::uint64_t packets = 0;              // GVSP packets from the fake camera
+  std::uint64_t packets_lost = 0;         // of those and of the resent ones, dropped
+  std::uint64_t resend_requests = 0;      // PACKETRESEND commands received
+  std::uint64_t packets_resent = 0;       // packets sent again
+  std::uint64_t packets_unavailable = 0;  // asked for but no longer in the cache
+};
+
+class GigeSimulator {
+ public:
+  // Fails with invalid_configuration (a loss outside [0, 1), an empty cache), io_error (an
+  // address that cannot be bound: in use, or not local).
+  static expected<std::unique_ptr<GigeSimulator>, Error> create(const GigeSimulatorOptions& o);
+  GigeSimulator(const GigeSimulator&) = delete;
+  GigeSimulator& operator=(const GigeSimulator&) = delete;
+  ~GigeSimulator();
+
+  [[nodiscard]] const std::string& device_address() const noexcept;
+  [[nodiscard]] GigeSimulatorStats stats() const noexcept;
+
+  struct Impl;
+
+ private:
+  explicit GigeSimulator(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lfr::hal

@@ -1,0 +1,217 @@
+#include "gvsp_relay.hpp"
+
+#include <algorithm>
+
+#include "gio_udp.hpp"
+
+namespace lfr::hal::detail {
+namespace {
+
+constexpr gint64 kPollMicroseconds = 20'000;          // how often a thread checks for shutdown
+constexpr gint64 kCameraReplyMicroseconds = 400'000;  // the host retries after its own timeout
+constexpr int kStreamReceiveBuffer = 4 << 20;         // a few frames' burst of packets
+
+}  // namespace
+
+expected<std::unique_ptr<GvspRelay>, Error> GvspRelay::create(const Options& options) {
+  if (!(options.loss >= 0.0 && options.loss < 1.0) || options.cache_packets == 0) {
+    return unexpected(Error::invalid_configuration);
+  }
+  GInetAddress* relay = g_inet_address_new_from_string(options.device_address.c_str());
+  if (relay == nullptr || g_inet_address_get_family(relay) != G_SOCKET_FAMILY_IPV4) {
+    if (relay != nullptr) {
+      g_object_unref(relay);
+    }
+    return unexpected(Error::invalid_configuration);
+  }
+  const std::uint32_t ip = get_be32(g_inet_address_to_bytes(relay));  // network order bytes
+  g_object_unref(relay);
+
+  std::unique_ptr<GvspRelay> r(new GvspRelay());
+  r->relay_ip_ = ip;
+  r->control_ = bound_udp_socket(options.device_address, kGvcpPort);
+  r->forward_ = bound_udp_socket(options.device_address, 0);
+  r->stream_in_ = bound_udp_socket(options.device_address, 0, kStreamReceiveBuffer);
+  r->stream_out_ = bound_udp_socket(options.device_address, 0);
+  r->camera_gvcp_ =
+      g_inet_socket_address_new_from_string(options.camera_address.c_str(), kGvcpPort);
+  if (r->control_ == nullptr || r->forward_ == nullptr || r->stream_in_ == nullptr ||
+      r->stream_out_ == nullptr || r->camera_gvcp_ == nullptr) {
+    return unexpected(Error::io_error);
+  }
+  r->stream_in_port_ = local_port(r->stream_in_);
+  r->cache_.resize(options.cache_packets);
+  r->random_.seed(options.seed);
+  r->lose_ = std::bernoulli_distribution(options.loss);
+  GvspRelay* self = r.get();
+  r->control_thread_ = std::thread([self] { self->control_loop(); });
+  r->stream_thread_ = std::thread([self] { self->stream_loop(); });
+  return r;
+}
+
+GvspRelay::~GvspRelay() {
+  running_.store(false);
+  if (control_thread_.joinable()) {
+    control_thread_.join();
+  }
+  if (stream_thread_.joinable()) {
+    stream_thread_.join();
+  }
+  unref(control_);
+  unref(forward_);
+  unref(stream_in_);
+  unref(stream_out_);
+  unref(camera_gvcp_);
+  unref(host_stream_);
+}
+
+void GvspRelay::add_to(GigeSimulatorStats& stats) const noexcept {
+  stats.packets += packets_.load();
+  stats.packets_lost += lost_.load();
+  stats.resend_requests += resend_requests_.load();
+  stats.packets_resent += resent_.load();
+  stats.packets_unavailable += unavailable_.load();
+}
+
+void GvspRelay::rewrite_stream_registers(std::uint8_t* packet, std::size_t bytes) noexcept {
+  // WRITEREG carries (address, value) pairs; the host's stream destination is noted and the
+  // camera is told to stream to the relay instead.
+  const std::lock_guard lock(mutex_);
+  bool changed = false;
+  for (std::size_t at = kGvcpHeaderBytes; at + 8 <= bytes; at += 8) {
+    const std::uint32_t address = get_be32(packet + at);
+    const std::uint32_t value = get_be32(packet + at + 4);
+    if (address == kRegisterStreamDestination) {
+      host_stream_ip_ = value;
+      put_be32(packet + at + 4, relay_ip_);
+      changed = true;
+    } else if (address == kRegisterStreamPort) {
+      host_stream_port_ = static_cast<std::uint16_t>(value & 0xffffU);
+      put_be32(packet + at + 4, (value & 0xffff0000U) | stream_in_port_);
+      changed = true;
+    }
+  }
+  if (changed && host_stream_ip_ != 0 && host_stream_port_ != 0) {
+    std::uint8_t ip[4];
+    put_be32(ip, host_stream_ip_);
+    GInetAddress* address = g_inet_address_new_from_bytes(ip, G_SOCKET_FAMILY_IPV4);
+    unref(host_stream_);
+    host_stream_ = g_inet_socket_address_new(address, host_stream_port_);
+    g_object_unref(address);
+  }
+}
+
+void GvspRelay::control_loop() noexcept {
+  std::array<std::uint8_t, 1500> packet{};
+  std::array<std::uint8_t, 1500> reply{};
+  while (running_.load()) {
+    GSocketAddress* host = nullptr;
+    const gssize n =
+        receive_datagram(control_, packet.data(), packet.size(), kPollMicroseconds, &host);
+    if (n < static_cast<gssize>(kGvcpHeaderBytes)) {
+      unref(host);
+      continue;
+    }
+    const auto bytes = static_cast<std::size_t>(n);
+    const std::uint16_t command = get_be16(packet.data() + 2);
+    if (command == kGvcpPacketResendCmd) {
+      serve_resend(packet.data(), bytes);  // no acknowledge: the packets are the answer
+      unref(host);
+      continue;
+    }
+    if (command == kGvcpWriteRegisterCmd) {
+      rewrite_stream_registers(packet.data(), bytes);
+    }
+    send_datagram(forward_, camera_gvcp_, packet.data(), bytes);
+    const std::uint16_t id = get_be16(packet.data() + 6);
+    // Pass the camera's answers back until the final one for this command (a device may send
+    // PENDING_ACK first); a host that gave up retries with a new id.
+    const gint64 until = g_get_monotonic_time() + kCameraReplyMicroseconds;
+    for (gint64 now = g_get_monotonic_time(); now < until && running_.load();
+         now = g_get_monotonic_time()) {
+      const gssize m = receive_datagram(forward_, reply.data(), reply.size(), until - now, nullptr);
+      if (m < static_cast<gssize>(kGvcpHeaderBytes)) {
+        continue;
+      }
+      send_datagram(control_, host, reply.data(), static_cast<std::size_t>(m));
+      if (get_be16(reply.data() + 6) == id && get_be16(reply.data() + 2) != kGvcpPendingAck) {
+        break;
+      }
+    }
+    unref(host);
+  }
+}
+
+void GvspRelay::send_stream_packet(const std::uint8_t* data, std::size_t bytes) noexcept {
+  GSocketAddress* to = nullptr;
+  {
+    const std::lock_guard lock(mutex_);
+    if (host_stream_ == nullptr) {
+      return;
+    }
+    if (lose_(random_)) {
+      lost_.fetch_add(1);
+      return;
+    }
+    to = G_SOCKET_ADDRESS(g_object_ref(host_stream_));
+  }
+  send_datagram(stream_out_, to, data, bytes);
+  g_object_unref(to);
+}
+
+void GvspRelay::stream_loop() noexcept {
+  std::array<std::uint8_t, kMaxPacketBytes> packet{};
+  while (running_.load()) {
+    const gssize n =
+        receive_datagram(stream_in_, packet.data(), packet.size(), kPollMicroseconds, nullptr);
+    if (n < static_cast<gssize>(kGvspHeaderBytes)) {
+      continue;
+    }
+    const auto bytes = static_cast<std::size_t>(n);
+    packets_.fetch_add(1);
+    // Standard ids only: a packet with the extended-id flag is forwarded but not cached.
+    if ((packet[4] & 0x80U) == 0) {
+      const std::lock_guard lock(mutex_);
+      CachedPacket& slot = cache_[cache_next_];
+      cache_next_ = (cache_next_ + 1) % cache_.size();
+      slot.block = get_be16(packet.data() + 2);
+      slot.id = get_be32(packet.data() + 4) & 0xffffffU;
+      slot.bytes = static_cast<std::uint16_t>(bytes);
+      std::copy_n(packet.data(), bytes, slot.data.data());
+    }
+    send_stream_packet(packet.data(), bytes);
+  }
+}
+
+void GvspRelay::serve_resend(const std::uint8_t* packet, std::size_t bytes) noexcept {
+  if (bytes < kGvcpHeaderBytes + 12) {
+    return;
+  }
+  resend_requests_.fetch_add(1);
+  const auto block = static_cast<std::uint16_t>(get_be32(packet + 8));
+  const std::uint32_t first = get_be32(packet + 12) & 0xffffffU;
+  const std::uint32_t last = get_be32(packet + 16) & 0xffffffU;
+  std::array<std::uint8_t, kMaxPacketBytes> out{};
+  for (std::uint32_t id = first; id <= last && id - first < 65536; ++id) {
+    std::size_t n = 0;
+    {
+      const std::lock_guard lock(mutex_);
+      const auto hit = std::find_if(cache_.begin(), cache_.end(), [&](const CachedPacket& c) {
+        return c.bytes != 0 && c.block == block && c.id == id;
+      });
+      if (hit != cache_.end()) {
+        n = hit->bytes;
+        std::copy_n(hit->data.data(), n, out.data());
+      }
+    }
+    if (n == 0) {
+      unavailable_.fetch_add(1);
+      continue;
+    }
+    put_be16(out.data(), kGvspStatusResend);
+    resent_.fetch_add(1);
+    send_stream_packet(out.data(), n);
+  }
+}
+
+}  // namespace lfr::hal::detail
