@@ -7,11 +7,13 @@ set(hal_sources
   src/frame_queue.cpp
   src/frame_sync.cpp
   src/lens.cpp
+  src/simulated_trigger.cpp
   src/test_pattern.cpp
   src/tof_decoder.cpp
   src/tof_frame.cpp
   src/tof_simulator.cpp
-  src/tof_stream.cpp)
+  src/tof_stream.cpp
+  src/trigger_book.cpp)
 if(LFR_WITH_ARAVIS)
   # The GigE Vision backend and its simulated camera (Aravis 0.8 and its GIO sockets).
   list(APPEND hal_sources src/gige_camera.cpp src/gige_simulator.cpp src/gio_udp.cpp
@@ -20,6 +22,12 @@ if(LFR_WITH_ARAVIS)
 else()
   list(APPEND hal_sources src/gige_camera_unavailable.cpp)
   set(hal_private_deps "")
+endif()
+if(LFR_WITH_GPIOD)
+  list(APPEND hal_sources src/gpiod_trigger.cpp)
+  list(APPEND hal_private_deps PkgConfig::LFR_GPIOD)
+else()
+  list(APPEND hal_sources src/gpiod_trigger_unavailable.cpp)
 endif()
 lfr_add_room(hal
   SOURCES ${hal_sources}

@@ -9,6 +9,7 @@ lfr_add_test(lfr_hal_tests
     tof_decoder_test.cpp
     tof_frame_test.cpp
     tof_stream_test.cpp
+    trigger_test.cpp
   LIBS lfr::hal
   LABEL hal)
 
