@@ -1,6 +1,7 @@
 set(hal_sources
   src/buffer_pool.cpp
   src/camera_state.cpp
+  src/debayer.cpp
   src/depth_registration.cpp
   src/error.cpp
   src/frame.cpp

@@ -270,18 +270,30 @@ struct GigeCamera::Impl {
     return {};
   }
 
+  // The stream, taken out of reach of release_frame(); the buffers it held are idle (closing it
+  // drops its references, ours remain).
+  ArvStream* take_stream() {
+    const std::lock_guard lock(mutex);
+    ArvStream* s = stream;
+    stream = nullptr;
+    for (Slot& slot : slots) {
+      if (slot == Slot::queued) {
+        slot = Slot::idle;
+      }
+    }
+    return s;
+  }
+
   // Stops the stream thread (quick), takes the buffers back, and leaves the slow part of
   // closing to the reaper. `gone`: the device no longer answers, so it is not told to stop.
   void close_device(bool gone = false) {
-    ArvStream* s = nullptr;
     ArvCamera* c = nullptr;
     {
       const std::lock_guard lock(mutex);
-      s = stream;
       c = camera;
-      stream = nullptr;
       camera = nullptr;
     }
+    ArvStream* s = take_stream();
     if (c != nullptr && s != nullptr && !gone) {
       arv_camera_stop_acquisition(c, nullptr);
     }
@@ -294,14 +306,6 @@ struct GigeCamera::Impl {
         g_object_unref(b);  // the stream's reference; ours stays in `buffers`
       }
       arv_stream_start_thread(s);
-    }
-    if (s != nullptr) {
-      const std::lock_guard lock(mutex);
-      for (Slot& slot : slots) {
-        if (slot == Slot::queued) {
-          slot = Slot::idle;  // a closed stream drops its references, ours remain
-        }
-      }
     }
     if (c != nullptr) {
       g_signal_handlers_disconnect_by_data(arv_camera_get_device(c), this);
@@ -582,17 +586,7 @@ expected<void, Error> GigeCamera::stop() {
     const std::lock_guard lock(s.mutex);
     s.slots[f->slot] = Slot::idle;
   }
-  ArvStream* stream = nullptr;
-  {
-    const std::lock_guard lock(s.mutex);
-    stream = s.stream;
-    s.stream = nullptr;
-    for (Slot& slot : s.slots) {
-      if (slot == Slot::queued) {
-        slot = Slot::idle;
-      }
-    }
-  }
+  ArvStream* stream = s.take_stream();
   if (s.camera != nullptr) {
     GError* error = nullptr;
     arv_camera_stop_acquisition(s.camera, &error);

@@ -1,6 +1,7 @@
 lfr_add_test(lfr_hal_tests
   SOURCES
     camera_state_test.cpp
+    debayer_test.cpp
     depth_registration_test.cpp
     error_test.cpp
     frame_queue_test.cpp

@@ -279,21 +279,31 @@ TEST(GigeCamera, AConsumerHoldingEveryBufferCostsFramesAsPoolExhausted) {
   EXPECT_TRUE(cam->stats().frames.conserved());
 }
 
+// Frames through a callback, which runs on the backend's receiver thread (ours: Aravis's pop,
+// the accounting, delivery): every frame intact, and that thread's allocation count between
+// the 10th frame and the 100th.
 struct CallbackSink {
   GigeCamera* camera = nullptr;
   std::atomic<int> frames{0};
   std::atomic<int> intact{0};
+  std::uint64_t at_10 = 0;
+  std::atomic<std::uint64_t> from_10_to_100{0};
   static void on_frame(void* context, const lfr::hal::Frame& f) {
     auto& self = *static_cast<CallbackSink*>(context);
     if (lfr::hal::check_test_pattern(f.data, f.info.width, f.info.height, f.info.format)) {
       self.intact.fetch_add(1);
     }
-    self.frames.fetch_add(1);
     (void)self.camera->release_frame(f);
+    const int n = self.frames.fetch_add(1) + 1;
+    if (n == 10) {
+      self.at_10 = lfr::testing::thread_allocation_counts().allocations;
+    } else if (n == 100) {
+      self.from_10_to_100.store(lfr::testing::thread_allocation_counts().allocations - self.at_10);
+    }
   }
 };
 
-TEST(GigeCamera, FramesCanGoToACallbackInsteadOfPop) {
+TEST(GigeCamera, FramesCanGoToACallbackWhoseThreadAllocatesNothing) {
   auto sim = simulator();
   ASSERT_TRUE(sim);
   auto cam = camera();
@@ -306,14 +316,17 @@ TEST(GigeCamera, FramesCanGoToACallbackInsteadOfPop) {
   ASSERT_TRUE(cam->configure(c));
   ASSERT_TRUE(cam->start());
   EXPECT_EQ(cam->pop(1ms).error(), Error::wrong_state);
-  const auto until = std::chrono::steady_clock::now() + 10s;
-  while (sink.frames.load() < 20 && std::chrono::steady_clock::now() < until) {
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (sink.frames.load() < 100 && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(10ms);
   }
   ASSERT_TRUE(cam->stop());
-  EXPECT_GE(sink.frames.load(), 20);
+  ASSERT_GE(sink.frames.load(), 100);
   EXPECT_EQ(sink.intact.load(), sink.frames.load());
   EXPECT_EQ(cam->stats().frames.completed.value(), static_cast<std::uint64_t>(sink.frames.load()));
+  std::printf("receiver thread: %llu allocations over 90 frames\n",
+              static_cast<unsigned long long>(sink.from_10_to_100.load()));
+  EXPECT_EQ(sink.from_10_to_100.load(), 0u);
   EXPECT_TRUE(cam->stats().frames.conserved());
 }
 
@@ -347,49 +360,6 @@ TEST(GigeCamera, AllocationsWhileStreamingAreMeasured) {
   EXPECT_LE(consumer, s.popped);
   RecordProperty("allocations_per_frame_consumer",
                  std::to_string(double(consumer) / double(s.popped)));
-  EXPECT_TRUE(cam->stats().frames.conserved());
-}
-
-// The receiver thread (ours: Aravis's pop, the accounting, delivery) seen from a callback,
-// which runs on it: its allocation count between the 10th frame and the 100th.
-struct ReceiverAllocations {
-  GigeCamera* camera = nullptr;
-  std::atomic<int> frames{0};
-  std::uint64_t at_10 = 0;
-  std::atomic<std::uint64_t> at_100{0};
-  static void on_frame(void* context, const lfr::hal::Frame& f) {
-    auto& self = *static_cast<ReceiverAllocations*>(context);
-    (void)self.camera->release_frame(f);
-    const int n = self.frames.fetch_add(1) + 1;
-    if (n == 10) {
-      self.at_10 = lfr::testing::thread_allocation_counts().allocations;
-    } else if (n == 100) {
-      self.at_100.store(lfr::testing::thread_allocation_counts().allocations - self.at_10);
-    }
-  }
-};
-
-TEST(GigeCamera, TheReceiverThreadAllocatesNothingWhileStreaming) {
-  auto sim = simulator();
-  ASSERT_TRUE(sim);
-  auto cam = camera();
-  ReceiverAllocations sink;
-  sink.camera = cam.get();
-  CameraConfig c = vga();
-  c.on_frame = &ReceiverAllocations::on_frame;
-  c.on_frame_context = &sink;
-  ASSERT_TRUE(cam->acquire());
-  ASSERT_TRUE(cam->configure(c));
-  ASSERT_TRUE(cam->start());
-  const auto until = std::chrono::steady_clock::now() + 20s;
-  while (sink.frames.load() < 100 && std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(10ms);
-  }
-  ASSERT_TRUE(cam->stop());
-  ASSERT_GE(sink.frames.load(), 100);
-  std::printf("receiver thread: %llu allocations over 90 frames\n",
-              static_cast<unsigned long long>(sink.at_100.load()));
-  EXPECT_EQ(sink.at_100.load(), 0u);
   EXPECT_TRUE(cam->stats().frames.conserved());
 }
 

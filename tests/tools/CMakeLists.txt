@@ -1,4 +1,5 @@
-lfr_add_test(lfr_tools_tests SOURCES codec_test.cpp LIBS lfr_offline LABEL tools)
+lfr_add_test(lfr_tools_tests SOURCES codec_test.cpp debayer_oracle_test.cpp LIBS lfr_offline lfr::hal
+  LABEL tools)
 
 # The lfr program behaves as documented: help, version (text and JSON), clear usage errors.
 function(lfr_cli_test name)
@@ -58,6 +59,7 @@ lfr_cli_test(inspect_reports_bad_files ARGS "inspect --lf ${CMAKE_CURRENT_SOURCE
 
 # Every sample model in ../shared/data/models goes through lfr acquire and lfr inspect.
 set(LFR_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Test and benchmark data")
+target_compile_definitions(lfr_tools_tests PRIVATE "LFR_DATA_DIR=\"${LFR_DATA_DIR}\"")
 set(sample_models
   banana/banana.obj
   cup/textured-0008192.obj
