@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "lfr/hal/tof_decoder.hpp"
 
@@ -16,7 +17,9 @@ bool valid(const TofSensorModel& m) noexcept {
          m.ambient >= 0.0f && m.dark >= 0.0f && m.dark < float(kTofMaxSample) &&
          m.electrons_per_unit > 0.0f && m.read_noise >= 0.0f && m.wiggling_m >= 0.0f &&
          std::isfinite(m.amplitude_at_1m) && std::isfinite(m.ambient) &&
-         std::isfinite(m.wiggling_m);
+         std::isfinite(m.wiggling_m) && m.multipath >= 0.0f && m.multipath <= 1.0f &&
+         m.multipath_reach_px >= 1 && m.multipath_reach_px <= 64 && m.pixel_angle_rad > 0.0f &&
+         m.crease_min_m >= 0.0f && m.edge_max_m > 0.0f;
 }
 
 }  // namespace
@@ -62,19 +65,61 @@ expected<std::size_t, Error> TofSimulator::synthesise(std::span<const float> dis
   const float to_phase = static_cast<float>(4.0 * kPi * model_.modulation_hz / kSpeedOfLight);
   const float wiggle = model_.wiggling_m * to_phase;
   const float shot = 1.0f / model_.electrons_per_unit;
+  const auto active = [&](std::size_t j) -> float {  // direct amplitude of pixel j
+    const float dj = distance_m[j];
+    return dj > 0.0f && std::isfinite(dj)
+               ? model_.amplitude_at_1m * std::clamp(reflectance[j], 0.0f, 1.0f) / (dj * dj)
+               : 0.0f;
+  };
+  const auto r = static_cast<std::int64_t>(model_.multipath_reach_px);
   for (std::size_t i = 0; i < n; ++i) {
     const float d = distance_m[i];
     float a = 0.0f;
     float phase = 0.0f;
+    // The light as a phasor (in-phase, quadrature): direct, then any multipath.
+    float re = 0.0f;
+    float im = 0.0f;
     if (d > 0.0f && std::isfinite(d)) {
-      a = model_.amplitude_at_1m * std::clamp(reflectance[i], 0.0f, 1.0f) / (d * d);
+      a = active(i);
       const float p = d * to_phase;
       phase = p + wiggle * std::sin(4.0f * p);
+      re = a * std::cos(phase);
+      im = a * std::sin(phase);
+      if (model_.multipath > 0.0f) {
+        const auto x = static_cast<std::int64_t>(i % width_);
+        const auto y = static_cast<std::int64_t>(i / width_);
+        for (const auto& [dx, dy] : {std::pair{r, 0L}, std::pair{0L, r}}) {
+          if (x - dx < 0 || x + dx >= width_ || y - dy < 0 || y + dy >= height_) {
+            continue;
+          }
+          const std::size_t before = static_cast<std::size_t>((y - dy) * width_ + (x - dx));
+          const std::size_t after = static_cast<std::size_t>((y + dy) * width_ + (x + dx));
+          const float db = distance_m[before];
+          const float da = distance_m[after];
+          const bool continuous = db > 0.0f && da > 0.0f && std::fabs(db - d) < model_.edge_max_m &&
+                                  std::fabs(da - d) < model_.edge_max_m;
+          if (!continuous || d - 0.5f * (db + da) < model_.crease_min_m) {
+            continue;
+          }
+          for (const std::size_t j : {before, after}) {
+            const float dn = distance_m[j];
+            // Law of cosines: the two points' distance from their ranges and the angle apart.
+            const float angle = model_.pixel_angle_rad * static_cast<float>(r);
+            const float apart =
+                std::sqrt(std::max(0.0f, d * d + dn * dn - 2.0f * d * dn * std::cos(angle)));
+            const float am = model_.multipath * active(j) * std::clamp(reflectance[i], 0.0f, 1.0f);
+            const float pm = 0.5f * (dn + apart + d) * to_phase;
+            re += am * std::cos(pm);
+            im += am * std::sin(pm);
+            a += am;
+          }
+        }
+      }
     }
     for (std::size_t k = 0; k < kTofPhases; ++k) {
-      const float light =
-          model_.ambient + a +
-          a * std::cos(phase + static_cast<float>(k) * 0.5f * std::numbers::pi_v<float>);
+      // cos(phase + k pi / 2) of the summed phasor: re, -im, -re, im.
+      const float c = k == 0 ? re : k == 1 ? -im : k == 2 ? -re : im;
+      const float light = model_.ambient + a + c;
       const float sigma =
           std::sqrt(std::max(light, 0.0f) * shot + model_.read_noise * model_.read_noise);
       const float level = model_.dark + light + sigma * normal_(rng_);

@@ -305,6 +305,59 @@ TEST(TofSimulator, WigglingShiftsDistanceAsModelled) {
   EXPECT_GT(largest_shift, 0.01);  // the cyclic error is there to see
 }
 
+// Multipath: a concave crease (a corner seen from inside: the middle column farthest) reads
+// long near the crease when multipath is on, and nothing changes on a convex ridge, at an
+// occlusion step, or away from the crease.
+TEST(TofSimulator, MultipathBiasesConcaveCreasesLongAndNothingElse) {
+  const auto profile = [](double centre, double slope, bool step) {
+    std::vector<float> d(kN);
+    for (std::size_t i = 0; i < kN; ++i) {
+      const double u = double(i % kW) - 39.5;
+      d[i] = static_cast<float>(step ? (u < 0 ? centre : centre + 0.4)
+                                     : centre + slope * std::fabs(u));
+    }
+    return d;
+  };
+  const std::vector<float> reflectance(kN, 0.9f);
+  const auto decoded_radial = [&](const std::vector<float>& distance, float multipath) {
+    lfr::hal::TofSensorModel model;
+    model.read_noise = 0.0f;
+    model.electrons_per_unit = 1e6f;  // no noise: the bias is under test
+    model.multipath = multipath;
+    auto sim = TofSimulator::create(model, kW, kH).value();
+    std::vector<std::uint8_t> bytes(sim.frame_bytes());
+    EXPECT_TRUE(sim.synthesise(distance, reflectance, {}, bytes));
+    auto dec = TofDecoder::create(config()).value();
+    const Decoded out = decode(dec, bytes);
+    std::vector<double> radial(kN);
+    for (std::size_t i = 0; i < kN; ++i) {
+      const double x = (double(i % kW) - 39.5) / 70.0;
+      const double y = (double(i / kW) - 29.5) / 70.0;
+      radial[i] = out.depth[i] * std::sqrt(x * x + y * y + 1.0);
+    }
+    return radial;
+  };
+  const std::size_t row = 30 * kW;
+  const auto concave = profile(2.0, -0.01, false);  // the middle farthest: a corner's inside
+  const auto with = decoded_radial(concave, 0.3f);
+  const auto without = decoded_radial(concave, 0.0f);
+  const double crease_bias = with[row + 40] - without[row + 40];
+  // Between the direct path and the bounce's: the neighbours 3 px away are 3 cm nearer and
+  // 3.65 cm from the crease (law of cosines, 0.0105 rad apart), so the bounce's half path is
+  // (1.97 + 0.0365 + 2.0) / 2 = 2.0033 m: at most 3.3 mm long.
+  EXPECT_GT(crease_bias, 0.0005) << "the crease reads long";
+  EXPECT_LT(crease_bias, 0.0033) << "longer than the bounce itself";
+  EXPECT_NEAR(with[row + 10], without[row + 10], 1e-4) << "away from the crease: unchanged";
+  for (const auto& scene : {profile(2.0, 0.01, false), profile(2.0, 0.0, true)}) {  // ridge, step
+    const auto a = decoded_radial(scene, 0.3f);
+    const auto b = decoded_radial(scene, 0.0f);
+    for (std::size_t u = 0; u < kW; ++u) {
+      EXPECT_NEAR(a[row + u], b[row + u], 1e-4) << u;
+    }
+  }
+  std::printf("multipath 0.3 at a 2 m concave crease: %.1f mm long\n", crease_bias * 1000.0);
+}
+
 TEST(TofSimulator, CloseBrightSurfacesSaturateAndFarDarkOnesFade) {
   lfr::hal::TofSensorModel model;
   auto sim = TofSimulator::create(model, kW, kH).value();

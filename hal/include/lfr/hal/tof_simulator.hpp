@@ -12,6 +12,13 @@
 //   a_k    = dark + ambient + A + A cos(phi + k pi / 2) (correlation of the modulated light)
 //   noise  = shot noise (variance (a_k - dark) / electrons_per_unit) + read noise
 //   a_k is rounded to an integer and clipped to the 12-bit range (saturation).
+// Optional multipath at concave edges (multipath > 0): where the surface is continuous but
+// creased away from the sensor (a pixel farther than the mean of its neighbours `reach` pixels
+// either side, a corner seen from inside), each neighbour's surface lights the pixel's too,
+// and that light comes back along the longer path sensor -> neighbour -> pixel -> sensor:
+//   A_mp  = multipath * A_neighbour * reflectance,  half path (d_n + |n p| + d_p) / 2,
+// with |n p| from the two distances and the pixels' angle apart; added to the direct light as
+// a second phasor, it biases the decoded depth long near the crease, as real sensors do.
 // Decoding its output recovers d within predicted_sigma_m (a statistical test checks it).
 
 #include <cstddef>
@@ -35,6 +42,11 @@ struct TofSensorModel {
   float electrons_per_unit = 4.0f;
   float read_noise = 2.0f;  // sample units, standard deviation
   float wiggling_m = 0.0f;  // amplitude of the cyclic error, metres
+  float multipath = 0.0f;   // share of a neighbour's light bounced onto a creased pixel (0: off)
+  std::uint32_t multipath_reach_px = 3;  // neighbours this far either side light the pixel
+  float pixel_angle_rad = 0.0035f;       // angle between adjacent pixels' rays (~64 deg / 320)
+  float crease_min_m = 0.002f;           // bulge that counts as a crease, metres
+  float edge_max_m = 0.05f;              // a larger step to a neighbour is an occlusion edge
 };
 
 class TofSimulator {
