@@ -15,6 +15,8 @@ packages_build=(build-essential cmake ninja-build pkg-config git file googletest
 # Optional parts (each also has a CMake option; see README).
 packages_parts=(libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libaravis-dev libusb-1.0-0-dev libgpiod-dev)
+# The USB backend's tests: an emulated device (umockdev-wrapper and its library).
+packages_test=(umockdev libumockdev-dev)
 # Offline tools: the lfr program.
 packages_tools=(libopencv-dev libassimp-dev libcli11-dev nlohmann-json3-dev libsquish-dev)
 # The aarch64 cross build and its tests under emulation.
@@ -44,7 +46,7 @@ installed() {
 }
 
 cmd_deps() {
-  local wanted=("${packages_build[@]}" "${packages_parts[@]}" "${packages_tools[@]}" "${packages_cross[@]}" "${packages_lint[@]}")
+  local wanted=("${packages_build[@]}" "${packages_parts[@]}" "${packages_test[@]}" "${packages_tools[@]}" "${packages_cross[@]}" "${packages_lint[@]}")
   local missing=()
   local p
   for p in "${wanted[@]}"; do

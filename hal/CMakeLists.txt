@@ -30,6 +30,12 @@ if(LFR_WITH_GPIOD)
 else()
   list(APPEND hal_sources src/gpiod_trigger_unavailable.cpp)
 endif()
+if(LFR_WITH_LIBUSB)
+  list(APPEND hal_sources src/usb_tof_camera.cpp)
+  list(APPEND hal_private_deps PkgConfig::LFR_LIBUSB)
+else()
+  list(APPEND hal_sources src/usb_tof_camera_unavailable.cpp)
+endif()
 lfr_add_room(hal
   SOURCES ${hal_sources}
   PUBLIC_DEPS lfr::platform Threads::Threads

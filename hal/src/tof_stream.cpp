@@ -46,7 +46,7 @@ void TofStream::account_gap(std::uint32_t sequence) noexcept {
     // unparsed (they were some of those frames).
     const std::uint64_t between = step - 1;
     if (between > unparsed_since_last_) {
-      stats_->drop(DropReason::sequence_gap, between - unparsed_since_last_);
+      counts().drop(DropReason::sequence_gap, between - unparsed_since_last_);
     }
   }
   last_sequence_ = sequence;
@@ -58,18 +58,18 @@ expected<DepthFrame, DropReason> TofStream::on_transfer(std::span<const std::uin
   const auto frame = parse_tof_frame(bytes);
   if (!frame) {
     ++unparsed_since_last_;
-    stats_->drop(reason(frame.error()));
+    counts().drop(reason(frame.error()));
     return unexpected(reason(frame.error()));
   }
   const TofFrameHeader& h = frame->header;
   account_gap(h.sequence);
   if (h.width != config_.decoder.width || h.height != config_.decoder.height) {
-    stats_->drop(DropReason::wrong_geometry);
+    counts().drop(DropReason::wrong_geometry);
     return unexpected(DropReason::wrong_geometry);
   }
   const auto slot = pool_.acquire();
   if (!slot) {
-    stats_->drop(DropReason::pool_exhausted);
+    counts().drop(DropReason::pool_exhausted);
     return unexpected(DropReason::pool_exhausted);
   }
   const std::size_t n = std::size_t{h.width} * h.height;
@@ -83,7 +83,7 @@ expected<DepthFrame, DropReason> TofStream::on_transfer(std::span<const std::uin
   const auto pixels = decoder_.decode(*frame, {out.depth_m, out.amplitude, out.intensity});
   if (!pixels) {  // cannot happen for a frame of the configured size; kept as a drop
     static_cast<void>(pool_.release(*slot));
-    stats_->drop(DropReason::wrong_geometry);
+    counts().drop(DropReason::wrong_geometry);
     return unexpected(DropReason::wrong_geometry);
   }
   out.pixels = *pixels;
@@ -98,13 +98,13 @@ expected<DepthFrame, DropReason> TofStream::on_transfer(std::span<const std::uin
   info.height = h.height;
   info.stride = std::size_t{h.width} * sizeof(float);
   info.status = FrameStatus::complete;
-  stats_->complete();
+  counts().complete();
   return out;
 }
 
 void TofStream::on_transfer_failed() noexcept {
   ++unparsed_since_last_;
-  stats_->drop(DropReason::incomplete_transfer);
+  counts().drop(DropReason::incomplete_transfer);
 }
 
 expected<void, Error> TofStream::release(const DepthFrame& frame) noexcept {

@@ -23,3 +23,20 @@ if(LFR_WITH_ARAVIS)
     LABEL hal
     PROPERTIES RESOURCE_LOCK gige_loopback TIMEOUT 300)
 endif()
+
+# The USB ToF backend through libusb against a device emulated by umockdev: the tests run with
+# umockdev's preload library (what umockdev-wrapper sets), which lets the test answer the
+# emulated device node's ioctls. By hand: umockdev-wrapper build/<preset>/tests/hal/lfr_usb_tests
+if(LFR_WITH_LIBUSB AND PKG_CONFIG_FOUND)
+  pkg_check_modules(LFR_UMOCKDEV QUIET IMPORTED_TARGET umockdev-1.0)
+endif()
+if(LFR_WITH_LIBUSB AND LFR_UMOCKDEV_FOUND)
+  lfr_add_test(lfr_usb_tests
+    SOURCES emulated_tof_device.cpp usb_tof_camera_test.cpp
+    LIBS lfr::hal lfr::alloc_guard PkgConfig::LFR_UMOCKDEV
+    LABEL hal
+    # (The preload library then comes before ASan's runtime, which sanitizer_options.cpp allows.)
+    PROPERTIES TIMEOUT 120 ENVIRONMENT "LD_PRELOAD=libumockdev-preload.so.0")
+elseif(LFR_WITH_LIBUSB)
+  message(STATUS "lfr: the USB backend's tests need umockdev (umockdev libumockdev-dev): not built")
+endif()

@@ -26,6 +26,7 @@ struct TofStreamConfig {
   TofDecoderConfig decoder;
   std::size_t buffers = 4;  // frames the consumer may hold at once, plus one in flight
   std::uint16_t sensor_id = 1;
+  StreamStats* stats = nullptr;  // count here (a camera's statistics); null: the stream's own
 };
 
 // A delivered frame: its description and its images (width * height each), valid until
@@ -55,13 +56,16 @@ class TofStream {
   // Forget the last sequence number (after a reconnect the device starts again).
   void restart() noexcept;
 
-  [[nodiscard]] const StreamStats& stats() const noexcept { return *stats_; }
+  [[nodiscard]] const StreamStats& stats() const noexcept {
+    return config_.stats != nullptr ? *config_.stats : *stats_;
+  }
   [[nodiscard]] std::size_t buffers_free() const noexcept { return pool_.available(); }
 
  private:
   TofStream(TofDecoder decoder, BufferPool pool, const TofStreamConfig& config)
       : decoder_(std::move(decoder)), pool_(std::move(pool)), config_(config) {}
   void account_gap(std::uint32_t sequence) noexcept;
+  StreamStats& counts() noexcept { return config_.stats != nullptr ? *config_.stats : *stats_; }
 
   TofDecoder decoder_;
   BufferPool pool_;

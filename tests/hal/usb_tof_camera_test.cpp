@@ -1,0 +1,212 @@
+// The USB ToF backend through libusb against a device emulated by umockdev (these tests run
+// under umockdev-wrapper): frames decoded, every fault dropped with its reason, the device
+// unplugged in the middle of its transfers and plugged back. Each streaming test ends with the
+// camera stopped and received == completed + sum(dropped).
+#include "lfr/hal/usb_tof_camera.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "emulated_tof_device.hpp"
+#include "lfr/testing/allocation_guard.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using lfr::hal::CameraConfig;
+using lfr::hal::DropReason;
+using lfr::hal::Error;
+using lfr::hal::UsbTofCamera;
+
+constexpr std::uint16_t kW = 64;
+constexpr std::uint16_t kH = 48;
+
+std::unique_ptr<UsbTofCamera> camera() {
+  lfr::hal::UsbTofOptions o;
+  o.decoder.width = kW;
+  o.decoder.height = kH;
+  o.decoder.intrinsics = {55.0f, 55.0f, 31.5f, 23.5f};
+  o.transfer_timeout = 200ms;
+  return UsbTofCamera::create(o).value();
+}
+
+CameraConfig depth_config() {
+  CameraConfig c;
+  c.width = kW;
+  c.height = kH;
+  c.format = lfr::hal::PixelFormat::depth_m32f;
+  c.buffers = 4;
+  return c;
+}
+
+// Pops until the camera has seen `frames`; returns how many arrived, checking each is the
+// simulated plane (z about 1.2 m at the centre).
+std::uint64_t stream(UsbTofCamera& cam, std::uint64_t frames, std::chrono::seconds limit) {
+  std::uint64_t popped = 0;
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (cam.stats().frames.received.value() < frames && std::chrono::steady_clock::now() < until) {
+    auto f = cam.pop(100ms);
+    if (!f) {
+      continue;
+    }
+    ++popped;
+    const auto images = cam.images(*f);
+    const float centre = images.depth_m[std::size_t{kH / 2} * kW + kW / 2];
+    EXPECT_NEAR(centre, 1.2f, 0.08f);
+    EXPECT_EQ(images.amplitude.size(), std::size_t{kW} * kH);
+    EXPECT_TRUE(cam.release_frame(*f));
+  }
+  return popped;
+}
+
+void expect_conserved(const UsbTofCamera& cam) {
+  const auto& s = cam.stats().frames;
+  for (const DropReason r : lfr::hal::kAllDropReasons) {
+    if (s.dropped_for(r) != 0) {
+      std::printf("dropped %s: %llu\n", std::string(name(r)).c_str(),
+                  static_cast<unsigned long long>(s.dropped_for(r)));
+    }
+  }
+  EXPECT_TRUE(s.conserved()) << "received " << s.received.value() << " completed "
+                             << s.completed.value() << " dropped " << s.dropped_total();
+}
+
+TEST(UsbTofCamera, AbsentDeviceIsNotFound) {
+  auto cam = camera();  // no emulated device in this test
+  EXPECT_EQ(cam->acquire().error(), Error::device_not_found);
+}
+
+TEST(UsbTofCamera, StreamsDecodedFramesAndRefusesWrongConfigurations) {
+  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto cam = camera();
+  ASSERT_TRUE(cam->acquire());
+  CameraConfig wrong = depth_config();
+  wrong.width = 320;
+  EXPECT_EQ(cam->configure(wrong).error(), Error::invalid_configuration);
+  wrong = depth_config();
+  wrong.format = lfr::hal::PixelFormat::mono8;
+  EXPECT_EQ(cam->configure(wrong).error(), Error::unsupported_format);
+  ASSERT_TRUE(cam->configure(depth_config()));
+  ASSERT_TRUE(cam->start());
+  EXPECT_GE(stream(*cam, 100, 20s), 95u);
+  ASSERT_TRUE(cam->stop());
+  EXPECT_EQ(cam->stats().frames.dropped_total(), 0u);
+  expect_conserved(*cam);
+  ASSERT_TRUE(cam->release());
+}
+
+// Fault test: truncated frame, bad CRC, wrong magic, a sequence gap.
+TEST(UsbTofCamera, EveryMalformedFrameIsDroppedWithItsReason) {
+  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto cam = camera();
+  ASSERT_TRUE(cam->acquire());
+  ASSERT_TRUE(cam->configure(depth_config()));
+  ASSERT_TRUE(cam->start());
+  (void)stream(*cam, 10, 10s);
+  device.truncate_next();
+  (void)stream(*cam, 20, 10s);
+  device.corrupt_next();
+  (void)stream(*cam, 30, 10s);
+  device.wrong_magic_next();
+  (void)stream(*cam, 40, 10s);
+  device.skip_sequences(3);
+  (void)stream(*cam, 60, 10s);
+  ASSERT_TRUE(cam->stop());
+  const auto& s = cam->stats().frames;
+  EXPECT_EQ(s.dropped_for(DropReason::incomplete_transfer), 1u);  // truncated
+  EXPECT_EQ(s.dropped_for(DropReason::bad_checksum), 1u);
+  EXPECT_EQ(s.dropped_for(DropReason::protocol_error), 1u);  // wrong magic
+  EXPECT_EQ(s.dropped_for(DropReason::sequence_gap), 3u);
+  expect_conserved(*cam);
+}
+
+// Fault test: the device unplugged while transfers are in flight, then plugged back.
+TEST(UsbTofCamera, ResumesAfterTheDeviceIsUnpluggedMidTransferAndPluggedBack) {
+  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto cam = camera();
+  ASSERT_TRUE(cam->acquire());
+  ASSERT_TRUE(cam->configure(depth_config()));
+  ASSERT_TRUE(cam->start());
+  EXPECT_GT(stream(*cam, 30, 10s), 25u);
+  device.unplug();
+  std::this_thread::sleep_for(300ms);
+  while (auto f = cam->pop(0ms)) {
+    ASSERT_TRUE(cam->release_frame(*f));
+  }
+  EXPECT_FALSE(cam->pop(100ms)) << "frames from an unplugged device";
+  const auto sent_before = device.frames_sent();
+  device.plug();
+  const auto received = cam->stats().frames.received.value();
+  EXPECT_GT(stream(*cam, received + 30, 10s), 25u) << "no frames after plugging back";
+  EXPECT_GT(device.frames_sent(), sent_before);
+  ASSERT_TRUE(cam->stop());
+  EXPECT_EQ(cam->stats().reconnects.value(), 1u);
+  expect_conserved(*cam);
+}
+
+// The event thread (libusb's event handling, parsing, decoding, accounting, delivery) seen
+// from a callback, which runs on it: its allocations between the 10th frame and the 100th.
+// Ours are none (the stream's path is checked allocation-free in lfr_alloc_guard_tests);
+// libusb 1.0.26's Linux backend callocs the URB list on every libusb_submit_transfer, so
+// resubmitting a frame's transfer costs exactly one allocation, which this measures.
+struct AllocationSink {
+  UsbTofCamera* camera = nullptr;
+  std::atomic<int> frames{0};
+  std::uint64_t at_10 = 0;
+  std::atomic<std::uint64_t> from_10_to_100{0};
+  static void on_frame(void* context, const lfr::hal::Frame& f) {
+    auto& self = *static_cast<AllocationSink*>(context);
+    (void)self.camera->release_frame(f);
+    const int n = self.frames.fetch_add(1) + 1;
+    if (n == 10) {
+      self.at_10 = lfr::testing::thread_allocation_counts().allocations;
+    } else if (n == 100) {
+      self.from_10_to_100.store(lfr::testing::thread_allocation_counts().allocations - self.at_10);
+    }
+  }
+};
+
+TEST(UsbTofCamera, TheEventThreadAllocatesOnlyLibusbsUrbListPerFrame) {
+  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto cam = camera();
+  AllocationSink sink;
+  sink.camera = cam.get();
+  CameraConfig c = depth_config();
+  c.on_frame = &AllocationSink::on_frame;
+  c.on_frame_context = &sink;
+  ASSERT_TRUE(cam->acquire());
+  ASSERT_TRUE(cam->configure(c));
+  ASSERT_TRUE(cam->start());
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (sink.frames.load() < 100 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_TRUE(cam->stop());
+  ASSERT_GE(sink.frames.load(), 100);
+  std::printf("USB event thread: %llu allocations over 90 frames\n",
+              static_cast<unsigned long long>(sink.from_10_to_100.load()));
+  EXPECT_LE(sink.from_10_to_100.load(), 90u) << "more than libusb's one a resubmission";
+  expect_conserved(*cam);
+}
+
+TEST(UsbTofCamera, CallsOutOfOrderAreRefused) {
+  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto cam = camera();
+  EXPECT_EQ(cam->start().error(), Error::wrong_state);
+  ASSERT_TRUE(cam->acquire());
+  EXPECT_EQ(cam->pop(1ms).error(), Error::wrong_state);
+  ASSERT_TRUE(cam->configure(depth_config()));
+  ASSERT_TRUE(cam->start());
+  EXPECT_EQ(cam->release().error(), Error::wrong_state);
+  ASSERT_TRUE(cam->stop());
+  EXPECT_EQ(cam->stop().error(), Error::wrong_state);
+  ASSERT_TRUE(cam->release());
+  expect_conserved(*cam);
+}
+
+}  // namespace
