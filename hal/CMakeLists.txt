@@ -9,6 +9,7 @@ set(hal_sources
   src/frame_sync.cpp
   src/lens.cpp
   src/simulated_trigger.cpp
+  src/still_image_scene.cpp
   src/test_pattern.cpp
   src/tof_decoder.cpp
   src/tof_frame.cpp

@@ -6,6 +6,7 @@ lfr_add_test(lfr_hal_tests
     error_test.cpp
     frame_queue_test.cpp
     frame_sync_test.cpp
+    still_image_scene_test.cpp
     test_pattern_test.cpp
     tof_decoder_test.cpp
     tof_frame_test.cpp

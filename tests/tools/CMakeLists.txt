@@ -123,7 +123,12 @@ lfr_script_test(eval_coil_100_objects SCRIPT eval_coil_100 TIMEOUT 600
 if(LFR_WITH_ARAVIS)
   lfr_script_test(camera_simulated SCRIPT camera_simulated TIMEOUT 120)
   set_tests_properties(cli_camera_simulated PROPERTIES RESOURCE_LOCK gige_loopback)
+  lfr_script_test(camera_image SCRIPT camera_image DATA TIMEOUT 120
+    DEFINES "IMAGE=${LFR_DATA_DIR}/sift/graf1.png" "OUT=${CMAKE_CURRENT_BINARY_DIR}/camera_last.png")
+  set_tests_properties(cli_camera_image PROPERTIES RESOURCE_LOCK gige_loopback)
 endif()
+lfr_cli_test(camera_image_needs_simulate ARGS "camera --device 10.0.0.9 --image x.png" RC 2
+  REGEX "--image needs --simulate")
 lfr_cli_test(camera_needs_a_device_or_simulate ARGS "camera" RC 2 REGEX "--device ADDRESS or --simulate")
 lfr_cli_test(camera_refuses_bad_formats ARGS "camera --simulate --format yuv" RC 2 REGEX "--format one of")
 lfr_cli_test(camera_loss_needs_simulate ARGS "camera --device 10.0.0.9 --loss 0.1" RC 2 REGEX "need --simulate")

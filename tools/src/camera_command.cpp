@@ -1,8 +1,10 @@
 // lfr camera: stream from a GigE Vision camera, or from the simulated rig (the fake camera
 // behind a lossy, resending network), and report what happened to every frame: completed,
 // or dropped and why; packets missing and resent; reconnects; the frame rate. With
-// --simulate every completed frame is also checked byte for byte against the test pattern,
-// and --unplug-after unplugs the simulated camera for a while to show the reconnect.
+// --simulate every completed frame is also checked byte for byte against what the simulated
+// camera was showing (the test pattern, or the picture given with --image), --unplug-after
+// unplugs the simulated camera for a while to show the reconnect, and --save writes the last
+// frame as a PNG.
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -13,8 +15,13 @@
 #include <thread>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "cli_values.hpp"
+#include "lfr/hal/debayer.hpp"
 #include "lfr/hal/gige_camera.hpp"
+#include "lfr/hal/still_image_scene.hpp"
 #include "lfr/hal/test_pattern.hpp"
 #include "lfr/platform/build_config.hpp"
 #include "progress_bar.hpp"
@@ -39,8 +46,62 @@ struct CameraArgs {
   std::size_t buffers = 8;
   std::uint64_t unplug_after = 0;
   std::uint32_t unplug_ms = 1500;
+  std::string image;
+  std::string save;
   bool json = false;
 };
+
+// The picture at `path` as RGB8, or nothing.
+std::optional<hal::StillImageScene> load_scene(const std::string& path) {
+  cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+  if (bgr.empty()) {
+    return std::nullopt;
+  }
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  auto scene = hal::StillImageScene::create({rgb.data, rgb.total() * 3},
+                                            static_cast<std::uint32_t>(rgb.cols),
+                                            static_cast<std::uint32_t>(rgb.rows));
+  if (!scene) {
+    return std::nullopt;
+  }
+  return std::move(*scene);
+}
+
+// A delivered frame as a PNG (Bayer debayered first).
+bool save_png(const std::string& path, const std::vector<std::byte>& data, std::uint32_t w,
+              std::uint32_t h, hal::PixelFormat f) {
+  const int rows = static_cast<int>(h);
+  const int cols = static_cast<int>(w);
+  auto* bytes = const_cast<std::byte*>(data.data());
+  cv::Mat out;
+  switch (f) {
+    case hal::PixelFormat::mono8:
+      out = cv::Mat(rows, cols, CV_8UC1, bytes).clone();
+      break;
+    case hal::PixelFormat::mono16:
+      out = cv::Mat(rows, cols, CV_16UC1, bytes).clone();
+      break;
+    case hal::PixelFormat::bgr8:
+      out = cv::Mat(rows, cols, CV_8UC3, bytes).clone();
+      break;
+    case hal::PixelFormat::rgb8:
+      cv::cvtColor(cv::Mat(rows, cols, CV_8UC3, bytes), out, cv::COLOR_RGB2BGR);
+      break;
+    case hal::PixelFormat::bayer_rg8: {
+      std::vector<std::uint8_t> rgb(std::size_t{w} * h * 3);
+      if (!hal::debayer_rggb({reinterpret_cast<const std::uint8_t*>(data.data()), data.size()}, w,
+                             h, w, rgb)) {
+        return false;
+      }
+      cv::cvtColor(cv::Mat(rows, cols, CV_8UC3, rgb.data()), out, cv::COLOR_RGB2BGR);
+      break;
+    }
+    default:
+      return false;
+  }
+  return cv::imwrite(path, out);
+}
 
 std::optional<hal::PixelFormat> parse_format(const std::string& s) {
   for (const hal::PixelFormat f :
@@ -82,15 +143,30 @@ int run_camera(const CameraArgs& a) {
     std::cerr << "lfr camera: --loss and --unplug-after need --simulate\n";
     return 2;
   }
+  if (!a.image.empty() && !a.simulate) {
+    std::cerr << "lfr camera: --image needs --simulate\n";
+    return 2;
+  }
   if (!(a.loss >= 0.0 && a.loss < 1.0) || a.frames == 0 || !(a.rate > 0.0) || a.buffers == 0) {
     std::cerr << "lfr camera: --loss must be in [0, 1), --frames, --rate and --buffers above 0\n";
     return 2;
   }
 
+  std::optional<hal::StillImageScene> scene;
+  if (!a.image.empty()) {
+    scene = load_scene(a.image);
+    if (!scene) {
+      return fail("cannot read the picture " + a.image);
+    }
+  }
 #if LFR_WITH_ARAVIS
   hal::GigeSimulatorOptions sim_options;
   sim_options.packet_loss = a.loss;
   sim_options.seed = a.seed;
+  if (scene) {
+    sim_options.scene = &hal::StillImageScene::fill;
+    sim_options.scene_context = &*scene;
+  }
   std::unique_ptr<hal::GigeSimulator> sim;
   if (a.simulate) {
     auto s = hal::GigeSimulator::create(sim_options);
@@ -130,6 +206,15 @@ int run_camera(const CameraArgs& a) {
     return fail(std::string("start: ") + std::string(hal::message(r.error())));
   }
 
+  // What every frame of the picture must be, byte for byte.
+  std::vector<std::byte> expected_picture;
+  if (scene) {
+    expected_picture.resize(std::size_t{config.width} * config.height *
+                            hal::bytes_per_pixel(config.format));
+    hal::StillImageScene::fill(&*scene, 0, expected_picture, config.width, config.height,
+                               config.format);
+  }
+  std::vector<std::byte> last_frame;
   ProgressBar progress("camera", "frames");
   std::uint64_t popped = 0;
   std::uint64_t intact = 0;
@@ -172,9 +257,17 @@ int run_camera(const CameraArgs& a) {
           std::chrono::duration<double, std::milli>(f->info.host_time - *previous).count());
     }
     previous = f->info.host_time;
-    if (a.simulate &&
-        hal::check_test_pattern(f->data, f->info.width, f->info.height, f->info.format)) {
+    if (scene) {
+      if (std::equal(f->data.begin(), f->data.end(), expected_picture.begin(),
+                     expected_picture.end())) {
+        ++intact;
+      }
+    } else if (a.simulate &&
+               hal::check_test_pattern(f->data, f->info.width, f->info.height, f->info.format)) {
       ++intact;
+    }
+    if (!a.save.empty()) {
+      last_frame.assign(f->data.begin(), f->data.end());
     }
     (void)cam.release_frame(*f);
     progress.update(std::min(cam.stats().frames.received.value(), a.frames), a.frames);
@@ -184,6 +277,10 @@ int run_camera(const CameraArgs& a) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  if (!a.save.empty() && !last_frame.empty() &&
+      !save_png(a.save, last_frame, config.width, config.height, config.format)) {
+    return fail("cannot write " + a.save);
+  }
   const auto& st = cam.stats();
   nlohmann::json dropped = nlohmann::json::object();
   for (const hal::DropReason r : hal::kAllDropReasons) {
@@ -236,7 +333,8 @@ int run_camera(const CameraArgs& a) {
               << "\nreconnects: " << st.reconnects.value() << "; median frame interval " << interval
               << " ms\n";
     if (a.simulate) {
-      std::cout << "pattern: " << intact << " of " << popped << " delivered frames intact\n";
+      std::cout << (scene ? "picture: " : "pattern: ") << intact << " of " << popped
+                << " delivered frames intact\n";
     }
     if (back_to_first_frame_ms) {
       std::cout << "unplugged for " << a.unplug_ms << " ms; first frame " << *back_to_first_frame_ms
@@ -270,6 +368,9 @@ Subcommand add_camera_command(CLI::App& lfr) {
   app->add_option("--unplug-after", args->unplug_after,
                   "With --simulate: unplug the camera after this many frames, then plug it back");
   app->add_option("--unplug-ms", args->unplug_ms, "How long it stays unplugged (default 1500)");
+  app->add_option("--image", args->image,
+                  "With --simulate: the simulated camera shows this picture (else a test pattern)");
+  app->add_option("--save", args->save, "Write the last frame as a PNG");
   app->add_flag("--json", args->json, "Print one JSON object");
   return {app, [args] { return run_camera(*args); }};
 }
