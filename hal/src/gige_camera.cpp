@@ -24,7 +24,11 @@ namespace lfr::hal {
 namespace {
 
 constexpr guint64 kPopMicroseconds = 20'000;  // the receiver's turn: frames, stats, watchdog
+// Looking for a device that is gone: a short wait, since none will answer and the backoff sets
+// the pace. Checking one that may be busy (a quiet stream): longer, and twice, since its answer
+// queues behind Aravis's own control requests, and a false "lost" costs a reconnect.
 constexpr gint64 kProbeMicroseconds = 100'000;
+constexpr gint64 kLivenessMicroseconds = 250'000;
 
 // Unreferences Aravis objects on a thread of its own: closing a device that is gone waits out
 // Aravis's control timeouts (seconds), which must not hold up the reconnect.
@@ -409,8 +413,15 @@ struct GigeCamera::Impl {
     const auto quiet = std::max<Duration>(
         options.watchdog, std::chrono::duration_cast<Duration>(
                               std::chrono::duration<double>(10.0 / config.frame_rate_hz)));
-    return clock->now() - last_buffer > quiet &&
-           !detail::gvcp_device_answers(interface_address, control_address, kProbeMicroseconds);
+    if (clock->now() - last_buffer <= quiet) {
+      return false;
+    }
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (detail::gvcp_device_answers(interface_address, control_address, kLivenessMicroseconds)) {
+        return false;
+      }
+    }
+    return true;
   }
 
   void reconnect() {

@@ -247,7 +247,9 @@ int run_camera(const CameraArgs& a) {
       continue;
     }
     ++popped;
-    if (unplugged && !back_to_first_frame_ms) {
+    // The first frame the camera took after it came back (frames from before may still wait).
+    if (unplugged && !back_to_first_frame_ms &&
+        to_ns(f->info.host_time) > plugged_back.time_since_epoch().count()) {
       back_to_first_frame_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - plugged_back)
               .count();
