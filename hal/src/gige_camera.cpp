@@ -130,6 +130,7 @@ struct GigeCamera::Impl {
   guint64 seen_requests = 0;
   guint64 seen_resent = 0;
   Timestamp last_buffer{};
+  bool buffer_since_start = false;  // the stall rule waits for the stream's first buffer
 
   ~Impl() {
     if (receiver.joinable()) {
@@ -265,6 +266,7 @@ struct GigeCamera::Impl {
     last_block.reset();
     underruns_seen = seen_missing = seen_requests = seen_resent = 0;
     last_buffer = clock->now();
+    buffer_since_start = false;
     arv_camera_start_acquisition(camera, &error);
     const bool failed = error != nullptr;
     g_clear_error(&error);
@@ -345,6 +347,7 @@ struct GigeCamera::Impl {
   void on_buffer(ArvBuffer* buffer) noexcept {
     const Timestamp now = clock->now();
     last_buffer = now;
+    buffer_since_start = true;
     // User data points at the buffer's entry in `slots` (fixed since configure()).
     const auto slot = static_cast<std::size_t>(
         static_cast<const Slot*>(arv_buffer_get_user_data(buffer)) - slots.data());
@@ -401,20 +404,34 @@ struct GigeCamera::Impl {
     }
   }
 
-  // The device is lost when Aravis says so, or when a free-running stream went quiet and
-  // the device does not answer a register read.
-  bool lost() const {
+  // The device is lost when Aravis says so; or when a free-running stream that has buffers to
+  // fill went quiet and the device does not answer; or when a stream that was running stays
+  // quiet three times as long although the device answers: a camera that restarted faster than
+  // we noticed is alive but no longer streams to us, and only opening it again sets its stream
+  // up. (A stream just (re)started gets no such deadline: a slow first frame is not a stall.)
+  bool lost() {
     if (control_lost.load()) {
       return true;
     }
     if (config.trigger != TriggerMode::free_running) {
       return false;
     }
+    {
+      const std::lock_guard lock(mutex);
+      if (std::none_of(slots.begin(), slots.end(), [](Slot s) { return s == Slot::queued; })) {
+        last_buffer = clock->now();  // the consumer holds every buffer: quiet is expected
+        return false;
+      }
+    }
     const auto quiet = std::max<Duration>(
         options.watchdog, std::chrono::duration_cast<Duration>(
                               std::chrono::duration<double>(10.0 / config.frame_rate_hz)));
-    if (clock->now() - last_buffer <= quiet) {
+    const Duration silent = clock->now() - last_buffer;
+    if (silent <= quiet) {
       return false;
+    }
+    if (buffer_since_start && silent > 3 * quiet) {
+      return true;
     }
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (detail::gvcp_device_answers(interface_address, control_address, kLivenessMicroseconds)) {

@@ -247,7 +247,36 @@ TEST(GigeCamera, ReconnectsWithinTwoSecondsOfTheCameraComingBack) {
   EXPECT_EQ(after.intact, after.popped);
   ASSERT_TRUE(cam->stop());
   print_stats("reconnect", cam->stats());
-  EXPECT_EQ(cam->stats().reconnects.value(), 1u);
+  // One reconnect; under ThreadSanitizer's slowdown the first frame after it sometimes comes
+  // so late that the liveness probe, queued behind Aravis's own requests, misses too, and the
+  // backend opens the camera a second time (seen in about one run in four there, never in a
+  // plain build).
+  EXPECT_GE(cam->stats().reconnects.value(), 1u);
+  EXPECT_LE(cam->stats().reconnects.value(), 2u);
+  EXPECT_TRUE(cam->stats().frames.conserved());
+}
+
+// A camera that restarts faster than the backend notices it went (here 200 ms) answers every
+// probe but no longer streams to us: the stream is opened again all the same.
+TEST(GigeCamera, ACameraThatRestartsQuicklyIsOpenedAgain) {
+  auto sim = simulator();
+  ASSERT_TRUE(sim);
+  auto cam = camera();
+  ASSERT_TRUE(cam->acquire());
+  ASSERT_TRUE(cam->configure(vga()));
+  ASSERT_TRUE(cam->start());
+  (void)stream(*cam, 20, 10s);
+  sim.reset();
+  std::this_thread::sleep_for(200ms);
+  sim = simulator();
+  ASSERT_TRUE(sim);
+  const auto received = cam->stats().frames.received.value();
+  const Streamed after = stream(*cam, received + 20, 10s);
+  EXPECT_GE(after.popped, 15u) << "no frames after a quick restart";
+  EXPECT_EQ(after.intact, after.popped);
+  ASSERT_TRUE(cam->stop());
+  print_stats("quick restart", cam->stats());
+  EXPECT_GE(cam->stats().reconnects.value(), 1u);
   EXPECT_TRUE(cam->stats().frames.conserved());
 }
 

@@ -12,8 +12,10 @@ string(JSON intact GET "${out}" intact)
 string(JSON reconnects GET "${out}" reconnects)
 string(JSON requests GET "${out}" resend_requests)
 string(JSON back GET "${out}" first_frame_after_replug_ms)
-if(NOT conserved OR NOT popped EQUAL intact OR popped LESS 100 OR NOT reconnects EQUAL 1
-   OR requests EQUAL 0)
+# One reconnect (two at most: under ThreadSanitizer a slow first frame after it can trip the
+# liveness probe once more; see gige_camera_test.cpp).
+if(NOT conserved OR NOT popped EQUAL intact OR popped LESS 100 OR reconnects LESS 1
+   OR reconnects GREATER 2 OR requests EQUAL 0)
   message(FATAL_ERROR "lfr camera --simulate: ${out}")
 endif()
 if(back GREATER 2000)
