@@ -43,7 +43,11 @@ const char* __tsan_default_suppressions() {
          "race:libaravis-0.8.so.0\n"
          "race:libumockdev.so.0\n"
          "race:libumockdev-preload.so.0\n"
-         "race:libudev.so.1\n";
+         "race:libudev.so.1\n"
+         // OpenCV reads some images through its GDAL plugin, which takes its own mutexes in an
+         // order that is not lfr's (as in tests/support/tsan.supp for the lfr program).
+         "deadlock:CPLAcquireMutex\n"
+         "called_from_lib:libgdal.so\n";
 }
 // NOLINTEND(bugprone-reserved-identifier)
 
