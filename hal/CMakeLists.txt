@@ -7,7 +7,9 @@ set(hal_sources
   src/frame.cpp
   src/frame_queue.cpp
   src/frame_sync.cpp
+  src/gvcp_discovery.cpp
   src/lens.cpp
+  src/rgbz_assembler.cpp
   src/simulated_trigger.cpp
   src/still_image_scene.cpp
   src/test_pattern.cpp

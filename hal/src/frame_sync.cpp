@@ -80,6 +80,7 @@ SyncResult FrameSync::push(SyncStream stream, const SyncFrame& frame) noexcept {
       drop_front(stream);  // the oldest has waited longest
     }
     own.at(own.count) = {frame, clock_->now()};
+    own.at(own.count).frame.stream = stream;
     ++own.count;
     return result();
   }
@@ -92,7 +93,9 @@ SyncResult FrameSync::push(SyncStream stream, const SyncFrame& frame) noexcept {
   r.paired = true;
   const SyncFrame partner = partners.at(0).frame;
   partners.pop_front();
-  r.pair = stream == SyncStream::colour ? SyncPair{frame, partner} : SyncPair{partner, frame};
+  SyncFrame own = frame;
+  own.stream = stream;
+  r.pair = stream == SyncStream::colour ? SyncPair{own, partner} : SyncPair{partner, own};
   stats_->colour.complete();
   stats_->depth.complete();
   (by_trigger ? stats_->pairs_by_trigger : stats_->pairs_by_time).add();

@@ -29,6 +29,8 @@ constexpr guint64 kPopMicroseconds = 20'000;  // the receiver's turn: frames, st
 // queues behind Aravis's own control requests, and a false "lost" costs a reconnect.
 constexpr gint64 kProbeMicroseconds = 100'000;
 constexpr gint64 kLivenessMicroseconds = 250'000;
+// Devices answer a discovery at once; one that does not within this is not there.
+constexpr gint64 kDiscoveryMicroseconds = 500'000;
 
 // Unreferences Aravis objects on a thread of its own: closing a device that is gone waits out
 // Aravis's control timeouts (seconds), which must not hold up the reconnect.
@@ -85,17 +87,6 @@ class Reaper {
 
 enum class Slot : std::uint8_t { idle, queued, delivered };
 
-std::string address_string(GSocketAddress* address) {
-  if (address == nullptr || !G_IS_INET_SOCKET_ADDRESS(address)) {
-    return {};
-  }
-  gchar* text =
-      g_inet_address_to_string(g_inet_socket_address_get_address(G_INET_SOCKET_ADDRESS(address)));
-  std::string s(text);
-  g_free(text);
-  return s;
-}
-
 }  // namespace
 
 struct GigeCamera::Impl {
@@ -117,6 +108,7 @@ struct GigeCamera::Impl {
   std::vector<ArvBuffer*> buffers;  // one per pool slot, our reference
   std::vector<Slot> slots;
   std::string control_address;    // the device's, for the probe
+  std::string discovery_target;   // where a discovery by name goes
   std::string interface_address;  // ours
 
   std::atomic<bool> control_lost{false};
@@ -124,8 +116,7 @@ struct GigeCamera::Impl {
   std::thread receiver;
 
   // Receiver thread only.
-  std::optional<std::uint64_t> last_block;
-  guint64 underruns_seen = 0;
+  GvspGapCounter gap_counter;
   guint64 seen_missing = 0;
   guint64 seen_requests = 0;
   guint64 seen_resent = 0;
@@ -147,21 +138,42 @@ struct GigeCamera::Impl {
     static_cast<Impl*>(self)->control_lost.store(true);
   }
 
+  // Opened by serial number or user-defined name (found by discovery), not by address.
+  [[nodiscard]] bool by_name() const noexcept {
+    if (options.interface_address.empty()) {
+      return false;
+    }
+    GInetAddress* a = g_inet_address_new_from_string(options.device.c_str());
+    const bool address = a != nullptr;
+    detail::unref(a);
+    return !address;
+  }
+
   // Opens and configures the device; the camera is ours on success.
   expected<void, Error> open_device() {
     GError* error = nullptr;
     ArvCamera* cam = nullptr;
     if (!options.interface_address.empty()) {
+      std::string address = options.device;
+      if (by_name()) {
+        // Found where it answers now (it may have come back with another address).
+        auto found = detail::gvcp_find_device(options.interface_address, discovery_target,
+                                              options.device, kDiscoveryMicroseconds);
+        if (!found) {
+          return unexpected(Error::device_not_found);
+        }
+        address = *found;
+      }
       GInetAddress* iface = g_inet_address_new_from_string(options.interface_address.c_str());
-      GInetAddress* dev = g_inet_address_new_from_string(options.device.c_str());
+      GInetAddress* dev = g_inet_address_new_from_string(address.c_str());
       if (iface == nullptr || dev == nullptr) {
         detail::unref(iface);
         detail::unref(dev);
         return unexpected(Error::invalid_configuration);
       }
       // A quick probe first: Aravis takes seconds to give up on an absent device.
-      if (!detail::gvcp_device_answers(options.interface_address, options.device,
-                                       kProbeMicroseconds)) {
+      if (!by_name() &&
+          !detail::gvcp_device_answers(options.interface_address, address, kProbeMicroseconds)) {
         detail::unref(iface);
         detail::unref(dev);
         return unexpected(Error::device_not_found);
@@ -182,9 +194,10 @@ struct GigeCamera::Impl {
     }
     ArvDevice* device = arv_camera_get_device(cam);
     if (ARV_IS_GV_DEVICE(device)) {
-      control_address = address_string(arv_gv_device_get_device_address(ARV_GV_DEVICE(device)));
+      control_address =
+          detail::address_string(arv_gv_device_get_device_address(ARV_GV_DEVICE(device)));
       interface_address =
-          address_string(arv_gv_device_get_interface_address(ARV_GV_DEVICE(device)));
+          detail::address_string(arv_gv_device_get_interface_address(ARV_GV_DEVICE(device)));
     }
     g_signal_connect(device, "control-lost", G_CALLBACK(on_control_lost), this);
     const std::lock_guard lock(mutex);
@@ -263,8 +276,8 @@ struct GigeCamera::Impl {
         }
       }
     }
-    last_block.reset();
-    underruns_seen = seen_missing = seen_requests = seen_resent = 0;
+    gap_counter.reset();
+    seen_missing = seen_requests = seen_resent = 0;
     last_buffer = clock->now();
     buffer_since_start = false;
     arv_camera_start_acquisition(camera, &error);
@@ -356,19 +369,13 @@ struct GigeCamera::Impl {
     guint64 failures = 0;
     guint64 underruns = 0;
     arv_stream_get_statistics(stream, &completed, &failures, &underruns);
-    // Frames between the last block and this one never reached a buffer: Aravis had none
-    // free for some (underruns), the rest were lost on the way.
-    if (last_block) {
-      if (const auto missing = gvsp_frames_between(*last_block, block)) {
-        const guint64 no_buffer = std::min<guint64>(*missing, underruns - underruns_seen);
-        stats.frames.drop(DropReason::pool_exhausted, no_buffer);
-        stats.frames.drop(DropReason::sequence_gap, *missing - no_buffer);
-      }
-    }
-    underruns_seen = underruns;
-    last_block = block;
+    const ArvBufferStatus status = arv_buffer_get_status(buffer);
+    const GvspGaps gaps =
+        gap_counter.on_buffer(block, status == ARV_BUFFER_STATUS_SUCCESS, underruns);
+    stats.frames.drop(DropReason::pool_exhausted, gaps.no_buffer);
+    stats.frames.drop(DropReason::sequence_gap, gaps.lost);
 
-    std::optional<DropReason> reason = detail::drop_reason(arv_buffer_get_status(buffer));
+    std::optional<DropReason> reason = detail::drop_reason(status);
     if (!reason && (arv_buffer_get_payload_type(buffer) != ARV_BUFFER_PAYLOAD_TYPE_IMAGE ||
                     arv_buffer_get_image_width(buffer) != static_cast<gint>(config.width) ||
                     arv_buffer_get_image_height(buffer) != static_cast<gint>(config.height))) {
@@ -443,10 +450,12 @@ struct GigeCamera::Impl {
 
   void reconnect() {
     close_device(true);
-    last_block.reset();
+    gap_counter.reset();
     auto backoff = options.reconnect_backoff_min;
     while (receiving.load()) {
-      if (detail::gvcp_device_answers(interface_address, control_address, kProbeMicroseconds) &&
+      // By name, open_device()'s discovery is the probe (and follows a new address).
+      if ((by_name() ||
+           detail::gvcp_device_answers(interface_address, control_address, kProbeMicroseconds)) &&
           open_device() && apply_config() && start_stream()) {
         stats.reconnects.add();
         return;
@@ -493,6 +502,9 @@ expected<std::unique_ptr<GigeCamera>, Error> GigeCamera::create(const GigeCamera
   }
   auto impl = std::make_unique<Impl>();
   impl->options = options;
+  impl->discovery_target = options.discovery_address.empty()
+                               ? detail::interface_broadcast(options.interface_address)
+                               : options.discovery_address;
   impl->clock = options.clock != nullptr ? options.clock : &impl->steady;
   return std::unique_ptr<GigeCamera>(new GigeCamera(std::move(impl)));
 }

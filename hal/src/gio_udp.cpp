@@ -2,7 +2,12 @@
 
 #include <gio/gnetworking.h>  // SOL_SOCKET, SO_RCVBUF
 
+#include <ifaddrs.h>
+#include <netinet/in.h>
+
 #include <array>
+
+#include "lfr/hal/gvcp_discovery.hpp"
 
 namespace lfr::hal::detail {
 
@@ -91,6 +96,79 @@ bool gvcp_device_answers(const std::string& interface_address, const std::string
   unref(device);
   unref(socket);
   return answered;
+}
+
+std::string address_string(GSocketAddress* address) {
+  if (address == nullptr || !G_IS_INET_SOCKET_ADDRESS(address)) {
+    return {};
+  }
+  gchar* text =
+      g_inet_address_to_string(g_inet_socket_address_get_address(G_INET_SOCKET_ADDRESS(address)));
+  std::string s(text);
+  g_free(text);
+  return s;
+}
+
+std::string interface_broadcast(const std::string& interface_address) {
+  std::string broadcast = "255.255.255.255";
+  GInetAddress* wanted = g_inet_address_new_from_string(interface_address.c_str());
+  ifaddrs* list = nullptr;
+  if (wanted != nullptr && getifaddrs(&list) == 0) {
+    for (const ifaddrs* i = list; i != nullptr; i = i->ifa_next) {
+      if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET ||
+          (i->ifa_flags & IFF_BROADCAST) == 0 || i->ifa_broadaddr == nullptr) {
+        continue;
+      }
+      GSocketAddress* own = g_socket_address_new_from_native(i->ifa_addr, sizeof(sockaddr_in));
+      GSocketAddress* cast =
+          g_socket_address_new_from_native(i->ifa_broadaddr, sizeof(sockaddr_in));
+      if (own != nullptr && cast != nullptr &&
+          g_inet_address_equal(g_inet_socket_address_get_address(G_INET_SOCKET_ADDRESS(own)),
+                               wanted)) {
+        broadcast = address_string(cast);
+      }
+      unref(own);
+      unref(cast);
+    }
+    freeifaddrs(list);
+  }
+  unref(wanted);
+  return broadcast;
+}
+
+std::optional<std::string> gvcp_find_device(const std::string& interface_address,
+                                            const std::string& target, std::string_view name,
+                                            gint64 timeout_us) {
+  constexpr std::uint16_t kDiscoveryId = 0x7fe2;
+  GSocket* socket = bound_udp_socket(interface_address, 0);
+  GSocketAddress* to = g_inet_socket_address_new_from_string(target.c_str(), 3956);
+  std::optional<std::string> found;
+  if (socket != nullptr && to != nullptr) {
+    g_socket_set_broadcast(socket, TRUE);
+    const auto cmd = gvcp_discovery_cmd(kDiscoveryId);
+    send_datagram(socket, to, cmd.data(), cmd.size());
+    std::array<std::uint8_t, 576> reply{};
+    const gint64 until = g_get_monotonic_time() + timeout_us;
+    for (gint64 now = g_get_monotonic_time(); now < until && !found; now = g_get_monotonic_time()) {
+      GSocketAddress* from = nullptr;
+      const gssize n = receive_datagram(socket, reply.data(), reply.size(), until - now, &from);
+      if (n > 0 && from != nullptr) {
+        const auto device = parse_gvcp_discovery_ack(
+            std::span<const std::uint8_t>(reply.data(), static_cast<std::size_t>(n)), kDiscoveryId);
+        if (device && gvcp_device_is(*device, name)) {
+          // Where the answer came from, which is where the device can be reached (its
+          // current-IP field may name an address behind a router or a relay).
+          found = address_string(from);
+        }
+      } else if (n < 0 && g_get_monotonic_time() < until) {
+        g_usleep(1000);  // an ICMP "port unreachable" surfaces as an error: wait out the rest
+      }
+      unref(from);
+    }
+  }
+  unref(to);
+  unref(socket);
+  return found;
 }
 
 }  // namespace lfr::hal::detail

@@ -6,25 +6,18 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
+
+#include "lfr/platform/byte_order.hpp"
 
 namespace lfr::hal::detail {
 
-[[nodiscard]] inline std::uint16_t get_be16(const std::uint8_t* p) noexcept {
-  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
-}
-[[nodiscard]] inline std::uint32_t get_be32(const std::uint8_t* p) noexcept {
-  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
-         p[3];
-}
-inline void put_be16(std::uint8_t* p, std::uint16_t v) noexcept {
-  p[0] = static_cast<std::uint8_t>(v >> 8);
-  p[1] = static_cast<std::uint8_t>(v);
-}
-inline void put_be32(std::uint8_t* p, std::uint32_t v) noexcept {
-  put_be16(p, static_cast<std::uint16_t>(v >> 16));
-  put_be16(p + 2, static_cast<std::uint16_t>(v));
-}
+using lfr::get_be16;
+using lfr::get_be32;
+using lfr::put_be16;
+using lfr::put_be32;
 
 template <class T>
 void unref(T*& object) noexcept {
@@ -53,5 +46,19 @@ void send_datagram(GSocket* socket, GSocketAddress* to, const std::uint8_t* data
 // lost device is noticed, and a returned one found, in well under a second.
 [[nodiscard]] bool gvcp_device_answers(const std::string& interface_address,
                                        const std::string& device_address, gint64 timeout_us);
+
+// The IPv4 address of an inet socket address, as text ("" for anything else).
+[[nodiscard]] std::string address_string(GSocketAddress* address);
+
+// The broadcast address of the network interface that has `interface_address`, or
+// 255.255.255.255 when it has none (loopback) or is not found.
+[[nodiscard]] std::string interface_broadcast(const std::string& interface_address);
+
+// GVCP discovery from `interface_address` to `target` (a broadcast address, or one device's):
+// the address from which the device whose serial number or user-defined name is `name`
+// answered within `timeout_us`, or nothing.
+[[nodiscard]] std::optional<std::string> gvcp_find_device(const std::string& interface_address,
+                                                          const std::string& target,
+                                                          std::string_view name, gint64 timeout_us);
 
 }  // namespace lfr::hal::detail

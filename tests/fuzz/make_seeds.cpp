@@ -1,9 +1,11 @@
 // Writes valid seed inputs for the fuzz targets into the directory given as argument.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "lfr/hal/gvcp_discovery.hpp"
 #include "lfr/hal/tof_simulator.hpp"
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
@@ -98,5 +100,18 @@ int main(int argc, char** argv) {
   std::ofstream(dir + "/frame.ltof", std::ios::binary)
       .write(reinterpret_cast<const char*>(frame.data()),
              static_cast<std::streamsize>(frame.size()));
+  // A GVCP discovery acknowledge: header (DISCOVERY_ACK, 0xf8 bytes, id 0x0102), then the
+  // bootstrap registers with a serial number and a user-defined name.
+  std::vector<std::uint8_t> ack(lfr::hal::kGvcpDiscoveryAckBytes, 0);
+  ack[3] = 0x03;
+  ack[5] = 0xf8;
+  ack[6] = 0x01;
+  ack[7] = 0x02;
+  const std::string serial = "LFR-SIM-0";
+  const std::string name = "front-left";
+  std::copy(serial.begin(), serial.end(), ack.begin() + 8 + 0xd8);
+  std::copy(name.begin(), name.end(), ack.begin() + 8 + 0xe8);
+  std::ofstream(dir + "/discovery.gvcp", std::ios::binary)
+      .write(reinterpret_cast<const char*>(ack.data()), static_cast<std::streamsize>(ack.size()));
   return 0;
 }

@@ -6,6 +6,7 @@ lfr_add_test(lfr_hal_tests
     error_test.cpp
     frame_queue_test.cpp
     frame_sync_test.cpp
+    gvcp_discovery_test.cpp
     still_image_scene_test.cpp
     test_pattern_test.cpp
     tof_decoder_test.cpp
@@ -13,6 +14,12 @@ lfr_add_test(lfr_hal_tests
     tof_stream_test.cpp
     trigger_test.cpp
   LIBS lfr::hal
+  LABEL hal)
+
+# RGBz frames from two cameras (scripted ones, so that timing and loss are the test's).
+lfr_add_test(lfr_rgbz_tests
+  SOURCES rgbz_assembler_test.cpp scripted_camera.cpp
+  LIBS lfr::hal lfr::alloc_guard
   LABEL hal)
 
 if(LFR_WITH_ARAVIS)

@@ -147,8 +147,41 @@ TEST(GigeCamera, AnAbsentDeviceIsNotFound) {
   auto cam = GigeCamera::create(o).value();
   EXPECT_EQ(cam->acquire().error(), Error::device_not_found);
   EXPECT_EQ(cam->state(), CameraState::available);
-  o.device = "not an address";
-  EXPECT_EQ(GigeCamera::create(o).value()->acquire().error(), Error::invalid_configuration);
+  o.device = "no such serial";  // not an address: looked for by discovery
+  o.discovery_address = "127.0.0.3";
+  EXPECT_EQ(GigeCamera::create(o).value()->acquire().error(), Error::device_not_found);
+}
+
+// Opened by serial number: our GVCP discovery (unicast to the rig's address, since loopback
+// has no broadcast) finds the simulated camera, which then streams as when opened by address.
+TEST(GigeCamera, OpensByTheSerialNumberItsDiscoveryAnswerCarries) {
+  auto sim = simulator();
+  ASSERT_TRUE(sim);
+  lfr::hal::GigeCameraOptions o;
+  o.device = "LFR-SIM-7";
+  o.interface_address = "127.0.0.1";
+  o.discovery_address = "127.0.0.2";
+  EXPECT_EQ(GigeCamera::create(o).value()->acquire().error(), Error::device_not_found);
+  o.device = "LFR-SIM-0";
+  auto cam = GigeCamera::create(o).value();
+  ASSERT_TRUE(cam->acquire());
+  ASSERT_TRUE(cam->configure(vga()));
+  ASSERT_TRUE(cam->start());
+  const Streamed s = stream(*cam, 10, 10s);
+  EXPECT_EQ(s.popped, 10u);
+  EXPECT_EQ(s.intact, s.popped);
+  // Unplugged and back: found again by discovery, not at the address it had.
+  sim.reset();
+  std::this_thread::sleep_for(1s);
+  sim = simulator();
+  ASSERT_TRUE(sim);
+  const auto received = cam->stats().frames.received.value();
+  const Streamed after = stream(*cam, received + 10, 10s);
+  EXPECT_GE(after.popped, 5u) << "no frames after the camera came back";
+  EXPECT_EQ(after.intact, after.popped);
+  ASSERT_TRUE(cam->stop());
+  EXPECT_GE(cam->stats().reconnects.value(), 1u);
+  EXPECT_TRUE(cam->stats().frames.conserved());
 }
 
 TEST(GigeCamera, RgbFramesArriveIntactAndDescribed) {

@@ -56,4 +56,50 @@ TEST(GvspBlockId, BackwardsOrHugeStepsAreARestartNotLoss) {
   EXPECT_FALSE(lfr::hal::gvsp_frames_between(1, 70000));
 }
 
+TEST(GvspGapCounter, SkippedIdsAreRefusedFramesAsFarAsUnderrunsRoseElseLost) {
+  lfr::hal::GvspGapCounter c;
+  EXPECT_EQ(c.on_buffer(100, true, 0).lost, 0u);  // the first frame: nothing to compare with
+  auto g = c.on_buffer(104, true, 0);             // three skipped, no underrun: lost
+  EXPECT_EQ(g.lost, 3u);
+  EXPECT_EQ(g.no_buffer, 0u);
+  g = c.on_buffer(110, true, 2);  // five skipped, two refused (underruns count packets, too)
+  EXPECT_EQ(g.no_buffer, 2u);
+  EXPECT_EQ(g.lost, 3u);
+  g = c.on_buffer(112, true, 900);
+  EXPECT_EQ(g.no_buffer, 1u);
+  EXPECT_EQ(g.lost, 0u);
+}
+
+// What CI once met: the consumer held every buffer, got them back halfway through a frame,
+// and Aravis delivered that frame (no leader seen: it kept its buffer's old id) timed out,
+// before the next complete one.
+TEST(GvspGapCounter, AFailedFrameWithAStaleIdIsTakenOffTheNextGap) {
+  lfr::hal::GvspGapCounter c;
+  (void)c.on_buffer(65401, true, 0);
+  (void)c.on_buffer(65402, true, 0);
+  (void)c.on_buffer(65403, true, 0);
+  auto g = c.on_buffer(65401, false, 3420);  // stale: the buffer's previous frame
+  EXPECT_EQ(g.no_buffer + g.lost, 0u);
+  g = c.on_buffer(65421, true, 3617);  // 65404..65420 skipped, one of them the failed frame
+  EXPECT_EQ(g.no_buffer, 16u);
+  EXPECT_EQ(g.lost, 0u);
+  // A failed frame whose id does follow is placed like any other.
+  g = c.on_buffer(65423, false, 3617);
+  EXPECT_EQ(g.lost, 1u);
+  g = c.on_buffer(2, true, 3617);  // across the wrap: 65424..65535, 1
+  EXPECT_EQ(g.lost, 113u);
+}
+
+TEST(GvspGapCounter, ACompleteFrameWithAnIdFarAwayStartsAfresh) {
+  lfr::hal::GvspGapCounter c;
+  (void)c.on_buffer(5000, true, 0);
+  auto g = c.on_buffer(3, true, 10);  // the device restarted its count
+  EXPECT_EQ(g.no_buffer + g.lost, 0u);
+  g = c.on_buffer(5, true, 10);
+  EXPECT_EQ(g.lost, 1u);
+  c.reset();
+  g = c.on_buffer(9, true, 0);
+  EXPECT_EQ(g.no_buffer + g.lost, 0u);
+}
+
 }  // namespace

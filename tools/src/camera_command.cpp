@@ -36,6 +36,7 @@ namespace {
 struct CameraArgs {
   std::string device;
   std::string interface_address;
+  std::string discovery_address;
   bool simulate = false;
   double loss = 0.0;
   std::uint64_t seed = 1;
@@ -185,6 +186,7 @@ int run_camera(const CameraArgs& a) {
   hal::GigeCameraOptions options;
   options.device = a.simulate ? "127.0.0.2" : a.device;
   options.interface_address = a.simulate ? "127.0.0.1" : a.interface_address;
+  options.discovery_address = a.discovery_address;
   auto created = hal::GigeCamera::create(options);
   if (!created) {
     return fail(std::string(hal::message(created.error())));
@@ -355,9 +357,13 @@ Subcommand add_camera_command(CLI::App& lfr) {
       "camera",
       "Stream from a GigE Vision camera (or the simulated rig) and account for every frame");
   app->add_option("--device", args->device,
-                  "Camera: IPv4 address, or anything Aravis opens (serial, vendor-serial)");
+                  "Camera: IPv4 address, serial number or user-defined name; without "
+                  "--interface anything Aravis opens (vendor-serial)");
   app->add_option("--interface", args->interface_address,
-                  "This host's address on the camera's network (opens --device directly)");
+                  "This host's address on the camera's network: an address opens directly, a "
+                  "serial or name is found by our GVCP discovery there");
+  app->add_option("--discovery", args->discovery_address,
+                  "Where --interface's discovery goes (default: that network's broadcast)");
   app->add_flag("--simulate", args->simulate,
                 "Use the simulated camera (Aravis fake camera behind a lossy, resending relay)");
   app->add_option("--loss", args->loss, "Simulated GVSP packet loss, 0 to <1 (default 0)");

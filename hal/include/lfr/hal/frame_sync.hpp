@@ -44,6 +44,7 @@ struct FrameSyncConfig {
 struct SyncFrame {
   FrameInfo info;
   std::size_t slot = 0;
+  SyncStream stream = SyncStream::colour;  // set by push(): which camera to hand a drop back to
 };
 
 struct SyncPair {

@@ -20,11 +20,16 @@
 namespace lfr::hal {
 
 struct GigeCameraOptions {
-  // The device: an IPv4 address (opened directly, no discovery, when interface_address is
-  // given too), else anything arv_open_device accepts: "<vendor>-<serial>", a serial, an
-  // address found by discovery.
+  // The device. With interface_address given: an IPv4 address (opened directly), or a serial
+  // number or user-defined name, found by our own GVCP discovery from interface_address to
+  // discovery_address, again at every reconnect (a device may come back with another
+  // address). Without: anything arv_open_device accepts ("<vendor>-<serial>", a serial, an
+  // address), through Aravis's discovery on every interface.
   std::string device;
   std::string interface_address;  // the host's address on the camera's network
+  // Where a discovery goes: empty for the broadcast address of interface_address's network;
+  // one device's address for a unicast discovery (a routed network, or the simulated rig).
+  std::string discovery_address;
   std::chrono::milliseconds reconnect_backoff_min{50};
   std::chrono::milliseconds reconnect_backoff_max{400};
   // Lost when no buffer arrived for this long (and not fewer than 10 frame periods) and a
