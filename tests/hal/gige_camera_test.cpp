@@ -79,6 +79,19 @@ Streamed stream(GigeCamera& cam, std::uint64_t frames, std::chrono::seconds limi
   return s;
 }
 
+// The camera unplugged for `gone` and plugged back (a new simulator); then `more` frames
+// past those received so far.
+Streamed replug_and_stream(std::unique_ptr<GigeSimulator>& sim, GigeCamera& cam,
+                           std::chrono::milliseconds gone, std::uint64_t more) {
+  sim.reset();
+  std::this_thread::sleep_for(gone);
+  sim = simulator();
+  if (!sim) {
+    return {};
+  }
+  return stream(cam, cam.stats().frames.received.value() + more, 10s);
+}
+
 void print_stats(const char* what, const lfr::hal::CameraStats& s) {
   std::printf("%s: received %llu completed %llu", what,
               static_cast<unsigned long long>(s.frames.received.value()),
@@ -171,12 +184,8 @@ TEST(GigeCamera, OpensByTheSerialNumberItsDiscoveryAnswerCarries) {
   EXPECT_EQ(s.popped, 10u);
   EXPECT_EQ(s.intact, s.popped);
   // Unplugged and back: found again by discovery, not at the address it had.
-  sim.reset();
-  std::this_thread::sleep_for(1s);
-  sim = simulator();
+  const Streamed after = replug_and_stream(sim, *cam, 1s, 10);
   ASSERT_TRUE(sim);
-  const auto received = cam->stats().frames.received.value();
-  const Streamed after = stream(*cam, received + 10, 10s);
   EXPECT_GE(after.popped, 5u) << "no frames after the camera came back";
   EXPECT_EQ(after.intact, after.popped);
   ASSERT_TRUE(cam->stop());
@@ -299,12 +308,8 @@ TEST(GigeCamera, ACameraThatRestartsQuicklyIsOpenedAgain) {
   ASSERT_TRUE(cam->configure(vga()));
   ASSERT_TRUE(cam->start());
   (void)stream(*cam, 20, 10s);
-  sim.reset();
-  std::this_thread::sleep_for(200ms);
-  sim = simulator();
+  const Streamed after = replug_and_stream(sim, *cam, 200ms, 20);
   ASSERT_TRUE(sim);
-  const auto received = cam->stats().frames.received.value();
-  const Streamed after = stream(*cam, received + 20, 10s);
   EXPECT_GE(after.popped, 15u) << "no frames after a quick restart";
   EXPECT_EQ(after.intact, after.popped);
   ASSERT_TRUE(cam->stop());

@@ -108,6 +108,17 @@ struct Rig {
   [[nodiscard]] bool finished() const { return colour.finished() && depth.finished(); }
 };
 
+// `frames` pairs into an assembler with two RGBz frames and `ready` waiting places.
+Rig small_rig(std::uint32_t frames, std::size_t ready) {
+  ScriptedCameraOptions c = colour_options();
+  ScriptedCameraOptions d = depth_options();
+  c.frames = d.frames = frames;
+  RgbzConfig config = rig();
+  config.frames = 2;
+  config.ready = ready;
+  return Rig(c, d, config);
+}
+
 // What a consumer saw, kept in preallocated storage so that checking allocates nothing.
 struct Seen {
   std::vector<std::uint32_t> colour;
@@ -221,13 +232,7 @@ TEST(RgbzAssembler, PairsByDeviceTimeWithoutTriggers) {
 }
 
 TEST(RgbzAssembler, ASlowConsumerGetsTheFreshestPairsAndTheRestAreCounted) {
-  ScriptedCameraOptions c = colour_options();
-  ScriptedCameraOptions d = depth_options();
-  c.frames = d.frames = 100;
-  RgbzConfig config = rig();
-  config.frames = 2;
-  config.ready = 1;
-  Rig r(c, d, config);
+  Rig r = small_rig(100, 1);
   Seen seen(200);
   ASSERT_TRUE(r.assembler->start());
   consume(r, seen, 8ms);  // four camera frames per popped one
@@ -242,13 +247,7 @@ TEST(RgbzAssembler, ASlowConsumerGetsTheFreshestPairsAndTheRestAreCounted) {
 }
 
 TEST(RgbzAssembler, HoldingEveryFrameIsAClearErrorAndStopDropsWhatWaits) {
-  ScriptedCameraOptions c = colour_options();
-  ScriptedCameraOptions d = depth_options();
-  c.frames = d.frames = 30;
-  RgbzConfig config = rig();
-  config.frames = 2;
-  config.ready = 2;
-  Rig r(c, d, config);
+  Rig r = small_rig(30, 2);
   ASSERT_TRUE(r.assembler->start());
   const RgbzFrame a = r.assembler->pop(2s).value();
   const RgbzFrame b = r.assembler->pop(2s).value();
