@@ -1,5 +1,15 @@
+set(lf_gl_sources src/egl_platform.cpp)
+if(LFR_WITH_GLES)
+  list(APPEND lf_gl_sources src/egl_context.cpp src/gl_program.cpp)
+  set(lf_private_deps PkgConfig::LFR_EGL PkgConfig::LFR_GLES)
+else()
+  list(APPEND lf_gl_sources src/egl_context_unavailable.cpp src/gl_program_unavailable.cpp)
+  set(lf_private_deps "")
+endif()
+
 lfr_add_room(lf
   SOURCES
+    ${lf_gl_sources}
     src/acquisition.cpp
     src/camera_frame.cpp
     src/codec.cpp
@@ -15,4 +25,5 @@ lfr_add_room(lf
     src/mesh_renderer.cpp
     src/parabolic_map.cpp
     src/view.cpp
-  PUBLIC_DEPS lfr::platform glm::glm)
+  PUBLIC_DEPS lfr::platform glm::glm
+  PRIVATE_DEPS ${lf_private_deps})

@@ -4,6 +4,7 @@ lfr_add_test(lfr_lf_tests
     acquisition_test.cpp
     cpu_renderer_test.cpp
     depth_pyramid_test.cpp
+    egl_context_test.cpp
     icosphere_test.cpp
     light_field_file_test.cpp
     mesh_rasteriser_test.cpp
@@ -11,3 +12,11 @@ lfr_add_test(lfr_lf_tests
     parabolic_map_test.cpp
   LIBS lfr::lf
   LABEL lf)
+
+if(LFR_WITH_GLES)
+  # Raw GL calls of their own (framebuffers, readback) around the room's programs.
+  lfr_add_test(lfr_gl_tests
+    SOURCES gl_program_test.cpp
+    LIBS lfr::lf PkgConfig::LFR_GLES
+    LABEL lf)
+endif()

@@ -1,5 +1,6 @@
 #include "version.hpp"
 
+#include "lfr/lf/egl_context.hpp"
 #include "lfr/platform/build_config.hpp"
 
 namespace lfr::tools {
@@ -20,6 +21,20 @@ std::string compiler() {
 
 }  // namespace
 
+nlohmann::ordered_json gl_info() {
+  auto ctx = lf::EglContext::create();
+  if (!ctx) {
+    return {{"available", false}, {"why", lf::message(ctx.error())}};
+  }
+  const lf::EglContextInfo& i = ctx->info();
+  return {{"available", true},
+          {"platform", lf::name(i.platform)},
+          {"renderer", i.renderer},
+          {"version", i.version},
+          {"gles", std::to_string(i.gles_major) + "." + std::to_string(i.gles_minor)},
+          {"software", i.software}};
+}
+
 nlohmann::ordered_json version_info() {
   return {
       {"version", LFR_VERSION_STRING},
@@ -34,6 +49,7 @@ nlohmann::ordered_json version_info() {
         {"libusb", LFR_WITH_LIBUSB == 1},
         {"gpiod", LFR_WITH_GPIOD == 1},
         {"tools", LFR_WITH_TOOLS == 1}}},
+      {"gl", gl_info()},
   };
 }
 
@@ -51,6 +67,13 @@ std::string version_text() {
   for (const auto& [part, on] : info["parts"].items()) {
     text += " " + part + (on.get<bool>() ? "=on" : "=off");
   }
+  text += "\n";
+  const auto& gl = info["gl"];
+  text += "gl:           ";
+  text += gl["available"].get<bool>()
+              ? gl["renderer"].get<std::string>() + ", " + gl["version"].get<std::string>() + " (" +
+                    gl["platform"].get<std::string>() + " platform)"
+              : "none: " + gl["why"].get<std::string>() + " (rendering on the CPU)";
   text += "\n";
   return text;
 }

@@ -6,6 +6,8 @@
 
 namespace lfr::tools {
 
+// The GL stack a GLES renderer would get here: platform, renderer, version; or why none.
+[[nodiscard]] nlohmann::ordered_json gl_info();
 [[nodiscard]] nlohmann::ordered_json version_info();
 [[nodiscard]] std::string version_text();
 
