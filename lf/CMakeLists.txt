@@ -14,6 +14,7 @@ lfr_add_room(lf
     src/camera_frame.cpp
     src/codec.cpp
     src/cpu_renderer.cpp
+    src/cpu_renderer_compare.cpp
     src/depth_pyramid.cpp
     src/error.cpp
     src/icosphere.cpp
@@ -25,5 +26,6 @@ lfr_add_room(lf
     src/mesh_renderer.cpp
     src/parabolic_map.cpp
     src/view.cpp
+    src/view_comparison.cpp
   PUBLIC_DEPS lfr::platform glm::glm
   PRIVATE_DEPS ${lf_private_deps})

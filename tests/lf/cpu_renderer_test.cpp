@@ -250,3 +250,55 @@ TEST(CpuRenderer, ThreadsRenderTheSameImageAsOne) {
 }
 
 }  // namespace
+
+namespace {
+
+// The optimiser's call: candidates near the true pose score worse the further they are, the
+// true pose scores zero, and every score is the one compare_view gives its rendered view.
+TEST(CpuRenderer, RenderAndCompareRanksCandidatesByHowFarTheyAre) {
+  const auto renderer = CpuRenderer::create(fixture().file).value();
+  const auto k = intrinsics(48);
+  const lfr::lf::Pose truth = view_from({0.3f, 0.2f, -1.0f}, 0.4f);
+  Image observed(k.pixels());
+  ASSERT_TRUE(renderer.render(k, truth, RenderMode::fast, observed.buffers()));
+  const auto turned = [&](float degrees) {
+    lfr::lf::Pose p = truth;
+    const float a = degrees * 3.14159265f / 180.0f;
+    const glm::mat3 yaw{std::cos(a), 0, -std::sin(a), 0, 1, 0, std::sin(a), 0, std::cos(a)};
+    p.rotation = yaw * p.rotation;
+    return p;
+  };
+  const auto moved = [&](float metres) {
+    lfr::lf::Pose p = truth;
+    p.translation.x += metres;
+    return p;
+  };
+  const std::vector<lfr::lf::Pose> candidates{truth, turned(1.0f), turned(4.0f), moved(0.005f),
+                                              moved(0.02f)};
+  std::vector<lfr::lf::Dissimilarity> out(candidates.size());
+  Image scratch(k.pixels());
+  const lfr::lf::ObservedImage seen{observed.rgb, observed.depth, observed.mask};
+  ASSERT_TRUE(
+      renderer.render_and_compare(k, candidates, RenderMode::fast, seen, scratch.buffers(), out));
+  EXPECT_EQ(out[0].score(), 0.0);
+  EXPECT_GT(out[0].pixels, 300u);
+  EXPECT_LT(out[1].score(), out[2].score());
+  EXPECT_LT(out[3].score(), out[4].score());
+  EXPECT_GT(out[1].score(), 0.0);
+  EXPECT_GT(out[3].score(), 0.0);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    Image view(k.pixels());
+    ASSERT_TRUE(renderer.render(k, candidates[i], RenderMode::fast, view.buffers()));
+    const auto d = lfr::lf::compare_view(k, view.buffers(), seen).value();
+    EXPECT_EQ(d.intensity_ssd, out[i].intensity_ssd) << i;
+    EXPECT_EQ(d.depth_ssd, out[i].depth_ssd) << i;
+    EXPECT_EQ(d.pixels, out[i].pixels) << i;
+  }
+  std::vector<lfr::lf::Dissimilarity> too_few(2);
+  EXPECT_EQ(
+      renderer.render_and_compare(k, candidates, RenderMode::fast, seen, scratch.buffers(), too_few)
+          .error(),
+      lfr::lf::Error::invalid_argument);
+}
+
+}  // namespace

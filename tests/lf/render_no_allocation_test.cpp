@@ -47,6 +47,23 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
   }
   EXPECT_EQ(guard.allocations(), 0u) << "this thread: " << guard.this_thread_allocations();
   EXPECT_EQ(covered, 300u);
+
+  // Batches of candidates compared with an observed view, as the optimiser asks for them.
+  const std::vector<std::uint8_t> observed_rgb = rgb;
+  const std::vector<float> observed_depth = depth;
+  std::vector<lfr::lf::Pose> candidates;
+  for (int i = 0; i < 8; ++i) {
+    candidates.push_back(
+        lfr::lf::Pose::look_at({0.01f * static_cast<float>(i), 0.1f, -0.4f}, {0, 0, 0}, {0, 1, 0}));
+  }
+  std::vector<lfr::lf::Dissimilarity> scores(candidates.size());
+  lfr::testing::AllocationGuard batch_guard;
+  for (int batch = 0; batch < 10; ++batch) {
+    ASSERT_TRUE(renderer.render_and_compare(k, candidates, lfr::lf::RenderMode::fast,
+                                            {observed_rgb, observed_depth, {}}, {rgb, depth, mask},
+                                            scores));
+  }
+  EXPECT_EQ(batch_guard.allocations(), 0u);
 }
 
 TEST(MeshRasteriserRealTime, FramesAllocateNothing) {

@@ -5,3 +5,11 @@ lfr_run(acquired acquire --model "${MODEL}" --cameras 42 --res 64 --out "${OUT}"
 lfr_run(out bench render --lf "${OUT}" --size 32x32 --mode fast --threads 2 --views 200 --json)
 lfr_expect_json_keys("lfr bench render" "${out}" mode fps ms_median ms_p99)
 message(STATUS "${out}")
+# Batched: K candidates per call, each compared with a view.
+lfr_run(batched bench render --lf "${OUT}" --size 32x32 --mode fast --views 200 --batch 8 --json)
+lfr_expect_json_keys("lfr bench render --batch" "${batched}" backend batch fps ms_median)
+string(JSON batch GET "${batched}" batch)
+if(NOT batch EQUAL 8)
+  message(FATAL_ERROR "lfr bench render --batch 8 reported batch ${batch}")
+endif()
+message(STATUS "${batched}")

@@ -24,6 +24,7 @@ struct BenchRenderArgs {
   unsigned views = 300;
   float distance = 2.0f;
   std::uint64_t seed = 1;
+  unsigned batch = 0;  // 0: single views; K: batches of K candidates compared with a view
   bool json = false;
 };
 
@@ -63,10 +64,22 @@ int run_bench_render(const BenchRenderArgs& a) {
   }
   std::vector<double> ms;
   ms.reserve(a.views);
+  // Batched: the analysis-by-synthesis call, K candidates around the batch's first view
+  // compared with that view (rendered up front); each entry of `ms` is one batch.
+  const unsigned per = std::max(a.batch, 1u);
+  std::vector<std::uint8_t> seen_rgb(rgb.size());
+  std::vector<float> seen_depth(depth.size());
+  std::vector<lf::Dissimilarity> scores(per);
   const auto start = std::chrono::steady_clock::now();
-  for (const auto& pose : poses) {
+  for (std::size_t first = 0; first + per <= poses.size(); first += per) {
     const auto t0 = std::chrono::steady_clock::now();
-    static_cast<void>(renderer->render(k, pose, *mode, {rgb, depth, mask}));
+    if (a.batch == 0) {
+      static_cast<void>(renderer->render(k, poses[first], *mode, {rgb, depth, mask}));
+    } else {
+      static_cast<void>(renderer->render_and_compare(k, std::span(poses).subspan(first, per), *mode,
+                                                     {seen_rgb, seen_depth, {}}, {rgb, depth, mask},
+                                                     scores));
+    }
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -75,9 +88,11 @@ int run_bench_render(const BenchRenderArgs& a) {
   std::sort(ms.begin(), ms.end());
   const double median = ms[ms.size() / 2];
   const double p99 = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
-  const double fps = double(a.views) / total;
+  const double fps = double(ms.size() * per) / total;
   if (a.json) {
-    nlohmann::ordered_json j = {{"mode", a.mode},
+    nlohmann::ordered_json j = {{"backend", "cpu"},
+                                {"mode", a.mode},
+                                {"batch", a.batch},
                                 {"fps", fps},
                                 {"ms_median", median},
                                 {"ms_p99", p99},
@@ -89,8 +104,12 @@ int run_bench_render(const BenchRenderArgs& a) {
     std::cout << j.dump() << '\n';
   } else {
     std::cout << a.mode << " " << a.size << ", " << a.threads << " thread(s), " << info.cameras
-              << " cameras: " << fps << " views/s, median " << median << " ms, p99 " << p99
-              << " ms\n";
+              << " cameras";
+    if (a.batch > 0) {
+      std::cout << ", batches of " << a.batch << " compared";
+    }
+    std::cout << ": " << fps << " views/s, median " << median << " ms, p99 " << p99 << " ms"
+              << (a.batch > 0 ? " per batch\n" : "\n");
   }
   return 0;
 }
@@ -116,6 +135,11 @@ Subcommand add_bench_command(CLI::App& lfr) {
       ->check(CLI::Range(1.0f, 100.0f))
       ->capture_default_str();
   render->add_option("--seed", args->seed, "Seed of the random views")->capture_default_str();
+  render
+      ->add_option("--batch", args->batch,
+                   "Render K candidates per call and compare each with a view (0: single views)")
+      ->check(CLI::Range(0u, 100u))
+      ->capture_default_str();
   render->add_flag("--json", args->json, "Print one JSON object");
   const Subcommand sift = add_bench_sift_command(*bench);
   return {bench,

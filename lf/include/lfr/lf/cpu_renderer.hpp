@@ -31,6 +31,7 @@
 #include "lfr/lf/light_field_file.hpp"
 #include "lfr/lf/parabolic_map.hpp"
 #include "lfr/lf/view.hpp"
+#include "lfr/lf/view_comparison.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::lf {
@@ -63,6 +64,14 @@ class CpuRenderer {
   // Calls are serialised (one frame at a time per renderer).
   expected<void, Error> render(const Intrinsics& k, const Pose& pose, RenderMode mode,
                                const ViewBuffers& out) const noexcept;
+  // Analysis by synthesis: each candidate pose rendered (into `scratch`, caller-owned, the
+  // view's size; depth needed when `observed` has depth) and compared with `observed`;
+  // out[i] is poses[i]'s dissimilarity. The same call the GLES renderer answers on the GPU,
+  // so an optimiser serves either backend alike. Allocates nothing.
+  expected<void, Error> render_and_compare(const Intrinsics& k, std::span<const Pose> poses,
+                                           RenderMode mode, const ObservedImage& observed,
+                                           const ViewBuffers& scratch,
+                                           std::span<Dissimilarity> out) const noexcept;
   // The rows y = first, first + stride, ... of a frame (what each thread does).
   void render_rows(const Intrinsics& k, const Pose& pose, RenderMode mode, const ViewBuffers& out,
                    std::uint32_t first, std::uint32_t stride) const noexcept;
