@@ -119,8 +119,8 @@ void RgbzAssembler::arrived(SyncStream stream, const Frame& frame) noexcept {
     const std::lock_guard lock(mutex_);
     std::vector<Frame>& table = frames_of(stream);
     if (frame.slot >= table.size()) {
-      // More buffers than configured: cannot happen with a conforming camera. Hand it back
-      // and count it where a reader will look.
+      // A slot beyond the buffers it was configured with: not a conforming camera. Handed back
+      // unpaired; the accounting chain (camera completed != sync received) shows it.
       (void)camera(stream).release_frame(frame);
       return;
     }

@@ -187,6 +187,11 @@ TEST(RgbzAssembler, PairsByTriggerRegistersDepthAndAccountsForEveryFrame) {
   Rig r(c, d, rig());
   Seen seen(200);
   ASSERT_TRUE(r.assembler->start());
+  // The first pair belongs to start-up: the cameras' threads begin running only now, and
+  // their first steps may allocate inside the C library or a sanitizer's runtime.
+  const RgbzFrame first = r.assembler->pop(2s).value();
+  seen.add(first);
+  ASSERT_TRUE(r.assembler->release(first));
   lfr::testing::AllocationGuard guard;
   consume(r, seen);
   const auto allocations = guard.allocations();

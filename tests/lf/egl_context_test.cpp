@@ -17,13 +17,13 @@ using lfr::lf::EglContextOptions;
 using lfr::lf::EglPlatform;
 using lfr::lf::Error;
 
+#if LFR_WITH_GLES
+
 // In CI the GL stack is part of the environment: its absence is a failure, not a skip.
 bool gl_required() {
   const char* ci = std::getenv("CI");
-  return LFR_WITH_GLES == 1 && ci != nullptr && std::string(ci) == "true";
+  return ci != nullptr && std::string(ci) == "true";
 }
-
-#if LFR_WITH_GLES
 
 TEST(EglContext, GivesAGles3ContextWithoutADisplay) {
   auto ctx = EglContext::create();
