@@ -29,6 +29,9 @@ constexpr guint64 kPopMicroseconds = 20'000;  // the receiver's turn: frames, st
 // queues behind Aravis's own control requests, and a false "lost" costs a reconnect.
 constexpr gint64 kProbeMicroseconds = 100'000;
 constexpr gint64 kLivenessMicroseconds = 250'000;
+// The first open asks a few times: a device just powered up (or a simulated one just started
+// under a sanitizer) may miss the first 100 ms, and giving up then would fail the caller.
+constexpr int kOpenProbeTries = 5;
 // Devices answer a discovery at once; one that does not within this is not there.
 constexpr gint64 kDiscoveryMicroseconds = 500'000;
 
@@ -109,6 +112,7 @@ struct GigeCamera::Impl {
   std::vector<Slot> slots;
   std::string control_address;    // the device's, for the probe
   std::string discovery_target;   // where a discovery by name goes
+  bool by_name = false;           // options.device is a serial number or user-defined name
   std::string interface_address;  // ours
 
   std::atomic<bool> control_lost{false};
@@ -139,7 +143,7 @@ struct GigeCamera::Impl {
   }
 
   // Opened by serial number or user-defined name (found by discovery), not by address.
-  [[nodiscard]] bool by_name() const noexcept {
+  [[nodiscard]] static bool names_a_device(const GigeCameraOptions& options) noexcept {
     if (options.interface_address.empty()) {
       return false;
     }
@@ -149,13 +153,14 @@ struct GigeCamera::Impl {
     return !address;
   }
 
-  // Opens and configures the device; the camera is ours on success.
-  expected<void, Error> open_device() {
+  // Opens the device (found by discovery when named, else probed `probe_tries` times at its
+  // address first); the camera is ours on success.
+  expected<void, Error> open_device(int probe_tries) {
     GError* error = nullptr;
     ArvCamera* cam = nullptr;
     if (!options.interface_address.empty()) {
       std::string address = options.device;
-      if (by_name()) {
+      if (by_name) {
         // Found where it answers now (it may have come back with another address).
         auto found = detail::gvcp_find_device(options.interface_address, discovery_target,
                                               options.device, kDiscoveryMicroseconds);
@@ -172,8 +177,8 @@ struct GigeCamera::Impl {
         return unexpected(Error::invalid_configuration);
       }
       // A quick probe first: Aravis takes seconds to give up on an absent device.
-      if (!by_name() &&
-          !detail::gvcp_device_answers(options.interface_address, address, kProbeMicroseconds)) {
+      if (!by_name && !detail::gvcp_device_answers(options.interface_address, address,
+                                                   kProbeMicroseconds, probe_tries)) {
         detail::unref(iface);
         detail::unref(dev);
         return unexpected(Error::device_not_found);
@@ -440,12 +445,8 @@ struct GigeCamera::Impl {
     if (buffer_since_start && silent > 3 * quiet) {
       return true;
     }
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      if (detail::gvcp_device_answers(interface_address, control_address, kLivenessMicroseconds)) {
-        return false;
-      }
-    }
-    return true;
+    return !detail::gvcp_device_answers(interface_address, control_address, kLivenessMicroseconds,
+                                        2);
   }
 
   void reconnect() {
@@ -453,10 +454,13 @@ struct GigeCamera::Impl {
     gap_counter.reset();
     auto backoff = options.reconnect_backoff_min;
     while (receiving.load()) {
-      // By name, open_device()'s discovery is the probe (and follows a new address).
-      if ((by_name() ||
-           detail::gvcp_device_answers(interface_address, control_address, kProbeMicroseconds)) &&
-          open_device() && apply_config() && start_stream()) {
+      // One probe (or discovery, which follows a new address) a turn: the backoff retries.
+      // A device opened through Aravis by its own name is probed where it was, since Aravis
+      // takes seconds to give up on one that is absent.
+      const bool may_answer =
+          !options.interface_address.empty() ||
+          detail::gvcp_device_answers(interface_address, control_address, kProbeMicroseconds, 1);
+      if (may_answer && open_device(1) && apply_config() && start_stream()) {
         stats.reconnects.add();
         return;
       }
@@ -502,6 +506,7 @@ expected<std::unique_ptr<GigeCamera>, Error> GigeCamera::create(const GigeCamera
   }
   auto impl = std::make_unique<Impl>();
   impl->options = options;
+  impl->by_name = Impl::names_a_device(options);
   impl->discovery_target = options.discovery_address.empty()
                                ? detail::interface_broadcast(options.interface_address)
                                : options.discovery_address;
@@ -522,7 +527,7 @@ expected<void, Error> GigeCamera::acquire() {
   if (auto ok = s.advance(CameraCall::acquire); !ok) {
     return ok;
   }
-  if (auto opened = s.open_device(); !opened) {
+  if (auto opened = s.open_device(kOpenProbeTries); !opened) {
     return opened;
   }
   s.reaper = std::make_unique<Reaper>();

@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 
 #include <array>
+#include <span>
 
 #include "lfr/hal/gvcp_discovery.hpp"
 
@@ -65,37 +66,62 @@ void send_datagram(GSocket* socket, GSocketAddress* to, const std::uint8_t* data
   g_clear_error(&error);
 }
 
-bool gvcp_device_answers(const std::string& interface_address, const std::string& device_address,
-                         gint64 timeout_us) {
-  constexpr std::uint16_t kReadRegisterCmd = 0x0080;
-  constexpr std::uint16_t kReadRegisterAck = 0x0081;
-  constexpr std::uint16_t kProbeId = 0x7fe1;
+namespace {
+
+// One GVCP command from `interface_address` to target:3956, sent up to `tries` times, each
+// time waiting up to `timeout_us` for an answer that `accept(reply, from)` takes (returns
+// true for): whether one did. The commands sent are idempotent, so a repeat is harmless.
+template <class Accept>
+bool gvcp_exchange(const std::string& interface_address, const std::string& target,
+                   std::span<const std::uint8_t> cmd, gint64 timeout_us, int tries,
+                   Accept&& accept) {
   GSocket* socket = bound_udp_socket(interface_address, 0);
-  GSocketAddress* device = g_inet_socket_address_new_from_string(device_address.c_str(), 3956);
-  bool answered = false;
-  if (socket != nullptr && device != nullptr) {
-    // Header: key 0x42, flags 0x01 (acknowledge), command, length, id; then the register
-    // address (0x0000, the version register every device has).
-    std::array<std::uint8_t, 12> cmd{0x42, 0x01};
-    put_be16(cmd.data() + 2, kReadRegisterCmd);
-    put_be16(cmd.data() + 4, 4);
-    put_be16(cmd.data() + 6, kProbeId);
-    send_datagram(socket, device, cmd.data(), cmd.size());
-    std::array<std::uint8_t, 64> reply{};
-    const gint64 until = g_get_monotonic_time() + timeout_us;
-    for (gint64 now = g_get_monotonic_time(); now < until && !answered;
-         now = g_get_monotonic_time()) {
-      const gssize n = receive_datagram(socket, reply.data(), reply.size(), until - now, nullptr);
-      answered = n >= 8 && get_be16(reply.data() + 2) == kReadRegisterAck &&
-                 get_be16(reply.data() + 6) == kProbeId;
-      if (n < 0 && g_get_monotonic_time() < until) {
-        g_usleep(1000);  // an ICMP "port unreachable" surfaces as an error: wait out the rest
+  GSocketAddress* to = g_inet_socket_address_new_from_string(target.c_str(), kGvcpPort);
+  bool accepted = false;
+  if (socket != nullptr && to != nullptr) {
+    g_socket_set_broadcast(socket, TRUE);  // discovery may go to a broadcast address
+    std::array<std::uint8_t, 576> reply{};  // the largest GVCP answer (discovery's 256 + header)
+    for (int t = 0; t < tries && !accepted; ++t) {
+      send_datagram(socket, to, cmd.data(), cmd.size());
+      const gint64 until = g_get_monotonic_time() + timeout_us;
+      for (gint64 now = g_get_monotonic_time(); now < until && !accepted;
+           now = g_get_monotonic_time()) {
+        GSocketAddress* from = nullptr;
+        const gssize n = receive_datagram(socket, reply.data(), reply.size(), until - now, &from);
+        if (n > 0 && from != nullptr) {
+          accepted =
+              accept(std::span<const std::uint8_t>(reply.data(), static_cast<std::size_t>(n)),
+                     from);
+        } else if (n < 0 && g_get_monotonic_time() < until) {
+          g_usleep(1000);  // an ICMP "port unreachable" surfaces as an error: wait out the rest
+        }
+        unref(from);
       }
     }
   }
-  unref(device);
+  unref(to);
   unref(socket);
-  return answered;
+  return accepted;
+}
+
+}  // namespace
+
+bool gvcp_device_answers(const std::string& interface_address, const std::string& device_address,
+                         gint64 timeout_us, int tries) {
+  constexpr std::uint16_t kReadRegisterCmd = 0x0080;
+  constexpr std::uint16_t kReadRegisterAck = 0x0081;
+  constexpr std::uint16_t kProbeId = 0x7fe1;
+  // Header: key 0x42, flags 0x01 (acknowledge), command, length, id; then the register
+  // address (0x0000, the version register every device has).
+  std::array<std::uint8_t, 12> cmd{0x42, 0x01};
+  put_be16(cmd.data() + 2, kReadRegisterCmd);
+  put_be16(cmd.data() + 4, 4);
+  put_be16(cmd.data() + 6, kProbeId);
+  return gvcp_exchange(interface_address, device_address, cmd, timeout_us, tries,
+                       [](std::span<const std::uint8_t> reply, GSocketAddress*) {
+                         return reply.size() >= 8 && get_be16(reply.data() + 2) == kReadRegisterAck &&
+                                get_be16(reply.data() + 6) == kProbeId;
+                       });
 }
 
 std::string address_string(GSocketAddress* address) {
@@ -140,34 +166,17 @@ std::optional<std::string> gvcp_find_device(const std::string& interface_address
                                             const std::string& target, std::string_view name,
                                             gint64 timeout_us) {
   constexpr std::uint16_t kDiscoveryId = 0x7fe2;
-  GSocket* socket = bound_udp_socket(interface_address, 0);
-  GSocketAddress* to = g_inet_socket_address_new_from_string(target.c_str(), 3956);
   std::optional<std::string> found;
-  if (socket != nullptr && to != nullptr) {
-    g_socket_set_broadcast(socket, TRUE);
-    const auto cmd = gvcp_discovery_cmd(kDiscoveryId);
-    send_datagram(socket, to, cmd.data(), cmd.size());
-    std::array<std::uint8_t, 576> reply{};
-    const gint64 until = g_get_monotonic_time() + timeout_us;
-    for (gint64 now = g_get_monotonic_time(); now < until && !found; now = g_get_monotonic_time()) {
-      GSocketAddress* from = nullptr;
-      const gssize n = receive_datagram(socket, reply.data(), reply.size(), until - now, &from);
-      if (n > 0 && from != nullptr) {
-        const auto device = parse_gvcp_discovery_ack(
-            std::span<const std::uint8_t>(reply.data(), static_cast<std::size_t>(n)), kDiscoveryId);
-        if (device && gvcp_device_is(*device, name)) {
-          // Where the answer came from, which is where the device can be reached (its
-          // current-IP field may name an address behind a router or a relay).
-          found = address_string(from);
-        }
-      } else if (n < 0 && g_get_monotonic_time() < until) {
-        g_usleep(1000);  // an ICMP "port unreachable" surfaces as an error: wait out the rest
-      }
-      unref(from);
-    }
-  }
-  unref(to);
-  unref(socket);
+  gvcp_exchange(interface_address, target, gvcp_discovery_cmd(kDiscoveryId), timeout_us, 1,
+                [&](std::span<const std::uint8_t> reply, GSocketAddress* from) {
+                  const auto device = parse_gvcp_discovery_ack(reply, kDiscoveryId);
+                  if (device && gvcp_device_is(*device, name)) {
+                    // Where the answer came from, which is where the device can be reached
+                    // (its current-IP field may name an address behind a router or a relay).
+                    found = address_string(from);
+                  }
+                  return found.has_value();
+                });
   return found;
 }
 

@@ -41,11 +41,15 @@ gssize receive_datagram(GSocket* socket, std::uint8_t* buffer, std::size_t size,
 void send_datagram(GSocket* socket, GSocketAddress* to, const std::uint8_t* data,
                    std::size_t bytes) noexcept;
 
-// Whether a GigE Vision device answers a register read on its control port within
-// `timeout_us`: one try, far quicker than Aravis's own timeouts (5 x 500 ms), so that a
-// lost device is noticed, and a returned one found, in well under a second.
+inline constexpr std::uint16_t kGvcpPort = 3956;
+
+// Whether a GigE Vision device answers a register read on its control port, asked `tries`
+// times with `timeout_us` for each answer: far quicker than Aravis's own timeouts
+// (5 x 500 ms), so that a lost device is noticed, and a returned one found, in well under a
+// second.
 [[nodiscard]] bool gvcp_device_answers(const std::string& interface_address,
-                                       const std::string& device_address, gint64 timeout_us);
+                                       const std::string& device_address, gint64 timeout_us,
+                                       int tries);
 
 // The IPv4 address of an inet socket address, as text ("" for anything else).
 [[nodiscard]] std::string address_string(GSocketAddress* address);

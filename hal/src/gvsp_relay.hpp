@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "gio_udp.hpp"
 #include "lfr/hal/error.hpp"
 #include "lfr/hal/gige_simulator.hpp"
 #include "lfr/platform/expected.hpp"
@@ -24,7 +25,6 @@
 namespace lfr::hal::detail {
 
 // GigE Vision constants used here (GigE Vision 2.x, standard 16-bit block ids).
-inline constexpr std::uint16_t kGvcpPort = 3956;
 inline constexpr std::uint16_t kGvcpWriteRegisterCmd = 0x0082;
 inline constexpr std::uint16_t kGvcpPacketResendCmd = 0x0040;
 inline constexpr std::uint16_t kGvcpPendingAck = 0x0089;
