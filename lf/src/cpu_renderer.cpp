@@ -13,6 +13,7 @@
 #include <glm/matrix.hpp>
 
 #include "lfr/lf/camera_frame.hpp"
+#include "ray_cast_geometry.hpp"
 
 namespace lfr::lf {
 namespace {
@@ -168,7 +169,6 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
   }
   CpuRenderer r(lf, settings, std::move(*sphere));
   r.res_ = r.info_.resolution;
-  r.depth_scale_ = (r.info_.depth_far - r.info_.depth_near) / static_cast<float>(kDepthMaxCode);
   const auto depth = lf.depth();
   const bool in_place =
       r.info_.codec == Codec::raw &&
@@ -195,58 +195,23 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
     return unexpected(pyramid.error());
   }
   r.pyramid_ = std::move(*pyramid);
-  r.tolerance_ = settings.tolerance * r.info_.object_radius;
-  r.texels_per_q_ = 0.5f * r.map_.scale() * static_cast<float>(r.res_);
-  r.half_res_ = 0.5f * static_cast<float>(r.res_);
+  const detail::RayCastGeometry g =
+      detail::ray_cast_geometry(r.info_, r.sphere_, r.map_, r.depth_, settings);
+  r.depth_scale_ = g.depth_scale;
+  r.tolerance_ = g.tolerance;
+  r.texels_per_q_ = g.texels_per_q;
+  r.half_res_ = g.half_res;
   r.codes_per_metre_ = 1.0f / r.depth_scale_;
+  r.box_min_ = g.box_min;
+  r.box_max_ = g.box_max;
   r.cameras_.reserve(r.info_.cameras);
-  for (const glm::vec3& v : r.sphere_.vertices()) {
-    const CameraFrame f = make_camera_frame(v, r.info_.centre, r.info_.camera_radius);
+  for (const CameraFrame& f : g.cameras) {
     r.cameras_.push_back({f.position, f.to_camera});
   }
-  r.fit_box();
   if (settings.threads > 1) {
     r.pool_ = std::make_unique<Pool>(settings.threads - 1);
   }
   return r;
-}
-
-void CpuRenderer::fit_box() noexcept {
-  // Every texel's surface point: the texel directions are the same in every camera's frame.
-  const std::size_t texels = std::size_t{res_} * res_;
-  glm::vec3 lo(kInfinity);
-  glm::vec3 hi(-kInfinity);
-  for (std::uint32_t cam = 0; cam < info_.cameras; ++cam) {
-    const Camera& c = cameras_[cam];
-    const glm::mat3 to_model = glm::transpose(c.to_camera);
-    const std::uint16_t* map = depth_ + cam * texels;
-    for (std::uint32_t y = 0; y < res_; ++y) {
-      for (std::uint32_t x = 0; x < res_; ++x) {
-        const std::uint16_t code = map[std::size_t{y} * res_ + x];
-        if (code == kDepthEmpty) {
-          continue;
-        }
-        const glm::vec2 uv((static_cast<float>(x) + 0.5f) / static_cast<float>(res_),
-                           (static_cast<float>(y) + 0.5f) / static_cast<float>(res_));
-        const float d = info_.depth_near + static_cast<float>(code) * depth_scale_;
-        const glm::vec3 p = c.position + d * (to_model * map_.to_direction(uv));
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-      }
-    }
-  }
-  if (lo.x > hi.x) {  // no object at all: an empty box that every ray misses
-    box_min_ = glm::vec3(1.0f);
-    box_max_ = glm::vec3(-1.0f);
-    return;
-  }
-  // An agreement is within the tolerance of a depth interpolated between texels up to a
-  // bilinear footprint away (a texel spans at most 4 / (k res) radians, the map being a
-  // stereographic projection): widen by both, generously.
-  const float texel_angle = 4.0f / (map_.scale() * static_cast<float>(res_));
-  const float widen = 2.0f * (tolerance_ + 2.0f * texel_angle * info_.depth_far);
-  box_min_ = lo - widen;
-  box_max_ = hi + widen;
 }
 
 float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept {

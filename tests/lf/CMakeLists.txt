@@ -17,7 +17,7 @@ lfr_add_test(lfr_lf_tests
 if(LFR_WITH_GLES)
   # Raw GL calls of their own (framebuffers, readback) around the room's programs.
   lfr_add_test(lfr_gl_tests
-    SOURCES gl_program_test.cpp
+    SOURCES gl_program_test.cpp gles_renderer_test.cpp
     LIBS lfr::lf PkgConfig::LFR_GLES
     LABEL lf)
 endif()

@@ -10,6 +10,8 @@
 
 #include "lfr/platform/build_config.hpp"
 
+#include "lfr/testing/gl_required.hpp"
+
 namespace {
 
 using lfr::lf::EglContext;
@@ -20,10 +22,7 @@ using lfr::lf::Error;
 #if LFR_WITH_GLES
 
 // In CI the GL stack is part of the environment: its absence is a failure, not a skip.
-bool gl_required() {
-  const char* ci = std::getenv("CI");
-  return ci != nullptr && std::string(ci) == "true";
-}
+using lfr::testing::gl_required;
 
 TEST(EglContext, GivesAGles3ContextWithoutADisplay) {
   auto ctx = EglContext::create();

@@ -13,6 +13,8 @@
 #include <thread>
 #include <vector>
 
+#include "lfr/testing/gl_required.hpp"
+
 namespace {
 
 using lfr::lf::EglContext;
@@ -32,10 +34,7 @@ uniform vec4 colour;
 out vec4 fragment;
 void main() { fragment = colour; })";
 
-bool gl_required() {
-  const char* ci = std::getenv("CI");
-  return ci != nullptr && std::string(ci) == "true";
-}
+using lfr::testing::gl_required;
 
 struct Gl {
   std::optional<EglContext> context;

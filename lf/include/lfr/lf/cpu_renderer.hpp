@@ -126,7 +126,6 @@ class CpuRenderer {
 
   struct Pool;
 
-  void fit_box() noexcept;
   CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere);
   [[nodiscard]] Projection project(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;

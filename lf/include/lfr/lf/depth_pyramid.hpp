@@ -38,6 +38,18 @@ class DepthPyramid {
 
   [[nodiscard]] std::size_t bytes() const noexcept { return cells_.size() * sizeof(Range); }
 
+  // The levels themselves, for renderers that keep the pyramid on a GPU: level l has cells of
+  // 2^(kFirstLevel + l) texels per side, level_cells(l) of them per map side.
+  [[nodiscard]] std::size_t level_count() const noexcept { return levels_.size(); }
+  [[nodiscard]] std::uint32_t level_cells(std::size_t level) const noexcept {
+    return levels_[level].cells;
+  }
+  [[nodiscard]] Range cell(std::uint32_t map, std::size_t level, std::uint32_t cx,
+                           std::uint32_t cy) const noexcept {
+    const Level& l = levels_[level];
+    return cells_[std::size_t{map} * per_map_ + l.offset + std::size_t{cy} * l.cells + cx];
+  }
+
  private:
   struct Level {
     std::uint32_t cells;   // per side

@@ -16,7 +16,8 @@ namespace lfr::lf {
   X(invalid_argument, "argument outside its documented range")              \
   X(gl_unavailable, "no usable EGL display or OpenGL ES 3 context")         \
   X(shader_failed, "a shader failed to compile or link")                    \
-  X(wrong_thread, "GL calls must come from the thread that owns the context")
+  X(wrong_thread, "GL calls must come from the thread that owns the context") \
+  X(gl_limit, "the GL driver's limits are below what the light field or view needs")
 
 LFR_DECLARE_ERROR_ENUM(Error, LFR_LF_ERRORS);
 

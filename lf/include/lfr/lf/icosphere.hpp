@@ -67,6 +67,21 @@ class Icosphere {
   // Cells per cube-map face edge of the lookup table, and the most candidates in any cell.
   [[nodiscard]] std::uint32_t table_resolution() const noexcept { return table_n_; }
   [[nodiscard]] std::uint32_t table_max_candidates() const noexcept { return table_max_; }
+  // The table itself, for renderers that locate on a GPU: cell c's candidates are
+  // table_triangles()[table_offsets()[c] .. table_offsets()[c + 1]); cells are numbered
+  // (face * n + i) * n + j as in locate().
+  [[nodiscard]] std::span<const std::uint32_t> table_offsets() const noexcept {
+    return table_offsets_;
+  }
+  [[nodiscard]] std::span<const std::uint32_t> table_triangles() const noexcept {
+    return table_triangles_;
+  }
+  // The finest level's edge-plane normals of triangle `t` (see EdgeNormals), as locate()
+  // uses them: n[i] . d is corner i's unnormalised barycentric weight.
+  [[nodiscard]] std::array<glm::vec3, 3> edge_normals(std::uint32_t t) const noexcept {
+    const EdgeNormals& e = normals_.back()[t];
+    return {e.n[0], e.n[1], e.n[2]};
+  }
 
  private:
   // Per triangle, the three edge-plane normals n_i = v_{i+1} x v_{i+2}: d . n_i is the

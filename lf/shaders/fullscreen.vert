@@ -1,0 +1,7 @@
+// A triangle that covers the viewport, for the comparison's reduction passes.
+// (The host prepends the #version line.)
+
+void main() {
+  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
+  gl_Position = vec4(p, 0.0, 1.0);
+}

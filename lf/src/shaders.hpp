@@ -1,0 +1,13 @@
+#pragma once
+// The GLES renderer's shader sources (lf/shaders/), embedded at build time by
+// cmake/LfrEmbedText.cmake. Internal.
+
+namespace lfr::lf::shaders {
+
+extern const char kProxyVert[];
+extern const char kFullscreenVert[];
+extern const char kLightFieldFrag[];
+extern const char kCompareRowsFrag[];
+extern const char kCompareSumFrag[];
+
+}  // namespace lfr::lf::shaders

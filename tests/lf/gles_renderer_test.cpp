@@ -1,0 +1,239 @@
+// The GLES renderer against the CPU reference (on llvmpipe in CI): the same view in every
+// mode agrees within the bounds (mean absolute colour difference <= 2/255 over the
+// covered pixels, coverage IoU >= 0.99, depth within 1 % of the object radius); batched
+// comparison on the GPU gives the CPU's dissimilarities; capacity, arguments and threads are
+// checked.
+#include "lfr/lf/gles_renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "lfr/lf/cpu_renderer.hpp"
+#include "lfr/lf/view_comparison.hpp"
+#include "lfr/testing/gl_required.hpp"
+#include "mesh_support.hpp"
+#include "view_parity.hpp"
+
+namespace {
+
+using lfr::lf::CpuRenderer;
+using lfr::lf::EglContext;
+using lfr::lf::Error;
+using lfr::lf::GlesRenderer;
+using lfr::lf::Intrinsics;
+using lfr::lf::Pose;
+using lfr::lf::RenderMode;
+using lfr::testing::Image;
+
+// Two spheres, one partly behind the other (occlusion, silhouettes, ghosting), coloured by
+// direction.
+lfr::lf::Mesh two_spheres() {
+  auto mesh = lfr::testing::sphere_mesh({0.0f, 0.0f, 0.0f}, 0.08f, 4);
+  lfr::testing::append_mesh(mesh, lfr::testing::sphere_mesh({0.05f, -0.03f, 0.07f}, 0.04f, 3));
+  return mesh;
+}
+
+struct Fixture {
+  lfr::lf::Mesh mesh = two_spheres();
+  std::unique_ptr<lfr::testing::AcquiredLightField> acquired =
+      lfr::testing::acquire_file(mesh, 2, 64);
+  const lfr::lf::LightFieldFile& file = acquired->file();
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+const Intrinsics kView{110.0f, 110.0f, 48.0f, 40.0f, 96, 80};
+
+// The last from inside the bounding sphere (the proxy's far side must still be drawn).
+std::array<Pose, 4> views() {
+  const glm::vec3 c = fixture().file.info().centre;
+  const float r = fixture().file.info().object_radius;
+  return {Pose::look_at(c + glm::vec3(0.0f, 0.0f, -0.45f), c, {0, 1, 0}),
+          Pose::look_at(c + glm::vec3(0.3f, -0.2f, 0.25f), c, {0, 1, 0}),
+          Pose::look_at(c + glm::vec3(-0.2f, 0.35f, -0.2f), c, {0, 0, 1}),
+          Pose::look_at(c + glm::vec3(-0.9f * r, 0.0f, 0.0f), c, {0, 1, 0})};
+}
+
+struct Gl {
+  std::optional<EglContext> context;
+  Gl() {
+    if (auto c = EglContext::create()) {
+      context.emplace(std::move(*c));
+    }
+  }
+};
+
+#define LFR_NEED_GL(gl)                                                   \
+  if (!(gl).context && !lfr::testing::gl_required()) {                    \
+    GTEST_SKIP() << "no EGL display with GLES 3 here";                    \
+  }                                                                       \
+  ASSERT_TRUE((gl).context) << "no GLES 3 context"
+
+class GlesParity : public ::testing::TestWithParam<RenderMode> {};
+
+TEST_P(GlesParity, RendersWhatTheCpuRenders) {
+  Gl gl;
+  LFR_NEED_GL(gl);
+  const auto& f = fixture();
+  auto gles = GlesRenderer::create(*gl.context, f.file);
+  ASSERT_TRUE(gles) << lfr::lf::message(gles.error().error) << " " << gles.error().stage << ": "
+                    << gles.error().log;
+  const auto cpu = CpuRenderer::create(f.file).value();
+  for (const Pose& pose : views()) {
+    Image a(kView.pixels());
+    Image b(kView.pixels());
+    ASSERT_TRUE(cpu.render(kView, pose, GetParam(), a.buffers()));
+    ASSERT_TRUE(gles->render(kView, pose, GetParam(), b.buffers()));
+    const auto p = lfr::testing::view_parity(a, b);
+    EXPECT_GT(p.covered, 500u) << "the view shows the object";
+    EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0);
+    EXPECT_GE(p.iou, 0.99);
+    EXPECT_LE(p.mean_depth_error, 0.01 * f.file.info().object_radius);
+    EXPECT_LE(p.depth_error_p99, 0.01 * f.file.info().object_radius);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, GlesParity,
+                         ::testing::Values(RenderMode::naive, RenderMode::paper, RenderMode::fast),
+                         [](const auto& param) {
+                           return std::string(lfr::lf::render_mode_name(param.param));
+                         });
+
+TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
+  Gl gl;
+  LFR_NEED_GL(gl);
+  const auto& f = fixture();
+  auto gles = GlesRenderer::create(*gl.context, f.file).value();
+  const auto cpu = CpuRenderer::create(f.file).value();
+  // The observed image: the first view, rendered by the CPU, with depth and a mask.
+  const auto v = views();
+  Image observed(kView.pixels());
+  ASSERT_TRUE(cpu.render(kView, v[0], RenderMode::fast, observed.buffers()));
+  std::vector<Pose> candidates;
+  for (int i = 0; i < 6; ++i) {
+    Pose p = v[0];
+    p.translation += glm::vec3(0.004f * static_cast<float>(i), -0.002f * static_cast<float>(i),
+                               0.003f * static_cast<float>(i));
+    candidates.push_back(p);
+  }
+  candidates.push_back(v[1]);
+  for (const bool with_depth : {false, true}) {
+    for (const bool with_mask : {false, true}) {
+      lfr::lf::ObservedImage o{observed.rgb, {}, {}};
+      if (with_depth) {
+        o.depth = observed.depth;
+      }
+      if (with_mask) {
+        o.mask = observed.mask;
+      }
+      std::vector<lfr::lf::Dissimilarity> on_cpu(candidates.size());
+      std::vector<lfr::lf::Dissimilarity> on_gpu(candidates.size());
+      Image scratch(kView.pixels());
+      ASSERT_TRUE(cpu.render_and_compare(kView, candidates, RenderMode::fast, o, scratch.buffers(),
+                                         on_cpu));
+      ASSERT_TRUE(gles.render_and_compare(kView, candidates, RenderMode::fast, o, on_gpu));
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        SCOPED_TRACE(testing::Message() << "candidate " << i << " depth " << with_depth
+                                        << " mask " << with_mask);
+        const auto& c = on_cpu[i];
+        const auto& g = on_gpu[i];
+        // The images differ by the parity bounds, so the sums agree to about that.
+        const double n = static_cast<double>(std::max<std::uint64_t>(c.pixels, 1));
+        EXPECT_NEAR(static_cast<double>(g.pixels), static_cast<double>(c.pixels), 0.01 * n);
+        EXPECT_NEAR(g.intensity_ssd / n, c.intensity_ssd / n, 2e-3);
+        EXPECT_NEAR(static_cast<double>(g.depth_pixels), static_cast<double>(c.depth_pixels),
+                    0.01 * n);
+        EXPECT_NEAR(static_cast<double>(g.depth_missing), static_cast<double>(c.depth_missing),
+                    0.01 * n);
+        EXPECT_NEAR(g.depth_ssd / n, c.depth_ssd / n, 1e-5);
+      }
+      // The ranking the optimiser sees: the candidate at the observed pose first.
+      for (std::size_t i = 1; i < candidates.size(); ++i) {
+        EXPECT_LT(on_gpu[0].score(), on_gpu[i].score()) << i;
+      }
+    }
+  }
+}
+
+TEST(GlesRenderer, ComparesWhatItRendersExactly) {
+  // The GPU's own view compared with itself on the GPU: nothing differs.
+  Gl gl;
+  LFR_NEED_GL(gl);
+  const auto& f = fixture();
+  auto gles = GlesRenderer::create(*gl.context, f.file).value();
+  const Pose pose = views()[1];
+  Image own(kView.pixels());
+  ASSERT_TRUE(gles.render(kView, pose, RenderMode::paper, own.buffers()));
+  const lfr::lf::ObservedImage o{own.rgb, own.depth, own.mask};
+  std::array<lfr::lf::Dissimilarity, 1> d{};
+  ASSERT_TRUE(gles.render_and_compare(kView, std::span(&pose, 1), RenderMode::paper, o, d));
+  const auto expected = lfr::lf::compare_view(kView, own.buffers(), o).value();
+  EXPECT_EQ(d[0].pixels, expected.pixels);
+  EXPECT_EQ(d[0].depth_pixels, expected.depth_pixels);
+  EXPECT_EQ(d[0].depth_missing, 0u);
+  EXPECT_EQ(d[0].intensity_ssd, 0.0);
+  EXPECT_EQ(d[0].depth_ssd, 0.0);
+}
+
+TEST(GlesRenderer, RefusesWhatIsBeyondItsCapacity) {
+  Gl gl;
+  LFR_NEED_GL(gl);
+  const auto& f = fixture();
+  lfr::lf::GlesRendererOptions options;
+  options.max_width = 64;
+  options.max_height = 64;
+  options.max_batch = 2;
+  auto gles = GlesRenderer::create(*gl.context, f.file, {}, options).value();
+  const Pose pose = views()[0];
+  Image big(kView.pixels());
+  auto r = gles.render(kView, pose, RenderMode::fast, big.buffers());
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error(), Error::invalid_argument);
+  const Intrinsics small{60.0f, 60.0f, 32.0f, 32.0f, 64, 64};
+  Image wrong(10);
+  EXPECT_EQ(gles.render(small, pose, RenderMode::fast, wrong.buffers()).error(),
+            Error::invalid_argument);
+  Image ok(small.pixels());
+  EXPECT_TRUE(gles.render(small, pose, RenderMode::fast, ok.buffers()));
+  const std::array<Pose, 3> three{pose, pose, pose};
+  std::array<lfr::lf::Dissimilarity, 3> d{};
+  const lfr::lf::ObservedImage o{ok.rgb, {}, {}};
+  EXPECT_EQ(gles.render_and_compare(small, three, RenderMode::fast, o, d).error(),
+            Error::invalid_argument);
+  EXPECT_TRUE(gles.render_and_compare(small, std::span(three).first(2), RenderMode::fast, o,
+                                      std::span(d).first(2)));
+  lfr::lf::GlesRendererOptions none;
+  none.max_batch = 0;
+  EXPECT_EQ(GlesRenderer::create(*gl.context, f.file, {}, none).error().error,
+            Error::invalid_argument);
+}
+
+TEST(GlesRenderer, RefusesCallsFromAnotherThread) {
+  Gl gl;
+  LFR_NEED_GL(gl);
+  const auto& f = fixture();
+  auto gles = GlesRenderer::create(*gl.context, f.file).value();
+  Image view(kView.pixels());
+  std::optional<Error> from_other;
+  std::thread t([&] {
+    auto r = gles.render(kView, views()[0], RenderMode::fast, view.buffers());
+    if (!r) {
+      from_other = r.error();
+    }
+  });
+  t.join();
+  ASSERT_TRUE(from_other.has_value());
+  EXPECT_EQ(*from_other, Error::wrong_thread);
+  EXPECT_TRUE(gles.render(kView, views()[0], RenderMode::fast, view.buffers()));
+}
+
+}  // namespace
