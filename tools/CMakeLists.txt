@@ -8,6 +8,7 @@ add_library(lfr_offline STATIC
   src/mesh_loader.cpp
   src/prestage_configs.cpp
   src/progress_bar.cpp
+  src/render_backend.cpp
   src/sift_runs.cpp)
 target_include_directories(lfr_offline PUBLIC src)
 target_link_libraries(lfr_offline PUBLIC

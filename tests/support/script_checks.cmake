@@ -1,4 +1,5 @@
 # Shared pieces of the ctest scripts (run with cmake -P).
+cmake_policy(VERSION 3.25)  # if() takes quoted strings as strings (CMP0054)
 
 # Test data from ../shared/data: a missing file fails in CI (CI=true) and skips elsewhere
 # (ctest marks the test skipped through SKIP_REGULAR_EXPRESSION "SKIPPED: test data missing").
@@ -24,7 +25,7 @@ function(lfr_expect_json_keys what json)
 endfunction()
 
 # Runs lfr (under ${EMULATOR}, if set) with the remaining arguments and sets `out` to what
-# it printed; a non-zero exit fails the script with the command and both of its outputs.
+# it printed (and `out`_stderr to its diagnostics); a non-zero exit fails the script with the command and both of its outputs.
 function(lfr_run out)
   separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
   execute_process(COMMAND ${emulator} "${LFR}" ${ARGN}
@@ -34,4 +35,5 @@ function(lfr_run out)
     message(FATAL_ERROR "lfr ${command} failed (${rc}):\n${stdout}\n${stderr}")
   endif()
   set(${out} "${stdout}" PARENT_SCOPE)
+  set(${out}_stderr "${stderr}" PARENT_SCOPE)
 endfunction()

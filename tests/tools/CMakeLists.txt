@@ -78,6 +78,11 @@ endforeach()
 # the acquire test of the duck (tests run in any order, so this one makes its own).
 lfr_script_test(bench_render SCRIPT bench_render DATA TIMEOUT 300
   DEFINES "MODEL=${LFR_DATA_DIR}/models/duck/duck.obj" "OUT=${CMAKE_CURRENT_BINARY_DIR}/bench_duck.lf")
+lfr_script_test(render_backends SCRIPT render_backends DATA TIMEOUT 300
+  DEFINES "MODEL=${LFR_DATA_DIR}/models/duck/duck.obj" "OUT=${CMAKE_CURRENT_BINARY_DIR}/backends_duck"
+          "GLES=${LFR_WITH_GLES}")
+lfr_cli_test(render_refuses_bad_backends ARGS "render --lf x.lf --backend vulkan --out x.png" RC 105
+  REGEX "--backend")
 lfr_cli_test(render_refuses_bad_sizes ARGS "render --lf x.lf --size 12 --out x.png" RC 2
   REGEX "--size must be WIDTHxHEIGHT")
 lfr_cli_test(render_reports_missing_files ARGS "render --lf /nonexistent.lf --out x.png" RC 1

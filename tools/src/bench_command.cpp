@@ -9,7 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "cli_values.hpp"
-#include "lfr/lf/cpu_renderer.hpp"
+#include "render_backend.hpp"
 #include "sift_bench_command.hpp"
 #include "subcommand.hpp"
 
@@ -20,6 +20,7 @@ struct BenchRenderArgs {
   std::string lf;
   std::string size = "128x128";
   std::string mode = "fast";
+  std::string backend = "cpu";
   unsigned threads = 1;
   unsigned views = 300;
   float distance = 2.0f;
@@ -40,13 +41,6 @@ int run_bench_render(const BenchRenderArgs& a) {
     std::cerr << "lfr bench render: " << a.lf << ": " << lf::message(file.error()) << '\n';
     return 1;
   }
-  lf::RenderSettings settings;
-  settings.threads = a.threads;
-  auto renderer = lf::CpuRenderer::create(*file, settings);
-  if (!renderer) {
-    std::cerr << "lfr bench render: " << lf::message(renderer.error()) << '\n';
-    return 1;
-  }
   const auto& info = file->info();
   // Views prepared up front so that only rendering is timed.
   RandomViews views(a.seed);
@@ -55,12 +49,25 @@ int run_bench_render(const BenchRenderArgs& a) {
     poses.push_back(views.next(info, a.distance));
   }
   const lf::Intrinsics k = framing_intrinsics(info, poses.front(), (*size)[0], (*size)[1]);
+  lf::RenderSettings settings;
+  settings.threads = a.threads;
+  auto renderer = RenderBackend::open(*file, a.backend, settings,
+                                      {k.width, k.height, std::max(a.batch, 1u)},
+                                      "lfr bench render", std::cerr);
+  if (!renderer) {
+    std::cerr << "lfr bench render: " << renderer.error() << '\n';
+    return 1;
+  }
   std::vector<std::uint8_t> rgb(k.pixels() * 3);
   std::vector<float> depth(k.pixels());
   std::vector<std::uint8_t> mask(k.pixels());
-  // Warm-up: page in the maps.
+  // Warm-up: page in the maps (and compile the GPU's shaders); a failure here would make
+  // every timing meaningless.
   for (unsigned v = 0; v < std::min(a.views, 10u); ++v) {
-    static_cast<void>(renderer->render(k, poses[v], *mode, {rgb, depth, mask}));
+    if (auto ok = renderer->render(k, poses[v], *mode, {rgb, depth, mask}); !ok) {
+      std::cerr << "lfr bench render: " << lf::message(ok.error()) << '\n';
+      return 1;
+    }
   }
   std::vector<double> ms;
   ms.reserve(a.views);
@@ -69,6 +76,9 @@ int run_bench_render(const BenchRenderArgs& a) {
   const unsigned per = std::max(a.batch, 1u);
   std::vector<std::uint8_t> seen_rgb(rgb.size());
   std::vector<float> seen_depth(depth.size());
+  if (a.batch > 0) {
+    static_cast<void>(renderer->render(k, poses.front(), *mode, {seen_rgb, seen_depth, {}}));
+  }
   std::vector<lf::Dissimilarity> scores(per);
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t first = 0; first + per <= poses.size(); first += per) {
@@ -77,8 +87,7 @@ int run_bench_render(const BenchRenderArgs& a) {
       static_cast<void>(renderer->render(k, poses[first], *mode, {rgb, depth, mask}));
     } else {
       static_cast<void>(renderer->render_and_compare(k, std::span(poses).subspan(first, per), *mode,
-                                                     {seen_rgb, seen_depth, {}}, {rgb, depth, mask},
-                                                     scores));
+                                                     {seen_rgb, seen_depth, {}}, scores));
     }
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -90,7 +99,9 @@ int run_bench_render(const BenchRenderArgs& a) {
   const double p99 = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
   const double fps = double(ms.size() * per) / total;
   if (a.json) {
-    nlohmann::ordered_json j = {{"backend", "cpu"},
+    nlohmann::ordered_json j = {{"backend", renderer->name()},
+                                {"gl", renderer->gl()},
+                                {"fallback", renderer->fallback()},
                                 {"mode", a.mode},
                                 {"batch", a.batch},
                                 {"fps", fps},
@@ -103,8 +114,13 @@ int run_bench_render(const BenchRenderArgs& a) {
                                 {"resolution", info.resolution}};
     std::cout << j.dump() << '\n';
   } else {
-    std::cout << a.mode << " " << a.size << ", " << a.threads << " thread(s), " << info.cameras
-              << " cameras";
+    std::cout << a.mode << " " << a.size << " on " << renderer->name();
+    if (renderer->name() == "cpu") {
+      std::cout << ", " << a.threads << " thread(s)";
+    } else {
+      std::cout << " (" << renderer->gl() << ")";
+    }
+    std::cout << ", " << info.cameras << " cameras";
     if (a.batch > 0) {
       std::cout << ", batches of " << a.batch << " compared";
     }
@@ -125,7 +141,8 @@ Subcommand add_bench_command(CLI::App& lfr) {
   render->add_option("--lf", args->lf, "Light field file")->required();
   render->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   render->add_option("--mode", args->mode, "naive, paper or fast")->capture_default_str();
-  render->add_option("--threads", args->threads, "Rendering threads")
+  add_backend_option(*render, args->backend);
+  render->add_option("--threads", args->threads, "Rendering threads (CPU backend)")
       ->check(CLI::Range(1u, 256u))
       ->capture_default_str();
   render->add_option("--views", args->views, "Random views to time (at least 200)")

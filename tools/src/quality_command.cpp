@@ -14,9 +14,9 @@
 #include <glm/geometric.hpp>
 
 #include "cli_values.hpp"
-#include "lfr/lf/cpu_renderer.hpp"
 #include "lfr/lf/mesh_renderer.hpp"
 #include "mesh_loader.hpp"
+#include "render_backend.hpp"
 #include "subcommand.hpp"
 
 namespace lfr::tools {
@@ -28,6 +28,7 @@ struct QualityArgs {
   std::string lf;
   unsigned views = 20;
   std::string mode = "fast";
+  std::string backend = "cpu";
   std::string size = "128x128";
   float distance = 2.0f;
   int gt_samples = 2;
@@ -114,9 +115,11 @@ int run_quality(const QualityArgs& a) {
     std::cerr << "lfr lf-quality: " << a.lf << ": " << lf::message(file.error()) << '\n';
     return 1;
   }
-  auto renderer = lf::CpuRenderer::create(*file);
+  // Views are framed at --size, the capacity the GLES backend is made for.
+  auto renderer = RenderBackend::open(*file, a.backend, {}, {(*size)[0], (*size)[1], 1},
+                                      "lfr lf-quality", std::cerr);
   if (!renderer) {
-    std::cerr << "lfr lf-quality: " << lf::message(renderer.error()) << '\n';
+    std::cerr << "lfr lf-quality: " << renderer.error() << '\n';
     return 1;
   }
   const auto& info = file->info();
@@ -184,6 +187,9 @@ int run_quality(const QualityArgs& a) {
   const double iou = iou_sum / double(a.views);
   if (a.json) {
     nlohmann::ordered_json j = {{"mode", a.mode},
+                                {"backend", renderer->name()},
+                                {"gl", renderer->gl()},
+                                {"fallback", renderer->fallback()},
                                 {"views", a.views},
                                 {"psnr_db_mean", mean},
                                 {"psnr_db_min", sorted.front()},
@@ -218,6 +224,7 @@ Subcommand add_quality_command(CLI::App& lfr) {
       ->check(CLI::Range(1u, 100000u))
       ->capture_default_str();
   app->add_option("--mode", args->mode, "naive, paper or fast")->capture_default_str();
+  add_backend_option(*app, args->backend);
   app->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   app->add_option("--distance", args->distance, "Viewpoint distance in camera-sphere radii")
       ->check(CLI::Range(1.0f, 100.0f))

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "cli_values.hpp"
-#include "lfr/lf/cpu_renderer.hpp"
 #include "lfr/lf/light_field_file.hpp"
+#include "render_backend.hpp"
 #include "subcommand.hpp"
 
 namespace lfr::tools {
@@ -18,6 +18,7 @@ struct RenderArgs {
   std::string k;
   std::string pose;
   std::string mode = "fast";
+  std::string backend = "cpu";
   std::string out;
   std::string depth_out;
   std::string mask_out;
@@ -38,11 +39,6 @@ int run_render(const RenderArgs& a) {
   auto file = lf::LightFieldFile::open(a.lf);
   if (!file) {
     std::cerr << "lfr render: " << a.lf << ": " << lf::message(file.error()) << '\n';
-    return 1;
-  }
-  auto renderer = lf::CpuRenderer::create(*file);
-  if (!renderer) {
-    std::cerr << "lfr render: " << lf::message(renderer.error()) << '\n';
     return 1;
   }
   const auto& info = file->info();
@@ -67,6 +63,12 @@ int run_render(const RenderArgs& a) {
     k.cx = (*v)[2];
     k.cy = (*v)[3];
   }
+  auto renderer = RenderBackend::open(*file, a.backend, {}, {k.width, k.height, 1}, "lfr render",
+                                      std::cerr);
+  if (!renderer) {
+    std::cerr << "lfr render: " << renderer.error() << '\n';
+    return 1;
+  }
   std::vector<std::uint8_t> rgb(k.pixels() * 3);
   std::vector<float> depth(k.pixels());
   std::vector<std::uint8_t> mask(k.pixels());
@@ -88,13 +90,22 @@ int run_render(const RenderArgs& a) {
     covered += m != 0 ? 1 : 0;
   }
   if (a.json) {
-    nlohmann::ordered_json j = {{"mode", a.mode}, {"width", k.width}, {"height", k.height},
-                                {"fx", k.fx},     {"fy", k.fy},       {"cx", k.cx},
-                                {"cy", k.cy},     {"ms", ms},         {"covered_pixels", covered}};
+    nlohmann::ordered_json j = {{"mode", a.mode},
+                                {"backend", renderer->name()},
+                                {"gl", renderer->gl()},
+                                {"fallback", renderer->fallback()},
+                                {"width", k.width},
+                                {"height", k.height},
+                                {"fx", k.fx},
+                                {"fy", k.fy},
+                                {"cx", k.cx},
+                                {"cy", k.cy},
+                                {"ms", ms},
+                                {"covered_pixels", covered}};
     std::cout << j.dump() << '\n';
   } else {
-    std::cout << "wrote " << a.out << " (" << k.width << "x" << k.height << ", " << a.mode << ", "
-              << covered << " pixels covered, " << ms << " ms)\n";
+    std::cout << "wrote " << a.out << " (" << k.width << "x" << k.height << ", " << a.mode << " on "
+              << renderer->name() << ", " << covered << " pixels covered, " << ms << " ms)\n";
   }
   return 0;
 }
@@ -111,6 +122,7 @@ Subcommand add_render_command(CLI::App& lfr) {
                   "Model-to-camera pose rx,ry,rz,tx,ty,tz: axis-angle (radians), metres "
                   "(default: looking at the object along +z)");
   app->add_option("--mode", args->mode, "naive, paper or fast")->capture_default_str();
+  add_backend_option(*app, args->backend);
   app->add_option("--out", args->out, "Colour image (PNG)")->required();
   app->add_option("--depth-out", args->depth_out, "Depth image (16-bit PNG, millimetres)");
   app->add_option("--mask-out", args->mask_out, "Coverage mask (8-bit PNG)");

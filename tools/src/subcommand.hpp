@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace lfr::tools {
 
@@ -10,6 +11,16 @@ struct Subcommand {
   CLI::App* app = nullptr;
   std::function<int()> run;  // the process exit status
 };
+
+// --backend cpu|gles, for the commands that render light fields (see render_backend.hpp).
+inline CLI::Option* add_backend_option(CLI::App& app, std::string& backend) {
+  return app
+      .add_option("--backend", backend,
+                  "Light-field renderer: cpu, or gles (headless OpenGL ES; falls back to the "
+                  "CPU, saying why, where there is none)")
+      ->check(CLI::IsMember({"cpu", "gles"}))
+      ->capture_default_str();
+}
 
 Subcommand add_acquire_command(CLI::App& lfr);
 Subcommand add_inspect_command(CLI::App& lfr);

@@ -42,7 +42,8 @@ struct GlesRendererOptions {
 
 class GlesRenderer {
  public:
-  // `context` must outlive the renderer; `lf` is only read during create(). The failure's
+  // `context` must outlive the renderer and stay where it is (its address is kept); `lf` is
+  // only read during create(). The failure's
   // error: shader_failed (its stage and the driver's log filled in) when a program does not
   // build; gl_limit when the driver's limits are below what the light field or the capacity
   // needs; invalid_argument for bad settings or options; wrong_thread off the context's thread.

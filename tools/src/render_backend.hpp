@@ -1,0 +1,62 @@
+#pragma once
+// The light-field renderer a command asked for (--backend cpu|gles) behind one face. Asked
+// for GLES where there is none (a build without it, no EGL display, a driver below the
+// light field's needs), it says why and renders on the CPU instead: the program goes on.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lfr/lf/cpu_renderer.hpp"
+#include "lfr/lf/egl_context.hpp"
+#include "lfr/lf/gles_renderer.hpp"
+#include "lfr/lf/light_field_file.hpp"
+#include "lfr/platform/expected.hpp"
+
+namespace lfr::tools {
+
+class RenderBackend {
+ public:
+  // `backend` is "cpu" or "gles" (anything else: an error for the command line). The view
+  // and batch capacity matter to GLES only. A GLES fallback's reason goes to `notes`,
+  // prefixed with `who` ("lfr render").
+  static expected<RenderBackend, std::string> open(const lf::LightFieldFile& lf,
+                                                   std::string_view backend,
+                                                   const lf::RenderSettings& settings,
+                                                   const lf::GlesRendererOptions& capacity,
+                                                   std::string_view who, std::ostream& notes);
+
+  expected<void, lf::Error> render(const lf::Intrinsics& k, const lf::Pose& pose,
+                                   lf::RenderMode mode, const lf::ViewBuffers& out);
+  expected<void, lf::Error> render_and_compare(const lf::Intrinsics& k,
+                                               std::span<const lf::Pose> poses,
+                                               lf::RenderMode mode,
+                                               const lf::ObservedImage& observed,
+                                               std::span<lf::Dissimilarity> out);
+
+  // "cpu" or "gles": what renders, after any fallback.
+  [[nodiscard]] std::string_view name() const noexcept { return gles_ ? "gles" : "cpu"; }
+  // The GL stack ("llvmpipe (...), OpenGL ES 3.2 Mesa ..., surfaceless"), or "" on the CPU.
+  [[nodiscard]] const std::string& gl() const noexcept { return gl_; }
+  // Why GLES was asked for and not used, or "".
+  [[nodiscard]] const std::string& fallback() const noexcept { return fallback_; }
+
+ private:
+  RenderBackend() = default;
+  std::optional<lf::CpuRenderer> cpu_;
+  std::unique_ptr<lf::EglContext> context_;  // held in place: the renderer keeps its address
+  std::optional<lf::GlesRenderer> gles_;
+  std::string gl_;
+  std::string fallback_;
+  // The CPU's scratch view for render_and_compare, sized on first use.
+  std::vector<std::uint8_t> rgb_;
+  std::vector<float> depth_;
+  std::vector<std::uint8_t> mask_;
+};
+
+}  // namespace lfr::tools
