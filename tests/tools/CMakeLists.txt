@@ -60,6 +60,13 @@ lfr_cli_test(inspect_reports_bad_files ARGS "inspect --lf ${CMAKE_CURRENT_SOURCE
 # Every sample model in ../shared/data/models goes through lfr acquire and lfr inspect.
 set(LFR_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Test and benchmark data")
 target_compile_definitions(lfr_tools_tests PRIVATE "LFR_DATA_DIR=\"${LFR_DATA_DIR}\"")
+if(LFR_WITH_GLES)
+  # GLES and CPU renderers on every sample model (on llvmpipe in CI).
+  lfr_add_test(lfr_gles_parity_tests SOURCES gles_model_parity_test.cpp
+    LIBS lfr_offline LABEL lf)
+  target_include_directories(lfr_gles_parity_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/lf)
+  target_compile_definitions(lfr_gles_parity_tests PRIVATE "LFR_DATA_DIR=\"${LFR_DATA_DIR}\"")
+endif()
 set(sample_models
   banana/banana.obj
   cup/textured-0008192.obj

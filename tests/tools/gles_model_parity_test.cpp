@@ -1,0 +1,86 @@
+// GLES and CPU renderers agree on every sample model (../shared/data/models, the meshes of
+// the acquire tests): for each, a light field is acquired and random views are rendered by
+// both in every mode; the bounds hold per view (mean absolute colour difference
+// <= 2/255 over the pixels both cover, coverage IoU >= 0.99, depth within 1 % of the object
+// radius for 99 % of those pixels). On llvmpipe in CI; missing data fails there.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "../lf/view_parity.hpp"
+#include "cli_values.hpp"
+#include "lfr/lf/acquisition.hpp"
+#include "lfr/lf/cpu_renderer.hpp"
+#include "lfr/lf/gles_renderer.hpp"
+#include "lfr/testing/gl_required.hpp"
+#include "mesh_loader.hpp"
+
+namespace {
+
+using lfr::lf::RenderMode;
+
+class GlesModelParity : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(GlesModelParity, EveryModeMatchesTheCpu) {
+  const std::string path = std::string(LFR_DATA_DIR) + "/models/" + GetParam();
+  if (!std::filesystem::exists(path)) {
+    if (lfr::testing::gl_required()) {
+      FAIL() << "test data missing in CI: " << path;
+    }
+    GTEST_SKIP() << "test data missing: " << path;
+  }
+  auto context = lfr::lf::EglContext::create();
+  if (!context) {
+    if (lfr::testing::gl_required()) {
+      FAIL() << "no GLES 3 context in CI";
+    }
+    GTEST_SKIP() << "no EGL display with GLES 3 here";
+  }
+  const auto mesh = lfr::tools::load_mesh(path, 1.0f);
+  ASSERT_TRUE(mesh) << mesh.error();
+  lfr::lf::AcquisitionOptions o;
+  o.level = 2;
+  o.resolution = 64;
+  const auto acquired = lfr::lf::acquire(*mesh, o).value();
+  const std::string bytes =
+      lfr::lf::serialise_light_field(acquired.info, acquired.colour, acquired.depth).value();
+  const auto file =
+      lfr::lf::LightFieldFile::parse(std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
+          .value();
+  const auto& info = file.info();
+  const auto cpu = lfr::lf::CpuRenderer::create(file).value();
+  auto gles = lfr::lf::GlesRenderer::create(*context, file, {}, {96, 80, 1});
+  ASSERT_TRUE(gles) << lfr::lf::message(gles.error().error) << ": " << gles.error().log;
+  lfr::tools::RandomViews views(7);
+  for (int v = 0; v < 3; ++v) {
+    const lfr::lf::Pose pose = views.next(info, 2.0f);
+    const lfr::lf::Intrinsics k = lfr::tools::framing_intrinsics(info, pose, 96, 80);
+    for (const RenderMode mode : {RenderMode::naive, RenderMode::paper, RenderMode::fast}) {
+      SCOPED_TRACE(testing::Message() << "view " << v << ", " << lfr::lf::render_mode_name(mode));
+      lfr::testing::Image a(k.pixels());
+      lfr::testing::Image b(k.pixels());
+      ASSERT_TRUE(cpu.render(k, pose, mode, a.buffers()));
+      ASSERT_TRUE(gles->render(k, pose, mode, b.buffers()));
+      const auto p = lfr::testing::view_parity(a, b);
+      EXPECT_GT(p.covered, 500u);
+      EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0);
+      EXPECT_GE(p.iou, 0.99);
+      EXPECT_LE(p.depth_error_p99, 0.01 * info.object_radius);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SampleModels, GlesModelParity,
+                         ::testing::Values("banana/banana.obj", "cup/textured-0008192.obj",
+                                           "duck/duck.obj", "pan/pan_tefal.obj",
+                                           "spot/spot_triangulated.obj",
+                                           "ycb_banana/textured_simple_reoriented.obj",
+                                           "ycb_scissors/textured_simple_reoriented.obj"),
+                         [](const auto& param) {
+                           std::string name = param.param;
+                           return name.substr(0, name.find('/'));
+                         });
+
+}  // namespace
