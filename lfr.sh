@@ -97,7 +97,11 @@ cmd_lint() {
   clang-format --dry-run --Werror "${sources[@]}"
   mapfile -t sources < <(git ls-files 'platform/src/*.cpp' 'hal/src/*.cpp' 'lf/src/*.cpp' 'recog/src/*.cpp' 'tools/src/*.cpp')
   say "clang-tidy: ${#sources[@]} translation units (and the headers they include)"
-  clang-tidy -p build/release --quiet "${sources[@]}" 2> >(grep -v ' warnings generated\.$' >&2)
+  # One clang-tidy per core, a few files each (it is the slowest part of CI); xargs fails
+  # when any of them does.
+  printf '%s\0' "${sources[@]}" |
+    xargs -0 -n 4 -P "$(nproc)" clang-tidy -p build/release --quiet \
+      2> >(grep -v ' warnings generated\.$' >&2)
   say "lint clean"
 }
 

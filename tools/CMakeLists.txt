@@ -5,6 +5,7 @@ add_library(lfr_offline STATIC
   src/codec_encoder.cpp
   src/coil_dataset.cpp
   src/coil_sift_eval.cpp
+  src/median.cpp
   src/mesh_loader.cpp
   src/prestage_configs.cpp
   src/progress_bar.cpp
@@ -38,6 +39,15 @@ add_executable(lfr
   src/version.cpp
   ${git_revision_cpp})
 add_dependencies(lfr lfr_git_revision)
+# The program's sources as two unity translation units where compiling them costs most (the
+# sanitizer and cross presets): each includes CLI11, nlohmann-json and OpenCV, which take
+# longer to compile than the source itself. Off by default, since clang-tidy reads the
+# per-file compile commands of the release build.
+option(LFR_UNITY_TOOLS "Compile the lfr program's sources as unity translation units" OFF)
+if(LFR_UNITY_TOOLS)
+  set_target_properties(lfr PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+  set_source_files_properties(${git_revision_cpp} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 target_link_libraries(lfr PRIVATE
   lfr_offline lfr::hal lfr::recog
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -150,11 +150,10 @@ struct GlesRenderer::State {
   State(const State&) = delete;
   State& operator=(const State&) = delete;
   ~State() {
-    const std::array<GLuint, 17> textures{colour,       depth,       pyramid,      cameras,
-                                          normals,      triangles,   table,        atlas_colour,
-                                          atlas_depth,  row_sums,    row_missing,  cand_sums,
-                                          cand_missing, observed_rgb, observed_depth,
-                                          observed_mask, empty_depth};
+    const std::array<GLuint, 17> textures{
+        colour,       depth,        pyramid,        cameras,       normals,     triangles,
+        table,        atlas_colour, atlas_depth,    row_sums,      row_missing, cand_sums,
+        cand_missing, observed_rgb, observed_depth, observed_mask, empty_depth};
     glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
     glDeleteTextures(1, &empty_mask);
     const std::array<GLuint, 3> framebuffers{atlas, rows_fbo, sums_fbo};
@@ -205,8 +204,8 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
   glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
   // The atlas: as many tiles per row as fit, rows for the rest.
-  s.columns = std::min<std::uint32_t>(
-      options.max_batch, static_cast<std::uint32_t>(max_size) / options.max_width);
+  s.columns = std::min<std::uint32_t>(options.max_batch,
+                                      static_cast<std::uint32_t>(max_size) / options.max_width);
   if (s.columns == 0 || std::cmp_greater(s.info.cameras, max_layers) ||
       std::cmp_greater(s.info.resolution, max_size) ||
       std::cmp_greater(((options.max_batch + s.columns - 1) / s.columns) * options.max_height,
@@ -288,8 +287,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const LightFieldFile
     glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RGB, GL_UNSIGNED_BYTE,
                     colour_data);
     glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RED_INTEGER,
-                    GL_UNSIGNED_SHORT, depth_data);
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RED_INTEGER, GL_UNSIGNED_SHORT,
+                    depth_data);
   }
   for (const GLuint t : {colour, depth}) {
     glBindTexture(GL_TEXTURE_2D_ARRAY, t);
@@ -340,8 +339,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const LightFieldFile
       camera_data.insert(camera_data.end(), {q.x, q.y, q.z, 0.0f});
     }
   }
-  cameras = data_texture(GL_RGBA32F, GL_RGBA, GL_FLOAT, camera_data.data(),
-                         camera_data.size() / 4, 4 * sizeof(float));
+  cameras = data_texture(GL_RGBA32F, GL_RGBA, GL_FLOAT, camera_data.data(), camera_data.size() / 4,
+                         4 * sizeof(float));
 
   const auto tris = sphere.triangles();
   std::vector<float> normal_data;
@@ -410,9 +409,9 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     }
     glUniform1iv(u("u_pyramid_offset"), kMaxPyramidLevels, offsets.data());
     ray_uniforms[static_cast<std::size_t>(mode)] = {
-        u("u_to_model"),   u("u_origin"),   u("u_rotation_z"),  u("u_translation_z"),
-        u("u_intrinsics"), u("u_tile_origin"), u("u_rotation"), u("u_translation"),
-        u("u_view_size")};
+        u("u_to_model"),      u("u_origin"),      u("u_rotation_z"),
+        u("u_translation_z"), u("u_intrinsics"),  u("u_tile_origin"),
+        u("u_rotation"),      u("u_translation"), u("u_view_size")};
     ray[static_cast<std::size_t>(mode)].emplace(std::move(*p));
   }
   auto r = GlProgram::create(*context, program_source(shaders::kFullscreenVert, -1),
@@ -489,8 +488,8 @@ void GlesRenderer::State::build_proxy() {
   const auto tris = proxy->triangles();
   float inradius = 1.0f;
   for (const Triangle& t : tris) {
-    const glm::vec3 n = glm::normalize(glm::cross(verts[t.v[1]] - verts[t.v[0]],
-                                                  verts[t.v[2]] - verts[t.v[0]]));
+    const glm::vec3 n =
+        glm::normalize(glm::cross(verts[t.v[1]] - verts[t.v[0]], verts[t.v[2]] - verts[t.v[0]]));
     inradius = std::min(inradius, std::abs(glm::dot(n, verts[t.v[0]])));
   }
   const float scale = 1.01f * info.object_radius / inradius;
@@ -525,14 +524,13 @@ void GlesRenderer::State::build_proxy() {
 }
 
 void GlesRenderer::State::bind_light_field() const {
-  const std::array<std::pair<GLenum, GLuint>, 7> units{
-      {{GL_TEXTURE_2D_ARRAY, colour},
-       {GL_TEXTURE_2D_ARRAY, depth},
-       {GL_TEXTURE_2D_ARRAY, pyramid},
-       {GL_TEXTURE_2D, cameras},
-       {GL_TEXTURE_2D, normals},
-       {GL_TEXTURE_2D, triangles},
-       {GL_TEXTURE_2D, table}}};
+  const std::array<std::pair<GLenum, GLuint>, 7> units{{{GL_TEXTURE_2D_ARRAY, colour},
+                                                        {GL_TEXTURE_2D_ARRAY, depth},
+                                                        {GL_TEXTURE_2D_ARRAY, pyramid},
+                                                        {GL_TEXTURE_2D, cameras},
+                                                        {GL_TEXTURE_2D, normals},
+                                                        {GL_TEXTURE_2D, triangles},
+                                                        {GL_TEXTURE_2D, table}}};
   for (std::size_t i = 0; i < units.size(); ++i) {
     glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
     glBindTexture(units[i].first, units[i].second);
@@ -572,8 +570,12 @@ GlesRenderer::GlesRenderer(GlesRenderer&&) noexcept = default;
 GlesRenderer& GlesRenderer::operator=(GlesRenderer&&) noexcept = default;
 GlesRenderer::~GlesRenderer() = default;
 
-const LightFieldInfo& GlesRenderer::info() const noexcept { return state_->info; }
-const GlesRendererOptions& GlesRenderer::options() const noexcept { return state_->options; }
+const LightFieldInfo& GlesRenderer::info() const noexcept {
+  return state_->info;
+}
+const GlesRendererOptions& GlesRenderer::options() const noexcept {
+  return state_->options;
+}
 
 namespace {
 
@@ -629,9 +631,9 @@ expected<void, Error> GlesRenderer::render(const Intrinsics& k, const Pose& pose
     // NOLINTNEXTLINE(performance-no-int-to-ptr): GL takes a buffer offset as a pointer
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, reinterpret_cast<void*>(n * 4));
   }
-  const auto* mapped = static_cast<const std::uint8_t*>(glMapBufferRange(
-      GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(n * (out.depth.empty() ? 4 : 8)),
-      GL_MAP_READ_BIT));
+  const auto* mapped = static_cast<const std::uint8_t*>(
+      glMapBufferRange(GL_PIXEL_PACK_BUFFER, 0,
+                       static_cast<GLsizeiptr>(n * (out.depth.empty() ? 4 : 8)), GL_MAP_READ_BIT));
   if (mapped == nullptr) {
     glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -658,8 +660,7 @@ expected<void, Error> GlesRenderer::render(const Intrinsics& k, const Pose& pose
 }
 
 expected<void, Error> GlesRenderer::render_and_compare(const Intrinsics& k,
-                                                       std::span<const Pose> poses,
-                                                       RenderMode mode,
+                                                       std::span<const Pose> poses, RenderMode mode,
                                                        const ObservedImage& observed,
                                                        std::span<Dissimilarity> out) noexcept {
   State& s = *state_;

@@ -21,8 +21,12 @@ GlesRenderer::GlesRenderer(GlesRenderer&&) noexcept = default;
 GlesRenderer& GlesRenderer::operator=(GlesRenderer&&) noexcept = default;
 GlesRenderer::~GlesRenderer() = default;
 
-const LightFieldInfo& GlesRenderer::info() const noexcept { return state_->info; }
-const GlesRendererOptions& GlesRenderer::options() const noexcept { return state_->options; }
+const LightFieldInfo& GlesRenderer::info() const noexcept {
+  return state_->info;
+}
+const GlesRendererOptions& GlesRenderer::options() const noexcept {
+  return state_->options;
+}
 
 expected<void, Error> GlesRenderer::render(const Intrinsics& /*k*/, const Pose& /*pose*/,
                                            RenderMode /*mode*/,

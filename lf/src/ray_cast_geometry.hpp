@@ -32,9 +32,8 @@ struct RayCastGeometry {
 };
 
 // `depth`: every camera's map of depth codes, map after map.
-[[nodiscard]] RayCastGeometry ray_cast_geometry(const LightFieldInfo& info,
-                                                const Icosphere& sphere, const ParabolicMap& map,
-                                                const std::uint16_t* depth,
+[[nodiscard]] RayCastGeometry ray_cast_geometry(const LightFieldInfo& info, const Icosphere& sphere,
+                                                const ParabolicMap& map, const std::uint16_t* depth,
                                                 const RenderSettings& settings);
 
 }  // namespace lfr::lf::detail

@@ -72,10 +72,10 @@ struct Gl {
   }
 };
 
-#define LFR_NEED_GL(gl)                                                   \
-  if (!(gl).context && !lfr::testing::gl_required()) {                    \
-    GTEST_SKIP() << "no EGL display with GLES 3 here";                    \
-  }                                                                       \
+#define LFR_NEED_GL(gl)                                \
+  if (!(gl).context && !lfr::testing::gl_required()) { \
+    GTEST_SKIP() << "no EGL display with GLES 3 here"; \
+  }                                                    \
   ASSERT_TRUE((gl).context) << "no GLES 3 context"
 
 class GlesParity : public ::testing::TestWithParam<RenderMode> {};
@@ -142,8 +142,8 @@ TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
                                          on_cpu));
       ASSERT_TRUE(gles.render_and_compare(kView, candidates, RenderMode::fast, o, on_gpu));
       for (std::size_t i = 0; i < candidates.size(); ++i) {
-        SCOPED_TRACE(testing::Message() << "candidate " << i << " depth " << with_depth
-                                        << " mask " << with_mask);
+        SCOPED_TRACE(testing::Message()
+                     << "candidate " << i << " depth " << with_depth << " mask " << with_mask);
         const auto& c = on_cpu[i];
         const auto& g = on_gpu[i];
         // The images differ by the parity bounds, so the sums agree to about that.

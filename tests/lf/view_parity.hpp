@@ -14,9 +14,9 @@
 namespace lfr::testing {
 
 struct ViewParity {
-  std::size_t covered = 0;       // pixels both cover
-  double mean_abs_colour = 0.0;  // 0..1, over the channels of the pixels both cover
-  double iou = 1.0;              // both / either (1 when neither covers anything)
+  std::size_t covered = 0;        // pixels both cover
+  double mean_abs_colour = 0.0;   // 0..1, over the channels of the pixels both cover
+  double iou = 1.0;               // both / either (1 when neither covers anything)
   double mean_depth_error = 0.0;  // metres, where both cover
   double depth_error_p99 = 0.0;   // metres: 99 % of the pixels both cover are within this
 };

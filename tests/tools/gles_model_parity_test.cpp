@@ -46,9 +46,9 @@ TEST_P(GlesModelParity, EveryModeMatchesTheCpu) {
   const auto acquired = lfr::lf::acquire(*mesh, o).value();
   const std::string bytes =
       lfr::lf::serialise_light_field(acquired.info, acquired.colour, acquired.depth).value();
-  const auto file =
-      lfr::lf::LightFieldFile::parse(std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
-          .value();
+  const auto file = lfr::lf::LightFieldFile::parse(
+                        std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
+                        .value();
   const auto& info = file.info();
   const auto cpu = lfr::lf::CpuRenderer::create(file).value();
   auto gles = lfr::lf::GlesRenderer::create(*context, file, {}, {96, 80, 1});

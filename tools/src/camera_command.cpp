@@ -28,6 +28,7 @@
 #include "subcommand.hpp"
 #if LFR_WITH_ARAVIS
 #include "lfr/hal/gige_simulator.hpp"
+#include "median.hpp"
 #endif
 
 namespace lfr::tools {
@@ -113,14 +114,6 @@ std::optional<hal::PixelFormat> parse_format(const std::string& s) {
     }
   }
   return std::nullopt;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) {
-    return 0.0;
-  }
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 int fail(const std::string& what) {

@@ -11,6 +11,7 @@
 
 #include "lfr/recog/colour_feature.hpp"
 #include "lfr/recog/octave_pyramid.hpp"
+#include "median.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -46,11 +47,6 @@ struct Entry {
   std::uint16_t angle = 0;
   std::string path;
 };
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 

@@ -14,6 +14,7 @@
 #include "lfr/recog/pose_clusters.hpp"
 #include "lfr/recog/sift.hpp"
 #include "lfr/recog/vote_fallback.hpp"
+#include "median.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -25,14 +26,6 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) {
-    return 0.0;
-  }
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 int yaw_error(int a, int b) {

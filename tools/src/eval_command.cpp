@@ -17,6 +17,7 @@
 #include "lfr/recog/histogram_prestage.hpp"
 #include "lfr/recog/paper_forest.hpp"
 #include "lfr/recog/vote_fallback.hpp"
+#include "median.hpp"
 #include "prestage_configs.hpp"
 #include "progress_bar.hpp"
 #include "sift_eval_command.hpp"
@@ -140,14 +141,6 @@ RowResult evaluate_improved(const CoilDataset& data, const ForestConfig& config,
   }
   r.accuracy = r.topk[0];
   return r;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) {
-    return 0.0;
-  }
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 // Mean and sample standard deviation (n - 1), as the paper's Table 1 gives them.

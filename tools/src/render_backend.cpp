@@ -4,12 +4,9 @@
 
 namespace lfr::tools {
 
-expected<RenderBackend, std::string> RenderBackend::open(const lf::LightFieldFile& lf,
-                                                         std::string_view backend,
-                                                         const lf::RenderSettings& settings,
-                                                         const lf::GlesRendererOptions& capacity,
-                                                         std::string_view who,
-                                                         std::ostream& notes) {
+expected<RenderBackend, std::string> RenderBackend::open(
+    const lf::LightFieldFile& lf, std::string_view backend, const lf::RenderSettings& settings,
+    const lf::GlesRendererOptions& capacity, std::string_view who, std::ostream& notes) {
   if (backend != "cpu" && backend != "gles") {
     return unexpected(std::string("--backend must be cpu or gles"));
   }

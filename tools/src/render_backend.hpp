@@ -34,8 +34,7 @@ class RenderBackend {
   expected<void, lf::Error> render(const lf::Intrinsics& k, const lf::Pose& pose,
                                    lf::RenderMode mode, const lf::ViewBuffers& out);
   expected<void, lf::Error> render_and_compare(const lf::Intrinsics& k,
-                                               std::span<const lf::Pose> poses,
-                                               lf::RenderMode mode,
+                                               std::span<const lf::Pose> poses, lf::RenderMode mode,
                                                const lf::ObservedImage& observed,
                                                std::span<lf::Dissimilarity> out);
 

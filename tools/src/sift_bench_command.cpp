@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "cli_values.hpp"
+#include "median.hpp"
 #include "sift_bench_command.hpp"
 #include "sift_runs.hpp"
 
@@ -27,11 +28,6 @@ struct BenchSiftArgs {
   int threads = 1;
   bool json = false;
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 int run_bench_sift(const BenchSiftArgs& a) {
   std::optional<std::array<std::uint32_t, 2>> size;
