@@ -79,7 +79,7 @@ bool gvcp_exchange(const std::string& interface_address, const std::string& targ
   GSocketAddress* to = g_inet_socket_address_new_from_string(target.c_str(), kGvcpPort);
   bool accepted = false;
   if (socket != nullptr && to != nullptr) {
-    g_socket_set_broadcast(socket, TRUE);  // discovery may go to a broadcast address
+    g_socket_set_broadcast(socket, TRUE);   // discovery may go to a broadcast address
     std::array<std::uint8_t, 576> reply{};  // the largest GVCP answer (discovery's 256 + header)
     for (int t = 0; t < tries && !accepted; ++t) {
       send_datagram(socket, to, cmd.data(), cmd.size());
@@ -89,9 +89,8 @@ bool gvcp_exchange(const std::string& interface_address, const std::string& targ
         GSocketAddress* from = nullptr;
         const gssize n = receive_datagram(socket, reply.data(), reply.size(), until - now, &from);
         if (n > 0 && from != nullptr) {
-          accepted =
-              accept(std::span<const std::uint8_t>(reply.data(), static_cast<std::size_t>(n)),
-                     from);
+          accepted = accept(
+              std::span<const std::uint8_t>(reply.data(), static_cast<std::size_t>(n)), from);
         } else if (n < 0 && g_get_monotonic_time() < until) {
           g_usleep(1000);  // an ICMP "port unreachable" surfaces as an error: wait out the rest
         }
@@ -119,7 +118,8 @@ bool gvcp_device_answers(const std::string& interface_address, const std::string
   put_be16(cmd.data() + 6, kProbeId);
   return gvcp_exchange(interface_address, device_address, cmd, timeout_us, tries,
                        [](std::span<const std::uint8_t> reply, GSocketAddress*) {
-                         return reply.size() >= 8 && get_be16(reply.data() + 2) == kReadRegisterAck &&
+                         return reply.size() >= 8 &&
+                                get_be16(reply.data() + 2) == kReadRegisterAck &&
                                 get_be16(reply.data() + 6) == kProbeId;
                        });
 }

@@ -257,9 +257,8 @@ uvec2 bounds(int k, int x0, int y0, int x1, int y1) {
   y0 = max(y0, 0);
   x1 = min(x1, last);
   y1 = min(y1, last);
-  uvec2 r = uvec2(kDepthEmpty, 0u);
   if (x0 > x1 || y0 > y1) {
-    return r;
+    return uvec2(kDepthEmpty, 0u);
   }
   int span = max(x1 - x0, y1 - y0) + 1;
   int level = max(kFirstLevel, bit_width(span - 1));
@@ -268,15 +267,17 @@ uvec2 bounds(int k, int x0, int y0, int x1, int y1) {
     ++level;
   }
   level = min(level, kFirstLevel + u_pyramid_levels - 1);
+  // At most two cells a side at this level: the four corners' cells (some the same cell,
+  // which min/max do not mind), fetched without a loop.
   int offset = u_pyramid_offset[level - kFirstLevel];
   int layer = cam_id[k];
-  for (int cy = y0 >> level; cy <= (y1 >> level); ++cy) {
-    for (int cx = x0 >> level; cx <= (x1 >> level); ++cx) {
-      uvec2 c = texelFetch(u_pyramid, ivec3(offset + cx, cy, layer), 0).rg;
-      r = uvec2(min(r.x, c.x), max(r.y, c.y));
-    }
-  }
-  return r;
+  ivec2 c0 = ivec2(x0, y0) >> level;
+  ivec2 c1 = ivec2(x1, y1) >> level;
+  uvec2 a = texelFetch(u_pyramid, ivec3(offset + c0.x, c0.y, layer), 0).rg;
+  uvec2 b = texelFetch(u_pyramid, ivec3(offset + c1.x, c0.y, layer), 0).rg;
+  uvec2 c = texelFetch(u_pyramid, ivec3(offset + c0.x, c1.y, layer), 0).rg;
+  uvec2 d = texelFetch(u_pyramid, ivec3(offset + c1.x, c1.y, layer), 0).rg;
+  return uvec2(min(min(a.x, b.x), min(c.x, d.x)), max(max(a.y, b.y), max(c.y, d.y)));
 }
 
 // CpuRenderer::clear_until.

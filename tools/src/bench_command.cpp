@@ -51,9 +51,9 @@ int run_bench_render(const BenchRenderArgs& a) {
   const lf::Intrinsics k = framing_intrinsics(info, poses.front(), (*size)[0], (*size)[1]);
   lf::RenderSettings settings;
   settings.threads = a.threads;
-  auto renderer = RenderBackend::open(*file, a.backend, settings,
-                                      {k.width, k.height, std::max(a.batch, 1u)},
-                                      "lfr bench render", std::cerr);
+  auto renderer =
+      RenderBackend::open(*file, a.backend, settings, {k.width, k.height, std::max(a.batch, 1u)},
+                          "lfr bench render", std::cerr);
   if (!renderer) {
     std::cerr << "lfr bench render: " << renderer.error() << '\n';
     return 1;

@@ -63,8 +63,8 @@ int run_render(const RenderArgs& a) {
     k.cx = (*v)[2];
     k.cy = (*v)[3];
   }
-  auto renderer = RenderBackend::open(*file, a.backend, {}, {k.width, k.height, 1}, "lfr render",
-                                      std::cerr);
+  auto renderer =
+      RenderBackend::open(*file, a.backend, {}, {k.width, k.height, 1}, "lfr render", std::cerr);
   if (!renderer) {
     std::cerr << "lfr render: " << renderer.error() << '\n';
     return 1;
