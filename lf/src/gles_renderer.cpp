@@ -144,7 +144,9 @@ struct GlesRenderer::State {
   std::uint32_t columns = 1;               // atlas tiles per row
   // Readback: two pixel buffer objects used in turn, each one view's colour then depth.
   std::array<GLuint, 2> pbo{};
-  std::size_t next_pbo = 0;
+  std::array<Intrinsics, 2> pending{};  // the view each buffer holds
+  std::size_t oldest = 0;               // the buffer collect() reads next
+  std::size_t in_flight = 0;
 
   State() = default;
   State(const State&) = delete;
@@ -608,35 +610,71 @@ expected<void, Error> GlesRenderer::render(const Intrinsics& k, const Pose& pose
     return ok;
   }
   const std::size_t n = k.pixels();
-  if (!k.valid() || k.width > s.options.max_width || k.height > s.options.max_height ||
-      (!out.rgb.empty() && out.rgb.size() != n * 3) ||
+  if ((!out.rgb.empty() && out.rgb.size() != n * 3) ||
       (!out.depth.empty() && out.depth.size() != n) ||
-      (!out.mask.empty() && out.mask.size() != n) || static_cast<std::size_t>(mode) > 2) {
+      (!out.mask.empty() && out.mask.size() != n) || s.in_flight != 0) {
+    return unexpected(Error::invalid_argument);
+  }
+  if (auto ok = submit(k, pose, mode); !ok) {
+    return ok;
+  }
+  return collect(out);
+}
+
+expected<void, Error> GlesRenderer::submit(const Intrinsics& k, const Pose& pose,
+                                           RenderMode mode) noexcept {
+  State& s = *state_;
+  if (auto ok = s.context->check_thread(); !ok) {
+    return ok;
+  }
+  if (!k.valid() || k.width > s.options.max_width || k.height > s.options.max_height ||
+      static_cast<std::size_t>(mode) > 2 || s.in_flight == s.pbo.size()) {
     return unexpected(Error::invalid_argument);
   }
   begin_views(s, s.ray[static_cast<std::size_t>(mode)]->id());
   s.draw(k, pose, mode, 0);
   end_views();
-  // Colour then depth into the next pixel buffer object, then mapped and unpacked.
-  const GLuint pbo = s.pbo[s.next_pbo];
-  s.next_pbo ^= 1u;
+  // Colour then depth into the next pixel buffer object. GL orders this copy before the next
+  // view's draw into the same tile, and does not make the caller wait for it.
+  const std::size_t slot = (s.oldest + s.in_flight) % s.pbo.size();
+  s.pending[slot] = k;
+  ++s.in_flight;
   const auto w = static_cast<GLsizei>(k.width);
   const auto h = static_cast<GLsizei>(k.height);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glBindBuffer(GL_PIXEL_PACK_BUFFER, pbo);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, s.pbo[slot]);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  if (!out.depth.empty()) {
-    glReadBuffer(GL_COLOR_ATTACHMENT1);
-    // NOLINTNEXTLINE(performance-no-int-to-ptr): GL takes a buffer offset as a pointer
-    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, reinterpret_cast<void*>(n * 4));
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  // NOLINTNEXTLINE(performance-no-int-to-ptr): GL takes a buffer offset as a pointer
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, reinterpret_cast<void*>(k.pixels() * 4));
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return {};
+}
+
+expected<void, Error> GlesRenderer::collect(const ViewBuffers& out) noexcept {
+  State& s = *state_;
+  if (auto ok = s.context->check_thread(); !ok) {
+    return ok;
   }
-  const auto* mapped = static_cast<const std::uint8_t*>(
-      glMapBufferRange(GL_PIXEL_PACK_BUFFER, 0,
-                       static_cast<GLsizeiptr>(n * (out.depth.empty() ? 4 : 8)), GL_MAP_READ_BIT));
+  if (s.in_flight == 0) {
+    return unexpected(Error::invalid_argument);
+  }
+  const Intrinsics& k = s.pending[s.oldest];
+  const std::size_t n = k.pixels();
+  if ((!out.rgb.empty() && out.rgb.size() != n * 3) ||
+      (!out.depth.empty() && out.depth.size() != n) ||
+      (!out.mask.empty() && out.mask.size() != n)) {
+    return unexpected(Error::invalid_argument);
+  }
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, s.pbo[s.oldest]);
+  s.oldest = (s.oldest + 1) % s.pbo.size();
+  --s.in_flight;
+  const auto* mapped = static_cast<const std::uint8_t*>(glMapBufferRange(
+      GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(n * 8), GL_MAP_READ_BIT));
   if (mapped == nullptr) {
     glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
     return unexpected(Error::gl_unavailable);
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -655,7 +693,6 @@ expected<void, Error> GlesRenderer::render(const Intrinsics& k, const Pose& pose
   }
   glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return {};
 }
 

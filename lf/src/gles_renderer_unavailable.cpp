@@ -34,6 +34,15 @@ expected<void, Error> GlesRenderer::render(const Intrinsics& /*k*/, const Pose& 
   return unexpected(Error::gl_unavailable);
 }
 
+expected<void, Error> GlesRenderer::submit(const Intrinsics& /*k*/, const Pose& /*pose*/,
+                                           RenderMode /*mode*/) noexcept {
+  return unexpected(Error::gl_unavailable);
+}
+
+expected<void, Error> GlesRenderer::collect(const ViewBuffers& /*out*/) noexcept {
+  return unexpected(Error::gl_unavailable);
+}
+
 expected<void, Error> GlesRenderer::render_and_compare(const Intrinsics& /*k*/,
                                                        std::span<const Pose> /*poses*/,
                                                        RenderMode /*mode*/,

@@ -217,6 +217,40 @@ TEST(GlesRenderer, RefusesWhatIsBeyondItsCapacity) {
             Error::invalid_argument);
 }
 
+TEST(GlesRenderer, PipelinedViewsComeBackInOrderAsRendered) {
+  // Two views in flight: each collected image is the one render() gives for its pose.
+  Gl gl;
+  LFR_NEED_GL(gl);
+  const auto& f = fixture();
+  auto gles = GlesRenderer::create(*gl.context, f.file).value();
+  const auto v = views();
+  std::vector<Image> direct;
+  for (const Pose& pose : v) {
+    direct.emplace_back(kView.pixels());
+    ASSERT_TRUE(gles.render(kView, pose, RenderMode::fast, direct.back().buffers()));
+  }
+  ASSERT_TRUE(gles.submit(kView, v[0], RenderMode::fast));
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i + 1 < v.size()) {
+      ASSERT_TRUE(gles.submit(kView, v[i + 1], RenderMode::fast));
+      // A third in flight, or a single render() meanwhile, is refused.
+      if (i == 0) {
+        EXPECT_EQ(gles.submit(kView, v[0], RenderMode::fast).error(), Error::invalid_argument);
+        Image other(kView.pixels());
+        EXPECT_EQ(gles.render(kView, v[0], RenderMode::fast, other.buffers()).error(),
+                  Error::invalid_argument);
+      }
+    }
+    Image got(kView.pixels());
+    ASSERT_TRUE(gles.collect(got.buffers()));
+    EXPECT_EQ(got.rgb, direct[i].rgb) << i;
+    EXPECT_EQ(got.mask, direct[i].mask) << i;
+    EXPECT_EQ(got.depth, direct[i].depth) << i;
+  }
+  Image none(kView.pixels());
+  EXPECT_EQ(gles.collect(none.buffers()).error(), Error::invalid_argument);
+}
+
 TEST(GlesRenderer, RefusesCallsFromAnotherThread) {
   Gl gl;
   LFR_NEED_GL(gl);

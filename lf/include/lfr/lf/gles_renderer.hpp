@@ -59,9 +59,16 @@ class GlesRenderer {
   ~GlesRenderer();
 
   // One view into caller-owned buffers (any may be empty), as CpuRenderer::render.
-  // invalid_argument for a view beyond the capacity or buffers of the wrong size.
+  // invalid_argument for a view beyond the capacity, buffers of the wrong size, or while
+  // submitted views wait to be collected.
   expected<void, Error> render(const Intrinsics& k, const Pose& pose, RenderMode mode,
                                const ViewBuffers& out) noexcept;
+  // The same, pipelined: submit() draws a view and starts its readback into one of two pixel
+  // buffers without waiting for it; collect() gives the oldest submitted view (buffers sized
+  // for it). With two in flight, a frame's readback overlaps the next frame's draw.
+  // invalid_argument for a third submit() before a collect(), or a collect() of nothing.
+  expected<void, Error> submit(const Intrinsics& k, const Pose& pose, RenderMode mode) noexcept;
+  expected<void, Error> collect(const ViewBuffers& out) noexcept;
   // Each candidate pose rendered and compared with `observed` on the GPU; out[i] is
   // poses[i]'s dissimilarity (as compare_view computes it, in float sums). At most
   // max_batch poses.
