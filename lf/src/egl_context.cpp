@@ -173,7 +173,9 @@ bool open_on(EGLDisplay display, EglPlatform platform, EglContext::Handles& h,
     const auto* ext =
         reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
     const std::string_view x = ext != nullptr ? ext : "";
-    e.texture_compression_s3tc = e.texture_compression_s3tc ||
+    e.texture_compression_s3tc =
+        e.texture_compression_s3tc || x == "GL_EXT_texture_compression_s3tc";
+    e.texture_compression_dxt1 = e.texture_compression_dxt1 ||
                                  x == "GL_EXT_texture_compression_s3tc" ||
                                  x == "GL_EXT_texture_compression_dxt1";
     e.texture_compression_rgtc =

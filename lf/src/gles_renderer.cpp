@@ -31,6 +31,9 @@ constexpr int kDataWidth = 1024;
 constexpr int kMaxPyramidLevels = 16;  // u_pyramid_offset's length in the shader
 // The proxy: a level-1 icosphere (80 faces), scaled so that its faces clear the sphere.
 constexpr int kProxyLevel = 1;
+// EXT_texture_compression_s3tc's formats (not in the core GLES 3 header).
+constexpr GLenum kCompressedRgbDxt1 = 0x83F0;
+constexpr GLenum kCompressedRgbaDxt3 = 0x83F2;
 
 std::string program_source(std::string_view body, int mode) {
   std::string s = "#version 300 es\n";
@@ -119,6 +122,7 @@ struct GlesRenderer::State {
   const EglContext* context = nullptr;
   LightFieldInfo info;
   GlesRendererOptions options;
+  bool native_colour = false;                   // colour sampled in its stored S3TC blocks
   std::array<std::optional<GlProgram>, 3> ray;  // by RenderMode
   std::array<RayUniforms, 3> ray_uniforms{};
   std::optional<GlProgram> rows;
@@ -265,9 +269,17 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const LightFieldFile
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
 
   // Colour and depth, camera by camera (a block codec decoded into one camera's scratch).
+  // The S3TC codecs' colour blocks go up as they are stored where the driver samples S3TC
+  // (BC1 for bc1_bc4, BC2 = DXT3 for dxt3): a quarter or a third of the memory, and texel
+  // fetches decode them. Depth is always decoded to exact codes (agreement tests and the
+  // pyramid compare codes, and the codecs' depth is not a GL format).
+  const GlesExtensions& ext = context->info().extensions;
+  native_colour = (info.codec == Codec::bc1_bc4 && ext.texture_compression_dxt1) ||
+                  (info.codec == Codec::dxt3 && ext.texture_compression_s3tc);
+  const GLenum compressed = info.codec == Codec::dxt3 ? kCompressedRgbaDxt3 : kCompressedRgbDxt1;
   glGenTextures(1, &colour);
   glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
-  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RGB8, r, r, cams);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_colour ? compressed : GL_RGB8, r, r, cams);
   glGenTextures(1, &depth);
   glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
   glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R16UI, r, r, cams);
@@ -286,8 +298,14 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const LightFieldFile
     depth_data = codes.data();
     const auto layer = static_cast<GLint>(cam);
     glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RGB, GL_UNSIGNED_BYTE,
-                    colour_data);
+    if (native_colour) {
+      const auto blocks = lf.colour_map(cam);
+      glCompressedTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, compressed,
+                                static_cast<GLsizei>(blocks.size()), blocks.data());
+    } else {
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RGB, GL_UNSIGNED_BYTE,
+                      colour_data);
+    }
     glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
     glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RED_INTEGER, GL_UNSIGNED_SHORT,
                     depth_data);
@@ -578,6 +596,9 @@ const LightFieldInfo& GlesRenderer::info() const noexcept {
 const GlesRendererOptions& GlesRenderer::options() const noexcept {
   return state_->options;
 }
+bool GlesRenderer::samples_codec_natively() const noexcept {
+  return state_->native_colour;
+}
 
 namespace {
 
@@ -671,8 +692,8 @@ expected<void, Error> GlesRenderer::collect(const ViewBuffers& out) noexcept {
   glBindBuffer(GL_PIXEL_PACK_BUFFER, s.pbo[s.oldest]);
   s.oldest = (s.oldest + 1) % s.pbo.size();
   --s.in_flight;
-  const auto* mapped = static_cast<const std::uint8_t*>(glMapBufferRange(
-      GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(n * 8), GL_MAP_READ_BIT));
+  const auto* mapped = static_cast<const std::uint8_t*>(
+      glMapBufferRange(GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(n * 8), GL_MAP_READ_BIT));
   if (mapped == nullptr) {
     glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
     return unexpected(Error::gl_unavailable);

@@ -27,6 +27,9 @@ const LightFieldInfo& GlesRenderer::info() const noexcept {
 const GlesRendererOptions& GlesRenderer::options() const noexcept {
   return state_->options;
 }
+bool GlesRenderer::samples_codec_natively() const noexcept {
+  return false;
+}
 
 expected<void, Error> GlesRenderer::render(const Intrinsics& /*k*/, const Pose& /*pose*/,
                                            RenderMode /*mode*/,

@@ -11,6 +11,7 @@
 
 #include "../lf/view_parity.hpp"
 #include "cli_values.hpp"
+#include "codec_encoder.hpp"
 #include "lfr/lf/acquisition.hpp"
 #include "lfr/lf/cpu_renderer.hpp"
 #include "lfr/lf/gles_renderer.hpp"
@@ -71,6 +72,69 @@ TEST_P(GlesModelParity, EveryModeMatchesTheCpu) {
     }
   }
 }
+
+// The block codecs: the GPU samples the S3TC colour blocks as stored (where the driver has
+// S3TC, as llvmpipe does), the CPU decodes them; both within the bounds.
+class GlesCodecParity : public ::testing::TestWithParam<lfr::lf::Codec> {};
+
+TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
+  const std::string path = std::string(LFR_DATA_DIR) + "/models/duck/duck.obj";
+  if (!std::filesystem::exists(path)) {
+    if (lfr::testing::gl_required()) {
+      FAIL() << "test data missing in CI: " << path;
+    }
+    GTEST_SKIP() << "test data missing: " << path;
+  }
+  auto context = lfr::lf::EglContext::create();
+  if (!context) {
+    if (lfr::testing::gl_required()) {
+      FAIL() << "no GLES 3 context in CI";
+    }
+    GTEST_SKIP() << "no EGL display with GLES 3 here";
+  }
+  const auto mesh = lfr::tools::load_mesh(path, 1.0f);
+  ASSERT_TRUE(mesh) << mesh.error();
+  lfr::lf::AcquisitionOptions o;
+  o.level = 2;
+  o.resolution = 64;
+  const auto acquired = lfr::lf::acquire(*mesh, o).value();
+  lfr::lf::LightFieldInfo info = acquired.info;
+  const auto maps = lfr::tools::encode_maps(GetParam(), info.resolution, info.cameras,
+                                            acquired.colour, acquired.depth, 1);
+  info.codec = GetParam();
+  const std::string bytes = lfr::lf::serialise_light_field(info, maps.colour, maps.depth).value();
+  const auto file = lfr::lf::LightFieldFile::parse(
+                        std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
+                        .value();
+  const auto cpu = lfr::lf::CpuRenderer::create(file).value();
+  auto gles = lfr::lf::GlesRenderer::create(*context, file, {}, {96, 80, 1});
+  ASSERT_TRUE(gles) << lfr::lf::message(gles.error().error) << ": " << gles.error().log;
+  const auto& ext = context->info().extensions;
+  EXPECT_EQ(gles->samples_codec_natively(), GetParam() == lfr::lf::Codec::dxt3
+                                                ? ext.texture_compression_s3tc
+                                                : ext.texture_compression_dxt1);
+  lfr::tools::RandomViews views(3);
+  for (int v = 0; v < 3; ++v) {
+    const lfr::lf::Pose pose = views.next(file.info(), 2.0f);
+    const lfr::lf::Intrinsics k = lfr::tools::framing_intrinsics(file.info(), pose, 96, 80);
+    SCOPED_TRACE(testing::Message() << "view " << v);
+    lfr::testing::Image a(k.pixels());
+    lfr::testing::Image b(k.pixels());
+    ASSERT_TRUE(cpu.render(k, pose, RenderMode::fast, a.buffers()));
+    ASSERT_TRUE(gles->render(k, pose, RenderMode::fast, b.buffers()));
+    const auto p = lfr::testing::view_parity(a, b);
+    EXPECT_GT(p.covered, 500u);
+    EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0);
+    EXPECT_GE(p.iou, 0.99);
+    EXPECT_LE(p.depth_error_p99, 0.01 * file.info().object_radius);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Codecs, GlesCodecParity,
+                         ::testing::Values(lfr::lf::Codec::bc1_bc4, lfr::lf::Codec::dxt3),
+                         [](const auto& param) {
+                           return std::string(lfr::lf::codec_name(param.param));
+                         });
 
 INSTANTIATE_TEST_SUITE_P(SampleModels, GlesModelParity,
                          ::testing::Values("banana/banana.obj", "cup/textured-0008192.obj",

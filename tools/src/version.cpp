@@ -32,7 +32,14 @@ nlohmann::ordered_json gl_info() {
           {"renderer", i.renderer},
           {"version", i.version},
           {"gles", std::to_string(i.gles_major) + "." + std::to_string(i.gles_minor)},
-          {"software", i.software}};
+          {"software", i.software},
+          {"extensions",
+           {{"texture_compression_dxt1", i.extensions.texture_compression_dxt1},
+            {"texture_compression_s3tc", i.extensions.texture_compression_s3tc},
+            {"texture_compression_rgtc", i.extensions.texture_compression_rgtc},
+            {"texture_compression_bptc", i.extensions.texture_compression_bptc},
+            {"texture_compression_astc", i.extensions.texture_compression_astc},
+            {"color_buffer_float", i.extensions.color_buffer_float}}}};
 }
 
 nlohmann::ordered_json version_info() {

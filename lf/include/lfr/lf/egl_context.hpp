@@ -30,6 +30,7 @@ enum class EglPlatform : std::uint8_t {
 
 // What the renderer may rely on, resolved once at create().
 struct GlesExtensions {
+  bool texture_compression_dxt1 = false;  // BC1 (EXT_texture_compression_dxt1, or s3tc)
   bool texture_compression_s3tc = false;  // BC1-BC3 (EXT_texture_compression_s3tc)
   bool texture_compression_rgtc = false;  // BC4-BC5 (EXT_texture_compression_rgtc)
   bool texture_compression_bptc = false;  // BC6H-BC7 (EXT_texture_compression_bptc)

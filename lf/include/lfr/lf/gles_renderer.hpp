@@ -3,10 +3,11 @@
 // modes as lf::CpuRenderer, computed per pixel by a fragment shader that follows the CPU's
 // trace step for step (lf/shaders/light_field.frag), so that the two render the same image.
 //
-// At create() the light field goes to the GPU once: colour as an RGB8 texture array and depth
-// codes as an R16UI array (one layer per camera; block codecs are decoded once here), the
-// `fast` mode's min/max depth pyramid as an RG16UI array, and the cameras, the icosphere's
-// triangles and its cube-map locate table as data textures. A frame rasterises a proxy around
+// At create() the light field goes to the GPU once: colour as a texture array in its stored
+// S3TC blocks where the driver samples them (else decoded once to RGB8), depth codes as an
+// R16UI array (one layer per camera), the `fast` mode's min/max depth pyramid as an RG16UI
+// array, and the cameras, the icosphere's triangles and its cube-map locate table as data
+// textures. A frame rasterises a proxy around
 // the bounding sphere from the virtual viewpoint (only pixels whose rays can meet the object
 // run the ray caster) into a framebuffer of fixed capacity, and is read back through a pixel
 // buffer object into the caller's buffers.
@@ -78,6 +79,9 @@ class GlesRenderer {
 
   [[nodiscard]] const LightFieldInfo& info() const noexcept;
   [[nodiscard]] const GlesRendererOptions& options() const noexcept;
+  // Whether the colour maps are sampled in their stored block codec (S3TC where the driver
+  // has it) rather than decoded at create().
+  [[nodiscard]] bool samples_codec_natively() const noexcept;
 
   struct State;  // GL objects, kept out of this header
 
