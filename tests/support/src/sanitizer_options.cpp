@@ -47,7 +47,12 @@ const char* __tsan_default_suppressions() {
          // OpenCV reads some images through its GDAL plugin, which takes its own mutexes in an
          // order that is not lfr's (as in tests/support/tsan.supp for the lfr program).
          "deadlock:CPLAcquireMutex\n"
-         "called_from_lib:libgdal.so\n";
+         "called_from_lib:libgdal.so\n"
+         // Mesa's llvmpipe (the GLES renderer's tests on CI) hands its fences' mutexes between
+         // its rasteriser threads and the caller inside the driver, which is not instrumented
+         // (as in tests/support/tsan.supp for the lfr program).
+         "race:swrast_dri\n"
+         "race:libgallium\n";
 }
 // NOLINTEND(bugprone-reserved-identifier)
 
