@@ -11,7 +11,8 @@ cd "$(dirname "$(readlink -f "$0")")"
 
 # Build: compiler, CMake, Ninja, GoogleTest sources, Google Benchmark, pkg-config, git
 # (revision), file (archive checks).
-packages_build=(build-essential cmake ninja-build pkg-config git file googletest libbenchmark-dev libglm-dev)
+packages_build=(build-essential cmake ninja-build pkg-config git file googletest libbenchmark-dev libglm-dev
+  ccache)
 # Optional parts (each also has a CMake option; see README).
 packages_parts=(libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libaravis-dev libusb-1.0-0-dev libgpiod-dev)
@@ -25,6 +26,13 @@ packages_cross=(g++-aarch64-linux-gnu qemu-user)
 packages_lint=(clang-format clang-tidy clang libclang-rt-14-dev)
 
 say() { printf 'lfr: %s\n' "$*" >&2; }
+
+# The compiler cache (see cmake/LfrCompilerCache.cmake): paths under the repository root are
+# hashed as relative ones and the build folder is not hashed, so another clone of the same
+# sources (CI's fresh one) hits what this one compiled. The user's own settings win.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}"
+export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
+export CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-20G}"
 
 usage() {
   sed -n '2,9s/^# \{0,1\}//p' "$0"

@@ -32,11 +32,17 @@ constexpr gint64 kLivenessMicroseconds = 250'000;
 // The first open asks a few times: a device just powered up (or a simulated one just started
 // under a sanitizer) may miss the first 100 ms, and giving up then would fail the caller.
 constexpr int kOpenProbeTries = 5;
+// The standard socket's receive buffer: this many frames, at most kMaxSocketBufferBytes.
+constexpr std::size_t kSocketBufferFrames = 4;
+constexpr std::size_t kMaxSocketBufferBytes = 64U << 20U;
 // Devices answer a discovery at once; one that does not within this is not there.
 constexpr gint64 kDiscoveryMicroseconds = 500'000;
 
 // Unreferences Aravis objects on a thread of its own: closing a device that is gone waits out
-// Aravis's control timeouts (seconds), which must not hold up the reconnect.
+// Aravis's control timeouts (seconds), which must not hold up the caller. Their finalisers
+// still talk to the device (the stream writes its channel's port to 0, the device gives up
+// control), so a reconnect waits for them before it opens the device again: a camera that
+// came back must not hear the old connection's last words after the new one set it up.
 class Reaper {
  public:
   Reaper() : thread_([this] { run(); }) {}
@@ -65,7 +71,22 @@ class Reaper {
     wake_.notify_one();
   }
 
+  // Waits until every object given so far is finalised (true), or until `keep_waiting` turns
+  // false (false; looked at every kDrainSliceMilliseconds).
+  bool drain(const std::atomic<bool>& keep_waiting) noexcept {
+    std::unique_lock lock(mutex_);
+    while (count_ > 0 || busy_) {
+      if (!keep_waiting.load()) {
+        return false;
+      }
+      idle_.wait_for(lock, std::chrono::milliseconds(kDrainSliceMilliseconds));
+    }
+    return true;
+  }
+
  private:
+  static constexpr int kDrainSliceMilliseconds = 20;
+
   void run() noexcept {
     std::unique_lock lock(mutex_);
     for (;;) {
@@ -73,17 +94,28 @@ class Reaper {
       if (count_ == 0) {
         return;
       }
-      gpointer object = pending_[--count_];
+      // First in, first out: a connection's stream before its camera.
+      gpointer object = pending_[0];
+      std::move(pending_.begin() + 1, pending_.begin() + static_cast<std::ptrdiff_t>(count_),
+                pending_.begin());
+      --count_;
+      busy_ = true;
       lock.unlock();
       g_object_unref(object);
       lock.lock();
+      busy_ = false;
+      if (count_ == 0) {
+        idle_.notify_all();
+      }
     }
   }
 
   std::mutex mutex_;
   std::condition_variable wake_;
+  std::condition_variable idle_;
   std::array<gpointer, 16> pending_{};
   std::size_t count_ = 0;
+  bool busy_ = false;  // an object taken from pending_ is being finalised
   bool done_ = false;
   std::thread thread_;
 };
@@ -199,6 +231,10 @@ struct GigeCamera::Impl {
     }
     ArvDevice* device = arv_camera_get_device(cam);
     if (ARV_IS_GV_DEVICE(device)) {
+      if (!options.packet_socket) {
+        arv_gv_device_set_stream_options(ARV_GV_DEVICE(device),
+                                         ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
+      }
       control_address =
           detail::address_string(arv_gv_device_get_device_address(ARV_GV_DEVICE(device)));
       interface_address =
@@ -269,7 +305,14 @@ struct GigeCamera::Impl {
       return unexpected(Error::io_error);
     }
     if (ARV_IS_GV_STREAM(s)) {
-      g_object_set(s, "packet-resend", ARV_GV_STREAM_PACKET_RESEND_ALWAYS, nullptr);
+      // A frame's packets arrive in a burst. Aravis leaves a standard socket's receive buffer
+      // at the kernel's default (~208 KiB), less than one VGA frame, so every frame overflows
+      // it and lives on resends; ask for a few frames' worth (the kernel caps it at
+      // net.core.rmem_max). A packet socket has a ring buffer of its own.
+      const auto socket_buffer = static_cast<gint>(
+          std::min<std::size_t>(kSocketBufferFrames * frame_bytes, kMaxSocketBufferBytes));
+      g_object_set(s, "packet-resend", ARV_GV_STREAM_PACKET_RESEND_ALWAYS, "socket-buffer",
+                   ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size", socket_buffer, nullptr);
     }
     {
       const std::lock_guard lock(mutex);
@@ -454,6 +497,10 @@ struct GigeCamera::Impl {
     gap_counter.reset();
     auto backoff = options.reconnect_backoff_min;
     while (receiving.load()) {
+      // The old connection finalised first (quick once the device answers again).
+      if (!reaper->drain(receiving)) {
+        return;
+      }
       // One probe (or discovery, which follows a new address) a turn: the backoff retries.
       // A device opened through Aravis by its own name is probed where it was, since Aravis
       // takes seconds to give up on one that is absent.

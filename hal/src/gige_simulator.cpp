@@ -13,14 +13,18 @@ namespace lfr::hal {
 struct GigeSimulator::Impl {
   GigeSimulatorOptions options;
   std::unique_ptr<detail::GvspRelay> relay;
-  ArvGvFakeCamera* camera = nullptr;
+  // Read by the fake camera's thread in fill(); replaced by restart().
+  std::atomic<ArvGvFakeCamera*> camera{nullptr};
   std::atomic<std::uint64_t> frames{0};
 
   ~Impl() {
-    if (camera != nullptr) {
-      g_object_unref(camera);  // stops its threads
+    if (ArvGvFakeCamera* c = camera.load(); c != nullptr) {
+      g_object_unref(c);  // stops its threads
     }
   }
+
+  // (Re)starts the fake camera: the old one, if any, is stopped first (its socket closed).
+  expected<void, Error> start_camera();
 };
 
 namespace {
@@ -29,7 +33,7 @@ void fill(ArvBuffer* buffer, void* context, guint32 /*exposure_us*/, guint32 /*g
           ArvPixelFormat arv_format) {
   auto& impl = *static_cast<GigeSimulator::Impl*>(context);
   const auto format = detail::from_arv_pixel_format(arv_format);
-  ArvFakeCamera* fake = arv_gv_fake_camera_get_fake_camera(impl.camera);
+  ArvFakeCamera* fake = arv_gv_fake_camera_get_fake_camera(impl.camera.load());
   guint32 width = 0;
   guint32 height = 0;
   arv_fake_camera_read_register(fake, ARV_FAKE_CAMERA_REGISTER_WIDTH, &width);
@@ -53,6 +57,24 @@ void fill(ArvBuffer* buffer, void* context, guint32 /*exposure_us*/, guint32 /*g
 
 }  // namespace
 
+expected<void, Error> GigeSimulator::Impl::start_camera() {
+  if (ArvGvFakeCamera* old = camera.load(); old != nullptr) {
+    g_object_unref(old);  // joins its threads (no fill() after this) and closes its socket
+    camera.store(nullptr);
+  }
+  ArvGvFakeCamera* c =
+      arv_gv_fake_camera_new(options.camera_address.c_str(), options.serial.c_str());
+  if (c == nullptr || !arv_gv_fake_camera_is_running(c)) {
+    if (c != nullptr) {
+      g_object_unref(c);
+    }
+    return unexpected(Error::io_error);  // the address is not local, or its port is taken
+  }
+  camera.store(c);
+  arv_fake_camera_set_fill_pattern(arv_gv_fake_camera_get_fake_camera(c), fill, this);
+  return {};
+}
+
 expected<std::unique_ptr<GigeSimulator>, Error> GigeSimulator::create(
     const GigeSimulatorOptions& o) {
   if (!(o.packet_loss >= 0.0 && o.packet_loss < 1.0) || o.resend_cache_packets == 0 ||
@@ -70,13 +92,18 @@ expected<std::unique_ptr<GigeSimulator>, Error> GigeSimulator::create(
     return unexpected(relay.error());
   }
   impl->relay = std::move(*relay);
-  impl->camera = arv_gv_fake_camera_new(o.camera_address.c_str(), o.serial.c_str());
-  if (impl->camera == nullptr || !arv_gv_fake_camera_is_running(impl->camera)) {
-    return unexpected(Error::io_error);  // the address is not local, or its port is taken
+  if (auto started = impl->start_camera(); !started) {
+    return unexpected(started.error());
   }
-  arv_fake_camera_set_fill_pattern(arv_gv_fake_camera_get_fake_camera(impl->camera), fill,
-                                   impl.get());
   return std::unique_ptr<GigeSimulator>(new GigeSimulator(std::move(impl)));
+}
+
+expected<void, Error> GigeSimulator::restart() {
+  return impl_->start_camera();
+}
+
+std::vector<GvcpWrite> GigeSimulator::control_writes() const {
+  return impl_->relay->writes();
 }
 
 GigeSimulator::GigeSimulator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -30,13 +30,14 @@ expected<std::unique_ptr<GvspRelay>, Error> GvspRelay::create(const Options& opt
   std::unique_ptr<GvspRelay> r(new GvspRelay());
   r->relay_ip_ = ip;
   r->control_ = bound_udp_socket(options.device_address, kGvcpPort);
-  r->forward_ = bound_udp_socket(options.device_address, 0);
+  r->device_address_ = options.device_address;
+  r->log_.reserve(kMaxLoggedWrites);
   r->stream_in_ = bound_udp_socket(options.device_address, 0, kStreamReceiveBuffer);
   r->stream_out_ = bound_udp_socket(options.device_address, 0);
   r->camera_gvcp_ =
       g_inet_socket_address_new_from_string(options.camera_address.c_str(), kGvcpPort);
-  if (r->control_ == nullptr || r->forward_ == nullptr || r->stream_in_ == nullptr ||
-      r->stream_out_ == nullptr || r->camera_gvcp_ == nullptr) {
+  if (r->control_ == nullptr || r->stream_in_ == nullptr || r->stream_out_ == nullptr ||
+      r->camera_gvcp_ == nullptr) {
     return unexpected(Error::io_error);
   }
   r->stream_in_port_ = local_port(r->stream_in_);
@@ -58,7 +59,10 @@ GvspRelay::~GvspRelay() {
     stream_thread_.join();
   }
   unref(control_);
-  unref(forward_);
+  for (Host& h : hosts_) {
+    unref(h.address);
+    unref(h.forward);
+  }
   unref(stream_in_);
   unref(stream_out_);
   unref(camera_gvcp_);
@@ -71,6 +75,61 @@ void GvspRelay::add_to(GigeSimulatorStats& stats) const noexcept {
   stats.resend_requests += resend_requests_.load();
   stats.packets_resent += resent_.load();
   stats.packets_unavailable += unavailable_.load();
+}
+
+std::vector<GvcpWrite> GvspRelay::writes() const {
+  const std::lock_guard lock(log_mutex_);
+  return log_;
+}
+
+GvspRelay::Host* GvspRelay::host_for(GSocketAddress* from) noexcept {
+  if (from == nullptr || !G_IS_INET_SOCKET_ADDRESS(from)) {
+    return nullptr;
+  }
+  auto* inet = G_INET_SOCKET_ADDRESS(from);
+  GInetAddress* ip_address = g_inet_socket_address_get_address(inet);
+  if (g_inet_address_get_family(ip_address) != G_SOCKET_FAMILY_IPV4) {
+    return nullptr;
+  }
+  const std::uint32_t ip = get_be32(g_inet_address_to_bytes(ip_address));
+  const std::uint16_t port = g_inet_socket_address_get_port(inet);
+  ++commands_;
+  Host* victim = nullptr;  // a free entry, else the least recently used
+  for (Host& h : hosts_) {
+    if (h.address != nullptr && h.ip == ip && h.port == port) {
+      h.last_used = commands_;
+      return &h;
+    }
+    if (victim == nullptr ||
+        (victim->address != nullptr && (h.address == nullptr || h.last_used < victim->last_used))) {
+      victim = &h;
+    }
+  }
+  GSocket* forward = bound_udp_socket(device_address_, 0);
+  if (forward == nullptr) {
+    return nullptr;
+  }
+  unref(victim->address);
+  unref(victim->forward);
+  victim->address = G_SOCKET_ADDRESS(g_object_ref(from));
+  victim->forward = forward;
+  victim->ip = ip;
+  victim->port = port;
+  victim->last_used = commands_;
+  return victim;
+}
+
+void GvspRelay::log_writes(const Host& host, const std::uint8_t* packet, std::size_t bytes,
+                           bool acknowledged) {
+  const std::lock_guard lock(log_mutex_);
+  for (std::size_t at = kGvcpHeaderBytes; at + 8 <= bytes && log_.size() < kMaxLoggedWrites;
+       at += 8) {
+    log_.push_back({.host_ip = host.ip,
+                    .host_port = host.port,
+                    .address = get_be32(packet + at),
+                    .value = get_be32(packet + at + 4),
+                    .acknowledged = acknowledged});
+  }
 }
 
 void GvspRelay::rewrite_stream_registers(std::uint8_t* packet, std::size_t bytes) noexcept {
@@ -119,24 +178,42 @@ void GvspRelay::control_loop() noexcept {
       unref(host);
       continue;
     }
+    Host* from = host_for(host);
+    if (from == nullptr) {
+      unref(host);
+      continue;
+    }
+    // The host's view of the registers, logged before the stream registers are rewritten.
+    std::array<std::uint8_t, 1500> asked{};
     if (command == kGvcpWriteRegisterCmd) {
+      std::copy_n(packet.data(), bytes, asked.data());
       rewrite_stream_registers(packet.data(), bytes);
     }
-    send_datagram(forward_, camera_gvcp_, packet.data(), bytes);
+    // A stale answer to an earlier command of this host's (one that came after its wait
+    // ended) must not pass as the answer to this one.
+    while (receive_datagram(from->forward, reply.data(), reply.size(), 0, nullptr) >= 0) {
+    }
+    send_datagram(from->forward, camera_gvcp_, packet.data(), bytes);
     const std::uint16_t id = get_be16(packet.data() + 6);
     // Pass the camera's answers back until the final one for this command (a device may send
     // PENDING_ACK first); a host that gave up retries with a new id.
+    bool answered = false;
     const gint64 until = g_get_monotonic_time() + kCameraReplyMicroseconds;
     for (gint64 now = g_get_monotonic_time(); now < until && running_.load();
          now = g_get_monotonic_time()) {
-      const gssize m = receive_datagram(forward_, reply.data(), reply.size(), until - now, nullptr);
+      const gssize m =
+          receive_datagram(from->forward, reply.data(), reply.size(), until - now, nullptr);
       if (m < static_cast<gssize>(kGvcpHeaderBytes)) {
         continue;
       }
       send_datagram(control_, host, reply.data(), static_cast<std::size_t>(m));
       if (get_be16(reply.data() + 6) == id && get_be16(reply.data() + 2) != kGvcpPendingAck) {
+        answered = true;
         break;
       }
+    }
+    if (command == kGvcpWriteRegisterCmd) {
+      log_writes(*from, asked.data(), bytes, answered);
     }
     unref(host);
   }

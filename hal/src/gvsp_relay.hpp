@@ -1,8 +1,11 @@
 #pragma once
-// The simulator's network (see gige_simulator.hpp): forwards GVCP between a host and a
+// The simulator's network (see gige_simulator.hpp): forwards GVCP between hosts and a
 // GigE Vision device, points the device's stream at itself, and forwards GVSP with packet
-// loss, keeping recent packets to answer PACKETRESEND commands. Two threads: control and
-// stream. Internal to hal.
+// loss, keeping recent packets to answer PACKETRESEND commands. Each host socket's commands
+// reach the device from a socket of their own, as on a real network: the device tells its
+// controller from other hosts by their address and port (a relay that sent everything from
+// one socket would let any host write as the controller). Two threads: control and stream.
+// Internal to hal.
 
 #include <gio/gio.h>
 
@@ -51,8 +54,20 @@ class GvspRelay {
   ~GvspRelay();
 
   void add_to(GigeSimulatorStats& stats) const noexcept;
+  [[nodiscard]] std::vector<GvcpWrite> writes() const;
 
  private:
+  // A host socket and the socket its commands reach the device from.
+  struct Host {
+    GSocketAddress* address = nullptr;  // null: a free entry
+    GSocket* forward = nullptr;
+    std::uint32_t ip = 0;  // host order
+    std::uint16_t port = 0;
+    std::uint64_t last_used = 0;
+  };
+  static constexpr std::size_t kMaxHosts = 8;
+  static constexpr std::size_t kMaxLoggedWrites = 4096;
+
   struct CachedPacket {
     std::uint16_t block = 0;
     std::uint32_t id = 0;
@@ -63,13 +78,18 @@ class GvspRelay {
   GvspRelay() = default;
   void control_loop() noexcept;
   void stream_loop() noexcept;
+  // The entry for `from` (created, or the least recently used one taken over), or null when
+  // no socket could be bound.
+  Host* host_for(GSocketAddress* from) noexcept;
   void rewrite_stream_registers(std::uint8_t* packet, std::size_t bytes) noexcept;
+  void log_writes(const Host& host, const std::uint8_t* packet, std::size_t bytes,
+                  bool acknowledged);
   void serve_resend(const std::uint8_t* packet, std::size_t bytes) noexcept;
   // Sends a GVSP packet to the host unless the simulated network loses it.
   void send_stream_packet(const std::uint8_t* data, std::size_t bytes) noexcept;
 
-  GSocket* control_ = nullptr;     // device_address:3956, the host's GVCP peer
-  GSocket* forward_ = nullptr;     // device_address:any, the camera's GVCP peer
+  GSocket* control_ = nullptr;  // device_address:3956, the hosts' GVCP peer
+  std::string device_address_;
   GSocket* stream_in_ = nullptr;   // device_address:any, the camera streams here
   GSocket* stream_out_ = nullptr;  // to the host's stream port
   GSocketAddress* camera_gvcp_ = nullptr;
@@ -84,6 +104,13 @@ class GvspRelay {
   std::size_t cache_next_ = 0;
   std::mt19937_64 random_;
   std::bernoulli_distribution lose_{0.0};
+
+  // Control thread only.
+  std::array<Host, kMaxHosts> hosts_{};
+  std::uint64_t commands_ = 0;
+
+  mutable std::mutex log_mutex_;
+  std::vector<GvcpWrite> log_;
 
   std::atomic<std::uint64_t> packets_{0};
   std::atomic<std::uint64_t> lost_{0};

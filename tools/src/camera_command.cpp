@@ -220,7 +220,7 @@ int run_camera(const CameraArgs& a) {
   std::chrono::steady_clock::time_point plugged_back;
   const auto start = std::chrono::steady_clock::now();
   const auto limit =
-      start + std::chrono::duration<double>(static_cast<double>(a.frames) / a.rate * 3.0 + 10.0);
+      start + std::chrono::duration<double>(static_cast<double>(a.frames) / a.rate * 3.0 + 30.0);
   while (cam.stats().frames.received.value() < a.frames &&
          std::chrono::steady_clock::now() < limit) {
 #if LFR_WITH_ARAVIS

@@ -35,6 +35,10 @@ struct GigeCameraOptions {
   // Lost when no buffer arrived for this long (and not fewer than 10 frame periods) and a
   // register read fails.
   std::chrono::milliseconds watchdog{300};
+  // How Aravis receives the stream: true lets it use a packet socket (a ring buffer filled by
+  // the kernel; needs CAP_NET_RAW, else it falls back by itself), false always takes the
+  // standard UDP socket. Both behave the same to the consumer.
+  bool packet_socket = true;
   const Clock* clock = nullptr;  // host timestamps; null: the steady clock
 };
 

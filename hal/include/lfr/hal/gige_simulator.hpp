@@ -19,6 +19,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "lfr/hal/error.hpp"
 #include "lfr/hal/frame.hpp"
@@ -50,6 +51,20 @@ struct GigeSimulatorStats {
   std::uint64_t packets_unavailable = 0;  // asked for but no longer in the cache
 };
 
+// A register write a host sent to the camera (GVCP WRITEREG), as the host wrote it (before
+// the relay pointed the stream at itself), in the order the camera received them.
+struct GvcpWrite {
+  std::uint32_t host_ip = 0;  // host order
+  std::uint16_t host_port = 0;
+  std::uint32_t address = 0;
+  std::uint32_t value = 0;
+  bool acknowledged = false;  // the camera answered (it ignores writes from a non-controller)
+};
+
+// GigE Vision bootstrap registers that tests look for in the writes.
+inline constexpr std::uint32_t kGvcpControlPrivilegeRegister = 0x0a00;  // CCP
+inline constexpr std::uint32_t kGvcpStreamPortRegister = 0x0d00;        // SCP0: host port
+
 class GigeSimulator {
  public:
   // Fails with invalid_configuration (a loss outside [0, 1), an empty cache), io_error (an
@@ -61,6 +76,14 @@ class GigeSimulator {
 
   [[nodiscard]] const std::string& device_address() const noexcept;
   [[nodiscard]] GigeSimulatorStats stats() const noexcept;
+  // The first 4096 register writes since create(), restarts included.
+  [[nodiscard]] std::vector<GvcpWrite> control_writes() const;
+
+  // The camera power-cycles at once (the network stays): a new fake camera on the same
+  // address, with every register at its default, no controller and no stream, before this
+  // returns. Hosts that held it see control and stream gone although it answers throughout.
+  // Fails with io_error when the new camera cannot be started.
+  expected<void, Error> restart();
 
   struct Impl;
 
