@@ -97,7 +97,27 @@ cmd_test() {
   return "$rc"
 }
 
+# No result dropped by a cast. expected<> is [[nodiscard]], so -Werror already fails a call
+# whose error is ignored outright; what is left is the cast to void, which says "I know" and
+# hides the error all the same. clang-tidy cannot see it on Debian 12 (its
+# bugprone-unused-return-value learnt CheckedReturnTypes in 17 and to flag casts in 18), so
+# this looks for a cast to void of a call, in every C++ file but the fuzz targets (whose
+# point is to call and drop). A panic test evaluates an expression on purpose: allowed.
+check_dropped_results() {
+  local found
+  found=$(git ls-files '*.cpp' '*.hpp' ':!tests/fuzz/*' |
+    xargs grep -nP '(\(void\)|static_cast<void>\()\s*[*&]?[A-Za-z_][\w:.>\-\[\]]*(<[^;]*>)?\s*\(' |
+    grep -vP 'EXPECT_PANIC|EXPECT_DEATH|ASSERT_DEATH' || true)
+  if [ -n "$found" ]; then
+    printf '%s\n' "$found" >&2
+    say "lint: results dropped by a cast to void (handle the error, or assert what cannot fail)"
+    return 1
+  fi
+  say "no result dropped by a cast"
+}
+
 cmd_lint() {
+  check_dropped_results
   cmd_build release
   local sources
   mapfile -t sources < <(git ls-files '*.cpp' '*.hpp')

@@ -6,6 +6,7 @@
 
 #include "lfr/hal/tof_decoder.hpp"
 #include "lfr/hal/tof_simulator.hpp"
+#include "lfr/platform/panic.hpp"
 
 namespace {
 
@@ -27,7 +28,9 @@ struct Rig {
     for (std::size_t i = 0; i < distance.size(); ++i) {
       distance[i] = (i % w) < w / 2 ? 1.0f : 2.0f;
     }
-    static_cast<void>(sim.synthesise(distance, reflectance, {}, bytes));
+    // Benchmarks have no error path but a panic: a rig that cannot be built is a bug.
+    const bool synthesised = sim.synthesise(distance, reflectance, {}, bytes).has_value();
+    LFR_ASSERT(synthesised, "the simulator synthesises a frame of its own size");
   }
 };
 

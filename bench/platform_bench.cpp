@@ -102,7 +102,10 @@ void BM_ObjectPool_AcquireRelease(benchmark::State& state) {
     Frame* f = pool->acquire().value();
     f->sequence = i++;
     benchmark::DoNotOptimize(f);
-    static_cast<void>(pool->release(f));
+    if (!pool->release(f)) {
+      state.SkipWithError("ObjectPool::release failed");
+      break;
+    }
   }
 }
 BENCHMARK(BM_ObjectPool_AcquireRelease);
@@ -125,7 +128,10 @@ void BM_Arena_FrameScratch(benchmark::State& state) {
       void* p = arena.allocate(4096, 64).value();
       benchmark::DoNotOptimize(p);
     }
-    static_cast<void>(arena.rewind(start));
+    if (!arena.rewind(start)) {
+      state.SkipWithError("Arena::rewind failed");
+      break;
+    }
   }
 }
 BENCHMARK(BM_Arena_FrameScratch);
@@ -161,7 +167,8 @@ void BM_Log_WriteFormatted(benchmark::State& state) {
   lfr::LogRecord r;
   int i = 0;
   for (auto _ : state) {
-    static_cast<void>(log.write(lfr::LogLevel::info, "frame %d: %d keypoints", i, i * 3));
+    // A full log drops the record (and counts it) by design; what is timed is the write.
+    benchmark::DoNotOptimize(log.write(lfr::LogLevel::info, "frame %d: %d keypoints", i, i * 3));
     if (++i % 512 == 0) {
       state.PauseTiming();
       while (log.take(r)) {

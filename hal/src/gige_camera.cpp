@@ -18,6 +18,7 @@
 #include "lfr/hal/camera_state.hpp"
 #include "lfr/hal/frame_queue.hpp"
 #include "lfr/hal/gvsp_block_id.hpp"
+#include "lfr/platform/panic.hpp"
 #include "lfr/platform/steady_clock.hpp"
 
 namespace lfr::hal {
@@ -455,7 +456,8 @@ struct GigeCamera::Impl {
     if (config.on_frame != nullptr) {
       config.on_frame(config.on_frame_context, frame);
     } else {
-      (void)queue->push(frame);  // cannot be full: it holds as many frames as there are slots
+      const bool queued = queue->push(frame);
+      LFR_ASSERT(queued, "the frame queue holds as many frames as there are slots");
     }
   }
 
@@ -565,7 +567,8 @@ GigeCamera::GigeCamera(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 GigeCamera::~GigeCamera() {
   if (impl_->state == CameraState::streaming) {
-    (void)stop();
+    const bool stopped = stop().has_value();
+    LFR_ASSERT(stopped, "a streaming camera stops");
   }
 }
 

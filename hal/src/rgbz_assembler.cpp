@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "lfr/platform/panic.hpp"
+
 namespace lfr::hal {
 namespace {
 
@@ -49,8 +51,16 @@ RgbzAssembler::RgbzAssembler(Camera& colour, Camera& depth, const RgbzConfig& co
 
 RgbzAssembler::~RgbzAssembler() {
   // The cameras' callbacks point here: they must not outlive this object streaming.
-  if (colour_.state() == CameraState::streaming || depth_.state() == CameraState::streaming) {
-    (void)stop();
+  bool stopped_one = false;
+  for (Camera* c : {&colour_, &depth_}) {
+    if (c->state() == CameraState::streaming) {
+      const bool stopped = c->stop().has_value();
+      LFR_ASSERT(stopped, "a streaming camera stops");
+      stopped_one = true;
+    }
+  }
+  if (stopped_one) {
+    drain();
   }
 }
 
@@ -83,7 +93,8 @@ expected<void, Error> RgbzAssembler::start() {
     return ok;
   }
   if (auto ok = colour_.start(); !ok) {
-    (void)depth_.stop();
+    const bool stopped = depth_.stop().has_value();
+    LFR_ASSERT(stopped, "a camera started just now stops");
     return ok;
   }
   return {};
@@ -100,15 +111,21 @@ void RgbzAssembler::on_depth(void* self, const Frame& frame) {
 void RgbzAssembler::give_back(const SyncResult& r) noexcept {
   for (const SyncFrame& f : r.drops()) {
     Frame& held = frames_of(f.stream)[f.slot];
-    (void)camera(f.stream).release_frame(held);
+    hand_back(camera(f.stream), held);
     held = Frame{};
+  }
+}
+
+void RgbzAssembler::hand_back(Camera& camera, const Frame& frame) noexcept {
+  if (!camera.release_frame(frame)) {
+    stats_.refused_releases.add();
   }
 }
 
 void RgbzAssembler::drop_ready_front(DropReason reason) noexcept {
   Pair& p = ready_[ready_head_];
-  (void)colour_.release_frame(p.colour);
-  (void)depth_.release_frame(p.depth);
+  hand_back(colour_, p.colour);
+  hand_back(depth_, p.depth);
   ready_head_ = (ready_head_ + 1) % ready_.size();
   --ready_count_;
   stats_.frames.drop(reason);
@@ -121,7 +138,7 @@ void RgbzAssembler::arrived(SyncStream stream, const Frame& frame) noexcept {
     if (frame.slot >= table.size()) {
       // A slot beyond the buffers it was configured with: not a conforming camera. Handed back
       // unpaired; the accounting chain (camera completed != sync received) shows it.
-      (void)camera(stream).release_frame(frame);
+      hand_back(camera(stream), frame);
       return;
     }
     table[frame.slot] = frame;
@@ -167,19 +184,20 @@ expected<RgbzFrame, Error> RgbzAssembler::pop(Duration timeout) {
   auto slot = pool_.acquire();
   if (!slot) {
     // Another thread took the last buffer since the check above.
-    (void)colour_.release_frame(pair.colour);
-    (void)depth_.release_frame(pair.depth);
+    hand_back(colour_, pair.colour);
+    hand_back(depth_, pair.depth);
     stats_.frames.drop(DropReason::pool_exhausted);
     return unexpected(Error::pool_exhausted);
   }
   const std::span<std::byte> bytes = pool_.buffer(*slot);
   const std::span<float> out{reinterpret_cast<float*>(bytes.data()), bytes.size() / sizeof(float)};
   auto registered = registration_.register_depth(as_floats(pair.depth.data), out);
-  (void)depth_.release_frame(pair.depth);  // its depth is in `out` now
+  hand_back(depth_, pair.depth);  // its depth is in `out` now
   if (!registered) {
     // The depth camera delivered a frame of another size than configured.
-    (void)colour_.release_frame(pair.colour);
-    (void)pool_.release(*slot);
+    hand_back(colour_, pair.colour);
+    const bool released = pool_.release(*slot).has_value();
+    LFR_ASSERT(released, "a slot acquired just now goes back");
     stats_.frames.drop(DropReason::wrong_geometry);
     return unexpected(registered.error());
   }
@@ -200,17 +218,19 @@ expected<void, Error> RgbzAssembler::release(const RgbzFrame& frame) {
   return colour_.release_frame(frame.colour);
 }
 
+void RgbzAssembler::drain() noexcept {
+  const std::lock_guard lock(mutex_);
+  give_back(sync_.flush());
+  while (ready_count_ > 0) {
+    drop_ready_front(DropReason::stopped);
+  }
+}
+
 expected<void, Error> RgbzAssembler::stop() {
   // Cameras first: once they are stopped no callback runs, and what waits here is final.
   const auto colour_stopped = colour_.stop();
   const auto depth_stopped = depth_.stop();
-  {
-    const std::lock_guard lock(mutex_);
-    give_back(sync_.flush());
-    while (ready_count_ > 0) {
-      drop_ready_front(DropReason::stopped);
-    }
-  }
+  drain();
   if (!colour_stopped) {
     return colour_stopped;
   }

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "lfr/platform/panic.hpp"
+
 namespace lfr::hal {
 namespace {
 
@@ -82,7 +84,8 @@ expected<DepthFrame, DropReason> TofStream::on_transfer(std::span<const std::uin
   out.intensity = images.subspan(2 * n, n);
   const auto pixels = decoder_.decode(*frame, {out.depth_m, out.amplitude, out.intensity});
   if (!pixels) {  // cannot happen for a frame of the configured size; kept as a drop
-    static_cast<void>(pool_.release(*slot));
+    const bool released = pool_.release(*slot).has_value();
+    LFR_ASSERT(released, "a slot acquired just now goes back");
     counts().drop(DropReason::wrong_geometry);
     return unexpected(DropReason::wrong_geometry);
   }

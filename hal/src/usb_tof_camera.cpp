@@ -13,6 +13,7 @@
 #include "lfr/hal/frame_queue.hpp"
 #include "lfr/hal/tof_frame.hpp"
 #include "lfr/hal/tof_stream.hpp"
+#include "lfr/platform/panic.hpp"
 #include "lfr/platform/steady_clock.hpp"
 
 namespace lfr::hal {
@@ -85,7 +86,7 @@ struct UsbTofCamera::Impl {
     static_cast<Impl*>(t->user_data)->completed(t);
   }
 
-  bool submit(libusb_transfer* t) noexcept {
+  [[nodiscard]] bool submit(libusb_transfer* t) noexcept {
     t->dev_handle = handle;
     if (handle == nullptr || libusb_submit_transfer(t) != 0) {
       return false;
@@ -106,7 +107,8 @@ struct UsbTofCamera::Impl {
     if (config.on_frame != nullptr) {
       config.on_frame(config.on_frame_context, frame);
     } else {
-      (void)queue->push(frame);  // cannot be full: as many places as pool buffers
+      const bool queued = queue->push(frame);
+      LFR_ASSERT(queued, "the frame queue has as many places as the pool has buffers");
     }
   }
 
@@ -146,10 +148,12 @@ struct UsbTofCamera::Impl {
     while (running.load()) {
       if (open()) {
         stream->restart();
-        for (libusb_transfer* t : transfers) {
-          (void)submit(t);
-        }
         lost = false;
+        for (libusb_transfer* t : transfers) {
+          if (!submit(t)) {
+            lost = true;  // gone again: the event loop reconnects once the rest are back
+          }
+        }
         stats.reconnects.add();
         return;
       }
@@ -193,7 +197,8 @@ UsbTofCamera::UsbTofCamera(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) 
 
 UsbTofCamera::~UsbTofCamera() {
   if (impl_->state.load() == CameraState::streaming) {
-    (void)stop();
+    const bool stopped = stop().has_value();
+    LFR_ASSERT(stopped, "a streaming camera stops");
   }
 }
 
@@ -327,7 +332,8 @@ expected<void, Error> UsbTofCamera::stop() {
   }
   s.queue->close();
   while (auto f = s.queue->try_pop()) {
-    (void)release_frame(*f);
+    const bool released = release_frame(*f).has_value();
+    LFR_ASSERT(released, "a queued frame was delivered and not yet handed back");
   }
   s.state = CameraState::configured;
   return {};

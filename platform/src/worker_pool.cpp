@@ -22,7 +22,8 @@ expected<std::unique_ptr<WorkerPool>, platform::Error> WorkerPool::create(std::s
       pool->workers_.emplace_back([p = pool.get(), lane, thread_name] {
         ThreadConfig config;
         config.name = thread_name;
-        static_cast<void>(setup_current_thread(config));  // a name only helps ps and top
+        // Only a name: it helps ps and top, and a refusal changes nothing else.
+        setup_current_thread(config);
         p->work(lane);
       });
     } catch (const std::system_error&) {

@@ -52,14 +52,14 @@ TEST(CameraRealTime, SynchronisationAndRegistrationAllocateNothing) {
     lfr::hal::SyncFrame f;
     f.info.trigger_id = i % 5 == 4 ? 0 : i + 1;  // now and then by time instead
     f.info.host_time = lfr::from_ns(std::int64_t{i} * 33'000'000);
-    (void)sync.push(lfr::hal::SyncStream::colour, f);
+    EXPECT_FALSE(sync.push(lfr::hal::SyncStream::colour, f).paired);  // its depth comes next
     if (i % 7 != 3) {  // a depth frame lost now and then
       pairs += sync.push(lfr::hal::SyncStream::depth, f).paired ? 1 : 0;
     }
-    (void)sync.expire();
+    sync.expire();  // what it drops is counted in the stats
     ASSERT_TRUE(reg.register_depth(depth, out));
   }
-  (void)sync.flush();
+  sync.flush();
   EXPECT_EQ(guard.allocations(), 0u);
   EXPECT_GT(pairs, 150u);
   EXPECT_TRUE(sync.stats().colour.conserved());

@@ -30,7 +30,7 @@ SyncFrame at(std::int64_t ms, std::uint32_t trigger = 0, std::size_t slot = 0) {
 
 // received == paired + dropped on both streams once nothing waits.
 void expect_conserved(FrameSync& sync) {
-  (void)sync.flush();
+  sync.flush();
   EXPECT_TRUE(sync.stats().colour.conserved());
   EXPECT_TRUE(sync.stats().depth.conserved());
 }
@@ -105,7 +105,7 @@ TEST(FrameSync, AFullQueueDropsItsOldestFrame) {
 
 TEST(FrameSync, FramesThatWaitTooLongExpire) {
   Rig r;  // max_wait 100 ms
-  (void)r.sync.push(kColour, at(0, 0, 4));
+  EXPECT_FALSE(r.sync.push(kColour, at(0, 0, 4)).paired);
   ASSERT_TRUE(r.clock.advance(50ms));
   EXPECT_EQ(r.sync.expire().drops().size(), 0u);
   ASSERT_TRUE(r.clock.advance(60ms));
@@ -124,7 +124,7 @@ TEST(FrameSync, TimestampsJumpingForwardAndBackwardCostOnlyFramesThatCannotMatch
   Rig r(c);
   std::uint64_t pairs = 0;
   auto frame_pair = [&](std::int64_t colour_ms, std::int64_t depth_ms) {
-    (void)r.sync.push(kColour, at(colour_ms));
+    r.sync.push(kColour, at(colour_ms));  // pairs with the depth frame that follows, or not
     if (r.sync.push(kDepth, at(depth_ms + 1)).paired) {
       ++pairs;
     }
@@ -146,7 +146,7 @@ TEST(FrameSync, TimestampsJumpingForwardAndBackwardCostOnlyFramesThatCannotMatch
     frame_pair(6'000 + i * 33, 8'000 + i * 33);
   }
   EXPECT_EQ(pairs, 30u);
-  (void)r.sync.expire();
+  r.sync.expire();
   for (int i = 0; i < 10; ++i) {  // and back in step: pairing resumes
     frame_pair(7'000 + i * 33, 7'000 + i * 33);
   }

@@ -398,7 +398,7 @@ TEST(GigeCamera, ASecondHostCannotConfigureACameraAnotherControls) {
   ASSERT_TRUE(first->acquire());
   ASSERT_TRUE(first->configure(vga()));
   ASSERT_TRUE(first->start());
-  (void)stream(*first, 5, 20s);
+  EXPECT_GE(stream(*first, 5, 30s).popped, 1u);
   auto second = camera();
   ASSERT_TRUE(second->acquire());  // Aravis opens it without control
   EXPECT_FALSE(second->configure(vga(PixelFormat::rgb8)));
@@ -454,6 +454,7 @@ struct CallbackSink {
   GigeCamera* camera = nullptr;
   std::atomic<int> frames{0};
   std::atomic<int> intact{0};
+  std::atomic<int> refused{0};  // frames release_frame() did not take back
   std::uint64_t at_10 = 0;
   std::atomic<std::uint64_t> from_10_to_100{0};
   static void on_frame(void* context, const lfr::hal::Frame& f) {
@@ -461,7 +462,9 @@ struct CallbackSink {
     if (lfr::hal::check_test_pattern(f.data, f.info.width, f.info.height, f.info.format)) {
       self.intact.fetch_add(1);
     }
-    (void)self.camera->release_frame(f);
+    if (!self.camera->release_frame(f)) {
+      self.refused.fetch_add(1);
+    }
     const int n = self.frames.fetch_add(1) + 1;
     if (n == 10) {
       self.at_10 = lfr::testing::thread_allocation_counts().allocations;
@@ -491,6 +494,7 @@ TEST(GigeCamera, FramesCanGoToACallbackWhoseThreadAllocatesNothing) {
   ASSERT_TRUE(cam->stop());
   ASSERT_GE(sink.frames.load(), 100);
   EXPECT_EQ(sink.intact.load(), sink.frames.load());
+  EXPECT_EQ(sink.refused.load(), 0);
   EXPECT_EQ(cam->stats().frames.completed.value(), static_cast<std::uint64_t>(sink.frames.load()));
   std::printf("receiver thread: %llu allocations over 90 frames\n",
               static_cast<unsigned long long>(sink.from_10_to_100.load()));
@@ -507,7 +511,7 @@ TEST(GigeCamera, AllocationsWhileStreamingAreMeasured) {
   ASSERT_TRUE(cam->acquire());
   ASSERT_TRUE(cam->configure(vga()));
   ASSERT_TRUE(cam->start());
-  (void)stream(*cam, 10, 30s);  // warm up
+  EXPECT_GE(stream(*cam, 10, 30s).popped, 1u);  // warm up
   const auto start = cam->stats().frames.received.value();
   const lfr::testing::AllocationGuard guard;
   const Streamed s = stream(*cam, start + 90, 30s);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 #include <vector>
@@ -211,6 +212,25 @@ TEST(RgbzAssembler, PairsByTriggerRegistersDepthAndAccountsForEveryFrame) {
     EXPECT_NE(seen.colour[i] % 7, 6u) << "a colour frame paired with a depth frame never sent";
   }
   EXPECT_EQ(seen.wrong_depth, 0u) << "registered depth other than the pair's depth frame";
+  expect_accounted(r);
+}
+
+// Fault test: a depth camera that now and then refuses a frame back (and so loses a buffer):
+// each refusal is counted, not dropped silently, and the pairing goes on with what is left.
+TEST(RgbzAssembler, AFrameTheCameraRefusesBackIsCounted) {
+  ScriptedCameraOptions c = colour_options();
+  ScriptedCameraOptions d = depth_options();
+  c.frames = d.frames = 60;
+  d.refuse_release_every = 10;
+  Rig r(c, d, rig());
+  Seen seen(100);
+  ASSERT_TRUE(r.assembler->start());
+  consume(r, seen);
+  ASSERT_TRUE(r.assembler->stop());
+  const auto refused = r.assembler->stats().refused_releases.value();
+  std::printf("depth frames refused back: %llu\n", static_cast<unsigned long long>(refused));
+  EXPECT_GE(refused, 5u);
+  EXPECT_GE(seen.colour.size(), 30u);
   expect_accounted(r);
 }
 

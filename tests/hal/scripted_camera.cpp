@@ -1,6 +1,7 @@
 #include "scripted_camera.hpp"
 
 #include "lfr/hal/camera_state.hpp"
+#include "lfr/platform/panic.hpp"
 #include "lfr/platform/steady_clock.hpp"
 
 namespace lfr::testing {
@@ -107,7 +108,8 @@ void ScriptedCamera::run() noexcept {
     if (config_.on_frame != nullptr) {
       config_.on_frame(config_.on_frame_context, f);
     } else {
-      (void)queue_->push(f);
+      const bool queued = queue_->push(f);
+      LFR_ASSERT(queued, "the queue has a place for every pool buffer");
     }
   }
   finished_.store(true);
@@ -127,6 +129,10 @@ expected<void, Error> ScriptedCamera::release_frame(const hal::Frame& frame) {
   if (auto ok = advance(CameraCall::release_frame); !ok) {
     return ok;
   }
+  const std::uint32_t n = releases_.fetch_add(1) + 1;
+  if (options_.refuse_release_every != 0 && n % options_.refuse_release_every == 0) {
+    return unexpected(Error::wrong_state);
+  }
   return pool_->release(frame.slot);
 }
 
@@ -138,7 +144,9 @@ expected<void, Error> ScriptedCamera::stop() {
   thread_.join();
   queue_->close();
   while (auto f = queue_->try_pop()) {
-    (void)pool_->release(f->slot);  // delivered, never taken: the consumer's loss
+    // Delivered, never taken: the consumer's loss; its buffer goes back.
+    const bool released = pool_->release(f->slot).has_value();
+    LFR_ASSERT(released, "a queued frame's buffer is in use");
   }
   return {};
 }

@@ -26,6 +26,9 @@ struct ScriptedCameraOptions {
   std::uint32_t frames = 100;
   std::uint32_t lose_every = 0;  // 0: none lost
   bool triggered = true;         // trigger_id = frame number + 1; else 0
+  // A camera breaking its contract: every n-th release_frame() is refused (wrong_state) and
+  // that buffer stays lost. 0: none.
+  std::uint32_t refuse_release_every = 0;
   std::int64_t device_time_offset_ns = 0;
   // Writes frame n's pixels.
   void (*fill)(std::uint32_t n, std::span<std::byte> data) = nullptr;
@@ -60,6 +63,7 @@ class ScriptedCamera final : public hal::Camera {
   std::optional<hal::BufferPool> pool_;
   std::optional<hal::FrameQueue> queue_;
   hal::CameraStats stats_;
+  std::atomic<std::uint32_t> releases_{0};
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::atomic<bool> finished_{false};

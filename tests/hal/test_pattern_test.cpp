@@ -75,9 +75,10 @@ TEST(GvspGapCounter, SkippedIdsAreRefusedFramesAsFarAsUnderrunsRoseElseLost) {
 // before the next complete one.
 TEST(GvspGapCounter, AFailedFrameWithAStaleIdIsTakenOffTheNextGap) {
   lfr::hal::GvspGapCounter c;
-  (void)c.on_buffer(65401, true, 0);
-  (void)c.on_buffer(65402, true, 0);
-  (void)c.on_buffer(65403, true, 0);
+  for (std::uint64_t block = 65401; block <= 65403; ++block) {
+    const auto g = c.on_buffer(block, true, 0);
+    EXPECT_EQ(g.no_buffer + g.lost, 0u) << "block " << block;
+  }
   auto g = c.on_buffer(65401, false, 3420);  // stale: the buffer's previous frame
   EXPECT_EQ(g.no_buffer + g.lost, 0u);
   g = c.on_buffer(65421, true, 3617);  // 65404..65420 skipped, one of them the failed frame
@@ -92,7 +93,7 @@ TEST(GvspGapCounter, AFailedFrameWithAStaleIdIsTakenOffTheNextGap) {
 
 TEST(GvspGapCounter, ACompleteFrameWithAnIdFarAwayStartsAfresh) {
   lfr::hal::GvspGapCounter c;
-  (void)c.on_buffer(5000, true, 0);
+  EXPECT_EQ(c.on_buffer(5000, true, 0).lost, 0u);
   auto g = c.on_buffer(3, true, 10);  // the device restarted its count
   EXPECT_EQ(g.no_buffer + g.lost, 0u);
   g = c.on_buffer(5, true, 10);

@@ -77,7 +77,7 @@ TEST(Trigger, StrobesCarryTheirLineCountAndTime) {
 // and the lost one is counted.
 TEST(Trigger, AMissedTriggerIsDetectedAndTheNextOneStillMatches) {
   Rig r;
-  (void)r.fire_and_collect();
+  ASSERT_EQ(r.fire_and_collect().size(), 2u);
   ASSERT_TRUE(r.clock.advance(33ms));
   r.trigger->miss_next(5, 1);
   const auto lost = r.fire_and_collect();  // trigger 2: only the colour camera answers
@@ -110,7 +110,8 @@ TEST(Trigger, ABurstFasterThanTheFrameRateIsRefusedOrCountedAsMissed) {
     strobes += unguarded.fire_and_collect().size();
     ASSERT_TRUE(unguarded.clock.advance(10ms));
   }
-  (void)unguarded.trigger->wait_strobe(0ms);  // lets the book expire what went unanswered
+  // Nothing more comes; the call lets the book expire what went unanswered.
+  EXPECT_EQ(unguarded.trigger->wait_strobe(0ms).error(), Error::timeout);
   const auto& s = unguarded.trigger->stats();
   EXPECT_EQ(s.fired.value(), 10u);
   EXPECT_EQ(s.strobes.value(), strobes);

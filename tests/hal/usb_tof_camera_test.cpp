@@ -107,15 +107,15 @@ TEST(UsbTofCamera, EveryMalformedFrameIsDroppedWithItsReason) {
   ASSERT_TRUE(cam->acquire());
   ASSERT_TRUE(cam->configure(depth_config()));
   ASSERT_TRUE(cam->start());
-  (void)stream(*cam, 10, 30s);
+  EXPECT_GE(stream(*cam, 10, 30s), 1u);
   device.truncate_next();
-  (void)stream(*cam, 20, 30s);
+  EXPECT_GE(stream(*cam, 20, 30s), 1u);
   device.corrupt_next();
-  (void)stream(*cam, 30, 30s);
+  EXPECT_GE(stream(*cam, 30, 30s), 1u);
   device.wrong_magic_next();
-  (void)stream(*cam, 40, 30s);
+  EXPECT_GE(stream(*cam, 40, 30s), 1u);
   device.skip_sequences(3);
-  (void)stream(*cam, 60, 30s);
+  EXPECT_GE(stream(*cam, 60, 30s), 1u);
   ASSERT_TRUE(cam->stop());
   const auto& s = cam->stats().frames;
   EXPECT_EQ(s.dropped_for(DropReason::incomplete_transfer), 1u);  // truncated
@@ -157,11 +157,14 @@ TEST(UsbTofCamera, ResumesAfterTheDeviceIsUnpluggedMidTransferAndPluggedBack) {
 struct AllocationSink {
   UsbTofCamera* camera = nullptr;
   std::atomic<int> frames{0};
+  std::atomic<int> refused{0};  // frames release_frame() did not take back
   std::uint64_t at_10 = 0;
   std::atomic<std::uint64_t> from_10_to_100{0};
   static void on_frame(void* context, const lfr::hal::Frame& f) {
     auto& self = *static_cast<AllocationSink*>(context);
-    (void)self.camera->release_frame(f);
+    if (!self.camera->release_frame(f)) {
+      self.refused.fetch_add(1);
+    }
     const int n = self.frames.fetch_add(1) + 1;
     if (n == 10) {
       self.at_10 = lfr::testing::thread_allocation_counts().allocations;
@@ -191,6 +194,7 @@ TEST(UsbTofCamera, TheEventThreadAllocatesOnlyLibusbsUrbListPerFrame) {
   std::printf("USB event thread: %llu allocations over 90 frames\n",
               static_cast<unsigned long long>(sink.from_10_to_100.load()));
   EXPECT_LE(sink.from_10_to_100.load(), 90u) << "more than libusb's one a resubmission";
+  EXPECT_EQ(sink.refused.load(), 0);
   expect_conserved(*cam);
 }
 

@@ -45,11 +45,11 @@ TEST(SimulatedClock, ConcurrentAdvancesAllCount) {
   SimulatedClock clock;
   std::thread a([&] {
     for (int i = 0; i < 10000; ++i) {
-      static_cast<void>(clock.advance(1ns));
+      EXPECT_TRUE(clock.advance(1ns));
     }
   });
   for (int i = 0; i < 10000; ++i) {
-    static_cast<void>(clock.advance(1ns));
+    EXPECT_TRUE(clock.advance(1ns));
   }
   a.join();
   EXPECT_EQ(lfr::to_ns(clock.now()), 20000);

@@ -77,7 +77,7 @@ TEST(Expected, AndThenChainsAndShortCircuits) {
     ++calls;
     return parse_positive(v);
   };
-  static_cast<void>(parse_positive(-1).and_then(counting));
+  EXPECT_EQ(parse_positive(-1).and_then(counting).error(), Error::invalid_argument);
   EXPECT_EQ(calls, 0);
 }
 

@@ -124,7 +124,7 @@ TEST(Log, ConcurrentWritersAndDrainerAccountForEveryMessage) {
   for (int w = 0; w < kWriters; ++w) {
     writers.emplace_back([&log, w] {
       for (int i = 0; i < kPerWriter; ++i) {
-        static_cast<void>(log.write(LogLevel::info, "%d %d", w, i));
+        log.write(LogLevel::info, "%d %d", w, i);  // a full ring drops it, and counts
       }
     });
   }

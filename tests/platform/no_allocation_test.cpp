@@ -54,14 +54,14 @@ TEST(RealTimeBlocks, ThousandFramesAllocateNothingAfterInit) {
     scratch[0] = static_cast<float>(got->sequence);
     keypoints.clear();
     for (int k = 0; k < 100; ++k) {
-      static_cast<void>(keypoints.push_back(scratch[0]));
+      ASSERT_TRUE(keypoints.push_back(scratch[0]));
     }
     ASSERT_TRUE(arena.rewind(frame_start));
     ASSERT_TRUE(pool->release(got));
     if (i % 100 == 0) {
-      static_cast<void>(log.write(lfr::LogLevel::info, "frame %u, %zu keypoints, %lld ns left",
-                                  got->sequence, keypoints.size(),
-                                  static_cast<long long>(deadline.remaining(clock).count())));
+      EXPECT_TRUE(log.write(lfr::LogLevel::info, "frame %u, %zu keypoints, %lld ns left",
+                            got->sequence, keypoints.size(),
+                            static_cast<long long>(deadline.remaining(clock).count())));
     }
     const lfr::Duration elapsed = steady.now() - t0;
     latency.record(elapsed);

@@ -73,8 +73,8 @@ TEST(ObjectPool, DestroysObjectsStillInUseWhenThePoolGoes) {
   Frame::live = 0;
   {
     ObjectPool<Frame, 3> pool;
-    static_cast<void>(pool.acquire(1));
-    static_cast<void>(pool.acquire(2));
+    ASSERT_TRUE(pool.acquire(1));
+    ASSERT_TRUE(pool.acquire(2));
     EXPECT_EQ(Frame::live, 2);
   }
   EXPECT_EQ(Frame::live, 0);

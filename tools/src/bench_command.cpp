@@ -77,17 +77,25 @@ int run_bench_render(const BenchRenderArgs& a) {
   std::vector<std::uint8_t> seen_rgb(rgb.size());
   std::vector<float> seen_depth(depth.size());
   if (a.batch > 0) {
-    static_cast<void>(renderer->render(k, poses.front(), *mode, {seen_rgb, seen_depth, {}}));
+    if (auto ok = renderer->render(k, poses.front(), *mode, {seen_rgb, seen_depth, {}}); !ok) {
+      std::cerr << "lfr bench render: the view to compare with: " << lf::message(ok.error())
+                << '\n';
+      return 1;
+    }
   }
   std::vector<lf::Dissimilarity> scores(per);
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t first = 0; first + per <= poses.size(); first += per) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (a.batch == 0) {
-      static_cast<void>(renderer->render(k, poses[first], *mode, {rgb, depth, mask}));
-    } else {
-      static_cast<void>(renderer->render_and_compare(k, std::span(poses).subspan(first, per), *mode,
-                                                     {seen_rgb, seen_depth, {}}, scores));
+    // Every call checked: a failed render is no timing (a branch costs nothing beside it).
+    const auto done = a.batch == 0
+                          ? renderer->render(k, poses[first], *mode, {rgb, depth, mask})
+                          : renderer->render_and_compare(k, std::span(poses).subspan(first, per),
+                                                         *mode, {seen_rgb, seen_depth, {}}, scores);
+    if (!done) {
+      std::cerr << "lfr bench render: view " << first << ": " << lf::message(done.error())
+                << '\n';
+      return 1;
     }
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());

@@ -266,11 +266,15 @@ int run_camera(const CameraArgs& a) {
     if (!a.save.empty()) {
       last_frame.assign(f->data.begin(), f->data.end());
     }
-    (void)cam.release_frame(*f);
+    if (auto r = cam.release_frame(*f); !r) {
+      return fail(std::string("release_frame: ") + std::string(hal::message(r.error())));
+    }
     progress.update(std::min(cam.stats().frames.received.value(), a.frames), a.frames);
   }
   progress.finish();
-  (void)cam.stop();
+  if (auto r = cam.stop(); !r) {
+    return fail(std::string("stop: ") + std::string(hal::message(r.error())));
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

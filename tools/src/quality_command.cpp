@@ -151,7 +151,10 @@ int run_quality(const QualityArgs& a) {
       return 1;
     }
     const auto start = std::chrono::steady_clock::now();
-    static_cast<void>(renderer->render(k, pose, *mode, view.buffers()));
+    if (auto ok = renderer->render(k, pose, *mode, view.buffers()); !ok) {
+      std::cerr << "lfr lf-quality: view " << v << ": " << lf::message(ok.error()) << '\n';
+      return 1;
+    }
     ms_sum +=
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const Comparison c = compare(gt, view);
@@ -166,7 +169,11 @@ int run_quality(const QualityArgs& a) {
       for (lf::RenderMode m :
            {lf::RenderMode::naive, lf::RenderMode::paper, lf::RenderMode::fast}) {
         Image other(k.pixels());
-        static_cast<void>(renderer->render(k, pose, m, other.buffers()));
+        if (auto ok = renderer->render(k, pose, m, other.buffers()); !ok) {
+          std::cerr << "lfr lf-quality: the picture's " << lf::render_mode_name(m)
+                    << " view: " << lf::message(ok.error()) << '\n';
+          return 1;
+        }
         row.push_back(to_bgr(other, w, h));
       }
       cv::Mat picture;

@@ -86,9 +86,11 @@ class Camera {
   // The oldest completed frame, waiting up to `timeout` (Error::timeout); wrong_state when
   // not streaming or when frames go to a callback.
   virtual expected<Frame, Error> pop(Duration timeout) = 0;
-  // Hands a frame's buffer back to the stream.
+  // Hands a frame's buffer back to the stream; wrong_state for a frame this camera did not
+  // deliver, or one already handed back.
   virtual expected<void, Error> release_frame(const Frame& frame) = 0;
-  // Stops the stream; frames not yet popped are released (they were completed).
+  // Stops the stream; frames not yet popped are released (they were completed). Fails only
+  // with wrong_state, when not streaming: a streaming camera always stops.
   virtual expected<void, Error> stop() = 0;
   // Gives the device up (not while streaming).
   virtual expected<void, Error> release() = 0;

@@ -54,6 +54,9 @@ struct RgbzFrame {
 struct RgbzStats {
   StreamStats frames;  // received: pairs made; completed: popped
   const FrameSyncStats* sync = nullptr;
+  // Frames a camera would not take back (release_frame failed): a camera that breaks its
+  // contract, or delivered a slot it does not have; each one costs that camera a buffer.
+  Counter refused_releases;
 };
 
 class RgbzAssembler {
@@ -96,6 +99,10 @@ class RgbzAssembler {
   void arrived(SyncStream stream, const Frame& frame) noexcept;
   // Hands the pairing's drops back to their cameras; with mutex_ held.
   void give_back(const SyncResult& r) noexcept;
+  // Hands one frame back to the camera that delivered it, counting a refusal.
+  void hand_back(Camera& camera, const Frame& frame) noexcept;
+  // Drops every frame and pair still waiting (the cameras stopped).
+  void drain() noexcept;
   void drop_ready_front(DropReason reason) noexcept;
   Camera& camera(SyncStream s) noexcept { return s == SyncStream::colour ? colour_ : depth_; }
   std::vector<Frame>& frames_of(SyncStream s) noexcept {

@@ -28,7 +28,8 @@ class ObjectPool {
     explicit Releaser(ObjectPool* pool) noexcept : pool_(pool) {}
     void operator()(T* p) const noexcept {
       if (pool_ != nullptr) {
-        static_cast<void>(pool_->release(p));
+        const bool released = pool_->release(p).has_value();
+        LFR_ASSERT(released, "a PoolPtr holds an object of its own pool, released once");
       }
     }
 
