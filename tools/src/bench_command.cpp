@@ -93,8 +93,7 @@ int run_bench_render(const BenchRenderArgs& a) {
                           : renderer->render_and_compare(k, std::span(poses).subspan(first, per),
                                                          *mode, {seen_rgb, seen_depth, {}}, scores);
     if (!done) {
-      std::cerr << "lfr bench render: view " << first << ": " << lf::message(done.error())
-                << '\n';
+      std::cerr << "lfr bench render: view " << first << ": " << lf::message(done.error()) << '\n';
       return 1;
     }
     ms.push_back(
