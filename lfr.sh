@@ -5,7 +5,7 @@
 #   ./lfr.sh test [preset]   deps + build + every test through ctest; exits with ctest's status
 #   ./lfr.sh lint            clang-format check of all C++ files, clang-tidy over the rooms and tools
 #   ./lfr.sh fuzz [seconds]  build the libFuzzer targets (clang) and run each for N s (default 60)
-# Presets: release, debug, asan, tsan, aarch64 (see CMakePresets.json).
+# Presets: release, debug, minimal, asan, tsan, aarch64, fuzz (see CMakePresets.json).
 set -euo pipefail
 cd "$(dirname "$(readlink -f "$0")")"
 
@@ -72,8 +72,8 @@ cmd_deps() {
 
 known_preset() {
   case "$1" in
-    release | debug | asan | tsan | aarch64 | fuzz) return 0 ;;
-    *) say "unknown preset '$1' (release, debug, asan, tsan, aarch64, fuzz)"; exit 2 ;;
+    release | debug | minimal | asan | tsan | aarch64 | fuzz) return 0 ;;
+    *) say "unknown preset '$1' (release, debug, minimal, asan, tsan, aarch64, fuzz)"; exit 2 ;;
   esac
 }
 

@@ -6,9 +6,11 @@ find_package(Threads REQUIRED)
 
 function(lfr_optional_part name description found)
   set(auto_var _LFR_AUTO_WITH_${name})
-  if(DEFINED CACHE{LFR_WITH_${name}} AND DEFINED CACHE{${auto_var}}
-     AND NOT "${LFR_WITH_${name}}" STREQUAL "${${auto_var}}")
-    # The user changed it from what detection chose: respect that.
+  if(DEFINED CACHE{LFR_WITH_${name}} AND (NOT DEFINED CACHE{${auto_var}}
+     OR NOT "${LFR_WITH_${name}}" STREQUAL "${${auto_var}}"))
+    # Given on the first configure (-D, a preset), or changed from what detection chose:
+    # respect that.
+    set(${auto_var} "user" CACHE INTERNAL "")
     set(how "set by user")
   else()
     # Still on automatic: follow detection, so installing a dependency later turns it on.

@@ -24,11 +24,11 @@
 #include "lfr/hal/still_image_scene.hpp"
 #include "lfr/hal/test_pattern.hpp"
 #include "lfr/platform/build_config.hpp"
+#include "median.hpp"
 #include "progress_bar.hpp"
 #include "subcommand.hpp"
 #if LFR_WITH_ARAVIS
 #include "lfr/hal/gige_simulator.hpp"
-#include "median.hpp"
 #endif
 
 namespace lfr::tools {
