@@ -124,12 +124,34 @@ cmd_lint() {
   say "clang-format: ${#sources[@]} files"
   clang-format --dry-run --Werror "${sources[@]}"
   mapfile -t sources < <(git ls-files 'platform/src/*.cpp' 'hal/src/*.cpp' 'lf/src/*.cpp' 'recog/src/*.cpp' 'tools/src/*.cpp')
-  say "clang-tidy: ${#sources[@]} translation units (and the headers they include)"
-  # One clang-tidy per core, a few files each (it is the slowest part of CI); xargs fails
-  # when any of them does.
-  printf '%s\0' "${sources[@]}" |
-    xargs -0 -n 4 -P "$(nproc)" clang-tidy -p build/release --quiet \
-      2> >(grep -v ' warnings generated\.$' >&2)
+  # Units found clean before and unchanged since (cmake/LfrTidyCache.cmake) are not run again.
+  local cache="${LFR_TIDY_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/lfr/clang-tidy}"
+  local work
+  work=$(mktemp -d)
+  local jobs i pids=()
+  jobs=$(nproc)
+  for ((i = 0; i < jobs; i++)); do
+    printf '%s\n' "${sources[@]}" | awk -v n="$jobs" -v k="$i" 'NR % n == k' > "$work/list.$i"
+    cmake -DMODE=check -DBUILD=build/release -DROOT="$PWD" -DCACHE="$cache" -DLIST="$work/list.$i" \
+      -DTIDY=clang-tidy -DOUT="$work/todo.$i" -P cmake/LfrTidyCache.cmake &
+    pids+=($!)
+  done
+  for i in "${pids[@]}"; do
+    wait "$i" || { say "lint: the clang-tidy cache check failed"; exit 1; }
+  done
+  local pending
+  mapfile -t pending < <(cat "$work"/todo.*)
+  say "clang-tidy: ${#pending[@]} of ${#sources[@]} translation units (and the headers they include); the rest are unchanged since found clean"
+  if [ "${#pending[@]}" -gt 0 ]; then
+    # One clang-tidy per core, a few files each (it is the slowest part of CI); xargs fails
+    # when any of them does.
+    printf '%s\0' "${pending[@]}" |
+      xargs -0 -n 4 -P "$jobs" clang-tidy -p build/release --quiet \
+        2> >(grep -v ' warnings generated\.$' >&2)
+    printf '%s\n' "${pending[@]}" > "$work/clean"
+    cmake -DMODE=store -DCACHE="$cache" -DLIST="$work/clean" -P cmake/LfrTidyCache.cmake
+  fi
+  rm -rf "$work"
   say "lint clean"
 }
 

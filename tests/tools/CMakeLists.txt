@@ -130,6 +130,8 @@ target_link_libraries(lfr_make_coil_folder PRIVATE opencv_core opencv_imgcodecs)
 lfr_target_warnings(lfr_make_coil_folder RELAXED)
 lfr_script_test(eval_coil_100_objects SCRIPT eval_coil_100 TIMEOUT 600
   DEFINES "MAKE_FOLDER=$<TARGET_FILE:lfr_make_coil_folder>" "DIR=${CMAKE_CURRENT_BINARY_DIR}/coil100")
+lfr_script_test(eval_coil_topk_over_rows SCRIPT eval_coil_topk_rows TIMEOUT 600
+  DEFINES "MAKE_FOLDER=$<TARGET_FILE:lfr_make_coil_folder>" "DIR=${CMAKE_CURRENT_BINARY_DIR}/coil12")
 
 # The simulated GigE rig through lfr camera (takes the GigE Vision port: one at a time).
 if(LFR_WITH_ARAVIS)

@@ -50,3 +50,4 @@ foreach(config every35 every90)
     message(FATAL_ERROR "every90: top-10 ${top10}")
   endif()
 endforeach()
+

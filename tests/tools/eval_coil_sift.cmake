@@ -14,7 +14,7 @@ string(JSON pre GET "${out}" prestage accuracy)
 string(JSON all GET "${out}" sift_all accuracy)
 string(JSON two GET "${out}" two_stage accuracy)
 string(JSON wrong GET "${out}" sift_all verified_wrong)
-string(JSON yaw GET "${out}" two_stage yaw_err_deg_median)
+string(JSON yaw GET "${out}" two_stage yaw_error_deg_median)
 string(JSON trimmed GET "${out}" two_stage match_ms_per_image)
 string(JSON untrimmed GET "${out}" sift_all match_ms_per_image)
 message(STATUS "${objects} objects: prestage ${pre}, sift_all ${all}, two_stage ${two}, "

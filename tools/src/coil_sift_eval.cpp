@@ -53,10 +53,13 @@ struct Tally {
       j["match_ms_per_image"] = median(match_ms);
     }
     if (!yaw_error_deg.empty()) {
-      j["yaw_err_deg_median"] = median(yaw_error_deg);
+      // One spelling for every command; the old keys (yaw_err_deg_*) stay until 0.2.
+      j["yaw_error_deg_median"] = median(yaw_error_deg);
+      j["yaw_err_deg_median"] = j["yaw_error_deg_median"];
       std::vector<double> sorted = yaw_error_deg;
       std::sort(sorted.begin(), sorted.end());
-      j["yaw_err_deg_p90"] = sorted[sorted.size() * 9 / 10];
+      j["yaw_error_deg_p90"] = sorted[sorted.size() * 9 / 10];
+      j["yaw_err_deg_p90"] = j["yaw_error_deg_p90"];
     }
     j["fallbacks"] = fallbacks;
     j["unanswered"] = unanswered;

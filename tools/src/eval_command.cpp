@@ -166,8 +166,8 @@ void print_method(const char* name, const nlohmann::ordered_json& j) {
   } else {
     std::cout << "             ";
   }
-  if (j.contains("yaw_err_deg_median")) {
-    std::cout << std::setprecision(1) << std::setw(8) << j["yaw_err_deg_median"].get<double>()
+  if (j.contains("yaw_error_deg_median")) {
+    std::cout << std::setprecision(1) << std::setw(8) << j["yaw_error_deg_median"].get<double>()
               << " deg";
   }
   std::cout << '\n';
@@ -257,7 +257,10 @@ int run_eval(const EvalArgs& a) {
   }
   const bool heldout = a.protocol == "heldout";
   const bool improved = a.method == "improved";
-  nlohmann::json topk_all;  // the last row's, for the single-row configurations
+  // Top-k recall over the rows: the mean of the rows' recalls (rows with nothing to test left
+  // out); for a single-row configuration, that row's.
+  double topk_sum[4] = {};
+  std::size_t topk_rows = 0;
   std::vector<double> yaw_errors;
   nlohmann::json rows = nlohmann::json::array();
   nlohmann::json readings = nlohmann::json::array();
@@ -295,7 +298,12 @@ int run_eval(const EvalArgs& a) {
       row["yaw_error_deg_median"] = r.yaw_error_deg.empty()
                                         ? nlohmann::json(nullptr)
                                         : nlohmann::json(median(r.yaw_error_deg));
-      topk_all = topk;
+      if (r.tested > 0) {
+        for (std::size_t k = 0; k < 4; ++k) {
+          topk_sum[k] += r.topk[k];
+        }
+        ++topk_rows;
+      }
       yaw_errors.insert(yaw_errors.end(), r.yaw_error_deg.begin(), r.yaw_error_deg.end());
     } else {
       row["nearest_centre_accuracy"] =
@@ -336,8 +344,14 @@ int run_eval(const EvalArgs& a) {
                         {"ms_feature_median", ms_feature},
                         {"ms_classify_median", median(classify_ms)},
                         {"ms_per_image", ms}};
+  nlohmann::json topk_all;
+  for (std::size_t k = 0; k < 4; ++k) {
+    topk_all[std::to_string(kTopK[k])] =
+        topk_rows > 0 ? nlohmann::json(topk_sum[k] / double(topk_rows)) : nullptr;
+  }
   if (improved) {
     out["topk"] = topk_all;
+    out["topk_rows"] = topk_rows;
     out["yaw_error_deg_median"] =
         yaw_errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(median(yaw_errors));
   }
@@ -368,8 +382,8 @@ int run_eval(const EvalArgs& a) {
     std::cout << "forests:      " << 100.0 * out["forest_avg"].get<double>() << "% +- "
               << 100.0 * out["forest_std"].get<double>() << "%  (paper: 74.72% +- 3.38%)\n";
   }
-  if (improved && configs.size() == 1) {
-    std::cout << "top-k recall:";
+  if (improved && topk_rows > 0) {
+    std::cout << (topk_rows == 1 ? "top-k recall:" : "top-k recall, mean over the rows:");
     for (const std::size_t k : kTopK) {
       std::cout << "  top-" << k << " " << 100.0 * topk_all[std::to_string(k)].get<double>() << "%";
     }
