@@ -24,6 +24,12 @@ include(LfrOptionalParts)
 include(LfrRoom)
 
 option(LFR_BUILD_TESTS "Build the unit tests" ON)
+# Unity builds (several sources compiled as one translation unit) where compiling costs most:
+# the test executables (GoogleTest's headers take longer than most tests), and in the
+# sanitizer, cross and minimal presets everything. Off for the rooms and the program in the
+# release preset, whose per-file compile commands clang-tidy reads.
+option(LFR_UNITY_TESTS "Compile each test executable's sources as unity translation units" ON)
+option(LFR_UNITY "Compile the libraries and the lfr program as unity translation units too" OFF)
 # The fuzz preset: clang, libFuzzer instrumentation everywhere, fuzz targets instead of tests.
 option(LFR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(LFR_FUZZ)
@@ -53,11 +59,11 @@ endif()
 # Micro-benchmarks where Google Benchmark is available for the target; sanitizer builds
 # would only measure the sanitizers.
 find_package(benchmark QUIET CONFIG)
-if(benchmark_FOUND AND NOT LFR_SANITIZE)
+if(benchmark_FOUND AND NOT LFR_SANITIZE AND NOT LFR_FUZZ)
   add_subdirectory(bench)
   message(STATUS "lfr: benchmarks: built (Google Benchmark ${benchmark_VERSION})")
 else()
-  message(STATUS "lfr: benchmarks: not built (Google Benchmark not found, or a sanitizer build)")
+  message(STATUS "lfr: benchmarks: not built (Google Benchmark not found, or a sanitizer or fuzz build)")
 endif()
 
 if(LFR_BUILD_TESTS)

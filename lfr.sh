@@ -5,6 +5,7 @@
 #   ./lfr.sh test [preset]   deps + build + every test through ctest; exits with ctest's status
 #   ./lfr.sh lint            clang-format check of all C++ files, clang-tidy over the rooms and tools
 #   ./lfr.sh fuzz [seconds]  build the libFuzzer targets (clang) and run each for N s (default 60)
+#   ./lfr.sh ci              what CI runs (.ci/run, with CI=true): every stage, times at the end
 # Presets: release, debug, minimal, asan, tsan, aarch64, fuzz (see CMakePresets.json).
 set -euo pipefail
 cd "$(dirname "$(readlink -f "$0")")"
@@ -35,7 +36,7 @@ export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 export CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-20G}"
 
 usage() {
-  sed -n '2,9s/^# \{0,1\}//p' "$0"
+  sed -n '2,10s/^# \{0,1\}//p' "$0"
 }
 
 as_root() {
@@ -164,15 +165,35 @@ cmd_fuzz() {
   local fuzzers
   mapfile -t fuzzers < <(find build/fuzz/tests/fuzz -maxdepth 1 -type f -name 'lfr_fuzz_*' ! -name 'lfr_fuzz_make_seeds' | sort)
   [ "${#fuzzers[@]}" -gt 0 ] || { say "fuzz: no fuzz targets were built"; exit 1; }
-  local f name corpus
-  for f in "${fuzzers[@]}"; do
-    name=$(basename "$f")
-    corpus="build/fuzz/corpus/$name"
-    mkdir -p "$corpus"
-    build/fuzz/tests/fuzz/lfr_fuzz_make_seeds "$corpus"
-    say "fuzz: $name for ${seconds}s"
-    "$f" -max_total_time="$seconds" -print_final_stats=1 -rss_limit_mb=2048 "$corpus"
+  # As many targets at a time as there are cores, each for the whole `seconds` (its log kept,
+  # shown when it finds something); a finding fails the run once its batch has finished.
+  local jobs failed=0 first i name corpus
+  jobs=$(nproc)
+  for ((first = 0; first < ${#fuzzers[@]}; first += jobs)); do
+    local -a pids=() names=()
+    for ((i = first; i < first + jobs && i < ${#fuzzers[@]}; i++)); do
+      name=$(basename "${fuzzers[$i]}")
+      corpus="build/fuzz/corpus/$name"
+      mkdir -p "$corpus"
+      build/fuzz/tests/fuzz/lfr_fuzz_make_seeds "$corpus"
+      say "fuzz: $name for ${seconds}s"
+      "${fuzzers[$i]}" -max_total_time="$seconds" -print_final_stats=1 -rss_limit_mb=2048 \
+        "$corpus" > "build/fuzz/$name.log" 2>&1 &
+      pids+=($!)
+      names+=("$name")
+    done
+    for i in "${!pids[@]}"; do
+      if wait "${pids[$i]}"; then
+        grep -E '^stat::number_of_executed_units' "build/fuzz/${names[$i]}.log" |
+          sed "s/^/lfr: fuzz: ${names[$i]}: /" >&2 || true
+      else
+        failed=1
+        say "fuzz: ${names[$i]} found something:"
+        tail -n 60 "build/fuzz/${names[$i]}.log" >&2
+      fi
+    done
   done
+  [ "$failed" -eq 0 ] || exit 1
   say "fuzz: ${#fuzzers[@]} targets ran ${seconds}s each without a finding"
 }
 
@@ -185,6 +206,7 @@ main() {
     test) [ $# -le 1 ] || { say "test takes at most a preset"; exit 2; }; cmd_test "$@" ;;
     lint) [ $# -eq 0 ] || { say "lint takes no arguments"; exit 2; }; cmd_lint ;;
     fuzz) [ $# -le 1 ] || { say "fuzz takes at most a number of seconds"; exit 2; }; cmd_fuzz "$@" ;;
+    ci) [ $# -eq 0 ] || { say "ci takes no arguments"; exit 2; }; exec bash .ci/run ;;
     -h | --help | help) usage ;;
     "") usage; exit 2 ;;
     *) say "unknown command '$cmd'"; usage; exit 2 ;;

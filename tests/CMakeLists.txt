@@ -50,6 +50,9 @@ function(lfr_add_test name)
   # that link it themselves, not through an interface library.
   target_link_libraries(${name} PRIVATE lfr_sanitizer_options lfr_test_support ${ARG_LIBS})
   lfr_target_warnings(${name} RELAXED)
+  if(LFR_UNITY_TESTS)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   # Sanitizer options come from support/src/sanitizer_options.cpp, built into every test,
   # so a test binary behaves the same under ctest and when run by hand.
   # PRE_TEST: listing the tests runs the binary, which for a cross build needs qemu, so do

@@ -39,6 +39,13 @@ constexpr std::size_t kMaxSocketBufferBytes = 64U << 20U;
 // Devices answer a discovery at once; one that does not within this is not there.
 constexpr gint64 kDiscoveryMicroseconds = 500'000;
 
+}  // namespace
+
+// A named namespace, not an anonymous one: Impl (declared in the header) holds these, and a
+// type with linkage must not use types without it (GCC's -Wsubobject-linkage, seen in a
+// unity build).
+namespace gige_detail {
+
 // Unreferences Aravis objects on a thread of its own: closing a device that is gone waits out
 // Aravis's control timeouts (seconds), which must not hold up the caller. Their finalisers
 // still talk to the device (the stream writes its channel's port to 0, the device gives up
@@ -123,9 +130,11 @@ class Reaper {
 
 enum class Slot : std::uint8_t { idle, queued, delivered };
 
-}  // namespace
+}  // namespace gige_detail
 
 struct GigeCamera::Impl {
+  using Reaper = gige_detail::Reaper;
+  using Slot = gige_detail::Slot;
   GigeCameraOptions options;
   SteadyClock steady;
   const Clock* clock = nullptr;
@@ -580,7 +589,7 @@ expected<void, Error> GigeCamera::acquire() {
   if (auto opened = s.open_device(kOpenProbeTries); !opened) {
     return opened;
   }
-  s.reaper = std::make_unique<Reaper>();
+  s.reaper = std::make_unique<Impl::Reaper>();
   s.state = CameraState::acquired;
   return {};
 }
@@ -610,7 +619,7 @@ expected<void, Error> GigeCamera::configure(const CameraConfig& config) {
   s.pool.emplace(std::move(*pool));
   s.queue.emplace(std::move(*queue));
   s.buffers.assign(config.buffers, nullptr);
-  s.slots.assign(config.buffers, Slot::idle);
+  s.slots.assign(config.buffers, Impl::Slot::idle);
   for (std::size_t i = 0; i < config.buffers; ++i) {
     // Aravis writes straight into the pool's memory; user data names the slot.
     s.buffers[i] =
@@ -655,14 +664,14 @@ expected<void, Error> GigeCamera::release_frame(const Frame& frame) {
     return ok;
   }
   const std::lock_guard lock(s.mutex);
-  if (frame.slot >= s.slots.size() || s.slots[frame.slot] != Slot::delivered) {
+  if (frame.slot >= s.slots.size() || s.slots[frame.slot] != Impl::Slot::delivered) {
     return unexpected(Error::wrong_state);
   }
   if (s.stream != nullptr) {
-    s.slots[frame.slot] = Slot::queued;
+    s.slots[frame.slot] = Impl::Slot::queued;
     arv_stream_push_buffer(s.stream, ARV_BUFFER(g_object_ref(s.buffers[frame.slot])));
   } else {
-    s.slots[frame.slot] = Slot::idle;  // reconnecting: the new stream takes it
+    s.slots[frame.slot] = Impl::Slot::idle;  // reconnecting: the new stream takes it
   }
   return {};
 }
@@ -679,7 +688,7 @@ expected<void, Error> GigeCamera::stop() {
   // Frames still queued were completed; they go back with the stream's other buffers.
   while (auto f = s.queue->try_pop()) {
     const std::lock_guard lock(s.mutex);
-    s.slots[f->slot] = Slot::idle;
+    s.slots[f->slot] = Impl::Slot::idle;
   }
   ArvStream* stream = s.take_stream();
   if (s.camera != nullptr) {

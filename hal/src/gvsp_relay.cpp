@@ -7,8 +7,8 @@
 namespace lfr::hal::detail {
 namespace {
 
-constexpr gint64 kPollMicroseconds = 20'000;          // how often a thread checks for shutdown
-constexpr gint64 kCameraReplyMicroseconds = 400'000;  // the host retries after its own timeout
+constexpr gint64 kPollMicroseconds = 20'000;  // how often a thread checks for shutdown
+constexpr gint kPollMilliseconds = 20;
 constexpr int kStreamReceiveBuffer = 4 << 20;         // a few frames' burst of packets
 
 }  // namespace
@@ -119,16 +119,26 @@ GvspRelay::Host* GvspRelay::host_for(GSocketAddress* from) noexcept {
   return victim;
 }
 
-void GvspRelay::log_writes(const Host& host, const std::uint8_t* packet, std::size_t bytes,
-                           bool acknowledged) {
+GvspRelay::LogRange GvspRelay::log_writes(const Host& host, const std::uint8_t* packet,
+                                          std::size_t bytes) {
   const std::lock_guard lock(log_mutex_);
+  LogRange range{log_.size(), log_.size()};
   for (std::size_t at = kGvcpHeaderBytes; at + 8 <= bytes && log_.size() < kMaxLoggedWrites;
        at += 8) {
     log_.push_back({.host_ip = host.ip,
                     .host_port = host.port,
                     .address = get_be32(packet + at),
                     .value = get_be32(packet + at + 4),
-                    .acknowledged = acknowledged});
+                    .acknowledged = false});
+  }
+  range.end = log_.size();
+  return range;
+}
+
+void GvspRelay::acknowledge(LogRange range) {
+  const std::lock_guard lock(log_mutex_);
+  for (std::size_t i = range.begin; i < range.end && i < log_.size(); ++i) {
+    log_[i].acknowledged = true;
   }
 }
 
@@ -161,61 +171,84 @@ void GvspRelay::rewrite_stream_registers(std::uint8_t* packet, std::size_t bytes
 }
 
 void GvspRelay::control_loop() noexcept {
-  std::array<std::uint8_t, 1500> packet{};
-  std::array<std::uint8_t, 1500> reply{};
+  // One thread for every host: commands from control_, answers from each host's forward
+  // socket, whichever comes first. A command the camera does not answer (a write from a host
+  // that does not control it) holds up no one, as on a real network; nor do resend requests
+  // wait behind other hosts' commands.
+  std::array<GPollFD, kMaxHosts + 1> fds{};
+  std::array<Host*, kMaxHosts + 1> owner{};
   while (running_.load()) {
-    GSocketAddress* host = nullptr;
-    const gssize n =
-        receive_datagram(control_, packet.data(), packet.size(), kPollMicroseconds, &host);
-    if (n < static_cast<gssize>(kGvcpHeaderBytes)) {
-      unref(host);
-      continue;
-    }
-    const auto bytes = static_cast<std::size_t>(n);
-    const std::uint16_t command = get_be16(packet.data() + 2);
-    if (command == kGvcpPacketResendCmd) {
-      serve_resend(packet.data(), bytes);  // no acknowledge: the packets are the answer
-      unref(host);
-      continue;
-    }
-    Host* from = host_for(host);
-    if (from == nullptr) {
-      unref(host);
-      continue;
-    }
-    // The host's view of the registers, logged before the stream registers are rewritten.
-    std::array<std::uint8_t, 1500> asked{};
-    if (command == kGvcpWriteRegisterCmd) {
-      std::copy_n(packet.data(), bytes, asked.data());
-      rewrite_stream_registers(packet.data(), bytes);
-    }
-    // A stale answer to an earlier command of this host's (one that came after its wait
-    // ended) must not pass as the answer to this one.
-    while (receive_datagram(from->forward, reply.data(), reply.size(), 0, nullptr) >= 0) {
-    }
-    send_datagram(from->forward, camera_gvcp_, packet.data(), bytes);
-    const std::uint16_t id = get_be16(packet.data() + 6);
-    // Pass the camera's answers back until the final one for this command (a device may send
-    // PENDING_ACK first); a host that gave up retries with a new id.
-    bool answered = false;
-    const gint64 until = g_get_monotonic_time() + kCameraReplyMicroseconds;
-    for (gint64 now = g_get_monotonic_time(); now < until && running_.load();
-         now = g_get_monotonic_time()) {
-      const gssize m =
-          receive_datagram(from->forward, reply.data(), reply.size(), until - now, nullptr);
-      if (m < static_cast<gssize>(kGvcpHeaderBytes)) {
-        continue;
-      }
-      send_datagram(control_, host, reply.data(), static_cast<std::size_t>(m));
-      if (get_be16(reply.data() + 6) == id && get_be16(reply.data() + 2) != kGvcpPendingAck) {
-        answered = true;
-        break;
+    std::size_t n = 0;
+    fds[n] = {g_socket_get_fd(control_), G_IO_IN, 0};
+    owner[n++] = nullptr;
+    for (Host& h : hosts_) {
+      if (h.address != nullptr) {
+        fds[n] = {g_socket_get_fd(h.forward), G_IO_IN, 0};
+        owner[n++] = &h;
       }
     }
-    if (command == kGvcpWriteRegisterCmd) {
-      log_writes(*from, asked.data(), bytes, answered);
+    if (g_poll(fds.data(), static_cast<guint>(n), kPollMilliseconds) <= 0) {
+      continue;
     }
+    for (std::size_t i = 1; i < n; ++i) {
+      if ((fds[i].revents & G_IO_IN) != 0) {
+        pass_answers(*owner[i]);
+      }
+    }
+    if ((fds[0].revents & G_IO_IN) != 0) {
+      take_command();
+    }
+  }
+}
+
+void GvspRelay::take_command() noexcept {
+  std::array<std::uint8_t, 1500> packet{};
+  GSocketAddress* host = nullptr;
+  const gssize n = receive_datagram(control_, packet.data(), packet.size(), 0, &host);
+  if (n < static_cast<gssize>(kGvcpHeaderBytes)) {
     unref(host);
+    return;
+  }
+  const auto bytes = static_cast<std::size_t>(n);
+  const std::uint16_t command = get_be16(packet.data() + 2);
+  if (command == kGvcpPacketResendCmd) {
+    serve_resend(packet.data(), bytes);  // no acknowledge: the packets are the answer
+    unref(host);
+    return;
+  }
+  Host* from = host_for(host);
+  unref(host);
+  if (from == nullptr) {
+    return;
+  }
+  from->pending_id = get_be16(packet.data() + 6);
+  from->pending_writes = {};
+  if (command == kGvcpWriteRegisterCmd) {
+    // The host's view of the registers, logged before the stream registers are rewritten.
+    from->pending_writes = log_writes(*from, packet.data(), bytes);
+    rewrite_stream_registers(packet.data(), bytes);
+  }
+  send_datagram(from->forward, camera_gvcp_, packet.data(), bytes);
+}
+
+void GvspRelay::pass_answers(Host& host) noexcept {
+  std::array<std::uint8_t, 1500> reply{};
+  for (;;) {
+    const gssize m = receive_datagram(host.forward, reply.data(), reply.size(), 0, nullptr);
+    if (m < 0) {
+      return;
+    }
+    if (m < static_cast<gssize>(kGvcpHeaderBytes)) {
+      continue;
+    }
+    // The final answer (a device may send PENDING_ACK first) to the write last asked: noted
+    // before the host has it, so that what the host does next finds it in the log.
+    if (get_be16(reply.data() + 6) == host.pending_id &&
+        get_be16(reply.data() + 2) != kGvcpPendingAck) {
+      acknowledge(host.pending_writes);
+      host.pending_writes = {};
+    }
+    send_datagram(control_, host.address, reply.data(), static_cast<std::size_t>(m));
   }
 }
 

@@ -57,6 +57,11 @@ class GvspRelay {
   [[nodiscard]] std::vector<GvcpWrite> writes() const;
 
  private:
+  // Entries of the write log, [begin, end).
+  struct LogRange {
+    std::size_t begin = 0;
+    std::size_t end = 0;
+  };
   // A host socket and the socket its commands reach the device from.
   struct Host {
     GSocketAddress* address = nullptr;  // null: a free entry
@@ -64,6 +69,8 @@ class GvspRelay {
     std::uint32_t ip = 0;  // host order
     std::uint16_t port = 0;
     std::uint64_t last_used = 0;
+    std::uint16_t pending_id = 0;  // the last command's id, for its answer
+    LogRange pending_writes;       // what it wrote, until answered
   };
   static constexpr std::size_t kMaxHosts = 8;
   static constexpr std::size_t kMaxLoggedWrites = 4096;
@@ -81,9 +88,12 @@ class GvspRelay {
   // The entry for `from` (created, or the least recently used one taken over), or null when
   // no socket could be bound.
   Host* host_for(GSocketAddress* from) noexcept;
+  void take_command() noexcept;
+  // Passes the camera's answers on this host's socket back to the host.
+  void pass_answers(Host& host) noexcept;
   void rewrite_stream_registers(std::uint8_t* packet, std::size_t bytes) noexcept;
-  void log_writes(const Host& host, const std::uint8_t* packet, std::size_t bytes,
-                  bool acknowledged);
+  LogRange log_writes(const Host& host, const std::uint8_t* packet, std::size_t bytes);
+  void acknowledge(LogRange range);
   void serve_resend(const std::uint8_t* packet, std::size_t bytes) noexcept;
   // Sends a GVSP packet to the host unless the simulated network loses it.
   void send_stream_packet(const std::uint8_t* data, std::size_t bytes) noexcept;

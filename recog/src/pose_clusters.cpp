@@ -10,8 +10,8 @@ namespace lfr::recog {
 namespace {
 
 constexpr int kAngleBins = 12;  // 30 degrees, Lowe's
-constexpr float kTwoPi = 2.0f * std::numbers::pi_v<float>;
-constexpr float kAngleBin = kTwoPi / kAngleBins;
+constexpr float kFullTurn = 2.0f * std::numbers::pi_v<float>;
+constexpr float kAngleBin = kFullTurn / kAngleBins;
 constexpr std::size_t kVotesPerMatch = 16;  // two bins in each of four dimensions
 // Beyond these a match's implied pose is nonsense (a scale ratio of 2^20, a predicted centre
 // tens of thousands of bins away); such a match casts no vote.
@@ -21,14 +21,14 @@ constexpr float kMaxLocationBin = 30000.0f;
 enum MatchState : std::uint8_t { kFree = 0, kInFit = 1, kClaimed = 2 };
 
 float wrap_two_pi(float a) noexcept {
-  a = std::fmod(a, kTwoPi);
-  return a < 0.0f ? a + kTwoPi : a;
+  a = std::fmod(a, kFullTurn);
+  return a < 0.0f ? a + kFullTurn : a;
 }
 
 // (-pi, pi]
 float wrap_pi(float a) noexcept {
   a = wrap_two_pi(a);
-  return a > std::numbers::pi_v<float> ? a - kTwoPi : a;
+  return a > std::numbers::pi_v<float> ? a - kFullTurn : a;
 }
 
 std::uint64_t hash(std::uint32_t view, std::int16_t x, std::int16_t y, std::int8_t scale,

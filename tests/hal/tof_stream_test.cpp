@@ -10,6 +10,7 @@
 #include "lfr/hal/tof_simulator.hpp"
 
 namespace {
+namespace tof_stream_test {
 
 using lfr::hal::DepthFrame;
 using lfr::hal::DropReason;
@@ -170,4 +171,5 @@ TEST(BufferPool, RefusesNonsenseAndHandsOutEachSlotOnce) {
   EXPECT_EQ(pool.available(), 1u);
 }
 
+}  // namespace tof_stream_test
 }  // namespace

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "gl_fixture.hpp"
 #include "lfr/testing/gl_required.hpp"
 
 namespace {
@@ -34,26 +35,8 @@ uniform vec4 colour;
 out vec4 fragment;
 void main() { fragment = colour; })";
 
-using lfr::testing::gl_required;
-
-struct Gl {
-  std::optional<EglContext> context;
-  Gl() {
-    auto c = EglContext::create();
-    if (c) {
-      context.emplace(std::move(*c));
-    }
-  }
-};
-
-#define LFR_NEED_GL(gl)                                \
-  if (!(gl).context && !gl_required()) {               \
-    GTEST_SKIP() << "no EGL display with GLES 3 here"; \
-  }                                                    \
-  ASSERT_TRUE((gl).context) << "no GLES 3 context"
-
 TEST(GlProgram, DrawsIntoAFramebufferAndReadsBackExactly) {
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   auto program = GlProgram::create(*gl.context, kFullScreen, kSolid);
   ASSERT_TRUE(program) << program.error().stage << ": " << program.error().log;
@@ -95,7 +78,7 @@ TEST(GlProgram, DrawsIntoAFramebufferAndReadsBackExactly) {
 }
 
 TEST(GlProgram, ACompileFailureNamesItsStageAndCarriesTheLog) {
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   const auto broken = GlProgram::create(*gl.context, kFullScreen,
                                         "#version 300 es\nvoid main() { undeclared = 1.0; }");
@@ -111,7 +94,7 @@ TEST(GlProgram, ACompileFailureNamesItsStageAndCarriesTheLog) {
 }
 
 TEST(GlProgram, ALinkFailureCarriesTheLinkersLog) {
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   // The fragment shader reads a varying the vertex shader never writes.
   const auto unlinked = GlProgram::create(*gl.context, kFullScreen, R"(#version 300 es
@@ -125,7 +108,7 @@ void main() { fragment = vec4(normal, 1.0); })");
 }
 
 TEST(GlProgram, IsRefusedOffTheContextsThread) {
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   Error seen = Error::io_error;
   std::thread other(

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "gl_fixture.hpp"
 #include "lfr/lf/cpu_renderer.hpp"
 #include "lfr/lf/view_comparison.hpp"
 #include "lfr/testing/gl_required.hpp"
@@ -63,25 +64,10 @@ std::array<Pose, 4> views() {
           Pose::look_at(c + glm::vec3(-0.9f * r, 0.0f, 0.0f), c, {0, 1, 0})};
 }
 
-struct Gl {
-  std::optional<EglContext> context;
-  Gl() {
-    if (auto c = EglContext::create()) {
-      context.emplace(std::move(*c));
-    }
-  }
-};
-
-#define LFR_NEED_GL(gl)                                \
-  if (!(gl).context && !lfr::testing::gl_required()) { \
-    GTEST_SKIP() << "no EGL display with GLES 3 here"; \
-  }                                                    \
-  ASSERT_TRUE((gl).context) << "no GLES 3 context"
-
 class GlesParity : public ::testing::TestWithParam<RenderMode> {};
 
 TEST_P(GlesParity, RendersWhatTheCpuRenders) {
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   const auto& f = fixture();
   auto gles = GlesRenderer::create(*gl.context, f.file);
@@ -109,7 +95,7 @@ INSTANTIATE_TEST_SUITE_P(Modes, GlesParity,
                          });
 
 TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   const auto& f = fixture();
   auto gles = GlesRenderer::create(*gl.context, f.file).value();
@@ -166,7 +152,7 @@ TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
 
 TEST(GlesRenderer, ComparesWhatItRendersExactly) {
   // The GPU's own view compared with itself on the GPU: nothing differs.
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   const auto& f = fixture();
   auto gles = GlesRenderer::create(*gl.context, f.file).value();
@@ -185,7 +171,7 @@ TEST(GlesRenderer, ComparesWhatItRendersExactly) {
 }
 
 TEST(GlesRenderer, RefusesWhatIsBeyondItsCapacity) {
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   const auto& f = fixture();
   lfr::lf::GlesRendererOptions options;
@@ -219,7 +205,7 @@ TEST(GlesRenderer, RefusesWhatIsBeyondItsCapacity) {
 
 TEST(GlesRenderer, PipelinedViewsComeBackInOrderAsRendered) {
   // Two views in flight: each collected image is the one render() gives for its pose.
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   const auto& f = fixture();
   auto gles = GlesRenderer::create(*gl.context, f.file).value();
@@ -252,7 +238,7 @@ TEST(GlesRenderer, PipelinedViewsComeBackInOrderAsRendered) {
 }
 
 TEST(GlesRenderer, RefusesCallsFromAnotherThread) {
-  Gl gl;
+  lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
   const auto& f = fixture();
   auto gles = GlesRenderer::create(*gl.context, f.file).value();

@@ -87,7 +87,9 @@ TEST_P(IcosphereLevel, LocateAgreesWithBruteForceOnRandomDirections) {
   const auto sphere = Icosphere::create(GetParam()).value();
   std::mt19937 rng(1234u + static_cast<unsigned>(GetParam()));
   int fallbacks = 0;
-  const int n = GetParam() >= 4 ? 20000 : 50000;
+  // About the same brute-force work at every level (directions x triangles), so that the
+  // finest level costs no more than the others (under a sanitizer it took a minute).
+  const int n = GetParam() >= 5 ? 5000 : GetParam() >= 4 ? 20000 : 50000;
   for (int i = 0; i < n; ++i) {
     const glm::vec3 d = random_direction(rng);
     bool fallback = false;

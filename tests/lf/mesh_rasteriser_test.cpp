@@ -10,6 +10,7 @@
 #include "mesh_support.hpp"
 
 namespace {
+namespace mesh_rasteriser_test {
 
 using lfr::lf::MeshRasteriser;
 
@@ -146,4 +147,5 @@ TEST(MeshRasteriser, RefusesWhatItWasNotMadeFor) {
   EXPECT_TRUE(raster.render({50, 50, 16, 16, 32, 32}, pose, {small, {}, {}}, 2));
 }
 
+}  // namespace mesh_rasteriser_test
 }  // namespace

@@ -37,3 +37,15 @@ function(lfr_run out)
   set(${out} "${stdout}" PARENT_SCOPE)
   set(${out}_stderr "${stderr}" PARENT_SCOPE)
 endfunction()
+
+# A synthetic COIL folder of `objects` objects at `dir` (emptied first), made by
+# lfr_make_coil_folder (${MAKE_FOLDER}, under ${EMULATOR}).
+function(lfr_make_coil_folder dir objects)
+  separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
+  file(REMOVE_RECURSE "${dir}")
+  file(MAKE_DIRECTORY "${dir}")
+  execute_process(COMMAND ${emulator} "${MAKE_FOLDER}" "${dir}" ${objects} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "lfr_make_coil_folder failed (${rc})")
+  endif()
+endfunction()

@@ -1,13 +1,7 @@
 # lfr eval coil on a full 100-object folder (synthetic, made by lfr_make_coil_folder): both
 # methods find all 100 objects and run unchanged.
 include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
-separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
-file(REMOVE_RECURSE "${DIR}")
-file(MAKE_DIRECTORY "${DIR}")
-execute_process(COMMAND ${emulator} "${MAKE_FOLDER}" "${DIR}" 100 RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "lfr_make_coil_folder failed (${rc})")
-endif()
+lfr_make_coil_folder("${DIR}" 100)
 foreach(method paper improved)
   if(method STREQUAL "paper")
     set(config table1)

@@ -4,13 +4,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
 # Several rows (Table 1, improved): the top-level topk is the mean of the rows' recalls, over
 # the rows that had views to test (not the last row's): it lies within theirs, and it is not
 # the last row's unless all are the same.
-separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
-file(REMOVE_RECURSE "${DIR}")
-file(MAKE_DIRECTORY "${DIR}")
-execute_process(COMMAND ${emulator} "${MAKE_FOLDER}" "${DIR}" 12 RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "lfr_make_coil_folder failed (${rc})")
-endif()
+lfr_make_coil_folder("${DIR}" 12)
 lfr_run(out eval coil --dir "${DIR}" --method improved --config table1 --protocol heldout --json)
 string(JSON rows LENGTH "${out}" rows)
 string(JSON counted GET "${out}" topk_rows)
