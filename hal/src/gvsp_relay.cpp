@@ -9,7 +9,7 @@ namespace {
 
 constexpr gint64 kPollMicroseconds = 20'000;  // how often a thread checks for shutdown
 constexpr gint kPollMilliseconds = 20;
-constexpr int kStreamReceiveBuffer = 4 << 20;         // a few frames' burst of packets
+constexpr int kStreamReceiveBuffer = 4 << 20;  // a few frames' burst of packets
 
 }  // namespace
 
