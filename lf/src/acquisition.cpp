@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "colour_byte.hpp"
 #include "lfr/lf/camera_frame.hpp"
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/mesh_bvh.hpp"
@@ -21,10 +22,6 @@ namespace lfr::lf {
 namespace {
 
 constexpr float kConeMargin = 1.03f;  // a little beyond the bounding cone: silhouettes stay in
-
-std::uint8_t to_u8(float c) {
-  return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
-}
 
 std::uint16_t depth_code(float depth, float near, float far) {
   const float q = (depth - near) / (far - near) * static_cast<float>(kDepthMaxCode);
@@ -57,9 +54,9 @@ void acquire_camera(const Mesh& mesh, const MeshBvh& bvh, const CameraFrame& fra
           c = mesh.surface_colour(hit->triangle, hit->b1, hit->b2);
         }
       }
-      colour[i * 3 + 0] = static_cast<std::byte>(to_u8(c.r));
-      colour[i * 3 + 1] = static_cast<std::byte>(to_u8(c.g));
-      colour[i * 3 + 2] = static_cast<std::byte>(to_u8(c.b));
+      colour[i * 3 + 0] = static_cast<std::byte>(detail::to_u8(c.r));
+      colour[i * 3 + 1] = static_cast<std::byte>(detail::to_u8(c.g));
+      colour[i * 3 + 2] = static_cast<std::byte>(detail::to_u8(c.b));
       std::memcpy(depth + i * 2, &code, 2);
     }
   }

@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "colour_byte.hpp"
 #include "lfr/lf/camera_frame.hpp"
 #include "ray_cast_geometry.hpp"
 
@@ -61,10 +62,6 @@ float for_each_object_texel(const std::uint16_t* depth_map, std::uint32_t resolu
     }
   }
   return weight;
-}
-
-std::uint8_t to_u8(float c) {
-  return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
 }
 
 }  // namespace
@@ -503,9 +500,9 @@ void CpuRenderer::render_rows(const Intrinsics& k, const Pose& pose, RenderMode 
       const glm::vec3 d = glm::normalize(to_model * d_cam);
       const Hit h = trace(origin, d, mode);
       if (!out.rgb.empty()) {
-        out.rgb[i * 3 + 0] = to_u8(h.colour.r);
-        out.rgb[i * 3 + 1] = to_u8(h.colour.g);
-        out.rgb[i * 3 + 2] = to_u8(h.colour.b);
+        out.rgb[i * 3 + 0] = detail::to_u8(h.colour.r);
+        out.rgb[i * 3 + 1] = detail::to_u8(h.colour.g);
+        out.rgb[i * 3 + 2] = detail::to_u8(h.colour.b);
       }
       if (!out.depth.empty()) {
         out.depth[i] = h.found ? (pose.rotation * h.point + pose.translation).z : 0.0f;
