@@ -26,10 +26,11 @@ include(LfrRoom)
 option(LFR_BUILD_TESTS "Build the unit tests" ON)
 # Unity builds (several sources compiled as one translation unit) where compiling costs most:
 # the test executables (GoogleTest's headers take longer than most tests), and in the
-# sanitizer, cross and minimal presets everything. Off for the rooms and the program in the
-# release preset, whose per-file compile commands clang-tidy reads.
+# sanitizer, cross and minimal presets the offline tools (LFR_UNITY_TOOLS, in tools/). Never
+# the rooms: a static archive of unity objects makes a consumer that needs one function link
+# everything its batch uses (seen: EGL and GLES for a program that renders nothing), and
+# release's per-file compile commands are what clang-tidy reads.
 option(LFR_UNITY_TESTS "Compile each test executable's sources as unity translation units" ON)
-option(LFR_UNITY "Compile the libraries and the lfr program as unity translation units too" OFF)
 # The fuzz preset: clang, libFuzzer instrumentation everywhere, fuzz targets instead of tests.
 option(LFR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(LFR_FUZZ)

@@ -40,9 +40,11 @@ add_executable(lfr
   ${git_revision_cpp})
 add_dependencies(lfr lfr_git_revision)
 # The program's sources as two unity translation units where compiling them costs most (the
-# sanitizer, cross and minimal presets, LFR_UNITY): each includes CLI11, nlohmann-json and
-# OpenCV, which take longer to compile than the source itself.
-if(LFR_UNITY)
+# sanitizer, cross and minimal presets): each includes CLI11, nlohmann-json and OpenCV, which
+# take longer to compile than the source itself. Off by default, since clang-tidy reads the
+# per-file compile commands of the release build.
+option(LFR_UNITY_TOOLS "Compile the offline library and the lfr program as unity translation units" OFF)
+if(LFR_UNITY_TOOLS)
   set_target_properties(lfr_offline PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   set_target_properties(lfr PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
   set_source_files_properties(${git_revision_cpp} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
