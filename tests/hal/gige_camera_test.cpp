@@ -19,6 +19,7 @@
 
 #include "lfr/hal/gige_simulator.hpp"
 #include "lfr/hal/test_pattern.hpp"
+#include "lfr/platform/steady_clock.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 
 namespace {
@@ -402,19 +403,49 @@ TEST(GigeCamera, ASecondHostCannotConfigureACameraAnotherControls) {
   ASSERT_TRUE(first->configure(vga()));
   ASSERT_TRUE(first->start());
   EXPECT_GE(stream(*first, 5, 30s).popped, 1u);
+  const auto before = sim->control_writes();
+  ASSERT_FALSE(before.empty());
+  const std::uint16_t first_port = before.front().host_port;
   auto second = camera();
   ASSERT_TRUE(second->acquire());  // Aravis opens it without control
   EXPECT_FALSE(second->configure(vga(PixelFormat::rgb8)));
-  const Streamed s = stream(*first, first->stats().frames.received.value() + 10, 20s);
-  EXPECT_GE(s.popped, 5u);
-  EXPECT_EQ(s.intact, s.popped);
-  ASSERT_TRUE(first->stop());
-  EXPECT_EQ(first->stats().reconnects.value(), 0u);
-  bool refused = false;
-  for (const auto& w : sim->control_writes()) {
-    refused = refused || !w.acknowledged;
+  const auto tried = sim->control_writes();  // the second host's writes are in here
+  // The first streams on, its frames still its own format (a taken rgb8 would have made
+  // every one a wrong_geometry drop). Nothing was popped while the second host tried, so its
+  // buffers filled (those frames are still queued) and later ones went as pool_exhausted:
+  // popped until five frames the camera took after the attempt have come.
+  const lfr::SteadyClock steady;
+  const lfr::Timestamp attempted = steady.now();
+  std::uint64_t popped = 0;
+  std::uint64_t intact = 0;
+  std::uint64_t after = 0;
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  while (after < 5 && std::chrono::steady_clock::now() < until) {
+    auto f = first->pop(200ms);
+    if (!f) {
+      continue;
+    }
+    ++popped;
+    after += f->info.host_time > attempted ? 1 : 0;
+    intact += lfr::hal::check_test_pattern(f->data, f->info.width, f->info.height, f->info.format)
+                  ? 1
+                  : 0;
+    EXPECT_TRUE(first->release_frame(*f));
   }
-  EXPECT_TRUE(refused) << "the second host's writes reached the camera";
+  EXPECT_EQ(after, 5u) << "no frames after the second host's attempt";
+  EXPECT_EQ(intact, popped);
+  ASSERT_TRUE(first->stop());
+  print_stats("first host", first->stats());
+  EXPECT_TRUE(first->stats().frames.conserved());
+  std::size_t theirs = 0;
+  for (std::size_t i = before.size(); i < tried.size(); ++i) {
+    if (tried[i].host_port != first_port) {
+      ++theirs;
+      EXPECT_FALSE(tried[i].acknowledged)
+          << "the second host wrote register 0x" << std::hex << tried[i].address;
+    }
+  }
+  EXPECT_GT(theirs, 0u) << "the second host never tried to write";
 }
 
 TEST(GigeCamera, AConsumerHoldingEveryBufferCostsFramesAsPoolExhausted) {
