@@ -17,6 +17,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(LfrCompilerCache)
+include(LfrLinker)
 include(GNUInstallDirs)
 include(LfrWarnings)
 include(LfrSanitizers)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
@@ -86,27 +87,36 @@ TEST_P(IcosphereLevel, AdjacencyIsSymmetricAndConsistent) {
 TEST_P(IcosphereLevel, LocateAgreesWithBruteForceOnRandomDirections) {
   const auto sphere = Icosphere::create(GetParam()).value();
   std::mt19937 rng(1234u + static_cast<unsigned>(GetParam()));
+  // The table's answer is checked on many directions (it is cheap), the brute force on as many
+  // as a fixed budget of direction x triangle tests allows: the same work at every level, a few
+  // seconds under ThreadSanitizer and qemu where a fixed count cost a minute at the finest.
+  constexpr int kDirections = 50000;
+  const int brute_force_every =
+      std::max(1, static_cast<int>(sphere.triangles().size() * kDirections / 10'000'000));
   int fallbacks = 0;
-  // About the same brute-force work at every level (directions x triangles), so that the
-  // finest level costs no more than the others (under a sanitizer it took a minute).
-  const int n = GetParam() >= 5 ? 5000 : GetParam() >= 4 ? 20000 : 50000;
-  for (int i = 0; i < n; ++i) {
+  int compared = 0;
+  for (int i = 0; i < kDirections; ++i) {
     const glm::vec3 d = random_direction(rng);
     bool fallback = false;
     const auto fast = sphere.locate(d, &fallback);
-    const auto reference = sphere.locate_brute_force(d);
     fallbacks += fallback ? 1 : 0;
-    // Same triangle, or (on a shared edge or corner) one that contains d just as well.
     const float fast_depth = std::min({fast.weights[0], fast.weights[1], fast.weights[2]});
     ASSERT_GE(fast_depth, -1e-5f) << "direction " << i << " not inside the located triangle";
+    EXPECT_NEAR(fast.weights[0] + fast.weights[1] + fast.weights[2], 1.0f, 1e-5f);
+    if (i % brute_force_every != 0) {
+      continue;
+    }
+    ++compared;
+    // Same triangle, or (on a shared edge or corner) one that contains d just as well.
+    const auto reference = sphere.locate_brute_force(d);
     if (fast.triangle != reference.triangle) {
       const float ref_depth =
           std::min({reference.weights[0], reference.weights[1], reference.weights[2]});
       ASSERT_LT(ref_depth, 1e-4f) << "a different triangle, away from any edge";
     }
-    EXPECT_NEAR(fast.weights[0] + fast.weights[1] + fast.weights[2], 1.0f, 1e-5f);
   }
-  EXPECT_LT(fallbacks, n / 1000) << "the table should almost always answer by itself";
+  EXPECT_GE(compared, 400) << "too few directions against the brute force";
+  EXPECT_LT(fallbacks, kDirections / 1000) << "the table should almost always answer by itself";
 }
 
 INSTANTIATE_TEST_SUITE_P(AllLevels, IcosphereLevel, ::testing::Range(0, 6));

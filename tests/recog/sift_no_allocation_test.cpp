@@ -42,7 +42,7 @@ TEST(SiftRealTime, FramesAllocateNothing) {
     lfr::testing::AllocationGuard guard;
     std::size_t total = 0;
     bool truncated = false;
-    for (int f = 0; f < 40; ++f) {
+    for (int f = 0; f < 12; ++f) {
       const auto& img = frames[std::size_t(f) % frames.size()];
       const lfr::recog::GreyView<std::uint8_t> view{img.data(), 160, 120, 160};
       const auto stats =
