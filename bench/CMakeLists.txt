@@ -5,7 +5,7 @@ target_link_libraries(lfr_platform_bench PRIVATE lfr::platform benchmark::benchm
 lfr_target_warnings(lfr_platform_bench RELAXED)
 
 add_executable(lfr_lf_bench lf_bench.cpp)
-target_link_libraries(lfr_lf_bench PRIVATE lfr::lf benchmark::benchmark)
+target_link_libraries(lfr_lf_bench PRIVATE lfr::lf_offline benchmark::benchmark)
 lfr_target_warnings(lfr_lf_bench RELAXED)
 
 add_executable(lfr_recog_bench recog_match_bench.cpp)
@@ -13,5 +13,5 @@ target_link_libraries(lfr_recog_bench PRIVATE lfr::recog benchmark::benchmark)
 lfr_target_warnings(lfr_recog_bench RELAXED)
 
 add_executable(lfr_hal_bench hal_tof_bench.cpp)
-target_link_libraries(lfr_hal_bench PRIVATE lfr::hal benchmark::benchmark)
+target_link_libraries(lfr_hal_bench PRIVATE lfr::hal_sim benchmark::benchmark)
 lfr_target_warnings(lfr_hal_bench RELAXED)

@@ -4,8 +4,8 @@
 
 #include <vector>
 
+#include "lfr/hal/sim/tof_simulator.hpp"
 #include "lfr/hal/tof_decoder.hpp"
-#include "lfr/hal/tof_simulator.hpp"
 #include "lfr/platform/panic.hpp"
 
 namespace {

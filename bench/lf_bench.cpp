@@ -10,8 +10,8 @@
 #include <glm/geometric.hpp>
 
 #include "lfr/lf/icosphere.hpp"
-#include "lfr/lf/mesh_rasteriser.hpp"
-#include "lfr/lf/mesh_renderer.hpp"
+#include "lfr/lf/offline/mesh_rasteriser.hpp"
+#include "lfr/lf/offline/mesh_renderer.hpp"
 
 namespace {
 

@@ -1,20 +1,34 @@
 # cmake --install gives: the static archives, public headers, a CMake package
-# (find_package(lfr CONFIG REQUIRED) -> lfr::platform, lfr::hal, lfr::lf, lfr::recog)
-# and a pkg-config file (lfr.pc).
+# (find_package(lfr CONFIG REQUIRED) -> lfr::platform, lfr::hal, lfr::lf, lfr::recog; the
+# components `sim` -> lfr::hal_sim and `offline` -> lfr::lf_offline on request) and
+# pkg-config files (lfr.pc for the runtime, lfr-sim.pc and lfr-offline.pc beside it).
 include(CMakePackageConfigHelpers)
 
-get_property(_lfr_rooms GLOBAL PROPERTY LFR_ROOM_TARGETS)
 get_property(_lfr_room_includes GLOBAL PROPERTY LFR_ROOM_INCLUDE_DIRS)
-
-install(TARGETS ${_lfr_rooms}
-  EXPORT lfrTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+list(REMOVE_DUPLICATES _lfr_room_includes)
 install(DIRECTORY ${_lfr_room_includes} "${PROJECT_BINARY_DIR}/generated/include/"
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 set(LFR_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lfr)
-install(EXPORT lfrTargets NAMESPACE lfr:: DESTINATION ${LFR_CMAKE_INSTALL_DIR})
+# One export set per kind: lfrTargets (runtime), lfrSimTargets, lfrOfflineTargets.
+foreach(_lfr_kind RUNTIME SIM OFFLINE)
+  get_property(_lfr_targets GLOBAL PROPERTY LFR_${_lfr_kind}_TARGETS)
+  if(NOT _lfr_targets)
+    continue()
+  endif()
+  if(_lfr_kind STREQUAL "RUNTIME")
+    set(_lfr_export lfrTargets)
+  elseif(_lfr_kind STREQUAL "SIM")
+    set(_lfr_export lfrSimTargets)
+  else()
+    set(_lfr_export lfrOfflineTargets)
+  endif()
+  install(TARGETS ${_lfr_targets}
+    EXPORT ${_lfr_export}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT ${_lfr_export} NAMESPACE lfr:: DESTINATION ${LFR_CMAKE_INSTALL_DIR})
+endforeach()
 configure_package_config_file(cmake/lfrConfig.cmake.in
   "${PROJECT_BINARY_DIR}/lfrConfig.cmake"
   INSTALL_DESTINATION ${LFR_CMAKE_INSTALL_DIR})
@@ -27,6 +41,19 @@ install(FILES "${PROJECT_BINARY_DIR}/lfrConfig.cmake" "${PROJECT_BINARY_DIR}/lfr
 # Relocatable: the prefix is found from the .pc file's own place, so `--prefix` at install
 # time works without reconfiguring.
 file(RELATIVE_PATH LFR_PC_PREFIX_REL "/root/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/root")
+set(LFR_PC_NAME lfr)
+set(LFR_PC_DESCRIPTION "${PROJECT_DESCRIPTION}")
+set(LFR_PC_REQUIRES "")
 set(LFR_PC_LIBS "-llfr_recog -llfr_lf -llfr_hal -llfr_platform")
 configure_file(cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/lfr.pc" @ONLY)
-install(FILES "${PROJECT_BINARY_DIR}/lfr.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+set(LFR_PC_REQUIRES "lfr = ${PROJECT_VERSION}")
+set(LFR_PC_NAME lfr-sim)
+set(LFR_PC_DESCRIPTION "lfr's simulated devices (for hardware-in-the-loop runs and tests)")
+set(LFR_PC_LIBS "-llfr_hal_sim")
+configure_file(cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/lfr-sim.pc" @ONLY)
+set(LFR_PC_NAME lfr-offline)
+set(LFR_PC_DESCRIPTION "lfr's offline code: meshes, ground truth, acquisition")
+set(LFR_PC_LIBS "-llfr_lf_offline")
+configure_file(cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/lfr-offline.pc" @ONLY)
+install(FILES "${PROJECT_BINARY_DIR}/lfr.pc" "${PROJECT_BINARY_DIR}/lfr-sim.pc"
+  "${PROJECT_BINARY_DIR}/lfr-offline.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -61,6 +61,11 @@ lfr_optional_part(LIBUSB "libusb 1.0 (time-of-flight camera over USB)" "${LFR_LI
 lfr_pkg(LFR_GPIOD libgpiod)
 lfr_optional_part(GPIOD "libgpiod (GPIO trigger)" "${LFR_GPIOD_FOUND}")
 
+# umockdev: the emulated USB ToF device of the simulation library (lfr::hal_sim).
+lfr_pkg(LFR_UMOCKDEV umockdev-1.0)
+lfr_optional_part(UMOCKDEV "umockdev (the emulated USB time-of-flight device)"
+                  "${LFR_UMOCKDEV_FOUND}")
+
 # The offline tools: the lfr command-line program and its reference comparisons.
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs features2d calib3d)
 find_package(assimp QUIET CONFIG)

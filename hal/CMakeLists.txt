@@ -10,18 +10,13 @@ set(hal_sources
   src/gvcp_discovery.cpp
   src/lens.cpp
   src/rgbz_assembler.cpp
-  src/simulated_trigger.cpp
-  src/still_image_scene.cpp
-  src/test_pattern.cpp
   src/tof_decoder.cpp
   src/tof_frame.cpp
-  src/tof_simulator.cpp
   src/tof_stream.cpp
   src/trigger_book.cpp)
 if(LFR_WITH_ARAVIS)
-  # The GigE Vision backend and its simulated camera (Aravis 0.8 and its GIO sockets).
-  list(APPEND hal_sources src/gige_camera.cpp src/gige_simulator.cpp src/gio_udp.cpp
-    src/gvsp_relay.cpp)
+  # The GigE Vision backend (Aravis 0.8 and its GIO sockets).
+  list(APPEND hal_sources src/gige_camera.cpp src/gio_udp.cpp)
   set(hal_private_deps PkgConfig::LFR_ARAVIS)
 else()
   list(APPEND hal_sources src/gige_camera_unavailable.cpp)
@@ -43,3 +38,27 @@ lfr_add_room(hal
   SOURCES ${hal_sources}
   PUBLIC_DEPS lfr::platform Threads::Threads
   PRIVATE_DEPS ${hal_private_deps})
+
+# Simulation: every simulated device, for the hardware-in-the-loop runner and the tests.
+set(hal_sim_sources
+  src/sim/simulated_trigger.cpp
+  src/sim/still_image_scene.cpp
+  src/sim/test_pattern.cpp
+  src/sim/tof_simulator.cpp)
+set(hal_sim_private_deps "")
+if(LFR_WITH_ARAVIS)
+  # The simulated GigE camera: Aravis's fake camera behind a relay that gives it loss,
+  # restarts and several hosts.
+  list(APPEND hal_sim_sources src/sim/gige_simulator.cpp src/sim/gvsp_relay.cpp)
+  list(APPEND hal_sim_private_deps PkgConfig::LFR_ARAVIS)
+endif()
+if(LFR_WITH_UMOCKDEV)
+  list(APPEND hal_sim_sources src/sim/emulated_tof_device.cpp)
+  list(APPEND hal_sim_private_deps PkgConfig::LFR_UMOCKDEV)
+else()
+  list(APPEND hal_sim_sources src/sim/emulated_tof_device_unavailable.cpp)
+endif()
+lfr_add_room(hal_sim KIND sim
+  SOURCES ${hal_sim_sources}
+  PUBLIC_DEPS lfr::hal
+  PRIVATE_DEPS ${hal_sim_private_deps})

@@ -22,7 +22,6 @@ endif()
 lfr_add_room(lf
   SOURCES
     ${lf_gl_sources}
-    src/acquisition.cpp
     src/camera_frame.cpp
     src/codec.cpp
     src/cpu_renderer.cpp
@@ -32,13 +31,20 @@ lfr_add_room(lf
     src/icosphere.cpp
     src/icosphere_locate.cpp
     src/light_field_file.cpp
-    src/mesh.cpp
-    src/mesh_bvh.cpp
-    src/mesh_rasteriser.cpp
-    src/mesh_renderer.cpp
     src/parabolic_map.cpp
     src/ray_cast_geometry.cpp
     src/view.cpp
     src/view_comparison.cpp
   PUBLIC_DEPS lfr::platform glm::glm
   PRIVATE_DEPS ${lf_private_deps})
+
+# Offline: ground truth from meshes (BVH ray casting, rasterising) and acquiring light fields
+# from them. The lfr program and the tests link it; the onboard module never does.
+lfr_add_room(lf_offline KIND offline
+  SOURCES
+    src/offline/acquisition.cpp
+    src/offline/mesh.cpp
+    src/offline/mesh_bvh.cpp
+    src/offline/mesh_rasteriser.cpp
+    src/offline/mesh_renderer.cpp
+  PUBLIC_DEPS lfr::lf)

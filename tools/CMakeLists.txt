@@ -13,7 +13,7 @@ add_library(lfr_offline STATIC
   src/sift_runs.cpp)
 target_include_directories(lfr_offline PUBLIC src)
 target_link_libraries(lfr_offline PUBLIC
-  lfr::platform lfr::lf lfr::recog
+  lfr::platform lfr::lf lfr::lf_offline lfr::recog
   assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d lfr_squish)
 lfr_target_warnings(lfr_offline)
 
@@ -50,7 +50,7 @@ if(LFR_UNITY_TOOLS)
   set_source_files_properties(${git_revision_cpp} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 target_link_libraries(lfr PRIVATE
-  lfr_offline lfr::hal lfr::recog
+  lfr_offline lfr::hal lfr::hal_sim lfr::recog
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 lfr_target_warnings(lfr)
 install(TARGETS lfr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

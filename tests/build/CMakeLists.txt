@@ -17,3 +17,22 @@ add_test(NAME archives_hold_target_objects
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/unpacked
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_archives.cmake)
 set_tests_properties(archives_hold_target_objects PROPERTIES LABELS build)
+
+# What a vehicle links holds no simulator or offline code (see cmake/LfrRoom.cmake's kinds).
+get_property(runtime_rooms GLOBAL PROPERTY LFR_RUNTIME_TARGETS)
+get_property(sim_rooms GLOBAL PROPERTY LFR_SIM_TARGETS)
+get_property(offline_rooms GLOBAL PROPERTY LFR_OFFLINE_TARGETS)
+set(runtime_archives "")
+foreach(room IN LISTS runtime_rooms)
+  list(APPEND runtime_archives "$<TARGET_FILE:${room}>")
+endforeach()
+set(other_archives "")
+foreach(room IN LISTS sim_rooms offline_rooms)
+  list(APPEND other_archives "$<TARGET_FILE:${room}>")
+endforeach()
+list(JOIN runtime_archives "|" runtime_archives)
+list(JOIN other_archives "|" other_archives)
+add_test(NAME runtime_archives_hold_no_sim_or_offline_code
+  COMMAND ${CMAKE_COMMAND} "-DNM=${CMAKE_NM}" "-DRUNTIME=${runtime_archives}"
+          "-DOTHERS=${other_archives}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_runtime_archives.cmake)
+set_tests_properties(runtime_archives_hold_no_sim_or_offline_code PROPERTIES LABELS build)

@@ -1,7 +1,7 @@
 # Fuzz targets (libFuzzer), built by the `fuzz` preset with clang; `./lfr.sh fuzz [seconds]`
 # runs each one from the seeds that lfr_fuzz_make_seeds writes.
 add_executable(lfr_fuzz_make_seeds make_seeds.cpp)
-target_link_libraries(lfr_fuzz_make_seeds PRIVATE lfr::hal lfr::lf lfr::recog)
+target_link_libraries(lfr_fuzz_make_seeds PRIVATE lfr::hal_sim lfr::lf lfr::recog)
 
 function(lfr_add_fuzzer name)
   add_executable(${name} ${ARGN})

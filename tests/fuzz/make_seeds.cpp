@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "lfr/hal/gvcp_discovery.hpp"
-#include "lfr/hal/tof_simulator.hpp"
+#include "lfr/hal/sim/tof_simulator.hpp"
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
 #include "lfr/recog/model_file.hpp"

@@ -13,13 +13,13 @@ lfr_add_test(lfr_hal_tests
     tof_frame_test.cpp
     tof_stream_test.cpp
     trigger_test.cpp
-  LIBS lfr::hal
+  LIBS lfr::hal_sim
   LABEL hal)
 
 # RGBz frames from two cameras (scripted ones, so that timing and loss are the test's).
 lfr_add_test(lfr_rgbz_tests
   SOURCES rgbz_assembler_test.cpp scripted_camera.cpp
-  LIBS lfr::hal lfr::alloc_guard
+  LIBS lfr::hal_sim lfr::alloc_guard
   LABEL hal)
 
 if(LFR_WITH_ARAVIS)
@@ -27,21 +27,19 @@ if(LFR_WITH_ARAVIS)
   # simulator takes the GigE Vision control port (3956) on 127.0.0.1 and 127.0.0.2.
   lfr_add_test(lfr_gige_tests
     SOURCES gige_camera_test.cpp
-    LIBS lfr::hal lfr::alloc_guard
+    LIBS lfr::hal_sim lfr::alloc_guard
     LABEL hal
     PROPERTIES RESOURCE_LOCK gige_loopback TIMEOUT 300)
 endif()
 
-# The USB ToF backend through libusb against a device emulated by umockdev: the tests run with
-# umockdev's preload library (what umockdev-wrapper sets), which lets the test answer the
-# emulated device node's ioctls. By hand: umockdev-wrapper build/<preset>/tests/hal/lfr_usb_tests
-if(LFR_WITH_LIBUSB AND PKG_CONFIG_FOUND)
-  pkg_check_modules(LFR_UMOCKDEV QUIET IMPORTED_TARGET umockdev-1.0)
-endif()
-if(LFR_WITH_LIBUSB AND LFR_UMOCKDEV_FOUND)
+# The USB ToF backend through libusb against a device emulated by umockdev (lfr::hal_sim's
+# EmulatedTofDevice): the tests run with umockdev's preload library (what umockdev-wrapper
+# sets), which lets the test answer the emulated device node's ioctls.
+# By hand: umockdev-wrapper build/<preset>/tests/hal/lfr_usb_tests
+if(LFR_WITH_LIBUSB AND LFR_WITH_UMOCKDEV)
   lfr_add_test(lfr_usb_tests
-    SOURCES emulated_tof_device.cpp usb_tof_camera_test.cpp
-    LIBS lfr::hal lfr::alloc_guard PkgConfig::LFR_UMOCKDEV
+    SOURCES usb_tof_camera_test.cpp
+    LIBS lfr::hal_sim lfr::alloc_guard
     LABEL hal
     # (The preload library then comes before ASan's runtime, which sanitizer_options.cpp allows.)
     PROPERTIES TIMEOUT 120 ENVIRONMENT "LD_PRELOAD=libumockdev-preload.so.0")

@@ -17,8 +17,8 @@
 #include <tuple>
 #include <vector>
 
-#include "lfr/hal/gige_simulator.hpp"
-#include "lfr/hal/test_pattern.hpp"
+#include "lfr/hal/sim/gige_simulator.hpp"
+#include "lfr/hal/sim/test_pattern.hpp"
 #include "lfr/platform/steady_clock.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 

@@ -1,5 +1,5 @@
 // The still-picture scene writes the picture in each camera format, cropped or padded.
-#include "lfr/hal/still_image_scene.hpp"
+#include "lfr/hal/sim/still_image_scene.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The self-checking test pattern and GVSP block-id arithmetic used by the GigE tests.
-#include "lfr/hal/test_pattern.hpp"
+#include "lfr/hal/sim/test_pattern.hpp"
 
 #include <gtest/gtest.h>
 

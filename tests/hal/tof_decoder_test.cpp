@@ -12,7 +12,7 @@
 #include <numbers>
 #include <vector>
 
-#include "lfr/hal/tof_simulator.hpp"
+#include "lfr/hal/sim/tof_simulator.hpp"
 
 namespace {
 

@@ -5,8 +5,8 @@
 
 #include <vector>
 
+#include "lfr/hal/sim/tof_simulator.hpp"
 #include "lfr/hal/tof_decoder.hpp"
-#include "lfr/hal/tof_simulator.hpp"
 #include "lfr/hal/tof_stream.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "lfr/hal/tof_simulator.hpp"
+#include "lfr/hal/sim/tof_simulator.hpp"
 
 namespace {
 namespace tof_stream_test {

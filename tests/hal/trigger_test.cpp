@@ -7,7 +7,7 @@
 #include <chrono>
 
 #include "lfr/hal/gpiod_trigger.hpp"
-#include "lfr/hal/simulated_trigger.hpp"
+#include "lfr/hal/sim/simulated_trigger.hpp"
 #include "lfr/platform/build_config.hpp"
 #include "lfr/platform/simulated_clock.hpp"
 

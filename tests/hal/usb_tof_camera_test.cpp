@@ -12,7 +12,7 @@
 #include <string>
 #include <thread>
 
-#include "emulated_tof_device.hpp"
+#include "lfr/hal/sim/emulated_tof_device.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 
 namespace {
@@ -82,7 +82,7 @@ TEST(UsbTofCamera, AbsentDeviceIsNotFound) {
 }
 
 TEST(UsbTofCamera, StreamsDecodedFramesAndRefusesWrongConfigurations) {
-  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto device = lfr::hal::EmulatedTofDevice::create(kW, kH).value();
   auto cam = camera();
   ASSERT_TRUE(cam->acquire());
   CameraConfig wrong = depth_config();
@@ -102,7 +102,7 @@ TEST(UsbTofCamera, StreamsDecodedFramesAndRefusesWrongConfigurations) {
 
 // Fault test: truncated frame, bad CRC, wrong magic, a sequence gap.
 TEST(UsbTofCamera, EveryMalformedFrameIsDroppedWithItsReason) {
-  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto device = lfr::hal::EmulatedTofDevice::create(kW, kH).value();
   auto cam = camera();
   ASSERT_TRUE(cam->acquire());
   ASSERT_TRUE(cam->configure(depth_config()));
@@ -127,7 +127,7 @@ TEST(UsbTofCamera, EveryMalformedFrameIsDroppedWithItsReason) {
 
 // Fault test: the device unplugged while transfers are in flight, then plugged back.
 TEST(UsbTofCamera, ResumesAfterTheDeviceIsUnpluggedMidTransferAndPluggedBack) {
-  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto device = lfr::hal::EmulatedTofDevice::create(kW, kH).value();
   auto cam = camera();
   ASSERT_TRUE(cam->acquire());
   ASSERT_TRUE(cam->configure(depth_config()));
@@ -175,7 +175,7 @@ struct AllocationSink {
 };
 
 TEST(UsbTofCamera, TheEventThreadAllocatesOnlyLibusbsUrbListPerFrame) {
-  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto device = lfr::hal::EmulatedTofDevice::create(kW, kH).value();
   auto cam = camera();
   AllocationSink sink;
   sink.camera = cam.get();
@@ -199,7 +199,7 @@ TEST(UsbTofCamera, TheEventThreadAllocatesOnlyLibusbsUrbListPerFrame) {
 }
 
 TEST(UsbTofCamera, CallsOutOfOrderAreRefused) {
-  lfr::testing::EmulatedTofDevice device(kW, kH);
+  auto device = lfr::hal::EmulatedTofDevice::create(kW, kH).value();
   auto cam = camera();
   EXPECT_EQ(cam->start().error(), Error::wrong_state);
   ASSERT_TRUE(cam->acquire());

@@ -11,13 +11,13 @@ lfr_add_test(lfr_lf_tests
     mesh_test.cpp
     parabolic_map_test.cpp
     view_comparison_test.cpp
-  LIBS lfr::lf
+  LIBS lfr::lf_offline
   LABEL lf)
 
 if(LFR_WITH_GLES)
   # Raw GL calls of their own (framebuffers, readback) around the room's programs.
   lfr_add_test(lfr_gl_tests
     SOURCES gl_program_test.cpp gles_renderer_test.cpp
-    LIBS lfr::lf PkgConfig::LFR_GLES
+    LIBS lfr::lf_offline PkgConfig::LFR_GLES
     LABEL lf)
 endif()

@@ -1,4 +1,4 @@
-#include "lfr/lf/acquisition.hpp"
+#include "lfr/lf/offline/acquisition.hpp"
 
 #include <gtest/gtest.h>
 

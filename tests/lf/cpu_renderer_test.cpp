@@ -9,8 +9,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "lfr/lf/acquisition.hpp"
-#include "lfr/lf/mesh_renderer.hpp"
+#include "lfr/lf/offline/acquisition.hpp"
+#include "lfr/lf/offline/mesh_renderer.hpp"
 #include "mesh_support.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-#include "lfr/lf/mesh_rasteriser.hpp"
+#include "lfr/lf/offline/mesh_rasteriser.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "lfr/lf/mesh_renderer.hpp"
+#include "lfr/lf/offline/mesh_renderer.hpp"
 #include "mesh_support.hpp"
 
 namespace {

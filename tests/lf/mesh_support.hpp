@@ -9,10 +9,10 @@
 
 #include <glm/geometric.hpp>
 
-#include "lfr/lf/acquisition.hpp"
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
-#include "lfr/lf/mesh.hpp"
+#include "lfr/lf/offline/acquisition.hpp"
+#include "lfr/lf/offline/mesh.hpp"
 #include "lfr/lf/view.hpp"
 
 namespace lfr::testing {

@@ -1,4 +1,4 @@
-#include "lfr/lf/mesh.hpp"
+#include "lfr/lf/offline/mesh.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "lfr/lf/mesh_bvh.hpp"
+#include "lfr/lf/offline/mesh_bvh.hpp"
 #include "mesh_support.hpp"
 
 namespace {

@@ -40,7 +40,7 @@ endfunction()
 lfr_cli_test(help ARGS --help RC 0 REGEX "Usage: lfr.*--version")
 lfr_cli_test(no_arguments_prints_help ARGS "" RC 0 REGEX "Usage: lfr")
 lfr_cli_test(version ARGS --version RC 0
-  REGEX "lfr ${PROJECT_VERSION}\ngit revision: [^\n]+.*build type: +${CMAKE_BUILD_TYPE}.*parts: +gles=(on|off) aravis=(on|off) libusb=(on|off) gpiod=(on|off) tools=on")
+  REGEX "lfr ${PROJECT_VERSION}\ngit revision: [^\n]+.*build type: +${CMAKE_BUILD_TYPE}.*parts: +gles=(on|off) aravis=(on|off) libusb=(on|off) gpiod=(on|off) umockdev=(on|off) tools=on")
 lfr_cli_test(version_json ARGS "--version --json" RC 0
   JSON_KEYS "version;git_revision;build_type;target;compiler;parts")
 lfr_cli_test(unknown_option_is_a_usage_error ARGS --no-such-option RC 109

@@ -12,9 +12,9 @@
 #include "../lf/view_parity.hpp"
 #include "cli_values.hpp"
 #include "codec_encoder.hpp"
-#include "lfr/lf/acquisition.hpp"
 #include "lfr/lf/cpu_renderer.hpp"
 #include "lfr/lf/gles_renderer.hpp"
+#include "lfr/lf/offline/acquisition.hpp"
 #include "lfr/testing/gl_required.hpp"
 #include "mesh_loader.hpp"
 

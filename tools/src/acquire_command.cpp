@@ -6,9 +6,9 @@
 #include <numbers>
 
 #include "codec_encoder.hpp"
-#include "lfr/lf/acquisition.hpp"
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
+#include "lfr/lf/offline/acquisition.hpp"
 #include "mesh_loader.hpp"
 #include "progress_bar.hpp"
 #include "subcommand.hpp"

@@ -21,14 +21,14 @@
 #include "cli_values.hpp"
 #include "lfr/hal/debayer.hpp"
 #include "lfr/hal/gige_camera.hpp"
-#include "lfr/hal/still_image_scene.hpp"
-#include "lfr/hal/test_pattern.hpp"
+#include "lfr/hal/sim/still_image_scene.hpp"
+#include "lfr/hal/sim/test_pattern.hpp"
 #include "lfr/platform/build_config.hpp"
 #include "median.hpp"
 #include "progress_bar.hpp"
 #include "subcommand.hpp"
 #if LFR_WITH_ARAVIS
-#include "lfr/hal/gige_simulator.hpp"
+#include "lfr/hal/sim/gige_simulator.hpp"
 #endif
 
 namespace lfr::tools {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "lfr/lf/mesh.hpp"
+#include "lfr/lf/offline/mesh.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::tools {

@@ -14,7 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include "cli_values.hpp"
-#include "lfr/lf/mesh_renderer.hpp"
+#include "lfr/lf/offline/mesh_renderer.hpp"
 #include "mesh_loader.hpp"
 #include "render_backend.hpp"
 #include "subcommand.hpp"

@@ -55,6 +55,7 @@ nlohmann::ordered_json version_info() {
         {"aravis", LFR_WITH_ARAVIS == 1},
         {"libusb", LFR_WITH_LIBUSB == 1},
         {"gpiod", LFR_WITH_GPIOD == 1},
+        {"umockdev", LFR_WITH_UMOCKDEV == 1},
         {"tools", LFR_WITH_TOOLS == 1}}},
       {"gl", gl_info()},
   };

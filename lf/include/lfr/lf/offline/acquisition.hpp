@@ -14,7 +14,7 @@
 #include "lfr/lf/codec.hpp"
 #include "lfr/lf/error.hpp"
 #include "lfr/lf/light_field_file.hpp"
-#include "lfr/lf/mesh.hpp"
+#include "lfr/lf/offline/mesh.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::lf {

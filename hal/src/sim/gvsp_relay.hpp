@@ -20,9 +20,9 @@
 #include <thread>
 #include <vector>
 
-#include "gio_udp.hpp"
+#include "../gio_udp.hpp"
 #include "lfr/hal/error.hpp"
-#include "lfr/hal/gige_simulator.hpp"
+#include "lfr/hal/sim/gige_simulator.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::hal::detail {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "gio_udp.hpp"
+#include "../gio_udp.hpp"
 
 namespace lfr::hal::detail {
 namespace {

@@ -1,4 +1,4 @@
-#include "lfr/hal/simulated_trigger.hpp"
+#include "lfr/hal/sim/simulated_trigger.hpp"
 
 #include <algorithm>
 

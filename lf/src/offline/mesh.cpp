@@ -1,4 +1,4 @@
-#include "lfr/lf/mesh.hpp"
+#include "lfr/lf/offline/mesh.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "lfr/lf/mesh_renderer.hpp"
+#include "lfr/lf/offline/mesh_renderer.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "lfr/lf/mesh_bvh.hpp"
+#include "lfr/lf/offline/mesh_bvh.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "lfr/lf/mesh_rasteriser.hpp"
+#include "lfr/lf/offline/mesh_rasteriser.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "lfr/lf/acquisition.hpp"
+#include "lfr/lf/offline/acquisition.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -12,10 +12,10 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "colour_byte.hpp"
+#include "../colour_byte.hpp"
 #include "lfr/lf/camera_frame.hpp"
 #include "lfr/lf/icosphere.hpp"
-#include "lfr/lf/mesh_bvh.hpp"
+#include "lfr/lf/offline/mesh_bvh.hpp"
 #include "lfr/lf/parabolic_map.hpp"
 
 namespace lfr::lf {

@@ -1,4 +1,4 @@
-#include "lfr/hal/tof_simulator.hpp"
+#include "lfr/hal/sim/tof_simulator.hpp"
 
 #include <algorithm>
 #include <cmath>

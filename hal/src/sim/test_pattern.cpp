@@ -1,4 +1,4 @@
-#include "lfr/hal/test_pattern.hpp"
+#include "lfr/hal/sim/test_pattern.hpp"
 
 namespace lfr::hal {
 namespace {

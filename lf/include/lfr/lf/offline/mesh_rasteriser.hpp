@@ -18,7 +18,7 @@
 #include <glm/vec3.hpp>
 
 #include "lfr/lf/error.hpp"
-#include "lfr/lf/mesh.hpp"
+#include "lfr/lf/offline/mesh.hpp"
 #include "lfr/lf/view.hpp"
 #include "lfr/platform/expected.hpp"
 

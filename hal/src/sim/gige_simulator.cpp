@@ -1,12 +1,12 @@
-#include "lfr/hal/gige_simulator.hpp"
+#include "lfr/hal/sim/gige_simulator.hpp"
 
 #include <arv.h>
 
 #include <atomic>
 
-#include "gige_pixel_format.hpp"
+#include "../gige_pixel_format.hpp"
 #include "gvsp_relay.hpp"
-#include "lfr/hal/test_pattern.hpp"
+#include "lfr/hal/sim/test_pattern.hpp"
 
 namespace lfr::hal {
 

@@ -1,4 +1,4 @@
-#include "lfr/hal/still_image_scene.hpp"
+#include "lfr/hal/sim/still_image_scene.hpp"
 
 #include <algorithm>
 

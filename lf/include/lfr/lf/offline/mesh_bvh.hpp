@@ -10,7 +10,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "lfr/lf/mesh.hpp"
+#include "lfr/lf/offline/mesh.hpp"
 
 namespace lfr::lf {
 
