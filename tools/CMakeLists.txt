@@ -32,7 +32,7 @@ add_executable(lfr
   src/eval_command.cpp
   src/inspect_command.cpp
   src/main.cpp
-  src/quality_command.cpp
+  src/lf_quality_command.cpp
   src/render_command.cpp
   src/sift_bench_command.cpp
   src/sift_eval_command.cpp

@@ -8,10 +8,10 @@
 #include <glm/vec3.hpp>
 
 #include "lfr/lf/camera_frame.hpp"
-#include "lfr/lf/cpu_renderer.hpp"
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
 #include "lfr/lf/parabolic_map.hpp"
+#include "lfr/lf/render_settings.hpp"
 
 namespace lfr::lf::detail {
 

@@ -1,7 +1,7 @@
 #include "lfr/platform/error.hpp"
 
-namespace lfr::platform {
+namespace lfr {
 
 LFR_DEFINE_ERROR_ENUM(Error, LFR_PLATFORM_ERRORS)
 
-}  // namespace lfr::platform
+}  // namespace lfr

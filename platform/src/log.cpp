@@ -37,17 +37,17 @@ std::string_view level_name(LogLevel level) noexcept {
   return "?";
 }
 
-expected<Log, platform::Error> Log::create(const Clock& clock, std::size_t capacity) {
+expected<Log, Error> Log::create(const Clock& clock, std::size_t capacity) {
   if (capacity < 2 || (capacity & (capacity - 1)) != 0) {
-    return unexpected(platform::Error::invalid_argument);
+    return unexpected(Error::invalid_argument);
   }
   auto state = std::unique_ptr<State>(new (std::nothrow) State);
   if (!state) {
-    return unexpected(platform::Error::out_of_memory);
+    return unexpected(Error::out_of_memory);
   }
   state->cells.reset(new (std::nothrow) State::Cell[capacity]);
   if (!state->cells) {
-    return unexpected(platform::Error::out_of_memory);
+    return unexpected(Error::out_of_memory);
   }
   for (std::size_t i = 0; i < capacity; ++i) {
     state->cells[i].sequence.store(i, std::memory_order_relaxed);

@@ -9,15 +9,15 @@
 
 namespace lfr {
 
-expected<MappedFile, platform::Error> MappedFile::open(const std::string& path) {
+expected<MappedFile, Error> MappedFile::open(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
-    return unexpected(platform::Error::io_error);
+    return unexpected(Error::io_error);
   }
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size < 0) {
     ::close(fd);
-    return unexpected(platform::Error::io_error);
+    return unexpected(Error::io_error);
   }
   const auto size = static_cast<std::size_t>(st.st_size);
   if (size == 0) {
@@ -27,7 +27,7 @@ expected<MappedFile, platform::Error> MappedFile::open(const std::string& path) 
   void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
   ::close(fd);  // the mapping keeps the file referenced
   if (p == MAP_FAILED) {
-    return unexpected(platform::Error::io_error);
+    return unexpected(Error::io_error);
   }
   return MappedFile(static_cast<const std::byte*>(p), size);
 }

@@ -7,10 +7,10 @@
 
 namespace lfr {
 
-expected<std::unique_ptr<WorkerPool>, platform::Error> WorkerPool::create(std::size_t lanes,
-                                                                          std::string_view name) {
+expected<std::unique_ptr<WorkerPool>, Error> WorkerPool::create(std::size_t lanes,
+                                                                std::string_view name) {
   if (lanes == 0 || lanes > kMaxLanes) {
-    return unexpected(platform::Error::invalid_argument);
+    return unexpected(Error::invalid_argument);
   }
   std::unique_ptr<WorkerPool> pool(new WorkerPool());
   pool->workers_.reserve(lanes - 1);
@@ -27,7 +27,7 @@ expected<std::unique_ptr<WorkerPool>, platform::Error> WorkerPool::create(std::s
         p->work(lane);
       });
     } catch (const std::system_error&) {
-      return unexpected(platform::Error::system_error);  // the destructor joins those started
+      return unexpected(Error::system_error);  // the destructor joins those started
     }
   }
   return pool;

@@ -14,6 +14,7 @@
 #include "lfr/lf/offline/acquisition.hpp"
 #include "lfr/lf/offline/mesh.hpp"
 #include "lfr/lf/view.hpp"
+#include "lfr/lf/view_image.hpp"
 
 namespace lfr::testing {
 
@@ -69,12 +70,6 @@ inline std::unique_ptr<AcquiredLightField> acquire_file(const lf::Mesh& mesh, in
 }
 
 // Colour, depth and mask of one rendered view.
-struct Image {
-  std::vector<std::uint8_t> rgb;
-  std::vector<float> depth;
-  std::vector<std::uint8_t> mask;
-  explicit Image(std::size_t n) : rgb(n * 3), depth(n), mask(n) {}
-  lf::ViewBuffers buffers() { return {rgb, depth, mask}; }
-};
+using Image = lf::ViewImage;
 
 }  // namespace lfr::testing

@@ -7,7 +7,7 @@
 namespace {
 
 using lfr::Arena;
-using lfr::platform::Error;
+using lfr::Error;
 
 bool aligned_to(const void* p, std::size_t alignment) {
   return reinterpret_cast<std::uintptr_t>(p) % alignment == 0;

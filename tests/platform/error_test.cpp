@@ -5,9 +5,9 @@
 #include "lfr/testing/error_catalog_checks.hpp"
 
 TEST(PlatformError, EveryValueHasItsOwnNameAndMessage) {
-  lfr::testing::expect_complete_error_catalog(lfr::platform::kAllErrors);
+  lfr::testing::expect_complete_error_catalog(lfr::kAllErrors);
 }
 
 TEST(PlatformError, NameIsTheIdentifier) {
-  EXPECT_EQ(lfr::platform::name(lfr::platform::Error::capacity_exceeded), "capacity_exceeded");
+  EXPECT_EQ(lfr::name(lfr::Error::capacity_exceeded), "capacity_exceeded");
 }

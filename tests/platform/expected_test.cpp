@@ -10,9 +10,9 @@
 
 namespace {
 
+using lfr::Error;
 using lfr::expected;
 using lfr::unexpected;
-using lfr::platform::Error;
 
 expected<int, Error> parse_positive(int v) {
   if (v <= 0) {
@@ -94,8 +94,8 @@ TEST(Expected, TransformMapsTheValueOnly) {
 TEST(Expected, OrElseRecoversAndTransformErrorRewritesErrors) {
   const auto recovered = parse_positive(-1).or_else([](Error) { return expected<int, Error>(1); });
   EXPECT_EQ(*recovered, 1);
-  const auto as_text = parse_positive(-1).transform_error(
-      [](Error e) { return std::string(lfr::platform::name(e)); });
+  const auto as_text =
+      parse_positive(-1).transform_error([](Error e) { return std::string(lfr::name(e)); });
   EXPECT_EQ(as_text.error(), "invalid_argument");
   EXPECT_EQ(parse_positive(4).transform_error([](Error) { return 0; }).value(), 4);
 }

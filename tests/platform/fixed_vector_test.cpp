@@ -11,8 +11,8 @@
 
 namespace {
 
+using lfr::Error;
 using lfr::FixedVector;
-using lfr::platform::Error;
 
 using Tracked = lfr::testing::LiveCounted;
 

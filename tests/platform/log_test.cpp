@@ -20,8 +20,8 @@ using lfr::SimulatedClock;
 
 TEST(Log, CapacityMustBeAPowerOfTwo) {
   SimulatedClock clock;
-  EXPECT_EQ(Log::create(clock, 0).error(), lfr::platform::Error::invalid_argument);
-  EXPECT_EQ(Log::create(clock, 12).error(), lfr::platform::Error::invalid_argument);
+  EXPECT_EQ(Log::create(clock, 0).error(), lfr::Error::invalid_argument);
+  EXPECT_EQ(Log::create(clock, 12).error(), lfr::Error::invalid_argument);
   EXPECT_EQ(Log::create(clock, 16).value().capacity(), 16u);
 }
 

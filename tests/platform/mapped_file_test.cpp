@@ -41,9 +41,9 @@ TEST(MappedFile, EmptyFileGivesAnEmptySpan) {
 }
 
 TEST(MappedFile, MissingFilesAndDirectoriesAreIoErrors) {
-  EXPECT_EQ(lfr::MappedFile::open("/nonexistent/lfr/file").error(), lfr::platform::Error::io_error);
+  EXPECT_EQ(lfr::MappedFile::open("/nonexistent/lfr/file").error(), lfr::Error::io_error);
   EXPECT_EQ(lfr::MappedFile::open(std::filesystem::temp_directory_path().string()).error(),
-            lfr::platform::Error::io_error);
+            lfr::Error::io_error);
 }
 
 }  // namespace

@@ -8,8 +8,8 @@
 
 namespace {
 
+using lfr::Error;
 using lfr::ObjectPool;
-using lfr::platform::Error;
 
 using Frame = lfr::testing::LiveCounted;
 

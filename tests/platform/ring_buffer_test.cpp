@@ -8,8 +8,8 @@
 
 namespace {
 
+using lfr::Error;
 using lfr::RingBuffer;
-using lfr::platform::Error;
 
 TEST(RingBuffer, NewlyCreatedBufferIsEmpty) {
   RingBuffer<int, 3> r;

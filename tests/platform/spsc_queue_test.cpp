@@ -8,8 +8,8 @@
 
 namespace {
 
+using lfr::Error;
 using lfr::SpscQueue;
-using lfr::platform::Error;
 
 TEST(SpscQueue, NewlyCreatedQueueIsEmpty) {
   SpscQueue<int, 4> q;

@@ -14,9 +14,9 @@
 namespace {
 
 TEST(WorkerPool, RefusesNoLanesAndTooMany) {
-  EXPECT_EQ(lfr::WorkerPool::create(0).error(), lfr::platform::Error::invalid_argument);
+  EXPECT_EQ(lfr::WorkerPool::create(0).error(), lfr::Error::invalid_argument);
   EXPECT_EQ(lfr::WorkerPool::create(lfr::WorkerPool::kMaxLanes + 1).error(),
-            lfr::platform::Error::invalid_argument);
+            lfr::Error::invalid_argument);
 }
 
 TEST(WorkerPool, ReportsItsLanes) {

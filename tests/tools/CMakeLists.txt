@@ -98,7 +98,7 @@ lfr_cli_test(bench_needs_a_subcommand ARGS "bench" RC 106 REGEX "subcommand")
 lfr_script_test(acquire_ply_with_vertex_colours SCRIPT acquire_ply
   DEFINES "WORK=${CMAKE_CURRENT_BINARY_DIR}/ply")
 
-# The pre-stage evaluation on COIL-100 (issue 4).
+# The pre-stage evaluation on COIL-100.
 lfr_script_test(eval_coil_table1 SCRIPT eval_coil DATA TIMEOUT 600
   DEFINES "DIR=${LFR_DATA_DIR}/coil-100")
 lfr_cli_test(eval_reports_missing_folders ARGS "eval coil --dir /nonexistent" RC 1
@@ -107,7 +107,7 @@ lfr_cli_test(eval_refuses_unknown_methods ARGS "eval coil --dir . --method magic
   REGEX "--method: magic not in")
 lfr_cli_test(eval_needs_a_subcommand ARGS "eval" RC 106 REGEX "subcommand")
 
-# SIFT against the references and OpenCV (issue 5).
+# SIFT against the references and OpenCV.
 lfr_script_test(eval_sift SCRIPT eval_sift DATA TIMEOUT 600
   DEFINES "DIR=${LFR_DATA_DIR}/sift" "WORK=${CMAKE_CURRENT_BINARY_DIR}/eval_sift")
 lfr_script_test(bench_sift SCRIPT bench_sift DATA TIMEOUT 300

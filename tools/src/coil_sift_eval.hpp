@@ -1,5 +1,5 @@
 #pragma once
-// The main stage on COIL-100 (issue 5): SIFT over every class, the pre-stage alone, and the
+// The main stage on COIL-100: SIFT over every class, the pre-stage alone, and the
 // two stages together (SIFT matching trimmed to the pre-stage's candidate classes), on
 // training views every `step` degrees and the held-out views between them.
 

@@ -1,5 +1,5 @@
 // lfr eval coil: the pre-stage on a COIL-100 folder, the paper's Table 1 and the sparse
-// training configurations (issue 4).
+// training configurations.
 #include <algorithm>
 #include <array>
 #include <chrono>

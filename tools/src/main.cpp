@@ -23,7 +23,7 @@ int run(int argc, char** argv) {
   app.add_flag("--json", json, "With --version: print one JSON object instead of text");
   const std::vector<lfr::tools::Subcommand> subcommands = {
       lfr::tools::add_acquire_command(app), lfr::tools::add_inspect_command(app),
-      lfr::tools::add_render_command(app),  lfr::tools::add_quality_command(app),
+      lfr::tools::add_render_command(app),  lfr::tools::add_lf_quality_command(app),
       lfr::tools::add_bench_command(app),   lfr::tools::add_eval_command(app),
       lfr::tools::add_camera_command(app),
   };

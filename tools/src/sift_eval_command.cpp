@@ -1,4 +1,4 @@
-// lfr eval sift: lfr's SIFT against the references (issue 5): David Lowe's own keypoints for
+// lfr eval sift: lfr's SIFT against the references: David Lowe's own keypoints for
 // box.pgm, the graffiti pair under its ground-truth homography, and verified inliers on
 // box -> box_in_scene and roofs1 -> roofs2, with OpenCV's cv::SIFT through the same matcher
 // and verification side by side.
@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr float kRatio = 0.8f;
-// Lowe's keypoints are found again within 1.5 px and 20 % of their scale (issue 5).
+// Lowe's keypoints are found again within 1.5 px and 20 % of their scale.
 constexpr float kLoweRadius = 1.5f;
 constexpr float kLoweScale = 0.2f;
 // Graffiti correspondences: position under H within 2.5 px, scale within half an octave of

@@ -25,7 +25,7 @@ inline CLI::Option* add_backend_option(CLI::App& app, std::string& backend) {
 Subcommand add_acquire_command(CLI::App& lfr);
 Subcommand add_inspect_command(CLI::App& lfr);
 Subcommand add_render_command(CLI::App& lfr);
-Subcommand add_quality_command(CLI::App& lfr);
+Subcommand add_lf_quality_command(CLI::App& lfr);
 Subcommand add_bench_command(CLI::App& lfr);
 Subcommand add_eval_command(CLI::App& lfr);
 Subcommand add_camera_command(CLI::App& lfr);

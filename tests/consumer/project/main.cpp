@@ -21,7 +21,7 @@ int main() {
   std::printf(
       "lfr consumer ok: lfr %s for %s; overflow says \"%s\"; hal: \"%s\"; lf: \"%s\"; "
       "recog: \"%s\"\n",
-      LFR_VERSION_STRING, LFR_TARGET_PROCESSOR, lfr::platform::message(overflow.error()).data(),
+      LFR_VERSION_STRING, LFR_TARGET_PROCESSOR, lfr::message(overflow.error()).data(),
       lfr::hal::message(lfr::hal::Error::timeout).data(),
       lfr::lf::message(lfr::lf::Error::bad_magic).data(),
       lfr::recog::message(lfr::recog::Error::no_match).data());

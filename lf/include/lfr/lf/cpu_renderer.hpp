@@ -30,23 +30,12 @@
 #include "lfr/lf/icosphere.hpp"
 #include "lfr/lf/light_field_file.hpp"
 #include "lfr/lf/parabolic_map.hpp"
+#include "lfr/lf/render_settings.hpp"
 #include "lfr/lf/view.hpp"
 #include "lfr/lf/view_comparison.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::lf {
-
-struct RenderSettings {
-  // Ray-march step of `paper` and `fast` as a fraction of the object radius.
-  float step = 1.0f / 128.0f;
-  // Depth agreement tolerance as a fraction of the object radius.
-  float tolerance = 1.0f / 64.0f;
-  // A camera whose depth disagrees by more than this many tolerances is discarded.
-  float discard_factor = 2.0f;
-  // Threads that render a frame together (rows interleaved); the extra threads are started
-  // at create() and wait between frames.
-  unsigned threads = 1;
-};
 
 class CpuRenderer {
  public:

@@ -23,11 +23,11 @@
 #include <memory>
 #include <span>
 
-#include "lfr/lf/cpu_renderer.hpp"
 #include "lfr/lf/egl_context.hpp"
 #include "lfr/lf/error.hpp"
 #include "lfr/lf/gl_program.hpp"
 #include "lfr/lf/light_field_file.hpp"
+#include "lfr/lf/render_settings.hpp"
 #include "lfr/lf/view.hpp"
 #include "lfr/lf/view_comparison.hpp"
 #include "lfr/platform/expected.hpp"

@@ -53,7 +53,7 @@ struct ViewBuffers {
 enum class RenderMode : std::uint8_t {
   naive,  // no depth correction: every camera looks at the ray's entry into the bounding sphere
   paper,  // the paper's ray casting: fixed steps, depth agreement, divergent cameras discarded
-  fast,   // the same surface found with a coarse march and bisection
+  fast,   // exactly paper's surface, with the stretches a min/max depth pyramid rules out skipped
 };
 
 [[nodiscard]] std::string_view render_mode_name(RenderMode m) noexcept;

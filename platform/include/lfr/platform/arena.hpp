@@ -28,9 +28,9 @@ class Arena {
   };
 
   // Allocates the block once. Capacity 0 is an error (it could never serve a request).
-  static expected<Arena, platform::Error> create(std::size_t capacity_bytes);
+  static expected<Arena, Error> create(std::size_t capacity_bytes);
   // Uses caller-owned memory (static buffers, a pool carved out at boot); nothing is freed.
-  static expected<Arena, platform::Error> over(std::span<std::byte> buffer);
+  static expected<Arena, Error> over(std::span<std::byte> buffer);
 
   // A moved-from arena is empty (capacity 0), never a second owner of the block.
   Arena(Arena&& other) noexcept { *this = std::move(other); }
@@ -49,15 +49,15 @@ class Arena {
   ~Arena() = default;
 
   // `alignment` must be a power of two; size 0 yields a valid, unique-enough pointer.
-  expected<void*, platform::Error> allocate(std::size_t bytes, std::size_t alignment);
+  expected<void*, Error> allocate(std::size_t bytes, std::size_t alignment);
 
   // Uninitialised-then-value-initialised array of n T's.
   template <class T>
-  expected<std::span<T>, platform::Error> make_array(std::size_t n) {
+  expected<std::span<T>, Error> make_array(std::size_t n) {
     static_assert(std::is_trivially_destructible_v<T>,
                   "an arena never runs destructors; store trivially destructible types");
     if (n > SIZE_MAX / sizeof(T)) {  // n * sizeof(T) would wrap
-      return unexpected(platform::Error::capacity_exceeded);
+      return unexpected(Error::capacity_exceeded);
     }
     return allocate(n * sizeof(T), alignof(T)).transform([n](void* p) {
       T* first = static_cast<T*>(p);
@@ -69,7 +69,7 @@ class Arena {
   }
 
   template <class T, class... Args>
-  expected<T*, platform::Error> make(Args&&... args) {
+  expected<T*, Error> make(Args&&... args) {
     static_assert(std::is_trivially_destructible_v<T>,
                   "an arena never runs destructors; store trivially destructible types");
     return allocate(sizeof(T), alignof(T)).transform([&](void* p) {
@@ -79,7 +79,7 @@ class Arena {
 
   [[nodiscard]] Mark mark() const noexcept { return Mark{used_}; }
   // Frees everything allocated after `m`; a mark beyond the current position is misuse.
-  expected<void, platform::Error> rewind(Mark m) noexcept;
+  expected<void, Error> rewind(Mark m) noexcept;
   void reset() noexcept { used_ = 0; }
 
   [[nodiscard]] std::size_t capacity() const noexcept { return capacity_; }

@@ -3,7 +3,7 @@
 
 #include "lfr/platform/error_enum.hpp"
 
-namespace lfr::platform {
+namespace lfr {
 
 #define LFR_PLATFORM_ERRORS(X)                                                 \
   X(capacity_exceeded, "fixed capacity reached; nothing was added")            \
@@ -20,4 +20,4 @@ namespace lfr::platform {
 
 LFR_DECLARE_ERROR_ENUM(Error, LFR_PLATFORM_ERRORS);
 
-}  // namespace lfr::platform
+}  // namespace lfr

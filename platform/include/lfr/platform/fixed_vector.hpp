@@ -57,29 +57,29 @@ class FixedVector {
   [[nodiscard]] bool full() const noexcept { return size_ == N; }
 
   template <class... Args>
-  expected<void, platform::Error> emplace_back(Args&&... args) {
+  expected<void, Error> emplace_back(Args&&... args) {
     if (full()) {
-      return unexpected(platform::Error::capacity_exceeded);
+      return unexpected(Error::capacity_exceeded);
     }
     slots_.construct(size_, std::forward<Args>(args)...);
     ++size_;
     return {};
   }
-  expected<void, platform::Error> push_back(const T& v) { return emplace_back(v); }
-  expected<void, platform::Error> push_back(T&& v) { return emplace_back(std::move(v)); }
+  expected<void, Error> push_back(const T& v) { return emplace_back(v); }
+  expected<void, Error> push_back(T&& v) { return emplace_back(std::move(v)); }
 
-  expected<void, platform::Error> pop_back() noexcept {
+  expected<void, Error> pop_back() noexcept {
     if (empty()) {
-      return unexpected(platform::Error::empty);
+      return unexpected(Error::empty);
     }
     slots_.destroy(--size_);
     return {};
   }
 
   // Grows with value-initialised elements or shrinks; beyond capacity nothing changes.
-  expected<void, platform::Error> resize(std::size_t n) {
+  expected<void, Error> resize(std::size_t n) {
     if (n > N) {
-      return unexpected(platform::Error::capacity_exceeded);
+      return unexpected(Error::capacity_exceeded);
     }
     while (size_ > n) {
       slots_.destroy(--size_);
@@ -91,9 +91,9 @@ class FixedVector {
   }
 
   // O(1) removal that moves the last element into the hole (order is not kept).
-  expected<void, platform::Error> erase_unordered(std::size_t i) {
+  expected<void, Error> erase_unordered(std::size_t i) {
     if (i >= size_) {
-      return unexpected(platform::Error::invalid_argument);
+      return unexpected(Error::invalid_argument);
     }
     if (i != size_ - 1) {
       *slots_.slot(i) = std::move(*slots_.slot(size_ - 1));

@@ -36,7 +36,7 @@ struct LogRecord {
 class Log {
  public:
   // `capacity` records, a power of two; the clock stamps every record and must outlive the log.
-  static expected<Log, platform::Error> create(const Clock& clock, std::size_t capacity);
+  static expected<Log, Error> create(const Clock& clock, std::size_t capacity);
 
   Log(Log&&) noexcept;
   Log& operator=(Log&&) noexcept;

@@ -15,7 +15,7 @@ class MappedFile {
  public:
   // Errors: io_error when the file cannot be opened, stat'ed or mapped. An empty file maps
   // to an empty span (mmap cannot map zero bytes).
-  static expected<MappedFile, platform::Error> open(const std::string& path);
+  static expected<MappedFile, Error> open(const std::string& path);
 
   MappedFile(MappedFile&& other) noexcept;
   MappedFile& operator=(MappedFile&& other) noexcept;

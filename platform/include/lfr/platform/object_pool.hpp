@@ -59,9 +59,9 @@ class ObjectPool {
   [[nodiscard]] std::size_t in_use() const noexcept { return N - free_count_; }
 
   template <class... Args>
-  expected<T*, platform::Error> acquire(Args&&... args) {
+  expected<T*, Error> acquire(Args&&... args) {
     if (free_count_ == 0) {
-      return unexpected(platform::Error::capacity_exceeded);
+      return unexpected(Error::capacity_exceeded);
     }
     const std::size_t i = free_[--free_count_];
     in_use_.set(i);
@@ -69,19 +69,19 @@ class ObjectPool {
   }
 
   template <class... Args>
-  expected<PoolPtr, platform::Error> acquire_unique(Args&&... args) {
+  expected<PoolPtr, Error> acquire_unique(Args&&... args) {
     return acquire(std::forward<Args>(args)...).transform([this](T* p) {
       return PoolPtr(p, Releaser(this));
     });
   }
 
-  expected<void, platform::Error> release(T* p) noexcept {
+  expected<void, Error> release(T* p) noexcept {
     const std::size_t i = slots_.index_of(p);
     if (i == N) {
-      return unexpected(platform::Error::not_owned);
+      return unexpected(Error::not_owned);
     }
     if (!in_use_.test(i)) {
-      return unexpected(platform::Error::double_release);
+      return unexpected(Error::double_release);
     }
     slots_.destroy(i);
     in_use_.reset(i);

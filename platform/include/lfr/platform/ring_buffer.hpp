@@ -29,9 +29,9 @@ class RingBuffer {
   [[nodiscard]] bool full() const noexcept { return size_ == N; }
 
   template <class U>
-  expected<void, platform::Error> push(U&& v) {
+  expected<void, Error> push(U&& v) {
     if (full()) {
-      return unexpected(platform::Error::full);
+      return unexpected(Error::full);
     }
     slots_.construct(wrap(head_ + size_), std::forward<U>(v));
     ++size_;
@@ -51,9 +51,9 @@ class RingBuffer {
     return true;
   }
 
-  expected<T, platform::Error> pop() {
+  expected<T, Error> pop() {
     if (empty()) {
-      return unexpected(platform::Error::empty);
+      return unexpected(Error::empty);
     }
     T out = std::move(*slots_.slot(head_));
     slots_.destroy(head_);

@@ -20,9 +20,9 @@ class SimulatedClock final : public Clock {
   }
 
   // Negative steps would break monotonicity and are refused.
-  expected<void, platform::Error> advance(Duration step) noexcept;
+  expected<void, Error> advance(Duration step) noexcept;
   // Jumps forward to `t`; an earlier `t` is refused for the same reason.
-  expected<void, platform::Error> set(Timestamp t) noexcept;
+  expected<void, Error> set(Timestamp t) noexcept;
 
  private:
   std::atomic<std::int64_t> ns_;

@@ -39,12 +39,12 @@ class SpscQueue {
 
   // Producer side.
   template <class U>
-  expected<void, platform::Error> try_push(U&& v) {
+  expected<void, Error> try_push(U&& v) {
     const std::uint64_t tail = tail_.load(std::memory_order_relaxed);
     if (tail - producer_cached_head_ == N) {
       producer_cached_head_ = head_.load(std::memory_order_acquire);
       if (tail - producer_cached_head_ == N) {
-        return unexpected(platform::Error::full);
+        return unexpected(Error::full);
       }
     }
     slots_.construct(mask(tail), std::forward<U>(v));
@@ -53,12 +53,12 @@ class SpscQueue {
   }
 
   // Consumer side.
-  expected<T, platform::Error> try_pop() {
+  expected<T, Error> try_pop() {
     const std::uint64_t head = head_.load(std::memory_order_relaxed);
     if (head == consumer_cached_tail_) {
       consumer_cached_tail_ = tail_.load(std::memory_order_acquire);
       if (head == consumer_cached_tail_) {
-        return unexpected(platform::Error::empty);
+        return unexpected(Error::empty);
       }
     }
     T out = std::move(*slots_.slot(mask(head)));

@@ -38,8 +38,8 @@ class WorkerPool {
   // and runs every task on the caller. Worker threads are named "<name>-<lane>" (at most 15
   // characters in all, as Linux allows). Fails with invalid_argument for 0 or more than
   // kMaxLanes lanes, system_error when a thread cannot be started.
-  static expected<std::unique_ptr<WorkerPool>, platform::Error> create(
-      std::size_t lanes, std::string_view name = "lfr-worker");
+  static expected<std::unique_ptr<WorkerPool>, Error> create(std::size_t lanes,
+                                                             std::string_view name = "lfr-worker");
 
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;

@@ -15,6 +15,7 @@
 
 #include "cli_values.hpp"
 #include "lfr/lf/offline/mesh_renderer.hpp"
+#include "lfr/lf/view_image.hpp"
 #include "mesh_loader.hpp"
 #include "render_backend.hpp"
 #include "subcommand.hpp"
@@ -37,13 +38,7 @@ struct QualityArgs {
   bool json = false;
 };
 
-struct Image {
-  std::vector<std::uint8_t> rgb;
-  std::vector<float> depth;
-  std::vector<std::uint8_t> mask;
-  explicit Image(std::size_t n) : rgb(n * 3), depth(n), mask(n) {}
-  lf::ViewBuffers buffers() { return {rgb, depth, mask}; }
-};
+using Image = lf::ViewImage;
 
 struct Comparison {
   double psnr_db;           // over pixels either image covers
@@ -219,7 +214,7 @@ int run_quality(const QualityArgs& a) {
 
 }  // namespace
 
-Subcommand add_quality_command(CLI::App& lfr) {
+Subcommand add_lf_quality_command(CLI::App& lfr) {
   auto args = std::make_shared<QualityArgs>();
   CLI::App* app = lfr.add_subcommand(
       "lf-quality", "Compare light-field views with direct renders of the mesh over random views");

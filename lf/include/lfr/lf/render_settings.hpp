@@ -1,0 +1,19 @@
+#pragma once
+// How the light-field ray casters (CpuRenderer, GlesRenderer) march and agree: shared by both,
+// so that they trace the same rays from the same settings.
+
+namespace lfr::lf {
+
+struct RenderSettings {
+  // Ray-march step of `paper` and `fast` as a fraction of the object radius.
+  float step = 1.0f / 128.0f;
+  // Depth agreement tolerance as a fraction of the object radius.
+  float tolerance = 1.0f / 64.0f;
+  // A camera whose depth disagrees by more than this many tolerances is discarded.
+  float discard_factor = 2.0f;
+  // Threads that render a frame together (rows interleaved); the extra threads are started
+  // at create() and wait between frames. The CPU renderer's only (a GPU renders in parallel).
+  unsigned threads = 1;
+};
+
+}  // namespace lfr::lf
