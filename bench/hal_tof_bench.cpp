@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "lfr/hal/sim/tof_simulator.hpp"
-#include "lfr/hal/tof_decoder.hpp"
+#include "lfr/hal/tof/tof_decoder.hpp"
 #include "lfr/platform/panic.hpp"
 
 namespace {

@@ -9,7 +9,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "lfr/lf/icosphere.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
 #include "lfr/lf/offline/mesh_rasteriser.hpp"
 #include "lfr/lf/offline/mesh_renderer.hpp"
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "lfr/recog/descriptor_database.hpp"
+#include "lfr/recog/match/descriptor_database.hpp"
 
 namespace {
 

@@ -29,6 +29,13 @@ foreach(_lfr_kind RUNTIME SIM OFFLINE)
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT ${_lfr_export} NAMESPACE lfr:: DESTINATION ${LFR_CMAKE_INSTALL_DIR})
 endforeach()
+# lf_offline's block encoders use libsquish where the build found it: the package finds it
+# again for the `offline` component.
+if(TARGET lfr_squish)
+  set(LFR_OFFLINE_SQUISH ON)
+else()
+  set(LFR_OFFLINE_SQUISH OFF)
+endif()
 configure_package_config_file(cmake/lfrConfig.cmake.in
   "${PROJECT_BINARY_DIR}/lfrConfig.cmake"
   INSTALL_DESTINATION ${LFR_CMAKE_INSTALL_DIR})
@@ -52,8 +59,11 @@ set(LFR_PC_DESCRIPTION "lfr's simulated devices (for hardware-in-the-loop runs a
 set(LFR_PC_LIBS "-llfr_hal_sim")
 configure_file(cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/lfr-sim.pc" @ONLY)
 set(LFR_PC_NAME lfr-offline)
-set(LFR_PC_DESCRIPTION "lfr's offline code: meshes, ground truth, acquisition")
+set(LFR_PC_DESCRIPTION "lfr's offline code: meshes, ground truth, acquisition, codec encoders")
 set(LFR_PC_LIBS "-llfr_lf_offline")
+if(LFR_OFFLINE_SQUISH)
+  string(APPEND LFR_PC_LIBS " -lsquish")
+endif()
 configure_file(cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/lfr-offline.pc" @ONLY)
 install(FILES "${PROJECT_BINARY_DIR}/lfr.pc" "${PROJECT_BINARY_DIR}/lfr-sim.pc"
   "${PROJECT_BINARY_DIR}/lfr-offline.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

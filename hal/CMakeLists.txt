@@ -1,38 +1,38 @@
 set(hal_sources
-  src/buffer_pool.cpp
-  src/camera_state.cpp
-  src/debayer.cpp
-  src/depth_registration.cpp
   src/error.cpp
-  src/frame.cpp
-  src/frame_queue.cpp
-  src/frame_sync.cpp
-  src/gvcp_discovery.cpp
-  src/lens.cpp
-  src/rgbz_assembler.cpp
-  src/tof_decoder.cpp
-  src/tof_frame.cpp
-  src/tof_stream.cpp
-  src/trigger_book.cpp)
+  src/core/buffer_pool.cpp
+  src/core/camera_state.cpp
+  src/core/debayer.cpp
+  src/core/frame.cpp
+  src/core/frame_queue.cpp
+  src/core/lens.cpp
+  src/gige/gvcp_discovery.cpp
+  src/gpio/trigger_book.cpp
+  src/sync/depth_registration.cpp
+  src/sync/frame_sync.cpp
+  src/sync/rgbz_assembler.cpp
+  src/tof/tof_decoder.cpp
+  src/tof/tof_frame.cpp
+  src/tof/tof_stream.cpp)
 if(LFR_WITH_ARAVIS)
   # The GigE Vision backend (Aravis 0.8 and its GIO sockets).
-  list(APPEND hal_sources src/gige_camera.cpp src/gio_udp.cpp)
+  list(APPEND hal_sources src/gige/gige_camera.cpp src/gige/gio_udp.cpp)
   set(hal_private_deps PkgConfig::LFR_ARAVIS)
 else()
-  list(APPEND hal_sources src/gige_camera_unavailable.cpp)
+  list(APPEND hal_sources src/gige/gige_camera_unavailable.cpp)
   set(hal_private_deps "")
 endif()
 if(LFR_WITH_GPIOD)
-  list(APPEND hal_sources src/gpiod_trigger.cpp)
+  list(APPEND hal_sources src/gpio/gpiod_trigger.cpp)
   list(APPEND hal_private_deps PkgConfig::LFR_GPIOD)
 else()
-  list(APPEND hal_sources src/gpiod_trigger_unavailable.cpp)
+  list(APPEND hal_sources src/gpio/gpiod_trigger_unavailable.cpp)
 endif()
 if(LFR_WITH_LIBUSB)
-  list(APPEND hal_sources src/usb_tof_camera.cpp)
+  list(APPEND hal_sources src/tof/usb_tof_camera.cpp)
   list(APPEND hal_private_deps PkgConfig::LFR_LIBUSB)
 else()
-  list(APPEND hal_sources src/usb_tof_camera_unavailable.cpp)
+  list(APPEND hal_sources src/tof/usb_tof_camera_unavailable.cpp)
 endif()
 lfr_add_room(hal
   SOURCES ${hal_sources}

@@ -1,8 +1,8 @@
 # The offline tools: a library of the pieces the lfr program and its tests share, and the
 # lfr command-line program.
-add_library(lfr_offline STATIC
+add_library(lfr_tools STATIC
+  src/cli_options.cpp
   src/cli_values.cpp
-  src/codec_encoder.cpp
   src/coil_dataset.cpp
   src/coil_sift_eval.cpp
   src/median.cpp
@@ -11,11 +11,11 @@ add_library(lfr_offline STATIC
   src/progress_bar.cpp
   src/render_backend.cpp
   src/sift_runs.cpp)
-target_include_directories(lfr_offline PUBLIC src)
-target_link_libraries(lfr_offline PUBLIC
+target_include_directories(lfr_tools PUBLIC src)
+target_link_libraries(lfr_tools PUBLIC
   lfr::platform lfr::lf lfr::lf_offline lfr::recog
-  assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d lfr_squish)
-lfr_target_warnings(lfr_offline)
+  assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d CLI11::CLI11)
+lfr_target_warnings(lfr_tools)
 
 set(git_revision_cpp "${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp")
 add_custom_target(lfr_git_revision
@@ -29,6 +29,7 @@ add_executable(lfr
   src/acquire_command.cpp
   src/bench_command.cpp
   src/camera_command.cpp
+  src/command.cpp
   src/eval_command.cpp
   src/inspect_command.cpp
   src/main.cpp
@@ -45,12 +46,12 @@ add_dependencies(lfr lfr_git_revision)
 # per-file compile commands of the release build.
 option(LFR_UNITY_TOOLS "Compile the offline library and the lfr program as unity translation units" OFF)
 if(LFR_UNITY_TOOLS)
-  set_target_properties(lfr_offline PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  set_target_properties(lfr_tools PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   set_target_properties(lfr PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
   set_source_files_properties(${git_revision_cpp} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 target_link_libraries(lfr PRIVATE
-  lfr_offline lfr::hal lfr::hal_sim lfr::recog
+  lfr_tools lfr::hal lfr::hal_sim lfr::recog
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 lfr_target_warnings(lfr)
 install(TARGETS lfr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -84,6 +84,7 @@ void WorkerPool::run(Task task, void* context, std::size_t count) noexcept {
     }
     return;
   }
+  const std::lock_guard batch(batch_);
   {
     const std::lock_guard lock(mutex_);
     task_ = task;

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <span>
 
-#include "lfr/hal/gvcp_discovery.hpp"
+#include "lfr/hal/gige/gvcp_discovery.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <span>
 
-#include "lfr/lf/light_field_file.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto bytes = std::as_bytes(std::span(data, size));

@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "lfr/hal/gvcp_discovery.hpp"
+#include "lfr/hal/gige/gvcp_discovery.hpp"
 #include "lfr/hal/sim/tof_simulator.hpp"
-#include "lfr/lf/icosphere.hpp"
-#include "lfr/lf/light_field_file.hpp"
-#include "lfr/recog/model_file.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
+#include "lfr/recog/match/model_file.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

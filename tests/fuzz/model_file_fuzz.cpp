@@ -8,7 +8,7 @@
 #include <cstring>
 #include <span>
 
-#include "lfr/recog/model_file.hpp"
+#include "lfr/recog/match/model_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto bytes = std::as_bytes(std::span(data, size));

@@ -6,8 +6,8 @@
 #include <span>
 #include <vector>
 
-#include "lfr/hal/tof_decoder.hpp"
-#include "lfr/hal/tof_frame.hpp"
+#include "lfr/hal/tof/tof_decoder.hpp"
+#include "lfr/hal/tof/tof_frame.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto frame = lfr::hal::parse_tof_frame(std::span(data, size));

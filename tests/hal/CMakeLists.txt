@@ -3,7 +3,7 @@ lfr_add_test(lfr_hal_tests
     camera_state_test.cpp
     debayer_test.cpp
     depth_registration_test.cpp
-    error_test.cpp
+    named_enums_test.cpp
     frame_queue_test.cpp
     frame_sync_test.cpp
     gvcp_discovery_test.cpp

@@ -6,11 +6,11 @@
 #include <chrono>
 #include <vector>
 
-#include "lfr/hal/buffer_pool.hpp"
-#include "lfr/hal/camera_state.hpp"
-#include "lfr/hal/depth_registration.hpp"
-#include "lfr/hal/frame_queue.hpp"
-#include "lfr/hal/frame_sync.hpp"
+#include "lfr/hal/core/buffer_pool.hpp"
+#include "lfr/hal/core/camera_state.hpp"
+#include "lfr/hal/core/frame_queue.hpp"
+#include "lfr/hal/sync/depth_registration.hpp"
+#include "lfr/hal/sync/frame_sync.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 
 namespace {

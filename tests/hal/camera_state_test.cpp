@@ -1,5 +1,5 @@
 // The camera state machine: the whole table of calls and states, and a full life cycle.
-#include "lfr/hal/camera_state.hpp"
+#include "lfr/hal/core/camera_state.hpp"
 
 #include <gtest/gtest.h>
 
@@ -50,12 +50,6 @@ TEST(CameraState, StreamingCannotBeReleasedOrReconfigured) {
   EXPECT_FALSE(lfr::hal::transition(CameraState::streaming, CameraCall::release));
   EXPECT_FALSE(lfr::hal::transition(CameraState::streaming, CameraCall::configure));
   EXPECT_FALSE(lfr::hal::transition(CameraState::available, CameraCall::start));
-}
-
-TEST(CameraState, NamesAreDistinct) {
-  EXPECT_STREQ(name(CameraState::streaming), "streaming");
-  EXPECT_STREQ(name(CameraCall::release_frame), "release_frame");
-  EXPECT_STRNE(name(CameraState::acquired), name(CameraState::configured));
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // Debayering by known answers: flat colours stay flat, and each colour's own samples pass
 // through unchanged. (OpenCV's demosaic is the reference in tests/tools/debayer_oracle_test.)
-#include "lfr/hal/debayer.hpp"
+#include "lfr/hal/core/debayer.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Depth registered into the colour camera, against the geometry worked out by hand.
-#include "lfr/hal/depth_registration.hpp"
+#include "lfr/hal/sync/depth_registration.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The queue between a backend's thread and the consumer's timed pop.
-#include "lfr/hal/frame_queue.hpp"
+#include "lfr/hal/core/frame_queue.hpp"
 
 #include <gtest/gtest.h>
 

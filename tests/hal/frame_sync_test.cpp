@@ -1,6 +1,6 @@
 // Pairing colour and depth frames: by trigger, by time, and every frame that cannot pair
 // dropped with a reason, also when timestamps jump.
-#include "lfr/hal/frame_sync.hpp"
+#include "lfr/hal/sync/frame_sync.hpp"
 
 #include <gtest/gtest.h>
 

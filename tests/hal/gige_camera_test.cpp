@@ -2,7 +2,7 @@
 // protocols between Aravis's fake camera (behind the simulator's lossy, resending relay) and
 // the backend. Every streaming test ends with the camera stopped and the accounting checked:
 // received == completed + sum(dropped), and every completed frame's bytes are the pattern.
-#include "lfr/hal/gige_camera.hpp"
+#include "lfr/hal/gige/gige_camera.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/socket.h>

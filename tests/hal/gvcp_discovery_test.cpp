@@ -1,6 +1,6 @@
 // GVCP discovery: the command's bytes, and the acknowledge parser against an answer laid out
 // by hand from the GigE Vision bootstrap registers; every malformed answer refused.
-#include "lfr/hal/gvcp_discovery.hpp"
+#include "lfr/hal/gige/gvcp_discovery.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // RGBz frames from two streaming cameras: paired by trigger or time, depth registered, every
 // frame accounted for from each camera through the pairing to the consumer, nothing
 // allocated while streaming.
-#include "lfr/hal/rgbz_assembler.hpp"
+#include "lfr/hal/sync/rgbz_assembler.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 #include "scripted_camera.hpp"
 
-#include "lfr/hal/camera_state.hpp"
+#include "lfr/hal/core/camera_state.hpp"
 #include "lfr/platform/panic.hpp"
 #include "lfr/platform/steady_clock.hpp"
 

@@ -13,10 +13,10 @@
 #include <span>
 #include <thread>
 
-#include "lfr/hal/buffer_pool.hpp"
-#include "lfr/hal/camera.hpp"
-#include "lfr/hal/camera_state.hpp"
-#include "lfr/hal/frame_queue.hpp"
+#include "lfr/hal/core/buffer_pool.hpp"
+#include "lfr/hal/core/camera.hpp"
+#include "lfr/hal/core/camera_state.hpp"
+#include "lfr/hal/core/frame_queue.hpp"
 
 namespace lfr::testing {
 

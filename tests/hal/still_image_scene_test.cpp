@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "lfr/hal/debayer.hpp"
+#include "lfr/hal/core/debayer.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "lfr/hal/gvsp_block_id.hpp"
+#include "lfr/hal/gige/gvsp_block_id.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // ToF decoding and the simulated sensor: known answers from hand-made samples, the
 // invalidations, the flying-pixel filter, undistortion, and a statistical test that decoding
 // the simulator's frames recovers the scene within the noise its model predicts.
-#include "lfr/hal/tof_decoder.hpp"
+#include "lfr/hal/tof/tof_decoder.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The ToF wire format: round trip, and every kind of malformed frame refused with its reason.
-#include "lfr/hal/tof_frame.hpp"
+#include "lfr/hal/tof/tof_frame.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "lfr/platform/crc32c.hpp"
-#include "lfr/testing/error_catalog_checks.hpp"
 
 namespace {
 
@@ -164,10 +163,6 @@ TEST(TofFrame, WriterRefusesWhatTheParserWould) {
   TofFrameHeader h = make_frame().header;
   h.width = 0;
   EXPECT_FALSE(lfr::hal::write_tof_frame(h, {}, f.bytes));
-}
-
-TEST(TofFrame, EveryReasonHasItsOwnNameAndMessage) {
-  lfr::testing::expect_complete_error_catalog(lfr::hal::kAllTofFrameErrors);
 }
 
 }  // namespace

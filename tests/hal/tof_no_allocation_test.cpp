@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "lfr/hal/sim/tof_simulator.hpp"
-#include "lfr/hal/tof_decoder.hpp"
-#include "lfr/hal/tof_stream.hpp"
+#include "lfr/hal/tof/tof_decoder.hpp"
+#include "lfr/hal/tof/tof_stream.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 
 namespace {

@@ -1,6 +1,6 @@
 // The ToF stream's accounting under faults: every frame the device sent is delivered or
 // dropped with its reason, and received == completed + sum(dropped) at the end of each test.
-#include "lfr/hal/tof_stream.hpp"
+#include "lfr/hal/tof/tof_stream.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
 // The trigger: pulses matched to strobes, a missed trigger detected, a burst refused, and the
 // libgpiod backend's clear errors where there are no GPIO lines.
-#include "lfr/hal/trigger.hpp"
+#include "lfr/hal/gpio/trigger.hpp"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 
-#include "lfr/hal/gpiod_trigger.hpp"
+#include "lfr/hal/gpio/gpiod_trigger.hpp"
 #include "lfr/hal/sim/simulated_trigger.hpp"
 #include "lfr/platform/build_config.hpp"
 #include "lfr/platform/simulated_clock.hpp"

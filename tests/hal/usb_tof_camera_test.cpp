@@ -2,7 +2,7 @@
 // under umockdev-wrapper): frames decoded, every fault dropped with its reason, the device
 // unplugged in the middle of its transfers and plugged back. Each streaming test ends with the
 // camera stopped and received == completed + sum(dropped).
-#include "lfr/hal/usb_tof_camera.hpp"
+#include "lfr/hal/tof/usb_tof_camera.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 lfr_add_test(lfr_lf_tests
   SOURCES
-    error_test.cpp
+    named_enums_test.cpp
     acquisition_test.cpp
     cpu_renderer_test.cpp
     depth_pyramid_test.cpp

@@ -8,9 +8,9 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "lfr/lf/camera_frame.hpp"
-#include "lfr/lf/icosphere.hpp"
-#include "lfr/lf/parabolic_map.hpp"
+#include "lfr/lf/geometry/camera_frame.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
+#include "lfr/lf/geometry/parabolic_map.hpp"
 #include "mesh_support.hpp"
 
 namespace {

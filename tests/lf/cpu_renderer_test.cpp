@@ -1,4 +1,4 @@
-#include "lfr/lf/cpu_renderer.hpp"
+#include "lfr/lf/render/cpu_renderer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -208,9 +208,9 @@ TEST(CpuRenderer, LookingAwayRendersNothing) {
 
 TEST(RenderMode, NamesRoundTrip) {
   for (RenderMode m : {RenderMode::naive, RenderMode::paper, RenderMode::fast}) {
-    EXPECT_EQ(lfr::lf::render_mode_from_name(lfr::lf::render_mode_name(m)), m);
+    EXPECT_EQ(lfr::from_name<lfr::lf::RenderMode>(lfr::lf::name(m)), m);
   }
-  EXPECT_FALSE(lfr::lf::render_mode_from_name("slow").has_value());
+  EXPECT_FALSE(lfr::from_name<lfr::lf::RenderMode>("slow").has_value());
 }
 
 TEST(Pose, AxisAngleMatchesLookAtAndCameraCentre) {

@@ -1,4 +1,4 @@
-#include "lfr/lf/depth_pyramid.hpp"
+#include "lfr/lf/render/depth_pyramid.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "lfr/lf/codec.hpp"
+#include "lfr/lf/storage/codec.hpp"
 
 namespace {
 

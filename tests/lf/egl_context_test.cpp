@@ -1,7 +1,7 @@
 // The headless GLES context: on CI machines Mesa's llvmpipe through the device platform (its
 // software device) or the surfaceless one; what it reports is what GL says; GL calls are
 // checked against the owning thread.
-#include "lfr/lf/egl_context.hpp"
+#include "lfr/lf/gles/egl_context.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "lfr/platform/build_config.hpp"
 
-#include "lfr/testing/gl_required.hpp"
+#include "lfr/testing/gl_fixture.hpp"
 
 namespace {
 
@@ -25,11 +25,9 @@ using lfr::lf::Error;
 using lfr::testing::gl_required;
 
 TEST(EglContext, GivesAGles3ContextWithoutADisplay) {
-  auto ctx = EglContext::create();
-  if (!ctx && !gl_required()) {
-    GTEST_SKIP() << "no EGL display with GLES 3 here";
-  }
-  ASSERT_TRUE(ctx) << "no GLES 3 context: " << lfr::lf::message(ctx.error());
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  auto& ctx = gl.context;
   const auto& info = ctx->info();
   EXPECT_EQ(info.gles_major, 3);
   EXPECT_GE(info.gles_minor, 0);
@@ -70,11 +68,9 @@ TEST(EglContext, EachPlatformCanBePinnedAndTheSurfacelessOneWorksOnMesa) {
 }
 
 TEST(EglContext, RefusesCallsFromAnotherThread) {
-  auto ctx = EglContext::create();
-  if (!ctx && !gl_required()) {
-    GTEST_SKIP() << "no EGL display with GLES 3 here";
-  }
-  ASSERT_TRUE(ctx);
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  auto& ctx = gl.context;
   Error seen = Error::io_error;
   std::thread other([&] { seen = ctx->check_thread().error(); });
   other.join();

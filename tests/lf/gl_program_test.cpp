@@ -1,7 +1,7 @@
 // Shader programs on the headless context: a program draws what it says into a framebuffer
 // object and reads back exactly (the GL path the renderer stands on: context, program, FBO,
 // readback), and every failure comes back with its stage and the driver's info log.
-#include "lfr/lf/gl_program.hpp"
+#include "lfr/lf/gles/gl_program.hpp"
 
 #include <GLES3/gl3.h>
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "gl_fixture.hpp"
+#include "lfr/testing/gl_fixture.hpp"
 #include "lfr/testing/gl_required.hpp"
 
 namespace {

@@ -3,7 +3,7 @@
 // covered pixels, coverage IoU >= 0.99, depth within 1 % of the object radius); batched
 // comparison on the GPU gives the CPU's dissimilarities; capacity, arguments and threads are
 // checked.
-#include "lfr/lf/gles_renderer.hpp"
+#include "lfr/lf/gles/gles_renderer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
-#include "gl_fixture.hpp"
-#include "lfr/lf/cpu_renderer.hpp"
-#include "lfr/lf/view_comparison.hpp"
+#include "lfr/lf/render/cpu_renderer.hpp"
+#include "lfr/lf/render/view_comparison.hpp"
+#include "lfr/testing/gl_fixture.hpp"
 #include "lfr/testing/gl_required.hpp"
 #include "mesh_support.hpp"
 #include "view_parity.hpp"
@@ -90,9 +90,7 @@ TEST_P(GlesParity, RendersWhatTheCpuRenders) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, GlesParity,
                          ::testing::Values(RenderMode::naive, RenderMode::paper, RenderMode::fast),
-                         [](const auto& param) {
-                           return std::string(lfr::lf::render_mode_name(param.param));
-                         });
+                         [](const auto& param) { return std::string(lfr::lf::name(param.param)); });
 
 TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
   lfr::testing::GlFixture gl;

@@ -1,4 +1,4 @@
-#include "lfr/lf/icosphere.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "lfr/lf/light_field_file.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 
 #include <unistd.h>
 
-#include "lfr/lf/icosphere.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
 #include "lfr/platform/crc32c.hpp"
 
 namespace {

@@ -9,12 +9,12 @@
 
 #include <glm/geometric.hpp>
 
-#include "lfr/lf/icosphere.hpp"
-#include "lfr/lf/light_field_file.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
+#include "lfr/lf/geometry/view.hpp"
 #include "lfr/lf/offline/acquisition.hpp"
 #include "lfr/lf/offline/mesh.hpp"
-#include "lfr/lf/view.hpp"
-#include "lfr/lf/view_image.hpp"
+#include "lfr/lf/render/view_image.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
 
 namespace lfr::testing {
 

@@ -1,4 +1,4 @@
-#include "lfr/lf/parabolic_map.hpp"
+#include "lfr/lf/geometry/parabolic_map.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-#include "lfr/lf/camera_frame.hpp"
+#include "lfr/lf/geometry/camera_frame.hpp"
 
 namespace {
 

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "lfr/lf/cpu_renderer.hpp"
 #include "lfr/lf/offline/acquisition.hpp"
 #include "lfr/lf/offline/mesh_rasteriser.hpp"
+#include "lfr/lf/render/cpu_renderer.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 #include "mesh_support.hpp"
 

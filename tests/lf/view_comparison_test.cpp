@@ -1,5 +1,5 @@
 // The analysis-by-synthesis objective on images worked out by hand.
-#include "lfr/lf/view_comparison.hpp"
+#include "lfr/lf/render/view_comparison.hpp"
 
 #include <gtest/gtest.h>
 

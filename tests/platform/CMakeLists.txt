@@ -3,7 +3,7 @@ lfr_add_test(lfr_platform_tests
     arena_test.cpp
     clock_test.cpp
     crc32c_test.cpp
-    error_test.cpp
+    named_enum_test.cpp
     expected_test.cpp
     fixed_vector_test.cpp
     log_test.cpp

@@ -122,4 +122,22 @@ TEST(WorkerPool, WritesOfOneBatchAreVisibleToTheCallerAndTheNextBatch) {
   }
 }
 
+TEST(WorkerPool, CallsFromSeveralThreadsTakeTurns) {
+  // Two owners share one pool. Were their batches to mix, one would overwrite the other's
+  // task and count mid-batch: indices would run twice or never, and the sums would be off.
+  auto pool = lfr::WorkerPool::create(3).value();
+  std::array<std::atomic<std::size_t>, 2> sums{};
+  auto caller = [&](std::size_t who) {
+    auto body = [&](std::size_t i, std::size_t) { sums[who].fetch_add(i + 1); };
+    for (int batch = 0; batch < 500; ++batch) {
+      pool->run(8, body);  // 1 + ... + 8 = 36
+    }
+  };
+  std::thread other(caller, 1);
+  caller(0);
+  other.join();
+  EXPECT_EQ(sums[0].load(), 500u * 36u);
+  EXPECT_EQ(sums[1].load(), 500u * 36u);
+}
+
 }  // namespace

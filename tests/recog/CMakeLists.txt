@@ -1,6 +1,6 @@
 lfr_add_test(lfr_recog_tests
   SOURCES
-    error_test.cpp
+    named_enums_test.cpp
     octave_pyramid_test.cpp
     histogram_prestage_test.cpp
     model_file_test.cpp

@@ -1,4 +1,4 @@
-#include "lfr/recog/descriptor_database.hpp"
+#include "lfr/recog/match/descriptor_database.hpp"
 
 #include <gtest/gtest.h>
 

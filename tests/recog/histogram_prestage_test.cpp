@@ -1,4 +1,4 @@
-#include "lfr/recog/histogram_prestage.hpp"
+#include "lfr/recog/prestage/histogram_prestage.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "lfr/recog/descriptor_database.hpp"
-#include "lfr/recog/pose_clusters.hpp"
+#include "lfr/recog/match/descriptor_database.hpp"
+#include "lfr/recog/match/pose_clusters.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 
 namespace {

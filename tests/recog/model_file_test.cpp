@@ -1,4 +1,4 @@
-#include "lfr/recog/model_file.hpp"
+#include "lfr/recog/match/model_file.hpp"
 
 #include <gtest/gtest.h>
 

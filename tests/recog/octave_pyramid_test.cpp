@@ -1,4 +1,4 @@
-#include "lfr/recog/octave_pyramid.hpp"
+#include "lfr/recog/sift/octave_pyramid.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "lfr/recog/colour_feature.hpp"
+#include "lfr/recog/prestage/colour_feature.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "lfr/recog/paper_tree.hpp"
+#include "lfr/recog/prestage/paper_tree.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "lfr/recog/paper_forest.hpp"
+#include "lfr/recog/prestage/paper_forest.hpp"
 
 namespace {
 

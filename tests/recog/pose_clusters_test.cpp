@@ -1,4 +1,4 @@
-#include "lfr/recog/pose_clusters.hpp"
+#include "lfr/recog/match/pose_clusters.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 #include <array>
 #include <vector>
 
-#include "lfr/recog/colour_feature.hpp"
-#include "lfr/recog/histogram_prestage.hpp"
-#include "lfr/recog/octave_pyramid.hpp"
-#include "lfr/recog/paper_forest.hpp"
+#include "lfr/recog/prestage/colour_feature.hpp"
+#include "lfr/recog/prestage/histogram_prestage.hpp"
+#include "lfr/recog/prestage/paper_forest.hpp"
+#include "lfr/recog/sift/octave_pyramid.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 
 namespace {

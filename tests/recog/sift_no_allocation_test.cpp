@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "lfr/recog/sift.hpp"
+#include "lfr/recog/sift/sift.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 
 namespace {

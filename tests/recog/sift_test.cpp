@@ -1,7 +1,7 @@
 // lfr's SIFT: known answers on synthetic blobs, invariance to rotation and scale, the
 // scalar twin, the keypoint budget and the mask. The reference images (Lowe's keypoints,
 // the graffiti pair) are checked through `lfr eval sift` in tests/tools.
-#include "lfr/recog/sift.hpp"
+#include "lfr/recog/sift/sift.hpp"
 
 #include <gtest/gtest.h>
 

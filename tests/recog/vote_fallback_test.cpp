@@ -1,4 +1,4 @@
-#include "lfr/recog/vote_fallback.hpp"
+#include "lfr/recog/match/vote_fallback.hpp"
 
 #include <gtest/gtest.h>
 

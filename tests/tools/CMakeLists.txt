@@ -1,4 +1,4 @@
-lfr_add_test(lfr_tools_tests SOURCES codec_test.cpp debayer_oracle_test.cpp LIBS lfr_offline lfr::hal
+lfr_add_test(lfr_tools_tests SOURCES codec_test.cpp debayer_oracle_test.cpp LIBS lfr_tools lfr::hal
   LABEL tools)
 
 # The lfr program behaves as documented: help, version (text and JSON), clear usage errors.
@@ -43,14 +43,14 @@ lfr_cli_test(version ARGS --version RC 0
   REGEX "lfr ${PROJECT_VERSION}\ngit revision: [^\n]+.*build type: +${CMAKE_BUILD_TYPE}.*parts: +gles=(on|off) aravis=(on|off) libusb=(on|off) gpiod=(on|off) umockdev=(on|off) tools=on")
 lfr_cli_test(version_json ARGS "--version --json" RC 0
   JSON_KEYS "version;git_revision;build_type;target;compiler;parts")
-lfr_cli_test(unknown_option_is_a_usage_error ARGS --no-such-option RC 109
+lfr_cli_test(unknown_option_is_a_usage_error ARGS --no-such-option RC 2
   REGEX "no-such-option")
 lfr_cli_test(json_alone_is_a_usage_error ARGS --json RC 2 REGEX "--json needs")
 
-lfr_cli_test(acquire_needs_a_model ARGS "acquire --out x.lf" RC 106 REGEX "--model is required")
+lfr_cli_test(acquire_needs_a_model ARGS "acquire --out x.lf" RC 2 REGEX "--model is required")
 lfr_cli_test(acquire_refuses_odd_camera_counts
   ARGS "acquire --model ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --cameras 100 --out x.lf"
-  RC 2 REGEX "--cameras must be one of")
+  RC 2 REGEX "--cameras: must be one of")
 lfr_cli_test(acquire_reports_unloadable_models
   ARGS "acquire --model ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt --out x.lf" RC 1
   REGEX "lfr acquire: cannot load")
@@ -63,7 +63,7 @@ target_compile_definitions(lfr_tools_tests PRIVATE "LFR_DATA_DIR=\"${LFR_DATA_DI
 if(LFR_WITH_GLES)
   # GLES and CPU renderers on every sample model (on llvmpipe in CI).
   lfr_add_test(lfr_gles_parity_tests SOURCES gles_model_parity_test.cpp
-    LIBS lfr_offline LABEL lf)
+    LIBS lfr_tools LABEL lf)
   target_include_directories(lfr_gles_parity_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/lf)
   target_compile_definitions(lfr_gles_parity_tests PRIVATE "LFR_DATA_DIR=\"${LFR_DATA_DIR}\"")
 endif()
@@ -88,13 +88,22 @@ lfr_script_test(bench_render SCRIPT bench_render DATA TIMEOUT 300
 lfr_script_test(render_backends SCRIPT render_backends DATA TIMEOUT 300
   DEFINES "MODEL=${LFR_DATA_DIR}/models/duck/duck.obj" "OUT=${CMAKE_CURRENT_BINARY_DIR}/backends_duck"
           "GLES=${LFR_WITH_GLES}")
-lfr_cli_test(render_refuses_bad_backends ARGS "render --lf x.lf --backend vulkan --out x.png" RC 105
+lfr_cli_test(render_refuses_bad_backends ARGS "render --lf x.lf --backend vulkan --out x.png" RC 2
   REGEX "--backend")
 lfr_cli_test(render_refuses_bad_sizes ARGS "render --lf x.lf --size 12 --out x.png" RC 2
-  REGEX "--size must be WIDTHxHEIGHT")
+  REGEX "--size: must be WIDTHxHEIGHT")
+lfr_cli_test(render_refuses_unknown_modes ARGS "render --lf x.lf --mode slow --out x.png" RC 2
+  REGEX "--mode: must be one of naive, paper, fast .not 'slow'")
+lfr_cli_test(render_refuses_bad_poses ARGS "render --lf x.lf --pose 1,2,3 --out x.png" RC 2
+  REGEX "--pose: must be rx,ry,rz,tx,ty,tz")
+lfr_cli_test(render_refuses_non_positive_focal_lengths
+  ARGS "render --lf x.lf --K -100,100,64,64 --out x.png" RC 2 REGEX "--K: must be fx,fy,cx,cy")
+lfr_cli_test(acquire_refuses_unknown_codecs
+  ARGS "acquire --model x.obj --codec etc2 --out x.lf" RC 2
+  REGEX "--codec: must be one of raw, dxt3, bc1_bc4")
 lfr_cli_test(render_reports_missing_files ARGS "render --lf /nonexistent.lf --out x.png" RC 1
   REGEX "could not be opened")
-lfr_cli_test(bench_needs_a_subcommand ARGS "bench" RC 106 REGEX "subcommand")
+lfr_cli_test(bench_needs_a_subcommand ARGS "bench" RC 2 REGEX "subcommand")
 lfr_script_test(acquire_ply_with_vertex_colours SCRIPT acquire_ply
   DEFINES "WORK=${CMAKE_CURRENT_BINARY_DIR}/ply")
 
@@ -103,9 +112,9 @@ lfr_script_test(eval_coil_table1 SCRIPT eval_coil DATA TIMEOUT 600
   DEFINES "DIR=${LFR_DATA_DIR}/coil-100")
 lfr_cli_test(eval_reports_missing_folders ARGS "eval coil --dir /nonexistent" RC 1
   REGEX "not a folder")
-lfr_cli_test(eval_refuses_unknown_methods ARGS "eval coil --dir . --method magic" RC 105
+lfr_cli_test(eval_refuses_unknown_methods ARGS "eval coil --dir . --method magic" RC 2
   REGEX "--method: magic not in")
-lfr_cli_test(eval_needs_a_subcommand ARGS "eval" RC 106 REGEX "subcommand")
+lfr_cli_test(eval_needs_a_subcommand ARGS "eval" RC 2 REGEX "subcommand")
 
 # SIFT against the references and OpenCV.
 lfr_script_test(eval_sift SCRIPT eval_sift DATA TIMEOUT 600
@@ -122,7 +131,7 @@ lfr_cli_test(eval_sift_reports_missing_files ARGS "eval sift --dir /nonexistent"
 lfr_cli_test(bench_sift_reports_unreadable_images ARGS "bench sift --image /nonexistent.png" RC 1
   REGEX "cannot read")
 lfr_cli_test(bench_sift_refuses_bad_sizes ARGS "bench sift --image x.png --size 4x4" RC 2
-  REGEX "--size must be WIDTHxHEIGHT")
+  REGEX "--size: must be WIDTHxHEIGHT")
 
 # ... and on a full 100-object folder.
 add_executable(lfr_make_coil_folder make_coil_folder.cpp)
@@ -144,5 +153,5 @@ endif()
 lfr_cli_test(camera_image_needs_simulate ARGS "camera --device 10.0.0.9 --image x.png" RC 2
   REGEX "--image needs --simulate")
 lfr_cli_test(camera_needs_a_device_or_simulate ARGS "camera" RC 2 REGEX "--device ADDRESS or --simulate")
-lfr_cli_test(camera_refuses_bad_formats ARGS "camera --simulate --format yuv" RC 2 REGEX "--format one of")
+lfr_cli_test(camera_refuses_bad_formats ARGS "camera --simulate --format yuv" RC 2 REGEX "--format: must be one of mono8, mono16, rgb8, bgr8, bayer_rg8")
 lfr_cli_test(camera_loss_needs_simulate ARGS "camera --device 10.0.0.9 --loss 0.1" RC 2 REGEX "need --simulate")

@@ -9,10 +9,10 @@
 #include <random>
 #include <vector>
 
-#include "codec_encoder.hpp"
-#include "lfr/lf/codec.hpp"
-#include "lfr/lf/cpu_renderer.hpp"
-#include "lfr/lf/light_field_file.hpp"
+#include "lfr/lf/offline/codec_encoder.hpp"
+#include "lfr/lf/render/cpu_renderer.hpp"
+#include "lfr/lf/storage/codec.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
 
 namespace {
 
@@ -100,7 +100,7 @@ class CodecRoundTrip : public ::testing::TestWithParam<Codec> {};
 TEST_P(CodecRoundTrip, DecodesCloseToTheRawMapsAndKeepsCoverage) {
   const Maps m;
   const Codec codec = GetParam();
-  const auto enc = lfr::tools::encode_maps(codec, m.r, m.cameras, m.rgb, m.depth, 2);
+  const auto enc = lfr::lf::encode_maps(codec, m.r, m.cameras, m.rgb, m.depth, 2).value();
   ASSERT_EQ(enc.colour.size(), lfr::lf::colour_map_bytes(codec, m.r) * m.cameras);
   ASSERT_EQ(enc.depth.size(), lfr::lf::depth_map_bytes(codec, m.r) * m.cameras);
   const std::size_t texels = std::size_t{m.r} * m.r;
@@ -146,6 +146,21 @@ TEST_P(CodecRoundTrip, DecodesCloseToTheRawMapsAndKeepsCoverage) {
 INSTANTIATE_TEST_SUITE_P(Codecs, CodecRoundTrip,
                          ::testing::Values(Codec::raw, Codec::dxt3, Codec::bc1_bc4));
 
+TEST(CodecEncoder, RefusesMapsThatDoNotHoldTheCamerasItIsTold) {
+  const Maps m;
+  using lfr::lf::Error;
+  for (const Codec codec : {Codec::raw, Codec::dxt3, Codec::bc1_bc4}) {
+    auto short_rgb = std::span<const std::byte>(m.rgb).first(m.rgb.size() - 1);
+    EXPECT_EQ(lfr::lf::encode_maps(codec, m.r, m.cameras, short_rgb, m.depth, 1).error(),
+              Error::invalid_argument);
+    EXPECT_EQ(lfr::lf::encode_maps(codec, m.r, m.cameras + 1, m.rgb, m.depth, 1).error(),
+              Error::invalid_argument);
+    EXPECT_EQ(lfr::lf::encode_maps(codec, m.r + 1, m.cameras, m.rgb, m.depth, 1).error(),
+              Error::invalid_argument);
+    EXPECT_EQ(lfr::lf::encode_maps(codec, 0, 0, {}, {}, 1).error(), Error::invalid_argument);
+  }
+}
+
 TEST(CodecFile, EncodedLightFieldsLoadAndRender) {
   const Maps m;
   for (Codec codec : {Codec::dxt3, Codec::bc1_bc4}) {
@@ -159,7 +174,7 @@ TEST(CodecFile, EncodedLightFieldsLoadAndRender) {
     info.object_radius = 0.2f;
     info.depth_near = 0.2f;
     info.depth_far = 0.6f;
-    const auto enc = lfr::tools::encode_maps(codec, m.r, m.cameras, m.rgb, m.depth, 1);
+    const auto enc = lfr::lf::encode_maps(codec, m.r, m.cameras, m.rgb, m.depth, 1).value();
     const std::string bytes = lfr::lf::serialise_light_field(info, enc.colour, enc.depth).value();
     const auto file = lfr::lf::LightFieldFile::parse(
                           std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
@@ -173,9 +188,9 @@ TEST(CodecFile, EncodedLightFieldsLoadAndRender) {
 
 TEST(Codec, NamesRoundTrip) {
   for (Codec c : {Codec::raw, Codec::dxt3, Codec::bc1_bc4}) {
-    EXPECT_EQ(lfr::lf::codec_from_name(lfr::lf::codec_name(c)), c);
+    EXPECT_EQ(lfr::from_name<lfr::lf::Codec>(lfr::lf::name(c)), c);
   }
-  EXPECT_FALSE(lfr::lf::codec_from_name("etc2").has_value());
+  EXPECT_FALSE(lfr::from_name<lfr::lf::Codec>("etc2").has_value());
 }
 
 }  // namespace

@@ -7,19 +7,16 @@
 #include <string>
 #include <vector>
 
-#include "lfr/hal/debayer.hpp"
+#include "lfr/hal/core/debayer.hpp"
+#include "lfr/testing/data_required.hpp"
 
 namespace {
 
 TEST(DebayerOracle, MatchesOpenCvsBilinearDemosaicInside) {
   const std::string path = std::string(LFR_DATA_DIR) + "/sift/graf1.png";
+  LFR_NEED_DATA(path);
   const cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
-  if (bgr.empty()) {
-    if (std::getenv("CI") != nullptr && std::string(std::getenv("CI")) == "true") {
-      FAIL() << "test data missing in CI: " << path;
-    }
-    GTEST_SKIP() << "test data missing: " << path;
-  }
+  ASSERT_FALSE(bgr.empty()) << "cannot read " << path;
   const cv::Mat image = bgr(cv::Rect(0, 0, 320, 240)).clone();
   cv::Mat mosaic(image.rows, image.cols, CV_8UC1);
   for (int y = 0; y < image.rows; ++y) {

@@ -11,11 +11,12 @@
 
 #include "../lf/view_parity.hpp"
 #include "cli_values.hpp"
-#include "codec_encoder.hpp"
-#include "lfr/lf/cpu_renderer.hpp"
-#include "lfr/lf/gles_renderer.hpp"
+#include "lfr/lf/gles/gles_renderer.hpp"
 #include "lfr/lf/offline/acquisition.hpp"
-#include "lfr/testing/gl_required.hpp"
+#include "lfr/lf/offline/codec_encoder.hpp"
+#include "lfr/lf/render/cpu_renderer.hpp"
+#include "lfr/testing/data_required.hpp"
+#include "lfr/testing/gl_fixture.hpp"
 #include "mesh_loader.hpp"
 
 namespace {
@@ -26,19 +27,10 @@ class GlesModelParity : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(GlesModelParity, EveryModeMatchesTheCpu) {
   const std::string path = std::string(LFR_DATA_DIR) + "/models/" + GetParam();
-  if (!std::filesystem::exists(path)) {
-    if (lfr::testing::gl_required()) {
-      FAIL() << "test data missing in CI: " << path;
-    }
-    GTEST_SKIP() << "test data missing: " << path;
-  }
-  auto context = lfr::lf::EglContext::create();
-  if (!context) {
-    if (lfr::testing::gl_required()) {
-      FAIL() << "no GLES 3 context in CI";
-    }
-    GTEST_SKIP() << "no EGL display with GLES 3 here";
-  }
+  LFR_NEED_DATA(path);
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  auto& context = gl.context;
   const auto mesh = lfr::tools::load_mesh(path, 1.0f);
   ASSERT_TRUE(mesh) << mesh.error();
   lfr::lf::AcquisitionOptions o;
@@ -59,7 +51,7 @@ TEST_P(GlesModelParity, EveryModeMatchesTheCpu) {
     const lfr::lf::Pose pose = views.next(info, 2.0f);
     const lfr::lf::Intrinsics k = lfr::tools::framing_intrinsics(info, pose, 96, 80);
     for (const RenderMode mode : {RenderMode::naive, RenderMode::paper, RenderMode::fast}) {
-      SCOPED_TRACE(testing::Message() << "view " << v << ", " << lfr::lf::render_mode_name(mode));
+      SCOPED_TRACE(testing::Message() << "view " << v << ", " << lfr::lf::name(mode));
       lfr::testing::Image a(k.pixels());
       lfr::testing::Image b(k.pixels());
       ASSERT_TRUE(cpu.render(k, pose, mode, a.buffers()));
@@ -79,19 +71,10 @@ class GlesCodecParity : public ::testing::TestWithParam<lfr::lf::Codec> {};
 
 TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
   const std::string path = std::string(LFR_DATA_DIR) + "/models/duck/duck.obj";
-  if (!std::filesystem::exists(path)) {
-    if (lfr::testing::gl_required()) {
-      FAIL() << "test data missing in CI: " << path;
-    }
-    GTEST_SKIP() << "test data missing: " << path;
-  }
-  auto context = lfr::lf::EglContext::create();
-  if (!context) {
-    if (lfr::testing::gl_required()) {
-      FAIL() << "no GLES 3 context in CI";
-    }
-    GTEST_SKIP() << "no EGL display with GLES 3 here";
-  }
+  LFR_NEED_DATA(path);
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  auto& context = gl.context;
   const auto mesh = lfr::tools::load_mesh(path, 1.0f);
   ASSERT_TRUE(mesh) << mesh.error();
   lfr::lf::AcquisitionOptions o;
@@ -99,8 +82,9 @@ TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
   o.resolution = 64;
   const auto acquired = lfr::lf::acquire(*mesh, o).value();
   lfr::lf::LightFieldInfo info = acquired.info;
-  const auto maps = lfr::tools::encode_maps(GetParam(), info.resolution, info.cameras,
-                                            acquired.colour, acquired.depth, 1);
+  const auto maps = lfr::lf::encode_maps(GetParam(), info.resolution, info.cameras, acquired.colour,
+                                         acquired.depth, 1)
+                        .value();
   info.codec = GetParam();
   const std::string bytes = lfr::lf::serialise_light_field(info, maps.colour, maps.depth).value();
   const auto file = lfr::lf::LightFieldFile::parse(
@@ -132,9 +116,7 @@ TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
 
 INSTANTIATE_TEST_SUITE_P(Codecs, GlesCodecParity,
                          ::testing::Values(lfr::lf::Codec::bc1_bc4, lfr::lf::Codec::dxt3),
-                         [](const auto& param) {
-                           return std::string(lfr::lf::codec_name(param.param));
-                         });
+                         [](const auto& param) { return std::string(lfr::lf::name(param.param)); });
 
 INSTANTIATE_TEST_SUITE_P(SampleModels, GlesModelParity,
                          ::testing::Values("banana/banana.obj", "cup/textured-0008192.obj",

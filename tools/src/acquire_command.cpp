@@ -1,17 +1,20 @@
 // lfr acquire: builds a light field file from a mesh.
 #include <chrono>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "codec_encoder.hpp"
-#include "lfr/lf/icosphere.hpp"
-#include "lfr/lf/light_field_file.hpp"
+#include "cli_options.hpp"
+#include "command.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
 #include "lfr/lf/offline/acquisition.hpp"
+#include "lfr/lf/offline/codec_encoder.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
 #include "mesh_loader.hpp"
 #include "progress_bar.hpp"
-#include "subcommand.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -22,7 +25,7 @@ struct AcquireArgs {
   std::string name;
   std::uint32_t cameras = 642;
   std::uint32_t resolution = 256;
-  std::string codec = "raw";
+  lf::Codec codec = lf::Codec::raw;
   std::string out;
   float camera_distance = 2.0f;
   float depth_noise = 0.0f;
@@ -41,17 +44,7 @@ int level_for_cameras(std::uint32_t cameras) {
 }
 
 int run_acquire(const AcquireArgs& a) {
-  const int level = level_for_cameras(a.cameras);
-  if (level < 0) {
-    std::cerr << "lfr acquire: --cameras must be one of 12, 42, 162, 642, 2562, 10242\n";
-    return 2;
-  }
-  const auto codec = lf::codec_from_name(a.codec);
-  if (!codec) {
-    std::cerr << "lfr acquire: unknown --codec '" << a.codec
-              << "' (available: raw, dxt3, bc1_bc4)\n";
-    return 2;
-  }
+  const int level = level_for_cameras(a.cameras);  // checked by the option
   const auto start = std::chrono::steady_clock::now();
   auto mesh = load_mesh(a.model, a.scale);
   if (!mesh) {
@@ -80,14 +73,20 @@ int run_acquire(const AcquireArgs& a) {
     return 1;
   }
   lf::LightFieldInfo info_out = lf->info;
-  EncodedMaps maps;
+  lf::EncodedMaps maps;
   double encode_seconds = 0.0;
-  if (*codec != lf::Codec::raw) {
+  if (a.codec != lf::Codec::raw) {
     const auto t0 = std::chrono::steady_clock::now();
-    maps = encode_maps(*codec, lf->info.resolution, lf->info.cameras, lf->colour, lf->depth,
-                       a.threads);
+    auto encoded = lf::encode_maps(a.codec, lf->info.resolution, lf->info.cameras, lf->colour,
+                                   lf->depth, a.threads);
+    if (!encoded) {
+      std::cerr << "lfr acquire: cannot encode " << lf::name(a.codec) << ": "
+                << lf::message(encoded.error()) << '\n';
+      return 1;
+    }
+    maps = std::move(*encoded);
     encode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    info_out.codec = *codec;
+    info_out.codec = a.codec;
   } else {
     maps.colour = std::move(lf->colour);
     maps.depth = std::move(lf->depth);
@@ -105,7 +104,7 @@ int run_acquire(const AcquireArgs& a) {
     nlohmann::ordered_json j = {
         {"cameras", info.cameras},
         {"resolution", info.resolution},
-        {"codec", std::string(lf::codec_name(info.codec))},
+        {"codec", std::string(lf::name(info.codec))},
         {"bytes", bytes},
         {"seconds", seconds},
         {"encode_seconds", encode_seconds},
@@ -118,7 +117,7 @@ int run_acquire(const AcquireArgs& a) {
     std::cout << j.dump() << '\n';
   } else {
     std::cout << "wrote " << a.out << ": " << info.cameras << " cameras, " << info.resolution << "x"
-              << info.resolution << " " << lf::codec_name(info.codec) << ", " << bytes
+              << info.resolution << " " << lf::name(info.codec) << ", " << bytes
               << " bytes, object radius " << info.object_radius << " m, in " << seconds << " s\n";
   }
   return 0;
@@ -126,13 +125,21 @@ int run_acquire(const AcquireArgs& a) {
 
 }  // namespace
 
-Subcommand add_acquire_command(CLI::App& lfr) {
+Command add_acquire_command(CLI::App& lfr) {
   auto args = std::make_shared<AcquireArgs>();
   CLI::App* app = lfr.add_subcommand("acquire", "Build a light field (.lf) from a textured mesh");
   app->add_option("--model", args->model, "Mesh file: OBJ (+MTL, textures) or PLY")->required();
   app->add_option("--scale", args->scale, "Metres per model unit")->capture_default_str();
   app->add_option("--name", args->name, "Object name stored in the file (default: file stem)");
   app->add_option("--cameras", args->cameras, "Camera count: 12, 42, 162, 642, 2562 or 10242")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            const auto n = std::strtoul(v.c_str(), nullptr, 10);
+            return n <= UINT32_MAX && level_for_cameras(static_cast<std::uint32_t>(n)) >= 0
+                       ? std::string()
+                       : std::string("must be one of 12, 42, 162, 642, 2562, 10242");
+          },
+          "CAMERAS"))
       ->capture_default_str();
   app->add_option("--res", args->resolution, "Parabolic map resolution (texels per side)")
       ->check(CLI::Range(64u, 512u))
@@ -140,8 +147,7 @@ Subcommand add_acquire_command(CLI::App& lfr) {
         return std::stoul(v) % 4 == 0 ? std::string() : std::string("must be a multiple of 4");
       })
       ->capture_default_str();
-  app->add_option("--codec", args->codec, "Map codec: raw, dxt3 (the paper) or bc1_bc4")
-      ->capture_default_str();
+  add_enum_option(*app, "--codec", args->codec, "Map codec (dxt3 is the paper's)");
   app->add_option("--out", args->out, "Output light field file")->required();
   app->add_option("--camera-distance", args->camera_distance,
                   "Camera-sphere radius in object radii (> 1)")
@@ -155,7 +161,7 @@ Subcommand add_acquire_command(CLI::App& lfr) {
   app->add_option("--threads", args->threads, "Worker threads (0: all cores)")
       ->capture_default_str();
   app->add_flag("--json", args->json, "Print one JSON object with the result");
-  return {app, [args] { return run_acquire(*args); }};
+  return {app, [args] { return run_acquire(*args); }, {}};
 }
 
 }  // namespace lfr::tools

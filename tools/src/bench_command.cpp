@@ -3,24 +3,26 @@
 #include <chrono>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
+#include <span>
 #include <vector>
 
 #include <glm/geometric.hpp>
 
+#include "cli_options.hpp"
 #include "cli_values.hpp"
+#include "command.hpp"
 #include "render_backend.hpp"
-#include "sift_bench_command.hpp"
-#include "subcommand.hpp"
 
 namespace lfr::tools {
 namespace {
 
 struct BenchRenderArgs {
   std::string lf;
-  std::string size = "128x128";
-  std::string mode = "fast";
-  std::string backend = "cpu";
+  ImageSize size{128, 128};
+  lf::RenderMode mode = lf::RenderMode::fast;
+  Backend backend = Backend::cpu;
   unsigned threads = 1;
   unsigned views = 300;
   float distance = 2.0f;
@@ -29,44 +31,23 @@ struct BenchRenderArgs {
   bool json = false;
 };
 
-int run_bench_render(const BenchRenderArgs& a) {
-  const auto size = parse_size(a.size);
-  const auto mode = lf::render_mode_from_name(a.mode);
-  if (!size || !mode) {
-    std::cerr << "lfr bench render: --size must be WIDTHxHEIGHT and --mode naive, paper or fast\n";
-    return 2;
-  }
-  auto file = lf::LightFieldFile::open(a.lf);
-  if (!file) {
-    std::cerr << "lfr bench render: " << a.lf << ": " << lf::message(file.error()) << '\n';
-    return 1;
-  }
-  const auto& info = file->info();
-  // Views prepared up front so that only rendering is timed.
-  RandomViews views(a.seed);
-  std::vector<lf::Pose> poses;
-  for (unsigned v = 0; v < a.views; ++v) {
-    poses.push_back(views.next(info, a.distance));
-  }
-  const lf::Intrinsics k = framing_intrinsics(info, poses.front(), (*size)[0], (*size)[1]);
-  lf::RenderSettings settings;
-  settings.threads = a.threads;
-  auto renderer =
-      RenderBackend::open(*file, a.backend, settings, {k.width, k.height, std::max(a.batch, 1u)},
-                          "lfr bench render", std::cerr);
-  if (!renderer) {
-    std::cerr << "lfr bench render: " << renderer.error() << '\n';
-    return 1;
-  }
+struct Timings {
+  std::vector<double> ms;  // one entry per view, or per batch
+  double seconds = 0.0;    // all of them
+};
+
+// Renders every view (or batch) once, timing each; nullopt (said why) when one fails.
+std::optional<Timings> time_views(RenderBackend& renderer, const lf::Intrinsics& k,
+                                  std::span<const lf::Pose> poses, const BenchRenderArgs& a) {
   std::vector<std::uint8_t> rgb(k.pixels() * 3);
   std::vector<float> depth(k.pixels());
   std::vector<std::uint8_t> mask(k.pixels());
   // Warm-up: page in the maps (and compile the GPU's shaders); a failure here would make
   // every timing meaningless.
   for (unsigned v = 0; v < std::min(a.views, 10u); ++v) {
-    if (auto ok = renderer->render(k, poses[v], *mode, {rgb, depth, mask}); !ok) {
+    if (auto ok = renderer.render(k, poses[v], a.mode, {rgb, depth, mask}); !ok) {
       std::cerr << "lfr bench render: " << lf::message(ok.error()) << '\n';
-      return 1;
+      return std::nullopt;
     }
   }
   std::vector<double> ms;
@@ -77,10 +58,10 @@ int run_bench_render(const BenchRenderArgs& a) {
   std::vector<std::uint8_t> seen_rgb(rgb.size());
   std::vector<float> seen_depth(depth.size());
   if (a.batch > 0) {
-    if (auto ok = renderer->render(k, poses.front(), *mode, {seen_rgb, seen_depth, {}}); !ok) {
+    if (auto ok = renderer.render(k, poses.front(), a.mode, {seen_rgb, seen_depth, {}}); !ok) {
       std::cerr << "lfr bench render: the view to compare with: " << lf::message(ok.error())
                 << '\n';
-      return 1;
+      return std::nullopt;
     }
   }
   std::vector<lf::Dissimilarity> scores(per);
@@ -89,43 +70,65 @@ int run_bench_render(const BenchRenderArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     // Every call checked: a failed render is no timing (a branch costs nothing beside it).
     const auto done = a.batch == 0
-                          ? renderer->render(k, poses[first], *mode, {rgb, depth, mask})
-                          : renderer->render_and_compare(k, std::span(poses).subspan(first, per),
-                                                         *mode, {seen_rgb, seen_depth, {}}, scores);
+                          ? renderer.render(k, poses[first], a.mode, {rgb, depth, mask})
+                          : renderer.render_and_compare(k, poses.subspan(first, per), a.mode,
+                                                        {seen_rgb, seen_depth, {}}, scores);
     if (!done) {
       std::cerr << "lfr bench render: view " << first << ": " << lf::message(done.error()) << '\n';
-      return 1;
+      return std::nullopt;
     }
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  const double total =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  Timings out;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.ms = std::move(ms);
+  return out;
+}
+
+int run_bench_render(const BenchRenderArgs& a) {
+  lf::RenderSettings settings;
+  settings.threads = a.threads;
+  auto opened =
+      open_light_field(a.lf, a.backend, settings,
+                       {a.size.width, a.size.height, std::max(a.batch, 1u)}, "lfr bench render");
+  if (!opened) {
+    return 1;
+  }
+  auto& renderer = opened->renderer;
+  const auto& info = opened->file->info();
+  // Views prepared up front so that only rendering is timed.
+  RandomViews views(a.seed);
+  std::vector<lf::Pose> poses;
+  for (unsigned v = 0; v < a.views; ++v) {
+    poses.push_back(views.next(info, a.distance));
+  }
+  const lf::Intrinsics k = framing_intrinsics(info, poses.front(), a.size.width, a.size.height);
+  auto timed = time_views(renderer, k, poses, a);
+  if (!timed) {
+    return 1;
+  }
+  auto& ms = timed->ms;
+  const unsigned per = std::max(a.batch, 1u);
+  const std::string size = std::to_string(a.size.width) + "x" + std::to_string(a.size.height);
   std::sort(ms.begin(), ms.end());
   const double median = ms[ms.size() / 2];
   const double p99 = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
-  const double fps = double(ms.size() * per) / total;
+  const double fps = double(ms.size() * per) / timed->seconds;
   if (a.json) {
-    nlohmann::ordered_json j = {{"backend", renderer->name()},
-                                {"gl", renderer->gl()},
-                                {"fallback", renderer->fallback()},
-                                {"mode", a.mode},
-                                {"batch", a.batch},
-                                {"fps", fps},
-                                {"ms_median", median},
-                                {"ms_p99", p99},
-                                {"views", a.views},
-                                {"threads", a.threads},
-                                {"size", a.size},
-                                {"cameras", info.cameras},
-                                {"resolution", info.resolution}};
+    nlohmann::ordered_json j = {
+        {"backend", renderer.name()},   {"gl", renderer.gl()}, {"fallback", renderer.fallback()},
+        {"mode", lf::name(a.mode)},     {"batch", a.batch},    {"fps", fps},
+        {"ms_median", median},          {"ms_p99", p99},       {"views", a.views},
+        {"threads", a.threads},         {"size", size},        {"cameras", info.cameras},
+        {"resolution", info.resolution}};
     std::cout << j.dump() << '\n';
   } else {
-    std::cout << a.mode << " " << a.size << " on " << renderer->name();
-    if (renderer->name() == "cpu") {
+    std::cout << lf::name(a.mode) << " " << size << " on " << renderer.name();
+    if (renderer.backend() == Backend::cpu) {
       std::cout << ", " << a.threads << " thread(s)";
     } else {
-      std::cout << " (" << renderer->gl() << ")";
+      std::cout << " (" << renderer.gl() << ")";
     }
     std::cout << ", " << info.cameras << " cameras";
     if (a.batch > 0) {
@@ -139,15 +142,18 @@ int run_bench_render(const BenchRenderArgs& a) {
 
 }  // namespace
 
-Subcommand add_bench_command(CLI::App& lfr) {
-  CLI::App* bench = lfr.add_subcommand("bench", "Measure the real-time parts");
-  bench->require_subcommand(1);
+Command add_bench_command(CLI::App& lfr) {
+  return add_command_group(lfr, "bench", "Measure the real-time parts",
+                           {add_bench_render_command, add_bench_sift_command});
+}
+
+Command add_bench_render_command(CLI::App& bench) {
   auto args = std::make_shared<BenchRenderArgs>();
   CLI::App* render =
-      bench->add_subcommand("render", "Light-field rendering speed over random views");
+      bench.add_subcommand("render", "Light-field rendering speed over random views");
   render->add_option("--lf", args->lf, "Light field file")->required();
-  render->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
-  render->add_option("--mode", args->mode, "naive, paper or fast")->capture_default_str();
+  add_size_option(*render, "--size", args->size, "Image size");
+  add_enum_option(*render, "--mode", args->mode, "Rendering");
   add_backend_option(*render, args->backend);
   render->add_option("--threads", args->threads, "Rendering threads (CPU backend)")
       ->check(CLI::Range(1u, 256u))
@@ -165,9 +171,7 @@ Subcommand add_bench_command(CLI::App& lfr) {
       ->check(CLI::Range(0u, 100u))
       ->capture_default_str();
   render->add_flag("--json", args->json, "Print one JSON object");
-  const Subcommand sift = add_bench_sift_command(*bench);
-  return {bench,
-          [args, sift] { return sift.app->parsed() ? sift.run() : run_bench_render(*args); }};
+  return {render, [args] { return run_bench_render(*args); }, {}};
 }
 
 }  // namespace lfr::tools

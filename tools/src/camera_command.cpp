@@ -6,11 +6,13 @@
 // unplugs the simulated camera for a while to show the reconnect, and --save writes the last
 // frame as a PNG.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,15 +20,16 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cli_options.hpp"
 #include "cli_values.hpp"
-#include "lfr/hal/debayer.hpp"
-#include "lfr/hal/gige_camera.hpp"
+#include "command.hpp"
+#include "lfr/hal/core/debayer.hpp"
+#include "lfr/hal/gige/gige_camera.hpp"
 #include "lfr/hal/sim/still_image_scene.hpp"
 #include "lfr/hal/sim/test_pattern.hpp"
 #include "lfr/platform/build_config.hpp"
 #include "median.hpp"
 #include "progress_bar.hpp"
-#include "subcommand.hpp"
 #if LFR_WITH_ARAVIS
 #include "lfr/hal/sim/gige_simulator.hpp"
 #endif
@@ -42,8 +45,8 @@ struct CameraArgs {
   double loss = 0.0;
   std::uint64_t seed = 1;
   std::uint64_t frames = 300;
-  std::string size = "640x480";
-  std::string format = "mono8";
+  ImageSize size{640, 480};
+  hal::PixelFormat format = hal::PixelFormat::mono8;
   double rate = 30.0;
   std::size_t buffers = 8;
   std::uint64_t unplug_after = 0;
@@ -105,191 +108,192 @@ bool save_png(const std::string& path, const std::vector<std::byte>& data, std::
   return cv::imwrite(path, out);
 }
 
-std::optional<hal::PixelFormat> parse_format(const std::string& s) {
-  for (const hal::PixelFormat f :
-       {hal::PixelFormat::mono8, hal::PixelFormat::mono16, hal::PixelFormat::rgb8,
-        hal::PixelFormat::bgr8, hal::PixelFormat::bayer_rg8}) {
-    if (s == hal::name(f)) {
-      return f;
-    }
-  }
-  return std::nullopt;
-}
+// What a GigE camera can be asked for here (the others are the ToF camera's).
+constexpr std::array kCameraFormats = {hal::PixelFormat::mono8, hal::PixelFormat::mono16,
+                                       hal::PixelFormat::rgb8, hal::PixelFormat::bgr8,
+                                       hal::PixelFormat::bayer_rg8};
 
 int fail(const std::string& what) {
   std::cerr << "lfr camera: " << what << '\n';
   return 1;
 }
 
-int run_camera(const CameraArgs& a) {
-  const auto size = parse_size(a.size);
-  const auto format = parse_format(a.format);
-  if (!size || !format) {
-    std::cerr << "lfr camera: --size must be WxH and --format one of mono8, mono16, rgb8, bgr8, "
-                 "bayer_rg8\n";
-    return 2;
-  }
+// The combinations the parser cannot check by itself, or "".
+std::string usage_error(const CameraArgs& a) {
   if (a.simulate == !a.device.empty()) {
-    std::cerr << "lfr camera: give either --device ADDRESS or --simulate\n";
-    return 2;
+    return "give either --device ADDRESS or --simulate";
   }
   if (!a.simulate && (a.loss != 0.0 || a.unplug_after != 0)) {
-    std::cerr << "lfr camera: --loss and --unplug-after need --simulate\n";
-    return 2;
+    return "--loss and --unplug-after need --simulate";
   }
   if (!a.image.empty() && !a.simulate) {
-    std::cerr << "lfr camera: --image needs --simulate\n";
-    return 2;
+    return "--image needs --simulate";
   }
-  if (!(a.loss >= 0.0 && a.loss < 1.0) || a.frames == 0 || !(a.rate > 0.0) || a.buffers == 0) {
-    std::cerr << "lfr camera: --loss must be in [0, 1), --frames, --rate and --buffers above 0\n";
-    return 2;
-  }
+  return "";
+}
 
-  std::optional<hal::StillImageScene> scene;
+// The simulated rig (--simulate): the fake camera, showing the test pattern or --image.
+struct SimulatedRig {
+  // Held where it stays: the simulated camera keeps its address.
+  std::unique_ptr<hal::StillImageScene> scene;
+#if LFR_WITH_ARAVIS
+  hal::GigeSimulatorOptions options;
+  std::unique_ptr<hal::GigeSimulator> camera;
+#endif
+};
+
+// The rig, or why it cannot start.
+expected<SimulatedRig, std::string> start_rig(const CameraArgs& a) {
+  SimulatedRig rig;
   if (!a.image.empty()) {
-    scene = load_scene(a.image);
+    auto scene = load_scene(a.image);
     if (!scene) {
-      return fail("cannot read the picture " + a.image);
+      return unexpected("cannot read the picture " + a.image);
     }
+    rig.scene = std::make_unique<hal::StillImageScene>(std::move(*scene));
+  }
+  if (!a.simulate) {
+    return rig;
   }
 #if LFR_WITH_ARAVIS
-  hal::GigeSimulatorOptions sim_options;
-  sim_options.packet_loss = a.loss;
-  sim_options.seed = a.seed;
-  if (scene) {
-    sim_options.scene = &hal::StillImageScene::fill;
-    sim_options.scene_context = &*scene;
+  rig.options.packet_loss = a.loss;
+  rig.options.seed = a.seed;
+  if (rig.scene) {
+    rig.options.scene = &hal::StillImageScene::fill;
+    rig.options.scene_context = rig.scene.get();
   }
-  std::unique_ptr<hal::GigeSimulator> sim;
-  if (a.simulate) {
-    auto s = hal::GigeSimulator::create(sim_options);
-    if (!s) {
-      return fail(std::string("cannot start the simulated camera on 127.0.0.1 / 127.0.0.2: ") +
-                  std::string(hal::message(s.error())));
-    }
-    sim = std::move(*s);
+  auto s = hal::GigeSimulator::create(rig.options);
+  if (!s) {
+    return unexpected(std::string("cannot start the simulated camera on 127.0.0.1 / 127.0.0.2: ") +
+                      std::string(hal::message(s.error())));
   }
+  rig.camera = std::move(*s);
+  return rig;
 #else
-  if (a.simulate) {
-    return fail("the simulated GigE camera needs Aravis, which this build lacks (lfr --version)");
-  }
+  return unexpected(std::string(
+      "the simulated GigE camera needs Aravis, which this build lacks (lfr --version)"));
 #endif
+}
 
-  hal::GigeCameraOptions options;
-  options.device = a.simulate ? "127.0.0.2" : a.device;
-  options.interface_address = a.simulate ? "127.0.0.1" : a.interface_address;
-  options.discovery_address = a.discovery_address;
-  auto created = hal::GigeCamera::create(options);
-  if (!created) {
-    return fail(std::string(hal::message(created.error())));
+// Unplugs the simulated camera for --unplug-ms and plugs it back (a new one in its place).
+expected<void, std::string> unplug_and_replug(SimulatedRig& rig, const CameraArgs& a) {
+#if LFR_WITH_ARAVIS
+  rig.camera.reset();
+  std::this_thread::sleep_for(std::chrono::milliseconds(a.unplug_ms));
+  auto s = hal::GigeSimulator::create(rig.options);
+  if (!s) {
+    return unexpected(std::string("cannot restart the simulated camera"));
   }
-  hal::GigeCamera& cam = **created;
-  hal::CameraConfig config;
-  config.width = (*size)[0];
-  config.height = (*size)[1];
-  config.format = *format;
-  config.frame_rate_hz = a.rate;
-  config.buffers = a.buffers;
+  rig.camera = std::move(*s);
+  return {};
+#else
+  (void)rig;
+  (void)a;
+  return unexpected(std::string("no simulated camera in this build"));
+#endif
+}
+
+// The camera acquired, configured and streaming, or why not.
+expected<void, std::string> start_camera(hal::GigeCamera& cam, const std::string& device,
+                                         const hal::CameraConfig& config) {
   if (auto r = cam.acquire(); !r) {
-    return fail(options.device + ": " + std::string(hal::message(r.error())));
+    return unexpected(device + ": " + std::string(hal::message(r.error())));
   }
   if (auto r = cam.configure(config); !r) {
-    return fail(std::string("configure: ") + std::string(hal::message(r.error())));
+    return unexpected("configure: " + std::string(hal::message(r.error())));
   }
   if (auto r = cam.start(); !r) {
-    return fail(std::string("start: ") + std::string(hal::message(r.error())));
+    return unexpected("start: " + std::string(hal::message(r.error())));
   }
+  return {};
+}
 
+// What the stream delivered, beside the camera's own accounting.
+struct Streamed {
+  std::uint64_t popped = 0;
+  std::uint64_t intact = 0;  // frames byte for byte what the simulated camera showed
+  std::vector<double> intervals_ms;
+  std::optional<double> back_to_first_frame_ms;  // after an unplug
+  std::vector<std::byte> last_frame;             // with --save
+  double seconds = 0.0;
+};
+
+// Pops frames until --frames were received (or three times their time has passed), checking
+// each against the picture the simulated camera shows.
+expected<Streamed, std::string> stream(hal::GigeCamera& cam, SimulatedRig& rig,
+                                       const hal::CameraConfig& config, const CameraArgs& a) {
   // What every frame of the picture must be, byte for byte.
   std::vector<std::byte> expected_picture;
-  if (scene) {
+  if (rig.scene) {
     expected_picture.resize(std::size_t{config.width} * config.height *
                             hal::bytes_per_pixel(config.format));
-    hal::StillImageScene::fill(&*scene, 0, expected_picture, config.width, config.height,
+    hal::StillImageScene::fill(rig.scene.get(), 0, expected_picture, config.width, config.height,
                                config.format);
   }
-  std::vector<std::byte> last_frame;
+  Streamed out;
   ProgressBar progress("camera", "frames");
-  std::uint64_t popped = 0;
-  std::uint64_t intact = 0;
-  std::vector<double> intervals_ms;
   std::optional<Timestamp> previous;
   bool unplugged = false;
-  std::optional<double> back_to_first_frame_ms;
   std::chrono::steady_clock::time_point plugged_back;
   const auto start = std::chrono::steady_clock::now();
   const auto limit =
       start + std::chrono::duration<double>(static_cast<double>(a.frames) / a.rate * 3.0 + 30.0);
   while (cam.stats().frames.received.value() < a.frames &&
          std::chrono::steady_clock::now() < limit) {
-#if LFR_WITH_ARAVIS
-    if (sim && !unplugged && a.unplug_after != 0 && popped >= a.unplug_after) {
-      sim.reset();
-      std::this_thread::sleep_for(std::chrono::milliseconds(a.unplug_ms));
-      auto s = hal::GigeSimulator::create(sim_options);
-      if (!s) {
-        return fail("cannot restart the simulated camera");
+    if (a.simulate && !unplugged && a.unplug_after != 0 && out.popped >= a.unplug_after) {
+      if (auto replugged = unplug_and_replug(rig, a); !replugged) {
+        return unexpected(replugged.error());
       }
-      sim = std::move(*s);
       unplugged = true;
       plugged_back = std::chrono::steady_clock::now();
       previous.reset();
     }
-#endif
     auto f = cam.pop(std::chrono::milliseconds(200));
     if (!f) {
       continue;
     }
-    ++popped;
+    ++out.popped;
     // The first frame the camera took after it came back (frames from before may still wait).
-    if (unplugged && !back_to_first_frame_ms &&
+    if (unplugged && !out.back_to_first_frame_ms &&
         to_ns(f->info.host_time) > plugged_back.time_since_epoch().count()) {
-      back_to_first_frame_ms =
+      out.back_to_first_frame_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - plugged_back)
               .count();
     }
     if (previous) {
-      intervals_ms.push_back(
+      out.intervals_ms.push_back(
           std::chrono::duration<double, std::milli>(f->info.host_time - *previous).count());
     }
     previous = f->info.host_time;
-    if (scene) {
-      if (std::equal(f->data.begin(), f->data.end(), expected_picture.begin(),
-                     expected_picture.end())) {
-        ++intact;
-      }
-    } else if (a.simulate &&
-               hal::check_test_pattern(f->data, f->info.width, f->info.height, f->info.format)) {
-      ++intact;
-    }
+    const bool intact = rig.scene
+                            ? std::equal(f->data.begin(), f->data.end(), expected_picture.begin(),
+                                         expected_picture.end())
+                            : a.simulate && hal::check_test_pattern(f->data, f->info.width,
+                                                                    f->info.height, f->info.format)
+                                                .has_value();
+    out.intact += intact ? 1 : 0;
     if (!a.save.empty()) {
-      last_frame.assign(f->data.begin(), f->data.end());
+      out.last_frame.assign(f->data.begin(), f->data.end());
     }
     if (auto r = cam.release_frame(*f); !r) {
-      return fail(std::string("release_frame: ") + std::string(hal::message(r.error())));
+      return unexpected("release_frame: " + std::string(hal::message(r.error())));
     }
     progress.update(std::min(cam.stats().frames.received.value(), a.frames), a.frames);
   }
   progress.finish();
-  if (auto r = cam.stop(); !r) {
-    return fail(std::string("stop: ") + std::string(hal::message(r.error())));
-  }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
 
-  if (!a.save.empty() && !last_frame.empty() &&
-      !save_png(a.save, last_frame, config.width, config.height, config.format)) {
-    return fail("cannot write " + a.save);
-  }
-  const auto& st = cam.stats();
+nlohmann::json report_json(const hal::CameraStats& st, const Streamed& s,
+                           const hal::CameraConfig& config, const std::string& device,
+                           const CameraArgs& a) {
   nlohmann::json dropped = nlohmann::json::object();
   for (const hal::DropReason r : hal::kAllDropReasons) {
     dropped[std::string(hal::name(r))] = st.frames.dropped_for(r);
   }
-  const double interval = median(intervals_ms);
   nlohmann::json out = {
-      {"device", options.device},
+      {"device", device},
       {"simulated", a.simulate},
       {"width", config.width},
       {"height", config.height},
@@ -303,52 +307,99 @@ int run_camera(const CameraArgs& a) {
       {"resend_requests", st.resend_requests.value()},
       {"resent_packets", st.resent_packets.value()},
       {"reconnects", st.reconnects.value()},
-      {"median_frame_interval_ms", interval},
-      {"seconds", seconds},
+      {"median_frame_interval_ms", median(s.intervals_ms)},
+      {"seconds", s.seconds},
   };
   if (a.simulate) {
     out["packet_loss"] = a.loss;
-    out["popped"] = popped;
-    out["intact"] = intact;
+    out["popped"] = s.popped;
+    out["intact"] = s.intact;
   }
-  if (back_to_first_frame_ms) {
+  if (s.back_to_first_frame_ms) {
     out["unplugged_ms"] = a.unplug_ms;
-    out["first_frame_after_replug_ms"] = *back_to_first_frame_ms;
+    out["first_frame_after_replug_ms"] = *s.back_to_first_frame_ms;
   }
+  return out;
+}
+
+void report_text(const hal::CameraStats& st, const Streamed& s, const hal::CameraConfig& config,
+                 const std::string& device, const CameraArgs& a) {
+  std::cout << "device " << device << (a.simulate ? " (simulated)" : "") << ": " << config.width
+            << "x" << config.height << " " << hal::name(config.format) << " at " << a.rate
+            << " fps\n"
+            << "frames: received " << st.frames.received.value() << ", completed "
+            << st.frames.completed.value() << ", dropped " << st.frames.dropped_total();
+  for (const hal::DropReason r : hal::kAllDropReasons) {
+    if (st.frames.dropped_for(r) != 0) {
+      std::cout << " (" << hal::name(r) << " " << st.frames.dropped_for(r) << ")";
+    }
+  }
+  std::cout << (st.frames.conserved() ? "; all accounted for" : "; NOT all accounted for")
+            << "\npackets: missing " << st.missing_packets.value() << ", resend requests "
+            << st.resend_requests.value() << ", resent " << st.resent_packets.value()
+            << "\nreconnects: " << st.reconnects.value() << "; median frame interval "
+            << median(s.intervals_ms) << " ms\n";
+  if (a.simulate) {
+    std::cout << (a.image.empty() ? "pattern: " : "picture: ") << s.intact << " of " << s.popped
+              << " delivered frames intact\n";
+  }
+  if (s.back_to_first_frame_ms) {
+    std::cout << "unplugged for " << a.unplug_ms << " ms; first frame " << *s.back_to_first_frame_ms
+              << " ms after the camera came back\n";
+  }
+}
+
+int run_camera(const CameraArgs& a) {
+  if (const std::string usage = usage_error(a); !usage.empty()) {
+    std::cerr << "lfr camera: " << usage << '\n';
+    return 2;
+  }
+  auto rig = start_rig(a);
+  if (!rig) {
+    return fail(rig.error());
+  }
+  hal::GigeCameraOptions options;
+  options.device = a.simulate ? "127.0.0.2" : a.device;
+  options.interface_address = a.simulate ? "127.0.0.1" : a.interface_address;
+  options.discovery_address = a.discovery_address;
+  auto created = hal::GigeCamera::create(options);
+  if (!created) {
+    return fail(std::string(hal::message(created.error())));
+  }
+  hal::GigeCamera& cam = **created;
+  hal::CameraConfig config;
+  config.width = a.size.width;
+  config.height = a.size.height;
+  config.format = a.format;
+  config.frame_rate_hz = a.rate;
+  config.buffers = a.buffers;
+  if (auto started = start_camera(cam, options.device, config); !started) {
+    return fail(started.error());
+  }
+  auto streamed = stream(cam, *rig, config, a);
+  if (!streamed) {
+    return fail(streamed.error());
+  }
+  if (auto r = cam.stop(); !r) {
+    return fail(std::string("stop: ") + std::string(hal::message(r.error())));
+  }
+  if (!a.save.empty() && !streamed->last_frame.empty() &&
+      !save_png(a.save, streamed->last_frame, config.width, config.height, config.format)) {
+    return fail("cannot write " + a.save);
+  }
+  const auto& st = cam.stats();
   if (a.json) {
-    std::cout << out.dump() << '\n';
+    std::cout << report_json(st, *streamed, config, options.device, a).dump() << '\n';
   } else {
-    std::cout << "device " << options.device << (a.simulate ? " (simulated)" : "") << ": "
-              << config.width << "x" << config.height << " " << hal::name(config.format) << " at "
-              << a.rate << " fps\n"
-              << "frames: received " << st.frames.received.value() << ", completed "
-              << st.frames.completed.value() << ", dropped " << st.frames.dropped_total();
-    for (const hal::DropReason r : hal::kAllDropReasons) {
-      if (st.frames.dropped_for(r) != 0) {
-        std::cout << " (" << hal::name(r) << " " << st.frames.dropped_for(r) << ")";
-      }
-    }
-    std::cout << (st.frames.conserved() ? "; all accounted for" : "; NOT all accounted for")
-              << "\npackets: missing " << st.missing_packets.value() << ", resend requests "
-              << st.resend_requests.value() << ", resent " << st.resent_packets.value()
-              << "\nreconnects: " << st.reconnects.value() << "; median frame interval " << interval
-              << " ms\n";
-    if (a.simulate) {
-      std::cout << (scene ? "picture: " : "pattern: ") << intact << " of " << popped
-                << " delivered frames intact\n";
-    }
-    if (back_to_first_frame_ms) {
-      std::cout << "unplugged for " << a.unplug_ms << " ms; first frame " << *back_to_first_frame_ms
-                << " ms after the camera came back\n";
-    }
+    report_text(st, *streamed, config, options.device, a);
   }
-  const bool ok = st.frames.conserved() && (!a.simulate || intact == popped);
+  const bool ok = st.frames.conserved() && (!a.simulate || streamed->intact == streamed->popped);
   return ok ? 0 : 1;
 }
 
 }  // namespace
 
-Subcommand add_camera_command(CLI::App& lfr) {
+Command add_camera_command(CLI::App& lfr) {
   auto args = std::make_shared<CameraArgs>();
   CLI::App* app = lfr.add_subcommand(
       "camera",
@@ -363,21 +414,31 @@ Subcommand add_camera_command(CLI::App& lfr) {
                   "Where --interface's discovery goes (default: that network's broadcast)");
   app->add_flag("--simulate", args->simulate,
                 "Use the simulated camera (Aravis fake camera behind a lossy, resending relay)");
-  app->add_option("--loss", args->loss, "Simulated GVSP packet loss, 0 to <1 (default 0)");
-  app->add_option("--seed", args->seed, "Seed of the simulated loss (default 1)");
-  app->add_option("--frames", args->frames, "Frames to account for (default 300)");
-  app->add_option("--size", args->size, "WxH (default 640x480)");
-  app->add_option("--format", args->format, "mono8, mono16, rgb8, bgr8, bayer_rg8 (default mono8)");
-  app->add_option("--rate", args->rate, "Frames per second (default 30)");
-  app->add_option("--buffers", args->buffers, "Frame buffers (default 8)");
+  app->add_option("--loss", args->loss, "Simulated GVSP packet loss, 0 to <1")
+      ->check(CLI::Range(0.0, 0.999))
+      ->capture_default_str();
+  app->add_option("--seed", args->seed, "Seed of the simulated loss")->capture_default_str();
+  app->add_option("--frames", args->frames, "Frames to account for")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100'000'000}))
+      ->capture_default_str();
+  add_size_option(*app, "--size", args->size, "Image size");
+  add_enum_option(*app, "--format", args->format, "Pixel format",
+                  std::span<const hal::PixelFormat>(kCameraFormats));
+  app->add_option("--rate", args->rate, "Frames per second")
+      ->check(CLI::Range(0.01, 10000.0))
+      ->capture_default_str();
+  app->add_option("--buffers", args->buffers, "Frame buffers")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1024}))
+      ->capture_default_str();
   app->add_option("--unplug-after", args->unplug_after,
                   "With --simulate: unplug the camera after this many frames, then plug it back");
-  app->add_option("--unplug-ms", args->unplug_ms, "How long it stays unplugged (default 1500)");
+  app->add_option("--unplug-ms", args->unplug_ms, "How long it stays unplugged")
+      ->capture_default_str();
   app->add_option("--image", args->image,
                   "With --simulate: the simulated camera shows this picture (else a test pattern)");
   app->add_option("--save", args->save, "Write the last frame as a PNG");
   app->add_flag("--json", args->json, "Print one JSON object");
-  return {app, [args] { return run_camera(*args); }};
+  return {app, [args] { return run_camera(*args); }, {}};
 }
 
 }  // namespace lfr::tools

@@ -9,8 +9,8 @@
 #include <span>
 #include <string>
 
-#include "lfr/lf/light_field_file.hpp"
-#include "lfr/lf/view.hpp"
+#include "lfr/lf/geometry/view.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
 
 namespace lfr::tools {
 

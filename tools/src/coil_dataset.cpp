@@ -9,8 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "lfr/recog/colour_feature.hpp"
-#include "lfr/recog/octave_pyramid.hpp"
+#include "lfr/recog/prestage/colour_feature.hpp"
+#include "lfr/recog/sift/octave_pyramid.hpp"
 #include "median.hpp"
 
 namespace lfr::tools {

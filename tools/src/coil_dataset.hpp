@@ -12,7 +12,7 @@
 #include <glm/vec3.hpp>
 
 #include "lfr/platform/expected.hpp"
-#include "lfr/recog/colour_histogram.hpp"
+#include "lfr/recog/prestage/colour_histogram.hpp"
 
 namespace lfr::tools {
 

@@ -8,12 +8,12 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
-#include "lfr/recog/descriptor_database.hpp"
-#include "lfr/recog/histogram_prestage.hpp"
-#include "lfr/recog/model_file.hpp"
-#include "lfr/recog/pose_clusters.hpp"
-#include "lfr/recog/sift.hpp"
-#include "lfr/recog/vote_fallback.hpp"
+#include "lfr/recog/match/descriptor_database.hpp"
+#include "lfr/recog/match/model_file.hpp"
+#include "lfr/recog/match/pose_clusters.hpp"
+#include "lfr/recog/match/vote_fallback.hpp"
+#include "lfr/recog/prestage/histogram_prestage.hpp"
+#include "lfr/recog/sift/sift.hpp"
 #include "median.hpp"
 
 namespace lfr::tools {

@@ -14,14 +14,13 @@
 
 #include "coil_dataset.hpp"
 #include "coil_sift_eval.hpp"
-#include "lfr/recog/histogram_prestage.hpp"
-#include "lfr/recog/paper_forest.hpp"
-#include "lfr/recog/vote_fallback.hpp"
+#include "command.hpp"
+#include "lfr/recog/match/vote_fallback.hpp"
+#include "lfr/recog/prestage/histogram_prestage.hpp"
+#include "lfr/recog/prestage/paper_forest.hpp"
 #include "median.hpp"
 #include "prestage_configs.hpp"
 #include "progress_bar.hpp"
-#include "sift_eval_command.hpp"
-#include "subcommand.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -403,10 +402,13 @@ int run_eval(const EvalArgs& a) {
 
 }  // namespace
 
-Subcommand add_eval_command(CLI::App& lfr) {
-  auto* eval = lfr.add_subcommand("eval", "Evaluate recognition stages on image sets");
-  eval->require_subcommand(1);
-  auto* coil = eval->add_subcommand(
+Command add_eval_command(CLI::App& lfr) {
+  return add_command_group(lfr, "eval", "Evaluate recognition stages on image sets",
+                           {add_eval_coil_command, add_eval_sift_command});
+}
+
+Command add_eval_coil_command(CLI::App& eval) {
+  auto* coil = eval.add_subcommand(
       "coil", "Pre-stage classification on a COIL-100 folder (objN__A.png): the paper's Table 1");
   auto args = std::make_shared<EvalArgs>();
   coil->add_option("--dir", args->dir, "Folder of objN__A.png images")->required();
@@ -466,8 +468,7 @@ Subcommand add_eval_command(CLI::App& lfr) {
       ->check(CLI::IsMember({"paper", "heldout"}))
       ->capture_default_str();
   coil->add_flag("--json", args->json, "Print one JSON object");
-  const Subcommand sift = add_eval_sift_command(*eval);
-  return {eval, [args, sift] { return sift.app->parsed() ? sift.run() : run_eval(*args); }};
+  return {coil, [args] { return run_eval(*args); }, {}};
 }
 
 }  // namespace lfr::tools

@@ -8,9 +8,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
-#include "lfr/lf/codec.hpp"
-#include "lfr/lf/light_field_file.hpp"
-#include "subcommand.hpp"
+#include "command.hpp"
+#include "lfr/lf/storage/codec.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -94,7 +94,7 @@ int run_inspect(const InspectArgs& a) {
         {"cameras", info.cameras},
         {"level", info.level},
         {"resolution", info.resolution},
-        {"codec", std::string(lf::codec_name(info.codec))},
+        {"codec", std::string(lf::name(info.codec))},
         {"bytes", file->file_bytes()},
         {"object_radius_m", info.object_radius},
         {"camera_radius_m", info.camera_radius},
@@ -108,7 +108,7 @@ int run_inspect(const InspectArgs& a) {
   } else {
     std::cout << a.lf << ": \"" << info.object_name() << "\", " << info.cameras
               << " cameras (level " << info.level << "), " << info.resolution << "x"
-              << info.resolution << " " << lf::codec_name(info.codec) << ", " << file->file_bytes()
+              << info.resolution << " " << lf::name(info.codec) << ", " << file->file_bytes()
               << " bytes\n"
               << "  object radius " << info.object_radius << " m, cameras at " << info.camera_radius
               << " m, cone " << info.max_angle * 180.0f / std::numbers::pi_v<float> << " deg\n"
@@ -129,7 +129,7 @@ int run_inspect(const InspectArgs& a) {
 
 }  // namespace
 
-Subcommand add_inspect_command(CLI::App& lfr) {
+Command add_inspect_command(CLI::App& lfr) {
   auto args = std::make_shared<InspectArgs>();
   CLI::App* app = lfr.add_subcommand("inspect", "Show what a light field file holds");
   app->add_option("--lf", args->lf, "Light field file")->required();
@@ -138,7 +138,7 @@ Subcommand add_inspect_command(CLI::App& lfr) {
       ->check(CLI::Range(1u, 10242u))
       ->capture_default_str();
   app->add_flag("--json", args->json, "Print one JSON object");
-  return {app, [args] { return run_inspect(*args); }};
+  return {app, [args] { return run_inspect(*args); }, {}};
 }
 
 }  // namespace lfr::tools

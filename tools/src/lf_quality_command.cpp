@@ -8,17 +8,19 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <random>
 #include <vector>
 
 #include <glm/geometric.hpp>
 
+#include "cli_options.hpp"
 #include "cli_values.hpp"
+#include "command.hpp"
 #include "lfr/lf/offline/mesh_renderer.hpp"
-#include "lfr/lf/view_image.hpp"
+#include "lfr/lf/render/view_image.hpp"
 #include "mesh_loader.hpp"
 #include "render_backend.hpp"
-#include "subcommand.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -28,9 +30,9 @@ struct QualityArgs {
   float scale = 1.0f;
   std::string lf;
   unsigned views = 20;
-  std::string mode = "fast";
-  std::string backend = "cpu";
-  std::string size = "128x128";
+  lf::RenderMode mode = lf::RenderMode::fast;
+  Backend backend = Backend::cpu;
+  ImageSize size{128, 128};
   float distance = 2.0f;
   int gt_samples = 2;
   std::uint64_t seed = 1;
@@ -93,31 +95,85 @@ cv::Mat to_bgr(const Image& im, std::uint32_t w, std::uint32_t h) {
   return bgr;
 }
 
-int run_quality(const QualityArgs& a) {
-  const auto size = parse_size(a.size);
-  const auto mode = lf::render_mode_from_name(a.mode);
-  if (!size || !mode) {
-    std::cerr << "lfr lf-quality: --size must be WIDTHxHEIGHT and --mode naive, paper or fast\n";
-    return 2;
+// Ground truth, then every mode, side by side: the first view, as a picture.
+bool write_picture(RenderBackend& renderer, const lf::Intrinsics& k, const lf::Pose& pose,
+                   const Image& truth, const std::string& path) {
+  std::vector<cv::Mat> row = {to_bgr(truth, k.width, k.height)};
+  for (const lf::RenderMode m : lf::kAllRenderModes) {
+    Image other(k.pixels());
+    if (auto ok = renderer.render(k, pose, m, other.buffers()); !ok) {
+      std::cerr << "lfr lf-quality: the picture's " << lf::name(m)
+                << " view: " << lf::message(ok.error()) << '\n';
+      return false;
+    }
+    row.push_back(to_bgr(other, k.width, k.height));
   }
+  cv::Mat picture;
+  cv::hconcat(row, picture);
+  if (!cv::imwrite(path, picture)) {
+    std::cerr << "lfr lf-quality: cannot write " << path << '\n';
+    return false;
+  }
+  return true;
+}
+
+// Every view compared with the ground truth, summed.
+struct QualityTotals {
+  std::vector<double> psnrs;
+  double interior_sum = 0.0;
+  std::size_t only_truth = 0;
+  std::size_t only_lf = 0;
+  double iou_sum = 0.0;
+  double ms_sum = 0.0;
+};
+
+std::optional<QualityTotals> compare_views(RenderBackend& renderer, const lf::MeshRenderer& truth,
+                                           const lf::LightFieldInfo& info, const QualityArgs& a) {
+  RandomViews views(a.seed);
+  QualityTotals sum;
+  for (unsigned v = 0; v < a.views; ++v) {
+    const lf::Pose pose = views.next(info, a.distance);
+    const lf::Intrinsics k = framing_intrinsics(info, pose, a.size.width, a.size.height);
+    Image gt(k.pixels());
+    Image view(k.pixels());
+    if (!truth.render(k, pose, gt.buffers(), a.gt_samples)) {
+      std::cerr << "lfr lf-quality: ground-truth render failed\n";
+      return std::nullopt;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    if (auto ok = renderer.render(k, pose, a.mode, view.buffers()); !ok) {
+      std::cerr << "lfr lf-quality: view " << v << ": " << lf::message(ok.error()) << '\n';
+      return std::nullopt;
+    }
+    sum.ms_sum +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const Comparison c = compare(gt, view);
+    sum.psnrs.push_back(c.psnr_db);
+    sum.iou_sum += c.iou;
+    sum.interior_sum += c.psnr_interior_db;
+    sum.only_truth += c.only_a;
+    sum.only_lf += c.only_b;
+    if (v == 0 && !a.picture.empty() && !write_picture(renderer, k, pose, gt, a.picture)) {
+      return std::nullopt;
+    }
+  }
+  return sum;
+}
+
+int run_quality(const QualityArgs& a) {
   auto mesh = load_mesh(a.model, a.scale);
   if (!mesh) {
     std::cerr << "lfr lf-quality: " << mesh.error() << '\n';
     return 1;
   }
-  auto file = lf::LightFieldFile::open(a.lf);
-  if (!file) {
-    std::cerr << "lfr lf-quality: " << a.lf << ": " << lf::message(file.error()) << '\n';
-    return 1;
-  }
   // Views are framed at --size, the capacity the GLES backend is made for.
-  auto renderer = RenderBackend::open(*file, a.backend, {}, {(*size)[0], (*size)[1], 1},
-                                      "lfr lf-quality", std::cerr);
-  if (!renderer) {
-    std::cerr << "lfr lf-quality: " << renderer.error() << '\n';
+  auto opened =
+      open_light_field(a.lf, a.backend, {}, {a.size.width, a.size.height, 1}, "lfr lf-quality");
+  if (!opened) {
     return 1;
   }
-  const auto& info = file->info();
+  auto& renderer = opened->renderer;
+  const auto& info = opened->file->info();
   const auto bounds = mesh->bounding_sphere();
   if (glm::distance(bounds.centre, info.centre) > 0.01f * info.object_radius ||
       std::abs(bounds.radius - info.object_radius) > 0.01f * info.object_radius) {
@@ -127,94 +183,47 @@ int run_quality(const QualityArgs& a) {
     return 1;
   }
   const lf::MeshRenderer truth(*mesh);
-  RandomViews views(a.seed);
-  const std::uint32_t w = (*size)[0];
-  const std::uint32_t h = (*size)[1];
-  std::vector<double> psnrs;
-  double interior_sum = 0.0;
-  std::size_t only_truth = 0;
-  std::size_t only_lf = 0;
-  double iou_sum = 0.0;
-  double ms_sum = 0.0;
-  for (unsigned v = 0; v < a.views; ++v) {
-    const lf::Pose pose = views.next(info, a.distance);
-    const lf::Intrinsics k = framing_intrinsics(info, pose, w, h);
-    Image gt(k.pixels());
-    Image view(k.pixels());
-    if (!truth.render(k, pose, gt.buffers(), a.gt_samples)) {
-      std::cerr << "lfr lf-quality: ground-truth render failed\n";
-      return 1;
-    }
-    const auto start = std::chrono::steady_clock::now();
-    if (auto ok = renderer->render(k, pose, *mode, view.buffers()); !ok) {
-      std::cerr << "lfr lf-quality: view " << v << ": " << lf::message(ok.error()) << '\n';
-      return 1;
-    }
-    ms_sum +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    const Comparison c = compare(gt, view);
-    psnrs.push_back(c.psnr_db);
-    iou_sum += c.iou;
-    interior_sum += c.psnr_interior_db;
-    only_truth += c.only_a;
-    only_lf += c.only_b;
-    if (v == 0 && !a.picture.empty()) {
-      // Ground truth, then every mode, side by side.
-      std::vector<cv::Mat> row = {to_bgr(gt, w, h)};
-      for (lf::RenderMode m :
-           {lf::RenderMode::naive, lf::RenderMode::paper, lf::RenderMode::fast}) {
-        Image other(k.pixels());
-        if (auto ok = renderer->render(k, pose, m, other.buffers()); !ok) {
-          std::cerr << "lfr lf-quality: the picture's " << lf::render_mode_name(m)
-                    << " view: " << lf::message(ok.error()) << '\n';
-          return 1;
-        }
-        row.push_back(to_bgr(other, w, h));
-      }
-      cv::Mat picture;
-      cv::hconcat(row, picture);
-      if (!cv::imwrite(a.picture, picture)) {
-        std::cerr << "lfr lf-quality: cannot write " << a.picture << '\n';
-        return 1;
-      }
-    }
+  const auto sum = compare_views(renderer, truth, info, a);
+  if (!sum) {
+    return 1;
   }
   double mean = 0.0;
-  for (double p : psnrs) {
+  for (double p : sum->psnrs) {
     mean += p;
   }
-  mean /= double(psnrs.size());
-  std::vector<double> sorted = psnrs;
+  mean /= double(sum->psnrs.size());
+  std::vector<double> sorted = sum->psnrs;
   std::sort(sorted.begin(), sorted.end());
-  const double iou = iou_sum / double(a.views);
+  const double iou = sum->iou_sum / double(a.views);
   if (a.json) {
-    nlohmann::ordered_json j = {{"mode", a.mode},
-                                {"backend", renderer->name()},
-                                {"gl", renderer->gl()},
-                                {"fallback", renderer->fallback()},
-                                {"views", a.views},
-                                {"psnr_db_mean", mean},
-                                {"psnr_db_min", sorted.front()},
-                                {"psnr_db_median", sorted[sorted.size() / 2]},
-                                {"psnr_db_interior_mean", interior_sum / double(a.views)},
-                                {"coverage_iou", iou},
-                                {"pixels_only_in_truth", only_truth},
-                                {"pixels_only_in_view", only_lf},
-                                {"ms_per_view", ms_sum / double(a.views)},
-                                {"size", a.size},
-                                {"cameras", info.cameras},
-                                {"resolution", info.resolution}};
+    nlohmann::ordered_json j = {
+        {"mode", lf::name(a.mode)},
+        {"backend", renderer.name()},
+        {"gl", renderer.gl()},
+        {"fallback", renderer.fallback()},
+        {"views", a.views},
+        {"psnr_db_mean", mean},
+        {"psnr_db_min", sorted.front()},
+        {"psnr_db_median", sorted[sorted.size() / 2]},
+        {"psnr_db_interior_mean", sum->interior_sum / double(a.views)},
+        {"coverage_iou", iou},
+        {"pixels_only_in_truth", sum->only_truth},
+        {"pixels_only_in_view", sum->only_lf},
+        {"ms_per_view", sum->ms_sum / double(a.views)},
+        {"size", std::to_string(a.size.width) + "x" + std::to_string(a.size.height)},
+        {"cameras", info.cameras},
+        {"resolution", info.resolution}};
     std::cout << j.dump() << '\n';
   } else {
-    std::cout << a.mode << ": PSNR " << mean << " dB mean, " << sorted.front() << " dB worst over "
-              << a.views << " views; coverage IoU " << iou << '\n';
+    std::cout << lf::name(a.mode) << ": PSNR " << mean << " dB mean, " << sorted.front()
+              << " dB worst over " << a.views << " views; coverage IoU " << iou << '\n';
   }
   return 0;
 }
 
 }  // namespace
 
-Subcommand add_lf_quality_command(CLI::App& lfr) {
+Command add_lf_quality_command(CLI::App& lfr) {
   auto args = std::make_shared<QualityArgs>();
   CLI::App* app = lfr.add_subcommand(
       "lf-quality", "Compare light-field views with direct renders of the mesh over random views");
@@ -225,9 +234,9 @@ Subcommand add_lf_quality_command(CLI::App& lfr) {
   app->add_option("--views", args->views, "Number of random viewpoints")
       ->check(CLI::Range(1u, 100000u))
       ->capture_default_str();
-  app->add_option("--mode", args->mode, "naive, paper or fast")->capture_default_str();
+  add_enum_option(*app, "--mode", args->mode, "Rendering");
   add_backend_option(*app, args->backend);
-  app->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  add_size_option(*app, "--size", args->size, "Image size");
   app->add_option("--distance", args->distance, "Viewpoint distance in camera-sphere radii")
       ->check(CLI::Range(1.0f, 100.0f))
       ->capture_default_str();
@@ -237,7 +246,7 @@ Subcommand add_lf_quality_command(CLI::App& lfr) {
   app->add_option("--seed", args->seed, "Seed of the random viewpoints")->capture_default_str();
   app->add_option("--picture", args->picture, "PNG of the first view: truth, naive, paper, fast");
   app->add_flag("--json", args->json, "Print one JSON object");
-  return {app, [args] { return run_quality(*args); }};
+  return {app, [args] { return run_quality(*args); }, {}};
 }
 
 }  // namespace lfr::tools

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <vector>
 
-#include "subcommand.hpp"
+#include "command.hpp"
 #include "version.hpp"
 
 namespace {
@@ -21,7 +21,7 @@ int run(int argc, char** argv) {
   app.add_flag("-V,--version", show_version,
                "Print version, git revision, build type and the optional parts compiled in");
   app.add_flag("--json", json, "With --version: print one JSON object instead of text");
-  const std::vector<lfr::tools::Subcommand> subcommands = {
+  const std::vector<lfr::tools::Command> commands = {
       lfr::tools::add_acquire_command(app), lfr::tools::add_inspect_command(app),
       lfr::tools::add_render_command(app),  lfr::tools::add_lf_quality_command(app),
       lfr::tools::add_bench_command(app),   lfr::tools::add_eval_command(app),
@@ -31,13 +31,13 @@ int run(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and the like exit 0; every usage error (CLI11 has one code for each kind)
+    // exits 2, as the commands' own usage errors do.
+    return app.exit(e) == 0 ? 0 : 2;
   }
 
-  for (const auto& sub : subcommands) {
-    if (sub.app->parsed()) {
-      return sub.run();
-    }
+  if (const auto status = lfr::tools::run_parsed(commands)) {
+    return *status;
   }
   if (show_version) {
     if (json) {

@@ -1,17 +1,19 @@
 #include "render_backend.hpp"
 
+#include <iostream>
 #include <utility>
+
+#include "cli_options.hpp"
 
 namespace lfr::tools {
 
+LFR_DEFINE_NAMED_ENUM(Backend, LFR_TOOLS_BACKENDS)
+
 expected<RenderBackend, std::string> RenderBackend::open(
-    const lf::LightFieldFile& lf, std::string_view backend, const lf::RenderSettings& settings,
+    const lf::LightFieldFile& lf, Backend backend, const lf::RenderSettings& settings,
     const lf::GlesRendererOptions& capacity, std::string_view who, std::ostream& notes) {
-  if (backend != "cpu" && backend != "gles") {
-    return unexpected(std::string("--backend must be cpu or gles"));
-  }
   RenderBackend b;
-  if (backend == "gles") {
+  if (backend == Backend::gles) {
     auto context = lf::EglContext::create();
     if (!context) {
       b.fallback_ = std::string(lf::message(context.error()));
@@ -56,6 +58,28 @@ expected<void, lf::Error> RenderBackend::render_and_compare(const lf::Intrinsics
   depth_.resize(k.pixels());
   mask_.resize(k.pixels());
   return cpu_->render_and_compare(k, poses, mode, observed, {rgb_, depth_, mask_}, out);
+}
+
+std::optional<OpenedLightField> open_light_field(const std::string& path, Backend backend,
+                                                 const lf::RenderSettings& settings,
+                                                 const lf::GlesRendererOptions& capacity,
+                                                 std::string_view who) {
+  auto file = lf::LightFieldFile::open(path);
+  if (!file) {
+    std::cerr << who << ": " << path << ": " << lf::message(file.error()) << '\n';
+    return std::nullopt;
+  }
+  auto held = std::make_unique<lf::LightFieldFile>(std::move(*file));
+  auto renderer = RenderBackend::open(*held, backend, settings, capacity, who, std::cerr);
+  if (!renderer) {
+    std::cerr << who << ": " << renderer.error() << '\n';
+    return std::nullopt;
+  }
+  return OpenedLightField{std::move(held), std::move(*renderer)};
+}
+
+CLI::Option* add_backend_option(CLI::App& app, Backend& backend) {
+  return add_enum_option(app, "--backend", backend, "Light-field renderer");
 }
 
 }  // namespace lfr::tools

@@ -12,21 +12,30 @@
 #include <string_view>
 #include <vector>
 
-#include "lfr/lf/cpu_renderer.hpp"
-#include "lfr/lf/egl_context.hpp"
-#include "lfr/lf/gles_renderer.hpp"
-#include "lfr/lf/light_field_file.hpp"
+#include "lfr/lf/gles/egl_context.hpp"
+#include "lfr/lf/gles/gles_renderer.hpp"
+#include "lfr/lf/render/cpu_renderer.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
 #include "lfr/platform/expected.hpp"
+#include "lfr/platform/named_enum.hpp"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace lfr::tools {
 
+#define LFR_TOOLS_BACKENDS(X) \
+  X(cpu, "the CPU renderer")  \
+  X(gles, "headless OpenGL ES (falls back to the CPU, saying why, where there is none)")
+LFR_DECLARE_NAMED_ENUM(Backend, std::uint8_t, LFR_TOOLS_BACKENDS);
+
 class RenderBackend {
  public:
-  // `backend` is "cpu" or "gles" (anything else: an error for the command line). The view
-  // and batch capacity matter to GLES only. A GLES fallback's reason goes to `notes`,
-  // prefixed with `who` ("lfr render").
-  static expected<RenderBackend, std::string> open(const lf::LightFieldFile& lf,
-                                                   std::string_view backend,
+  // The view and batch capacity matter to GLES only. A GLES fallback's reason goes to
+  // `notes`, prefixed with `who` ("lfr render").
+  static expected<RenderBackend, std::string> open(const lf::LightFieldFile& lf, Backend backend,
                                                    const lf::RenderSettings& settings,
                                                    const lf::GlesRendererOptions& capacity,
                                                    std::string_view who, std::ostream& notes);
@@ -38,8 +47,9 @@ class RenderBackend {
                                                const lf::ObservedImage& observed,
                                                std::span<lf::Dissimilarity> out);
 
-  // "cpu" or "gles": what renders, after any fallback.
-  [[nodiscard]] std::string_view name() const noexcept { return gles_ ? "gles" : "cpu"; }
+  // What renders, after any fallback.
+  [[nodiscard]] Backend backend() const noexcept { return gles_ ? Backend::gles : Backend::cpu; }
+  [[nodiscard]] std::string_view name() const noexcept { return tools::name(backend()); }
   // The GL stack ("llvmpipe (...), OpenGL ES 3.2 Mesa ..., surfaceless"), or "" on the CPU.
   [[nodiscard]] const std::string& gl() const noexcept { return gl_; }
   // Why GLES was asked for and not used, or "".
@@ -57,5 +67,19 @@ class RenderBackend {
   std::vector<float> depth_;
   std::vector<std::uint8_t> mask_;
 };
+
+// The preamble of every command that renders a light field: the file opened and its renderer
+// created, or why not printed to std::cerr as "<who>: ..." (nullopt). The file is held where
+// it stays (the renderers keep views of its mapped sections).
+struct OpenedLightField {
+  std::unique_ptr<lf::LightFieldFile> file;
+  RenderBackend renderer;
+};
+[[nodiscard]] std::optional<OpenedLightField> open_light_field(
+    const std::string& path, Backend backend, const lf::RenderSettings& settings,
+    const lf::GlesRendererOptions& capacity, std::string_view who);
+
+// --backend cpu|gles.
+CLI::Option* add_backend_option(CLI::App& app, Backend& backend);
 
 }  // namespace lfr::tools

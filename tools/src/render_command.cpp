@@ -4,21 +4,21 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "cli_options.hpp"
 #include "cli_values.hpp"
-#include "lfr/lf/light_field_file.hpp"
+#include "command.hpp"
 #include "render_backend.hpp"
-#include "subcommand.hpp"
 
 namespace lfr::tools {
 namespace {
 
 struct RenderArgs {
   std::string lf;
-  std::string size = "128x128";
-  std::string k;
-  std::string pose;
-  std::string mode = "fast";
-  std::string backend = "cpu";
+  ImageSize size{128, 128};
+  std::optional<std::array<float, 4>> k;
+  std::optional<std::array<float, 6>> pose;
+  lf::RenderMode mode = lf::RenderMode::fast;
+  Backend backend = Backend::cpu;
   std::string out;
   std::string depth_out;
   std::string mask_out;
@@ -26,54 +26,30 @@ struct RenderArgs {
 };
 
 int run_render(const RenderArgs& a) {
-  const auto size = parse_size(a.size);
-  if (!size) {
-    std::cerr << "lfr render: --size must be WIDTHxHEIGHT, e.g. 128x128\n";
-    return 2;
-  }
-  const auto mode = lf::render_mode_from_name(a.mode);
-  if (!mode) {
-    std::cerr << "lfr render: --mode must be naive, paper or fast\n";
-    return 2;
-  }
-  auto file = lf::LightFieldFile::open(a.lf);
-  if (!file) {
-    std::cerr << "lfr render: " << a.lf << ": " << lf::message(file.error()) << '\n';
+  auto opened =
+      open_light_field(a.lf, a.backend, {}, {a.size.width, a.size.height, 1}, "lfr render");
+  if (!opened) {
     return 1;
   }
-  const auto& info = file->info();
+  auto& renderer = opened->renderer;
+  const auto& info = opened->file->info();
   lf::Pose pose = pose_towards_centre(info, {0.0f, 0.0f, -1.0f}, 2.0f * info.camera_radius);
-  if (!a.pose.empty()) {
-    const auto p = parse_numbers<6>(a.pose);
-    if (!p) {
-      std::cerr << "lfr render: --pose must be rx,ry,rz,tx,ty,tz (axis-angle radians, metres)\n";
-      return 2;
-    }
-    pose = lf::Pose::from_axis_angle({(*p)[0], (*p)[1], (*p)[2]}, {(*p)[3], (*p)[4], (*p)[5]});
+  if (a.pose) {
+    const auto& p = *a.pose;
+    pose = lf::Pose::from_axis_angle({p[0], p[1], p[2]}, {p[3], p[4], p[5]});
   }
-  lf::Intrinsics k = framing_intrinsics(info, pose, (*size)[0], (*size)[1]);
-  if (!a.k.empty()) {
-    const auto v = parse_numbers<4>(a.k);
-    if (!v || (*v)[0] <= 0.0f || (*v)[1] <= 0.0f) {
-      std::cerr << "lfr render: --K must be fx,fy,cx,cy with positive focal lengths (pixels)\n";
-      return 2;
-    }
-    k.fx = (*v)[0];
-    k.fy = (*v)[1];
-    k.cx = (*v)[2];
-    k.cy = (*v)[3];
-  }
-  auto renderer =
-      RenderBackend::open(*file, a.backend, {}, {k.width, k.height, 1}, "lfr render", std::cerr);
-  if (!renderer) {
-    std::cerr << "lfr render: " << renderer.error() << '\n';
-    return 1;
+  lf::Intrinsics k = framing_intrinsics(info, pose, a.size.width, a.size.height);
+  if (a.k) {
+    k.fx = (*a.k)[0];
+    k.fy = (*a.k)[1];
+    k.cx = (*a.k)[2];
+    k.cy = (*a.k)[3];
   }
   std::vector<std::uint8_t> rgb(k.pixels() * 3);
   std::vector<float> depth(k.pixels());
   std::vector<std::uint8_t> mask(k.pixels());
   const auto start = std::chrono::steady_clock::now();
-  if (auto ok = renderer->render(k, pose, *mode, {rgb, depth, mask}); !ok) {
+  if (auto ok = renderer.render(k, pose, a.mode, {rgb, depth, mask}); !ok) {
     std::cerr << "lfr render: " << lf::message(ok.error()) << '\n';
     return 1;
   }
@@ -90,10 +66,10 @@ int run_render(const RenderArgs& a) {
     covered += m != 0 ? 1 : 0;
   }
   if (a.json) {
-    nlohmann::ordered_json j = {{"mode", a.mode},
-                                {"backend", renderer->name()},
-                                {"gl", renderer->gl()},
-                                {"fallback", renderer->fallback()},
+    nlohmann::ordered_json j = {{"mode", lf::name(a.mode)},
+                                {"backend", renderer.name()},
+                                {"gl", renderer.gl()},
+                                {"fallback", renderer.fallback()},
                                 {"width", k.width},
                                 {"height", k.height},
                                 {"fx", k.fx},
@@ -104,30 +80,35 @@ int run_render(const RenderArgs& a) {
                                 {"covered_pixels", covered}};
     std::cout << j.dump() << '\n';
   } else {
-    std::cout << "wrote " << a.out << " (" << k.width << "x" << k.height << ", " << a.mode << " on "
-              << renderer->name() << ", " << covered << " pixels covered, " << ms << " ms)\n";
+    std::cout << "wrote " << a.out << " (" << k.width << "x" << k.height << ", " << lf::name(a.mode)
+              << " on " << renderer.name() << ", " << covered << " pixels covered, " << ms
+              << " ms)\n";
   }
   return 0;
 }
 
 }  // namespace
 
-Subcommand add_render_command(CLI::App& lfr) {
+Command add_render_command(CLI::App& lfr) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* app = lfr.add_subcommand("render", "Render a view of a light field to PNG");
   app->add_option("--lf", args->lf, "Light field file")->required();
-  app->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
-  app->add_option("--K", args->k, "Intrinsics fx,fy,cx,cy in pixels (default: frames the object)");
-  app->add_option("--pose", args->pose,
-                  "Model-to-camera pose rx,ry,rz,tx,ty,tz: axis-angle (radians), metres "
-                  "(default: looking at the object along +z)");
-  app->add_option("--mode", args->mode, "naive, paper or fast")->capture_default_str();
+  add_size_option(*app, "--size", args->size, "Image size");
+  add_numbers_option<4>(*app, "--K", args->k,
+                        "Intrinsics fx,fy,cx,cy in pixels (default: frames the object)",
+                        "fx,fy,cx,cy in pixels with positive focal lengths",
+                        [](const std::array<float, 4>& k) { return k[0] > 0.0f && k[1] > 0.0f; });
+  add_numbers_option<6>(*app, "--pose", args->pose,
+                        "Model-to-camera pose rx,ry,rz,tx,ty,tz: axis-angle (radians), metres "
+                        "(default: looking at the object along +z)",
+                        "rx,ry,rz,tx,ty,tz (axis-angle radians, metres)");
+  add_enum_option(*app, "--mode", args->mode, "Rendering");
   add_backend_option(*app, args->backend);
   app->add_option("--out", args->out, "Colour image (PNG)")->required();
   app->add_option("--depth-out", args->depth_out, "Depth image (16-bit PNG, millimetres)");
   app->add_option("--mask-out", args->mask_out, "Coverage mask (8-bit PNG)");
   app->add_flag("--json", args->json, "Print one JSON object");
-  return {app, [args] { return run_render(*args); }};
+  return {app, [args] { return run_render(*args); }, {}};
 }
 
 }  // namespace lfr::tools

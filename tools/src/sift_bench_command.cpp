@@ -12,9 +12,9 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
-#include "cli_values.hpp"
+#include "cli_options.hpp"
+#include "command.hpp"
 #include "median.hpp"
-#include "sift_bench_command.hpp"
 #include "sift_runs.hpp"
 
 namespace lfr::tools {
@@ -22,7 +22,7 @@ namespace {
 
 struct BenchSiftArgs {
   std::string image;
-  std::string size;  // empty: the image's own
+  ImageSize size;  // 0x0: the image's own
   unsigned runs = 30;
   bool upsample = false;
   int threads = 1;
@@ -30,23 +30,16 @@ struct BenchSiftArgs {
 };
 
 int run_bench_sift(const BenchSiftArgs& a) {
-  std::optional<std::array<std::uint32_t, 2>> size;
-  if (!a.size.empty()) {
-    size = parse_size(a.size);
-    if (!size || (*size)[0] < 16 || (*size)[1] < 16 || (*size)[0] > 8192 || (*size)[1] > 8192) {
-      std::cerr << "lfr bench sift: --size must be WIDTHxHEIGHT, 16 .. 8192 each\n";
-      return 2;
-    }
-  }
   cv::Mat grey = load_grey(a.image);
   if (grey.empty()) {
     std::cerr << "lfr bench sift: cannot read " << a.image << " as an image\n";
     return 1;
   }
   cv::setNumThreads(a.threads);
-  if (size) {
+  if (a.size.width > 0) {
     cv::Mat resized;
-    cv::resize(grey, resized, cv::Size(int((*size)[0]), int((*size)[1])), 0, 0, cv::INTER_AREA);
+    cv::resize(grey, resized, cv::Size(int(a.size.width), int(a.size.height)), 0, 0,
+               cv::INTER_AREA);
     grey = resized;
   }
   recog::SiftOptions options;
@@ -113,12 +106,12 @@ int run_bench_sift(const BenchSiftArgs& a) {
 
 }  // namespace
 
-Subcommand add_bench_sift_command(CLI::App& bench) {
+Command add_bench_sift_command(CLI::App& bench) {
   auto args = std::make_shared<BenchSiftArgs>();
   CLI::App* sift =
       bench.add_subcommand("sift", "lfr's SIFT against OpenCV's on the same image, same threads");
   sift->add_option("--image", args->image, "Image file (read as grey)")->required();
-  sift->add_option("--size", args->size, "Resize to WIDTHxHEIGHT first (area interpolation)");
+  add_size_option(*sift, "--size", args->size, "Resize first (area interpolation)", 16, 8192);
   sift->add_option("--runs", args->runs, "Timed runs of each")
       ->check(CLI::Range(5u, 100000u))
       ->capture_default_str();
@@ -128,7 +121,7 @@ Subcommand add_bench_sift_command(CLI::App& bench) {
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
   sift->add_flag("--json", args->json, "Print one JSON object");
-  return {sift, [args] { return run_bench_sift(*args); }};
+  return {sift, [args] { return run_bench_sift(*args); }, {}};
 }
 
 }  // namespace lfr::tools

@@ -20,8 +20,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "lfr/recog/pose_clusters.hpp"
-#include "sift_eval_command.hpp"
+#include "command.hpp"
+#include "lfr/recog/match/pose_clusters.hpp"
 #include "sift_runs.hpp"
 
 namespace lfr::tools {
@@ -357,7 +357,7 @@ int run_eval_sift(const EvalSiftArgs& args) {
 
 }  // namespace
 
-Subcommand add_eval_sift_command(CLI::App& eval) {
+Command add_eval_sift_command(CLI::App& eval) {
   auto args = std::make_shared<EvalSiftArgs>();
   auto* sift = eval.add_subcommand(
       "sift",
@@ -366,7 +366,7 @@ Subcommand add_eval_sift_command(CLI::App& eval) {
   sift->add_option("--dir", args->dir, "The reference folder (../shared/data/sift)")->required();
   sift->add_option("--png", args->png, "Write pictures of the verified matches to this folder");
   sift->add_flag("--json", args->json, "Print one JSON object");
-  return {sift, [args] { return run_eval_sift(*args); }};
+  return {sift, [args] { return run_eval_sift(*args); }, {}};
 }
 
 }  // namespace lfr::tools

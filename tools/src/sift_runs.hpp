@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "lfr/platform/expected.hpp"
-#include "lfr/recog/descriptor_database.hpp"
-#include "lfr/recog/sift.hpp"
+#include "lfr/recog/match/descriptor_database.hpp"
+#include "lfr/recog/sift/sift.hpp"
 
 namespace lfr::tools {
 

@@ -1,6 +1,6 @@
 #include "version.hpp"
 
-#include "lfr/lf/egl_context.hpp"
+#include "lfr/lf/gles/egl_context.hpp"
 #include "lfr/platform/build_config.hpp"
 
 namespace lfr::tools {

@@ -4,9 +4,9 @@
 
 #include <atomic>
 
-#include "../gige_pixel_format.hpp"
-#include "gvsp_relay.hpp"
+#include "gige/gige_pixel_format.hpp"
 #include "lfr/hal/sim/test_pattern.hpp"
+#include "sim/gvsp_relay.hpp"
 
 namespace lfr::hal {
 

@@ -1,8 +1,8 @@
-#include "gvsp_relay.hpp"
+#include "sim/gvsp_relay.hpp"
 
 #include <algorithm>
 
-#include "../gio_udp.hpp"
+#include "gige/gio_udp.hpp"
 
 namespace lfr::hal::detail {
 namespace {

@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "../gio_udp.hpp"
+#include "gige/gio_udp.hpp"
 #include "lfr/hal/error.hpp"
 #include "lfr/hal/sim/gige_simulator.hpp"
 #include "lfr/platform/expected.hpp"

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <utility>
 
-#include "lfr/hal/tof_decoder.hpp"
+#include "lfr/hal/tof/tof_decoder.hpp"
 
 namespace lfr::hal {
 namespace {

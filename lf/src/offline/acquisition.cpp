@@ -12,11 +12,11 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
-#include "../colour_byte.hpp"
-#include "lfr/lf/camera_frame.hpp"
-#include "lfr/lf/icosphere.hpp"
+#include "lfr/lf/geometry/camera_frame.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
+#include "lfr/lf/geometry/parabolic_map.hpp"
 #include "lfr/lf/offline/mesh_bvh.hpp"
-#include "lfr/lf/parabolic_map.hpp"
+#include "render/colour_byte.hpp"
 
 namespace lfr::lf {
 namespace {

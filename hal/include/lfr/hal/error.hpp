@@ -1,7 +1,7 @@
 #pragma once
 // The hardware abstraction room's errors: cameras, trigger, frames.
 
-#include "lfr/platform/error_enum.hpp"
+#include "lfr/platform/named_enum.hpp"
 
 namespace lfr::hal {
 

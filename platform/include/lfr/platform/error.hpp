@@ -1,7 +1,7 @@
 #pragma once
 // The platform room's errors.
 
-#include "lfr/platform/error_enum.hpp"
+#include "lfr/platform/named_enum.hpp"
 
 namespace lfr {
 

@@ -10,8 +10,8 @@
 // Results must not depend on which lane runs which task: that is how callers keep threaded
 // and single-threaded runs identical.
 //
-// One batch at a time: run() is called from one thread (the pool's owner), never from
-// inside a task.
+// One batch at a time: calls of run() from several threads take turns (a batch runs to its
+// end before the next starts); run() is never called from inside a task.
 
 #include <atomic>
 #include <condition_variable>
@@ -64,6 +64,7 @@ class WorkerPool {
   void drain(std::size_t lane) noexcept;
 
   std::vector<std::thread> workers_;
+  std::mutex batch_;  // held by the run() whose batch is running
   std::mutex mutex_;
   std::condition_variable wake_;  // a new batch, or stop
   std::condition_variable done_;  // every worker finished the batch

@@ -1,7 +1,7 @@
 #pragma once
 // The recognition room's errors: pre-stage, SIFT, matching, pose.
 
-#include "lfr/platform/error_enum.hpp"
+#include "lfr/platform/named_enum.hpp"
 
 namespace lfr::recog {
 

@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "lfr/hal/core/frame.hpp"
 #include "lfr/hal/error.hpp"
-#include "lfr/hal/frame.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::hal {

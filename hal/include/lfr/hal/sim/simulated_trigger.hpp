@@ -8,7 +8,7 @@
 
 #include <memory>
 
-#include "lfr/hal/trigger.hpp"
+#include "lfr/hal/gpio/trigger.hpp"
 
 namespace lfr::hal {
 

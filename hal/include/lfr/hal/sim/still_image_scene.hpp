@@ -10,8 +10,8 @@
 #include <span>
 #include <vector>
 
+#include "lfr/hal/core/frame.hpp"
 #include "lfr/hal/error.hpp"
-#include "lfr/hal/frame.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::hal {

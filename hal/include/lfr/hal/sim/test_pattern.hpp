@@ -10,7 +10,7 @@
 #include <optional>
 #include <span>
 
-#include "lfr/hal/frame.hpp"
+#include "lfr/hal/core/frame.hpp"
 
 namespace lfr::hal {
 

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "lfr/hal/error.hpp"
-#include "lfr/hal/tof_frame.hpp"
+#include "lfr/hal/tof/tof_frame.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::hal {

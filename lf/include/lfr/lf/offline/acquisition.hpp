@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "lfr/lf/codec.hpp"
 #include "lfr/lf/error.hpp"
-#include "lfr/lf/light_field_file.hpp"
 #include "lfr/lf/offline/mesh.hpp"
+#include "lfr/lf/storage/codec.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::lf {

@@ -18,8 +18,8 @@
 #include <glm/vec3.hpp>
 
 #include "lfr/lf/error.hpp"
+#include "lfr/lf/geometry/view.hpp"
 #include "lfr/lf/offline/mesh.hpp"
-#include "lfr/lf/view.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::lf {

@@ -4,9 +4,9 @@
 // measure light-field quality and to make synthetic test images.
 
 #include "lfr/lf/error.hpp"
+#include "lfr/lf/geometry/view.hpp"
 #include "lfr/lf/offline/mesh.hpp"
 #include "lfr/lf/offline/mesh_bvh.hpp"
-#include "lfr/lf/view.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::lf {

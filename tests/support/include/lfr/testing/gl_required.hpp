@@ -7,9 +7,14 @@
 
 namespace lfr::testing {
 
-[[nodiscard]] inline bool gl_required() {
+// Whether this runs in CI (CI=true), where the environment is complete.
+[[nodiscard]] inline bool in_ci() {
   const char* ci = std::getenv("CI");
   return ci != nullptr && std::string_view(ci) == "true";
+}
+
+[[nodiscard]] inline bool gl_required() {
+  return in_ci();
 }
 
 }  // namespace lfr::testing

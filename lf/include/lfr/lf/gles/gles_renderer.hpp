@@ -1,0 +1,93 @@
+#pragma once
+// The light-field renderer on OpenGL ES 3 (headless, through lf::EglContext): the same three
+// modes as lf::CpuRenderer, computed per pixel by a fragment shader that follows the CPU's
+// trace step for step (lf/shaders/light_field.frag), so that the two render the same image.
+//
+// At create() the light field goes to the GPU once: colour as a texture array in its stored
+// S3TC blocks where the driver samples them (else decoded once to RGB8), depth codes as an
+// R16UI array (one layer per camera), the `fast` mode's min/max depth pyramid as an RG16UI
+// array, and the cameras, the icosphere's triangles and its cube-map locate table as data
+// textures. A frame rasterises a proxy around
+// the bounding sphere from the virtual viewpoint (only pixels whose rays can meet the object
+// run the ray caster) into a framebuffer of fixed capacity, and is read back through a pixel
+// buffer object into the caller's buffers.
+//
+// render_and_compare() renders K candidate poses into tiles of one atlas and reduces each
+// tile against the observed image on the GPU (two passes: per row, then per candidate), so
+// that K dissimilarities come back, not K images; the CPU renderer answers the same call.
+//
+// The renderer belongs to the context's thread: a call from any other is refused with
+// wrong_thread. Built without GLES (LFR_WITH_GLES=OFF), create() returns gl_unavailable.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "lfr/lf/error.hpp"
+#include "lfr/lf/geometry/view.hpp"
+#include "lfr/lf/gles/egl_context.hpp"
+#include "lfr/lf/gles/gl_program.hpp"
+#include "lfr/lf/render/render_settings.hpp"
+#include "lfr/lf/render/view_comparison.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
+#include "lfr/platform/expected.hpp"
+
+namespace lfr::lf {
+
+// Capacity, fixed at create(): the largest view, and the most candidates in one batch.
+struct GlesRendererOptions {
+  std::uint32_t max_width = 640;
+  std::uint32_t max_height = 480;
+  std::uint32_t max_batch = 16;
+};
+
+class GlesRenderer {
+ public:
+  // `context` must outlive the renderer and stay where it is (its address is kept); `lf` is
+  // only read during create(). The failure's
+  // error: shader_failed (its stage and the driver's log filled in) when a program does not
+  // build; gl_limit when the driver's limits are below what the light field or the capacity
+  // needs; invalid_argument for bad settings or options; wrong_thread off the context's thread.
+  static expected<GlesRenderer, GlShaderFailure> create(const EglContext& context,
+                                                        const LightFieldFile& lf,
+                                                        RenderSettings settings = {},
+                                                        GlesRendererOptions options = {});
+
+  GlesRenderer(GlesRenderer&&) noexcept;
+  GlesRenderer& operator=(GlesRenderer&&) noexcept;
+  GlesRenderer(const GlesRenderer&) = delete;
+  GlesRenderer& operator=(const GlesRenderer&) = delete;
+  ~GlesRenderer();
+
+  // One view into caller-owned buffers (any may be empty), as CpuRenderer::render.
+  // invalid_argument for a view beyond the capacity, buffers of the wrong size, or while
+  // submitted views wait to be collected.
+  expected<void, Error> render(const Intrinsics& k, const Pose& pose, RenderMode mode,
+                               const ViewBuffers& out) noexcept;
+  // The same, pipelined: submit() draws a view and starts its readback into one of two pixel
+  // buffers without waiting for it; collect() gives the oldest submitted view (buffers sized
+  // for it). With two in flight, a frame's readback overlaps the next frame's draw.
+  // invalid_argument for a third submit() before a collect(), or a collect() of nothing.
+  expected<void, Error> submit(const Intrinsics& k, const Pose& pose, RenderMode mode) noexcept;
+  expected<void, Error> collect(const ViewBuffers& out) noexcept;
+  // Each candidate pose rendered and compared with `observed` on the GPU; out[i] is
+  // poses[i]'s dissimilarity (as compare_view computes it, in float sums). At most
+  // max_batch poses.
+  expected<void, Error> render_and_compare(const Intrinsics& k, std::span<const Pose> poses,
+                                           RenderMode mode, const ObservedImage& observed,
+                                           std::span<Dissimilarity> out) noexcept;
+
+  [[nodiscard]] const LightFieldInfo& info() const noexcept;
+  [[nodiscard]] const GlesRendererOptions& options() const noexcept;
+  // Whether the colour maps are sampled in their stored block codec (S3TC where the driver
+  // has it) rather than decoded at create().
+  [[nodiscard]] bool samples_codec_natively() const noexcept;
+
+  struct State;  // GL objects, kept out of this header
+
+ private:
+  explicit GlesRenderer(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace lfr::lf

@@ -1,0 +1,30 @@
+#pragma once
+// Encoding raw light-field maps into the block codecs (offline, with libsquish). Decoding
+// is in lf (storage/codec.hpp), without libsquish, so the runtime does not depend on it.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "lfr/lf/error.hpp"
+#include "lfr/lf/storage/codec.hpp"
+#include "lfr/platform/expected.hpp"
+
+namespace lfr::lf {
+
+struct EncodedMaps {
+  std::vector<std::byte> colour;
+  std::vector<std::byte> depth;
+};
+
+// All cameras' maps, camera-major: `rgb` RGB8 and `depth` uint16 codes as acquired (raw).
+// Fails with unsupported_codec for a block codec in a build without libsquish, and with
+// invalid_argument when the spans do not hold `cameras` raw maps of `resolution`.
+// `threads` 0 = one per core.
+[[nodiscard]] expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
+                                                       std::uint32_t cameras,
+                                                       std::span<const std::byte> rgb,
+                                                       std::span<const std::byte> depth,
+                                                       unsigned threads);
+
+}  // namespace lfr::lf

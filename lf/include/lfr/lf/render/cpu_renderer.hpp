@@ -1,0 +1,159 @@
+#pragma once
+// The CPU light-field renderer, the reference every other backend is compared with (paper,
+// section 2.3). For each pixel, the viewing ray meets the camera sphere in one of its
+// triangles, whose three cameras (with the point's barycentric weights) supply the colour:
+//   naive  every camera looks at the ray's entry into the bounding sphere (no depth
+//          correction; shows the ghosting of the paper's Fig. 4, left);
+//   paper  the ray is sampled from the bounding sphere at a fixed step; at each sample the
+//          three cameras' depth maps say where they see the surface along their own rays;
+//          the first sample that one camera confirms (within a tolerance) is the surface,
+//          cameras that disagree there are discarded and the weights renormalised;
+//   fast   exactly paper's answer (the same samples along the ray, the same first agreement)
+//          with far less work: per camera, stretches of the ray that a min/max depth
+//          pyramid proves cannot agree are skipped whole, growing while they can be skipped
+//          and halving near the surface, and only the stretches left are sampled.
+// A raw light field is used in place, block codecs are decoded once at create(); render()
+// allocates nothing.
+
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "lfr/lf/error.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
+#include "lfr/lf/geometry/parabolic_map.hpp"
+#include "lfr/lf/geometry/view.hpp"
+#include "lfr/lf/render/depth_pyramid.hpp"
+#include "lfr/lf/render/render_settings.hpp"
+#include "lfr/lf/render/view_comparison.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
+#include "lfr/platform/expected.hpp"
+#include "lfr/platform/worker_pool.hpp"
+
+namespace lfr::lf {
+
+class CpuRenderer {
+ public:
+  // `lf` must outlive the renderer (its maps are read in place).
+  static expected<CpuRenderer, Error> create(const LightFieldFile& lf,
+                                             RenderSettings settings = {});
+
+  CpuRenderer(CpuRenderer&&) noexcept;
+  CpuRenderer& operator=(CpuRenderer&&) noexcept;
+  CpuRenderer(const CpuRenderer&) = delete;
+  CpuRenderer& operator=(const CpuRenderer&) = delete;
+  ~CpuRenderer();
+
+  // One frame; with several threads they all work on it and it returns when it is done.
+  // Calls are serialised (one frame at a time per renderer).
+  expected<void, Error> render(const Intrinsics& k, const Pose& pose, RenderMode mode,
+                               const ViewBuffers& out) const noexcept;
+  // Analysis by synthesis: each candidate pose rendered (into `scratch`, caller-owned, the
+  // view's size; depth needed when `observed` has depth) and compared with `observed`;
+  // out[i] is poses[i]'s dissimilarity. The same call the GLES renderer answers on the GPU,
+  // so an optimiser serves either backend alike. Allocates nothing.
+  expected<void, Error> render_and_compare(const Intrinsics& k, std::span<const Pose> poses,
+                                           RenderMode mode, const ObservedImage& observed,
+                                           const ViewBuffers& scratch,
+                                           std::span<Dissimilarity> out) const noexcept;
+  // The rows y = first, first + stride, ... of a frame (what each thread does).
+  void render_rows(const Intrinsics& k, const Pose& pose, RenderMode mode, const ViewBuffers& out,
+                   std::uint32_t first, std::uint32_t stride) const noexcept;
+
+  [[nodiscard]] const LightFieldInfo& info() const noexcept { return info_; }
+
+ private:
+  struct Camera {
+    glm::vec3 position;
+    glm::mat3 to_camera;
+  };
+  // Where a point falls in one camera's map.
+  struct Projection {
+    glm::vec2 texel;  // continuous texel coordinates
+    float distance;   // metres from the camera
+    bool covered;     // inside the camera's cone
+  };
+  // One camera's view of one ray: the ray's nearest approach to the camera.
+  struct RayToCamera {
+    std::uint32_t cam;
+    float t_nearest;
+    float nearest2;  // squared distance at t_nearest
+    float margin;    // metres taken off every clear stretch, against rounding
+  };
+  struct Sample {
+    float depth;      // metres from the camera along its ray; +inf where it sees nothing
+    float distance;   // metres from the camera to the probed point
+    glm::vec2 texel;  // continuous texel coordinates
+    bool covered;     // the probed point lies inside the camera's cone
+  };
+  struct Hit {
+    glm::vec3 colour;
+    glm::vec3 point;
+    bool found;
+  };
+
+  // The samples along one ray: t_i = min(t0 + i step, t_end), i = 0 .. last.
+  struct Ray {
+    glm::vec3 origin;
+    glm::vec3 direction;
+    float t0;
+    float step;
+    float t_end;
+    std::uint32_t last;
+    [[nodiscard]] float t(std::uint32_t i) const noexcept {
+      return std::min(t0 + static_cast<float>(i) * step, t_end);
+    }
+    [[nodiscard]] glm::vec3 point(std::uint32_t i) const noexcept {
+      return origin + t(i) * direction;
+    }
+  };
+
+  CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere);
+  [[nodiscard]] Projection project(std::uint32_t cam, const glm::vec3& x) const noexcept;
+  [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;
+  [[nodiscard]] float depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept;
+  [[nodiscard]] bool colour_at(std::uint32_t cam, const glm::vec2& texel,
+                               glm::vec3& out) const noexcept;
+  [[nodiscard]] Hit shade(const SphericalHit& cams, const glm::vec3& x,
+                          bool check_depth) const noexcept;
+  [[nodiscard]] bool agrees(std::uint32_t cam, const Projection& p) const noexcept;
+  [[nodiscard]] float clear_until(const RayToCamera& rc, float ta, float tb, const Projection& a,
+                                  const Projection& b) const noexcept;
+  [[nodiscard]] std::uint32_t first_agreement(std::uint32_t cam, const Ray& ray,
+                                              std::uint32_t begin,
+                                              std::uint32_t end) const noexcept;
+  [[nodiscard]] Hit trace(const glm::vec3& o, const glm::vec3& d, RenderMode mode) const noexcept;
+
+  LightFieldInfo info_;
+  RenderSettings settings_;
+  Icosphere sphere_;
+  ParabolicMap map_;
+  std::vector<Camera> cameras_;
+  const std::uint8_t* colour_ = nullptr;
+  const std::uint16_t* depth_ = nullptr;
+  // Decoded maps, for block codecs (and a misaligned raw section); empty when used in place.
+  std::vector<std::uint8_t> colour_copy_;
+  std::vector<std::uint16_t> depth_copy_;
+  std::uint32_t res_ = 0;
+  float depth_scale_ = 0.0f;  // metres per depth code
+  float tolerance_ = 0.0f;    // metres
+  // Texels per unit of the parabolic disk coordinate q: the radius of the smallest circle a
+  // straight line's image in a map can lie on (see cannot_agree).
+  float texels_per_q_ = 0.0f;
+  // Where the maps see the object (model frame), widened by what a depth agreement can be
+  // off: rays that miss it cannot agree anywhere, and the rest start sampling at it.
+  glm::vec3 box_min_{0.0f};
+  glm::vec3 box_max_{0.0f};
+  float half_res_ = 0.0f;
+  float codes_per_metre_ = 0.0f;
+  DepthPyramid pyramid_;
+  std::unique_ptr<WorkerPool> pool_;  // null for one thread
+};
+
+}  // namespace lfr::lf

@@ -1,0 +1,810 @@
+#include "lfr/lf/gles/gles_renderer.hpp"
+
+#include <GLES3/gl3.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "gles/shaders.hpp"
+#include "lfr/lf/geometry/camera_frame.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
+#include "lfr/lf/geometry/parabolic_map.hpp"
+#include "lfr/lf/render/depth_pyramid.hpp"
+#include "lfr/lf/storage/codec.hpp"
+#include "render/ray_cast_geometry.hpp"
+
+namespace lfr::lf {
+namespace {
+
+// Data textures are this many texels wide (GLES 3.0 guarantees 2048).
+constexpr int kDataWidth = 1024;
+constexpr int kMaxPyramidLevels = 16;  // u_pyramid_offset's length in the shader
+// The proxy: a level-1 icosphere (80 faces), scaled so that its faces clear the sphere.
+constexpr int kProxyLevel = 1;
+// EXT_texture_compression_s3tc's formats (not in the core GLES 3 header).
+constexpr GLenum kCompressedRgbDxt1 = 0x83F0;
+constexpr GLenum kCompressedRgbaDxt3 = 0x83F2;
+
+std::string program_source(std::string_view body, int mode) {
+  std::string s = "#version 300 es\n";
+  if (mode >= 0) {
+    s += "#define MODE " + std::to_string(mode) + "\n";
+  }
+  s += "#define DATA_WIDTH " + std::to_string(kDataWidth) + "\n";
+  s += body;
+  return s;
+}
+
+GlShaderFailure failure(Error e, std::string log = {}) {
+  GlShaderFailure f;
+  f.error = e;
+  f.log = std::move(log);
+  return f;
+}
+
+// A 2D texture of `items` texels, kDataWidth wide, filled from `data` (`channels` values of
+// `type` per texel).
+GLuint data_texture(GLenum internal, GLenum format, GLenum type, const void* data,
+                    std::size_t items, std::size_t bytes_per_item) {
+  const auto rows = static_cast<GLsizei>((items + kDataWidth - 1) / kDataWidth);
+  std::vector<std::uint8_t> padded(static_cast<std::size_t>(rows) * kDataWidth * bytes_per_item, 0);
+  std::memcpy(padded.data(), data, items * bytes_per_item);
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexStorage2D(GL_TEXTURE_2D, 1, internal, kDataWidth, std::max(rows, 1));
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kDataWidth, rows, format, type, padded.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return t;
+}
+
+GLuint target_texture(GLenum internal, GLsizei w, GLsizei h) {
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexStorage2D(GL_TEXTURE_2D, 1, internal, w, h);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return t;
+}
+
+// A framebuffer with two colour attachments; 0 when the driver cannot render to them.
+GLuint two_target_framebuffer(GLuint a, GLuint b) {
+  GLuint f = 0;
+  glGenFramebuffers(1, &f);
+  glBindFramebuffer(GL_FRAMEBUFFER, f);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, a, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, b, 0);
+  const std::array<GLenum, 2> draw{GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, draw.data());
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (!complete) {
+    glDeleteFramebuffers(1, &f);
+    return 0;
+  }
+  return f;
+}
+
+float le_float(const std::uint8_t* b) noexcept {
+  const std::uint32_t bits = std::uint32_t{b[0]} | (std::uint32_t{b[1]} << 8) |
+                             (std::uint32_t{b[2]} << 16) | (std::uint32_t{b[3]} << 24);
+  float f = 0.0f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+float bits_float(std::uint32_t bits) noexcept {
+  float f = 0.0f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+}  // namespace
+
+struct GlesRenderer::State {
+  struct RayUniforms {
+    GLint to_model, origin, rotation_z, translation_z, intrinsics, tile_origin;
+    GLint rotation, translation, view_size;  // the proxy's vertex shader
+  };
+
+  const EglContext* context = nullptr;
+  LightFieldInfo info;
+  GlesRendererOptions options;
+  bool native_colour = false;                   // colour sampled in its stored S3TC blocks
+  std::array<std::optional<GlProgram>, 3> ray;  // by RenderMode
+  std::array<RayUniforms, 3> ray_uniforms{};
+  std::optional<GlProgram> rows;
+  std::optional<GlProgram> sums;
+  GLint rows_has_depth = -1;
+  GLint rows_has_mask = -1;
+  GLint rows_width = -1;
+  GLint rows_columns = -1;
+  GLint rows_tile_size = -1;
+  GLint sums_height = -1;
+
+  // Light field and tables.
+  GLuint colour = 0, depth = 0, pyramid = 0, cameras = 0, normals = 0, triangles = 0, table = 0;
+  // The proxy mesh.
+  GLuint vao = 0, vertices = 0, indices = 0;
+  GLsizei index_count = 0;
+  // Targets: the atlas of views, per-row sums, per-candidate sums; the observed image.
+  GLuint atlas_colour = 0, atlas_depth = 0, atlas = 0;
+  GLuint row_sums = 0, row_missing = 0, rows_fbo = 0;
+  GLuint cand_sums = 0, cand_missing = 0, sums_fbo = 0;
+  GLuint observed_rgb = 0, observed_depth = 0, observed_mask = 0;
+  GLuint empty_depth = 0, empty_mask = 0;  // 1x1 stand-ins when the observed image has none
+  std::uint32_t columns = 1;               // atlas tiles per row
+  // Readback: two pixel buffer objects used in turn, each one view's colour then depth.
+  std::array<GLuint, 2> pbo{};
+  std::array<Intrinsics, 2> pending{};  // the view each buffer holds
+  std::size_t oldest = 0;               // the buffer collect() reads next
+  std::size_t in_flight = 0;
+
+  State() = default;
+  State(const State&) = delete;
+  State& operator=(const State&) = delete;
+  ~State() {
+    const std::array<GLuint, 17> textures{
+        colour,       depth,        pyramid,        cameras,       normals,     triangles,
+        table,        atlas_colour, atlas_depth,    row_sums,      row_missing, cand_sums,
+        cand_missing, observed_rgb, observed_depth, observed_mask, empty_depth};
+    glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+    glDeleteTextures(1, &empty_mask);
+    const std::array<GLuint, 3> framebuffers{atlas, rows_fbo, sums_fbo};
+    glDeleteFramebuffers(3, framebuffers.data());
+    const std::array<GLuint, 4> buffers{vertices, indices, pbo[0], pbo[1]};
+    glDeleteBuffers(4, buffers.data());
+    glDeleteVertexArrays(1, &vao);
+  }
+
+  expected<void, GlShaderFailure> build_programs(const detail::RayCastGeometry& g,
+                                                 const Icosphere& sphere,
+                                                 const DepthPyramid& levels,
+                                                 const ParabolicMap& map,
+                                                 const RenderSettings& settings);
+  expected<void, GlShaderFailure> upload(const LightFieldFile& lf, const Icosphere& sphere,
+                                         const DepthPyramid& pyramid_levels);
+  expected<void, GlShaderFailure> build_targets();
+  void build_proxy();
+  void draw(const Intrinsics& k, const Pose& pose, RenderMode mode, std::uint32_t tile);
+  void bind_light_field() const;
+};
+
+expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& context,
+                                                             const LightFieldFile& lf,
+                                                             RenderSettings settings,
+                                                             GlesRendererOptions options) {
+  if (auto ok = context.check_thread(); !ok) {
+    return unexpected(failure(ok.error()));
+  }
+  if (!(settings.step > 0.0f) || !(settings.tolerance > 0.0f) ||
+      !(settings.discard_factor >= 1.0f) || options.max_width == 0 || options.max_height == 0 ||
+      options.max_batch == 0 || options.max_width > 16384 || options.max_height > 16384 ||
+      options.max_batch > 4096) {
+    return unexpected(failure(Error::invalid_argument));
+  }
+  auto sphere = Icosphere::create(lf.info().level);
+  if (!sphere) {
+    return unexpected(failure(sphere.error()));
+  }
+  auto state = std::make_unique<State>();
+  State& s = *state;
+  s.context = &context;
+  s.info = lf.info();
+  s.options = options;
+
+  GLint max_layers = 0;
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  // The atlas: as many tiles per row as fit, rows for the rest.
+  s.columns = std::min<std::uint32_t>(options.max_batch,
+                                      static_cast<std::uint32_t>(max_size) / options.max_width);
+  if (s.columns == 0 || std::cmp_greater(s.info.cameras, max_layers) ||
+      std::cmp_greater(s.info.resolution, max_size) ||
+      std::cmp_greater(((options.max_batch + s.columns - 1) / s.columns) * options.max_height,
+                       max_size) ||
+      std::cmp_greater(options.max_batch, max_size)) {
+    return unexpected(failure(Error::gl_limit));
+  }
+
+  // The maps as the renderer samples them: raw in place, block codecs decoded once.
+  const std::uint32_t res = s.info.resolution;
+  const std::size_t texels = std::size_t{res} * res;
+  std::vector<std::uint16_t> depth(texels * s.info.cameras);
+  if (s.info.codec == Codec::raw) {
+    std::memcpy(depth.data(), lf.depth().data(), depth.size() * sizeof(std::uint16_t));
+  } else {
+    std::vector<std::uint8_t> rgb(texels * 3);
+    for (std::uint32_t cam = 0; cam < s.info.cameras; ++cam) {
+      decode_maps(s.info.codec, res, lf.colour_map(cam), lf.depth_map(cam), rgb,
+                  std::span(depth).subspan(cam * texels, texels));
+    }
+  }
+  auto pyramid = DepthPyramid::create(depth, res, s.info.cameras);
+  if (!pyramid) {
+    return unexpected(failure(pyramid.error()));
+  }
+  if (pyramid->level_count() > static_cast<std::size_t>(kMaxPyramidLevels)) {
+    return unexpected(failure(Error::gl_limit));
+  }
+  if (auto ok = s.upload(lf, *sphere, *pyramid); !ok) {
+    return unexpected(ok.error());
+  }
+  const ParabolicMap map(s.info.max_angle);
+  const detail::RayCastGeometry geometry =
+      detail::ray_cast_geometry(s.info, *sphere, map, depth.data(), settings);
+  if (auto ok = s.build_programs(geometry, *sphere, *pyramid, map, settings); !ok) {
+    return unexpected(ok.error());
+  }
+  if (auto ok = s.build_targets(); !ok) {
+    return unexpected(ok.error());
+  }
+  s.build_proxy();
+  if (glGetError() != GL_NO_ERROR) {
+    return unexpected(failure(Error::gl_limit, "a GL call failed while uploading"));
+  }
+  return GlesRenderer(std::move(state));
+}
+
+expected<void, GlShaderFailure> GlesRenderer::State::upload(const LightFieldFile& lf,
+                                                            const Icosphere& sphere,
+                                                            const DepthPyramid& levels) {
+  const std::uint32_t res = info.resolution;
+  const auto r = static_cast<GLsizei>(res);
+  const auto cams = static_cast<GLsizei>(info.cameras);
+  const std::size_t texels = std::size_t{res} * res;
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+
+  // Colour and depth, camera by camera (a block codec decoded into one camera's scratch).
+  // The S3TC codecs' colour blocks go up as they are stored where the driver samples S3TC
+  // (BC1 for bc1_bc4, BC2 = DXT3 for dxt3): a quarter or a third of the memory, and texel
+  // fetches decode them. Depth is always decoded to exact codes (agreement tests and the
+  // pyramid compare codes, and the codecs' depth is not a GL format).
+  const GlesExtensions& ext = context->info().extensions;
+  native_colour = (info.codec == Codec::bc1_bc4 && ext.texture_compression_dxt1) ||
+                  (info.codec == Codec::dxt3 && ext.texture_compression_s3tc);
+  const GLenum compressed = info.codec == Codec::dxt3 ? kCompressedRgbaDxt3 : kCompressedRgbDxt1;
+  glGenTextures(1, &colour);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_colour ? compressed : GL_RGB8, r, r, cams);
+  glGenTextures(1, &depth);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R16UI, r, r, cams);
+  std::vector<std::uint8_t> rgb(texels * 3);
+  std::vector<std::uint16_t> codes(texels);
+  for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
+    const void* colour_data = nullptr;
+    const void* depth_data = nullptr;
+    if (info.codec == Codec::raw) {
+      colour_data = lf.colour_map(cam).data();
+      std::memcpy(codes.data(), lf.depth_map(cam).data(), texels * sizeof(std::uint16_t));
+    } else {
+      decode_maps(info.codec, res, lf.colour_map(cam), lf.depth_map(cam), rgb, codes);
+      colour_data = rgb.data();
+    }
+    depth_data = codes.data();
+    const auto layer = static_cast<GLint>(cam);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
+    if (native_colour) {
+      const auto blocks = lf.colour_map(cam);
+      glCompressedTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, compressed,
+                                static_cast<GLsizei>(blocks.size()), blocks.data());
+    } else {
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RGB, GL_UNSIGNED_BYTE,
+                      colour_data);
+    }
+    glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RED_INTEGER, GL_UNSIGNED_SHORT,
+                    depth_data);
+  }
+  for (const GLuint t : {colour, depth}) {
+    glBindTexture(GL_TEXTURE_2D_ARRAY, t);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
+
+  // The pyramid: each camera's levels side by side in one layer.
+  std::uint32_t width = 0;
+  for (std::size_t l = 0; l < levels.level_count(); ++l) {
+    width += levels.level_cells(l);
+  }
+  const std::uint32_t height = levels.level_cells(0);
+  std::vector<std::uint16_t> cells(std::size_t{width} * height * 2, 0);
+  glGenTextures(1, &pyramid);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, pyramid);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG16UI, static_cast<GLsizei>(width),
+                 static_cast<GLsizei>(height), cams);
+  for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
+    std::uint32_t x0 = 0;
+    for (std::size_t l = 0; l < levels.level_count(); ++l) {
+      const std::uint32_t n = levels.level_cells(l);
+      for (std::uint32_t cy = 0; cy < n; ++cy) {
+        for (std::uint32_t cx = 0; cx < n; ++cx) {
+          const DepthPyramid::Range c = levels.cell(cam, l, cx, cy);
+          const std::size_t at = (std::size_t{cy} * width + x0 + cx) * 2;
+          cells[at] = c.min;
+          cells[at + 1] = c.max;
+        }
+      }
+      x0 += n;
+    }
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, static_cast<GLint>(cam),
+                    static_cast<GLsizei>(width), static_cast<GLsizei>(height), 1, GL_RG_INTEGER,
+                    GL_UNSIGNED_SHORT, cells.data());
+  }
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+
+  // Cameras: position, then the columns of to_camera (as CpuRenderer builds them).
+  std::vector<float> camera_data;
+  camera_data.reserve(std::size_t{info.cameras} * 16);
+  for (const glm::vec3& v : sphere.vertices()) {
+    const CameraFrame f = make_camera_frame(v, info.centre, info.camera_radius);
+    const std::array<glm::vec3, 4> items{f.position, f.to_camera[0], f.to_camera[1],
+                                         f.to_camera[2]};
+    for (const glm::vec3& q : items) {
+      camera_data.insert(camera_data.end(), {q.x, q.y, q.z, 0.0f});
+    }
+  }
+  cameras = data_texture(GL_RGBA32F, GL_RGBA, GL_FLOAT, camera_data.data(), camera_data.size() / 4,
+                         4 * sizeof(float));
+
+  const auto tris = sphere.triangles();
+  std::vector<float> normal_data;
+  std::vector<std::uint32_t> triangle_data;
+  normal_data.reserve(tris.size() * 12);
+  triangle_data.reserve(tris.size() * 4);
+  for (std::uint32_t t = 0; t < tris.size(); ++t) {
+    for (const glm::vec3& n : sphere.edge_normals(t)) {
+      normal_data.insert(normal_data.end(), {n.x, n.y, n.z, 0.0f});
+    }
+    triangle_data.insert(triangle_data.end(), {tris[t].v[0], tris[t].v[1], tris[t].v[2], 0u});
+  }
+  normals = data_texture(GL_RGBA32F, GL_RGBA, GL_FLOAT, normal_data.data(), normal_data.size() / 4,
+                         4 * sizeof(float));
+  triangles = data_texture(GL_RGBA32UI, GL_RGBA_INTEGER, GL_UNSIGNED_INT, triangle_data.data(),
+                           tris.size(), 4 * sizeof(std::uint32_t));
+  std::vector<std::uint32_t> table_data(sphere.table_offsets().begin(),
+                                        sphere.table_offsets().end());
+  table_data.insert(table_data.end(), sphere.table_triangles().begin(),
+                    sphere.table_triangles().end());
+  table = data_texture(GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, table_data.data(),
+                       table_data.size(), sizeof(std::uint32_t));
+  return {};
+}
+
+expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
+    const detail::RayCastGeometry& g, const Icosphere& sphere, const DepthPyramid& levels,
+    const ParabolicMap& map, const RenderSettings& settings) {
+  for (int mode = 0; mode < 3; ++mode) {
+    auto p = GlProgram::create(*context, program_source(shaders::kProxyVert, -1),
+                               program_source(shaders::kLightFieldFrag, mode));
+    if (!p) {
+      return unexpected(std::move(p.error()));
+    }
+    const GLuint id = p->id();
+    glUseProgram(id);
+    auto u = [id](const char* name) { return glGetUniformLocation(id, name); };
+    // Samplers: one unit each, in the order bind_light_field() binds them.
+    const std::array<const char*, 7> samplers{"u_colour",  "u_depth",     "u_pyramid", "u_cameras",
+                                              "u_normals", "u_triangles", "u_table"};
+    for (std::size_t i = 0; i < samplers.size(); ++i) {
+      glUniform1i(u(samplers[i]), static_cast<GLint>(i));
+    }
+    glUniform3f(u("u_centre"), info.centre.x, info.centre.y, info.centre.z);
+    glUniform1f(u("u_object_radius"), info.object_radius);
+    glUniform1f(u("u_camera_radius"), info.camera_radius);
+    glUniform1f(u("u_step"), settings.step * info.object_radius);
+    glUniform1f(u("u_tolerance"), g.tolerance);
+    glUniform1f(u("u_discard"), g.discard);
+    glUniform1i(u("u_resolution"), static_cast<GLint>(info.resolution));
+    glUniform1f(u("u_half_res"), g.half_res);
+    glUniform1f(u("u_texels_per_q"), g.texels_per_q);
+    glUniform1f(u("u_cos_max"), map.cos_max_angle());
+    glUniform1f(u("u_depth_near"), info.depth_near);
+    glUniform1f(u("u_depth_scale"), g.depth_scale);
+    glUniform3f(u("u_box_min"), g.box_min.x, g.box_min.y, g.box_min.z);
+    glUniform3f(u("u_box_max"), g.box_max.x, g.box_max.y, g.box_max.z);
+    glUniform1i(u("u_table_n"), static_cast<GLint>(sphere.table_resolution()));
+    glUniform1i(u("u_table_cells"), static_cast<GLint>(sphere.table_offsets().size() - 1));
+    glUniform1i(u("u_pyramid_levels"), static_cast<GLint>(levels.level_count()));
+    std::array<GLint, kMaxPyramidLevels> offsets{};
+    GLint x = 0;
+    for (std::size_t l = 0; l < levels.level_count(); ++l) {
+      offsets[l] = x;
+      x += static_cast<GLint>(levels.level_cells(l));
+    }
+    glUniform1iv(u("u_pyramid_offset"), kMaxPyramidLevels, offsets.data());
+    ray_uniforms[static_cast<std::size_t>(mode)] = {
+        u("u_to_model"),      u("u_origin"),      u("u_rotation_z"),
+        u("u_translation_z"), u("u_intrinsics"),  u("u_tile_origin"),
+        u("u_rotation"),      u("u_translation"), u("u_view_size")};
+    ray[static_cast<std::size_t>(mode)].emplace(std::move(*p));
+  }
+  auto r = GlProgram::create(*context, program_source(shaders::kFullscreenVert, -1),
+                             program_source(shaders::kCompareRowsFrag, -1));
+  if (!r) {
+    return unexpected(std::move(r.error()));
+  }
+  rows.emplace(std::move(*r));
+  glUseProgram(rows->id());
+  auto ur = [this](const char* name) { return glGetUniformLocation(rows->id(), name); };
+  const std::array<const char*, 5> row_samplers{"u_rendered", "u_rendered_depth", "u_observed",
+                                                "u_observed_depth", "u_observed_mask"};
+  for (std::size_t i = 0; i < row_samplers.size(); ++i) {
+    glUniform1i(ur(row_samplers[i]), static_cast<GLint>(i));
+  }
+  rows_has_depth = ur("u_has_depth");
+  rows_has_mask = ur("u_has_mask");
+  rows_width = ur("u_width");
+  rows_columns = ur("u_columns");
+  rows_tile_size = ur("u_tile_size");
+  auto t = GlProgram::create(*context, program_source(shaders::kFullscreenVert, -1),
+                             program_source(shaders::kCompareSumFrag, -1));
+  if (!t) {
+    return unexpected(std::move(t.error()));
+  }
+  sums.emplace(std::move(*t));
+  glUseProgram(sums->id());
+  glUniform1i(glGetUniformLocation(sums->id(), "u_row_sums"), 0);
+  glUniform1i(glGetUniformLocation(sums->id(), "u_row_missing"), 1);
+  sums_height = glGetUniformLocation(sums->id(), "u_height");
+  glUseProgram(0);
+  return {};
+}
+
+expected<void, GlShaderFailure> GlesRenderer::State::build_targets() {
+  const auto w = static_cast<GLsizei>(options.max_width);
+  const auto h = static_cast<GLsizei>(options.max_height);
+  const auto batch = static_cast<GLsizei>(options.max_batch);
+  const auto cols = static_cast<GLsizei>(columns);
+  const GLsizei tile_rows = (batch + cols - 1) / cols;
+  atlas_colour = target_texture(GL_RGBA8, cols * w, tile_rows * h);
+  atlas_depth = target_texture(GL_RGBA8, cols * w, tile_rows * h);
+  atlas = two_target_framebuffer(atlas_colour, atlas_depth);
+  row_sums = target_texture(GL_RGBA32UI, batch, h);
+  row_missing = target_texture(GL_RGBA32UI, batch, h);
+  rows_fbo = two_target_framebuffer(row_sums, row_missing);
+  cand_sums = target_texture(GL_RGBA32UI, batch, 1);
+  cand_missing = target_texture(GL_RGBA32UI, batch, 1);
+  sums_fbo = two_target_framebuffer(cand_sums, cand_missing);
+  if (atlas == 0 || rows_fbo == 0 || sums_fbo == 0) {
+    return unexpected(failure(Error::gl_limit, "a render target is not complete"));
+  }
+  observed_rgb = target_texture(GL_RGB8, w, h);
+  observed_depth = target_texture(GL_R32F, w, h);
+  observed_mask = target_texture(GL_R8, w, h);
+  empty_depth = target_texture(GL_R32F, 1, 1);
+  empty_mask = target_texture(GL_R8, 1, 1);
+  glGenBuffers(2, pbo.data());
+  for (const GLuint b : pbo) {
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, b);
+    glBufferData(GL_PIXEL_PACK_BUFFER,
+                 static_cast<GLsizeiptr>(std::size_t{options.max_width} * options.max_height * 8),
+                 nullptr, GL_STREAM_READ);
+  }
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  return {};
+}
+
+void GlesRenderer::State::build_proxy() {
+  // A convex mesh around the bounding sphere: the icosphere's vertices pushed out until its
+  // flattest face (the one nearest the centre) clears the sphere.
+  auto proxy = Icosphere::create(kProxyLevel);
+  const auto verts = proxy->vertices();
+  const auto tris = proxy->triangles();
+  float inradius = 1.0f;
+  for (const Triangle& t : tris) {
+    const glm::vec3 n =
+        glm::normalize(glm::cross(verts[t.v[1]] - verts[t.v[0]], verts[t.v[2]] - verts[t.v[0]]));
+    inradius = std::min(inradius, std::abs(glm::dot(n, verts[t.v[0]])));
+  }
+  const float scale = 1.01f * info.object_radius / inradius;
+  std::vector<float> positions;
+  positions.reserve(verts.size() * 3);
+  for (const glm::vec3& v : verts) {
+    const glm::vec3 p = info.centre + scale * v;
+    positions.insert(positions.end(), {p.x, p.y, p.z});
+  }
+  std::vector<std::uint16_t> index_data;
+  index_data.reserve(tris.size() * 3);
+  for (const Triangle& t : tris) {
+    for (const std::uint32_t v : t.v) {
+      index_data.push_back(static_cast<std::uint16_t>(v));
+    }
+  }
+  index_count = static_cast<GLsizei>(index_data.size());
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glGenBuffers(1, &vertices);
+  glBindBuffer(GL_ARRAY_BUFFER, vertices);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(positions.size() * sizeof(float)),
+               positions.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glGenBuffers(1, &indices);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(index_data.size() * sizeof(std::uint16_t)),
+               index_data.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+}
+
+void GlesRenderer::State::bind_light_field() const {
+  const std::array<std::pair<GLenum, GLuint>, 7> units{{{GL_TEXTURE_2D_ARRAY, colour},
+                                                        {GL_TEXTURE_2D_ARRAY, depth},
+                                                        {GL_TEXTURE_2D_ARRAY, pyramid},
+                                                        {GL_TEXTURE_2D, cameras},
+                                                        {GL_TEXTURE_2D, normals},
+                                                        {GL_TEXTURE_2D, triangles},
+                                                        {GL_TEXTURE_2D, table}}};
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(units[i].first, units[i].second);
+  }
+}
+
+// One view into tile `tile` of the atlas (which must be bound, with the program's textures).
+void GlesRenderer::State::draw(const Intrinsics& k, const Pose& pose, RenderMode mode,
+                               std::uint32_t tile) {
+  const auto m = static_cast<std::size_t>(mode);
+  const RayUniforms& u = ray_uniforms[m];
+  const auto w = static_cast<GLint>(k.width);
+  const auto h = static_cast<GLint>(k.height);
+  const auto tx = static_cast<GLint>((tile % columns) * options.max_width);
+  const auto ty = static_cast<GLint>((tile / columns) * options.max_height);
+  glViewport(tx, ty, w, h);
+  glScissor(tx, ty, w, h);
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  const glm::mat3 to_model = glm::transpose(pose.rotation);
+  const glm::vec3 origin = pose.camera_centre();
+  const glm::vec3 row_z(pose.rotation[0][2], pose.rotation[1][2], pose.rotation[2][2]);
+  glUniformMatrix3fv(u.to_model, 1, GL_FALSE, &to_model[0][0]);
+  glUniform3f(u.origin, origin.x, origin.y, origin.z);
+  glUniform3f(u.rotation_z, row_z.x, row_z.y, row_z.z);
+  glUniform1f(u.translation_z, pose.translation.z);
+  glUniform4f(u.intrinsics, k.fx, k.fy, k.cx, k.cy);
+  glUniform2f(u.tile_origin, static_cast<float>(tx), static_cast<float>(ty));
+  glUniformMatrix3fv(u.rotation, 1, GL_FALSE, &pose.rotation[0][0]);
+  glUniform3f(u.translation, pose.translation.x, pose.translation.y, pose.translation.z);
+  glUniform2f(u.view_size, static_cast<float>(k.width), static_cast<float>(k.height));
+  glDrawElements(GL_TRIANGLES, index_count, GL_UNSIGNED_SHORT, nullptr);
+}
+
+GlesRenderer::GlesRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
+GlesRenderer::GlesRenderer(GlesRenderer&&) noexcept = default;
+GlesRenderer& GlesRenderer::operator=(GlesRenderer&&) noexcept = default;
+GlesRenderer::~GlesRenderer() = default;
+
+const LightFieldInfo& GlesRenderer::info() const noexcept {
+  return state_->info;
+}
+const GlesRendererOptions& GlesRenderer::options() const noexcept {
+  return state_->options;
+}
+bool GlesRenderer::samples_codec_natively() const noexcept {
+  return state_->native_colour;
+}
+
+namespace {
+
+void begin_views(const GlesRenderer::State& s, GLuint program) {
+  glBindFramebuffer(GL_FRAMEBUFFER, s.atlas);
+  glUseProgram(program);
+  s.bind_light_field();
+  glBindVertexArray(s.vao);
+  glEnable(GL_SCISSOR_TEST);
+  // The far side of the proxy (see proxy.vert): with window y the image row, it winds
+  // counter-clockwise, GL's front.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+}
+
+void end_views() {
+  glBindVertexArray(0);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_CULL_FACE);
+}
+
+}  // namespace
+
+expected<void, Error> GlesRenderer::render(const Intrinsics& k, const Pose& pose, RenderMode mode,
+                                           const ViewBuffers& out) noexcept {
+  State& s = *state_;
+  if (auto ok = s.context->check_thread(); !ok) {
+    return ok;
+  }
+  const std::size_t n = k.pixels();
+  if ((!out.rgb.empty() && out.rgb.size() != n * 3) ||
+      (!out.depth.empty() && out.depth.size() != n) ||
+      (!out.mask.empty() && out.mask.size() != n) || s.in_flight != 0) {
+    return unexpected(Error::invalid_argument);
+  }
+  if (auto ok = submit(k, pose, mode); !ok) {
+    return ok;
+  }
+  return collect(out);
+}
+
+expected<void, Error> GlesRenderer::submit(const Intrinsics& k, const Pose& pose,
+                                           RenderMode mode) noexcept {
+  State& s = *state_;
+  if (auto ok = s.context->check_thread(); !ok) {
+    return ok;
+  }
+  if (!k.valid() || k.width > s.options.max_width || k.height > s.options.max_height ||
+      static_cast<std::size_t>(mode) > 2 || s.in_flight == s.pbo.size()) {
+    return unexpected(Error::invalid_argument);
+  }
+  begin_views(s, s.ray[static_cast<std::size_t>(mode)]->id());
+  s.draw(k, pose, mode, 0);
+  end_views();
+  // Colour then depth into the next pixel buffer object. GL orders this copy before the next
+  // view's draw into the same tile, and does not make the caller wait for it.
+  const std::size_t slot = (s.oldest + s.in_flight) % s.pbo.size();
+  s.pending[slot] = k;
+  ++s.in_flight;
+  const auto w = static_cast<GLsizei>(k.width);
+  const auto h = static_cast<GLsizei>(k.height);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, s.pbo[slot]);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  // NOLINTNEXTLINE(performance-no-int-to-ptr): GL takes a buffer offset as a pointer
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, reinterpret_cast<void*>(k.pixels() * 4));
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return {};
+}
+
+expected<void, Error> GlesRenderer::collect(const ViewBuffers& out) noexcept {
+  State& s = *state_;
+  if (auto ok = s.context->check_thread(); !ok) {
+    return ok;
+  }
+  if (s.in_flight == 0) {
+    return unexpected(Error::invalid_argument);
+  }
+  const Intrinsics& k = s.pending[s.oldest];
+  const std::size_t n = k.pixels();
+  if ((!out.rgb.empty() && out.rgb.size() != n * 3) ||
+      (!out.depth.empty() && out.depth.size() != n) ||
+      (!out.mask.empty() && out.mask.size() != n)) {
+    return unexpected(Error::invalid_argument);
+  }
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, s.pbo[s.oldest]);
+  s.oldest = (s.oldest + 1) % s.pbo.size();
+  --s.in_flight;
+  const auto* mapped = static_cast<const std::uint8_t*>(
+      glMapBufferRange(GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(n * 8), GL_MAP_READ_BIT));
+  if (mapped == nullptr) {
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+    return unexpected(Error::gl_unavailable);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* p = mapped + i * 4;
+    if (!out.rgb.empty()) {
+      out.rgb[i * 3] = p[0];
+      out.rgb[i * 3 + 1] = p[1];
+      out.rgb[i * 3 + 2] = p[2];
+    }
+    if (!out.mask.empty()) {
+      out.mask[i] = p[3] != 0 ? 255 : 0;
+    }
+    if (!out.depth.empty()) {
+      out.depth[i] = le_float(mapped + n * 4 + i * 4);
+    }
+  }
+  glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  return {};
+}
+
+expected<void, Error> GlesRenderer::render_and_compare(const Intrinsics& k,
+                                                       std::span<const Pose> poses, RenderMode mode,
+                                                       const ObservedImage& observed,
+                                                       std::span<Dissimilarity> out) noexcept {
+  State& s = *state_;
+  if (auto ok = s.context->check_thread(); !ok) {
+    return ok;
+  }
+  const std::size_t n = k.pixels();
+  const bool has_depth = !observed.depth.empty();
+  const bool has_mask = !observed.mask.empty();
+  if (!k.valid() || k.width > s.options.max_width || k.height > s.options.max_height ||
+      poses.size() != out.size() || poses.size() > s.options.max_batch ||
+      observed.rgb.size() != n * 3 || (has_depth && observed.depth.size() != n) ||
+      (has_mask && observed.mask.size() != n) || static_cast<std::size_t>(mode) > 2) {
+    return unexpected(Error::invalid_argument);
+  }
+  if (poses.empty()) {
+    return {};
+  }
+  const auto w = static_cast<GLsizei>(k.width);
+  const auto h = static_cast<GLsizei>(k.height);
+  const auto count = static_cast<GLsizei>(poses.size());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glBindTexture(GL_TEXTURE_2D, s.observed_rgb);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, observed.rgb.data());
+  if (has_depth) {
+    glBindTexture(GL_TEXTURE_2D, s.observed_depth);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_FLOAT, observed.depth.data());
+  }
+  if (has_mask) {
+    glBindTexture(GL_TEXTURE_2D, s.observed_mask);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, observed.mask.data());
+  }
+
+  begin_views(s, s.ray[static_cast<std::size_t>(mode)]->id());
+  for (std::uint32_t i = 0; i < poses.size(); ++i) {
+    s.draw(k, poses[i], mode, i);
+  }
+  end_views();
+
+  // Per candidate and row, then per candidate.
+  glBindFramebuffer(GL_FRAMEBUFFER, s.rows_fbo);
+  glViewport(0, 0, count, h);
+  glUseProgram(s.rows->id());
+  const std::array<GLuint, 5> inputs{s.atlas_colour, s.atlas_depth, s.observed_rgb,
+                                     has_depth ? s.observed_depth : s.empty_depth,
+                                     has_mask ? s.observed_mask : s.empty_mask};
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(GL_TEXTURE_2D, inputs[i]);
+  }
+  glUniform1i(s.rows_has_depth, has_depth ? 1 : 0);
+  glUniform1i(s.rows_has_mask, has_mask ? 1 : 0);
+  glUniform1i(s.rows_width, w);
+  glUniform1i(s.rows_columns, static_cast<GLint>(s.columns));
+  glUniform2i(s.rows_tile_size, static_cast<GLint>(s.options.max_width),
+              static_cast<GLint>(s.options.max_height));
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, s.sums_fbo);
+  glViewport(0, 0, count, 1);
+  glUseProgram(s.sums->id());
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, s.row_sums);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, s.row_missing);
+  glUniform1i(s.sums_height, h);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  // K x 8 numbers back, straight into a small array (no pixel buffer: they are tiny).
+  std::array<std::uint32_t, 4> sums_bits{};
+  std::array<std::uint32_t, 4> missing_bits{};
+  for (GLint i = 0; i < count; ++i) {
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(i, 0, 1, 1, GL_RGBA_INTEGER, GL_UNSIGNED_INT, sums_bits.data());
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(i, 0, 1, 1, GL_RGBA_INTEGER, GL_UNSIGNED_INT, missing_bits.data());
+    Dissimilarity& d = out[static_cast<std::size_t>(i)];
+    d.intensity_ssd = bits_float(sums_bits[0]);
+    d.depth_ssd = bits_float(sums_bits[1]);
+    d.pixels = static_cast<std::uint64_t>(std::lround(bits_float(sums_bits[2])));
+    d.depth_pixels = static_cast<std::uint64_t>(std::lround(bits_float(sums_bits[3])));
+    d.depth_missing = static_cast<std::uint64_t>(std::lround(bits_float(missing_bits[0])));
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glUseProgram(0);
+  return {};
+}
+
+}  // namespace lfr::lf

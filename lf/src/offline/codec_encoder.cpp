@@ -1,0 +1,66 @@
+#include "lfr/lf/offline/codec_encoder.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "offline/block_encoder.hpp"
+
+namespace lfr::lf {
+namespace {
+
+expected<void, Error> check_raw_maps(std::uint32_t resolution, std::uint32_t cameras,
+                                     std::span<const std::byte> rgb,
+                                     std::span<const std::byte> depth) {
+  if (resolution == 0 || resolution % 4 != 0 || cameras == 0 ||
+      rgb.size() != colour_map_bytes(Codec::raw, resolution) * cameras ||
+      depth.size() != depth_map_bytes(Codec::raw, resolution) * cameras) {
+    return unexpected(Error::invalid_argument);
+  }
+  return {};
+}
+
+}  // namespace
+
+expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
+                                         std::uint32_t cameras, std::span<const std::byte> rgb,
+                                         std::span<const std::byte> depth, unsigned threads) {
+  if (auto fits = check_raw_maps(resolution, cameras, rgb, depth); !fits) {
+    return unexpected(fits.error());
+  }
+  EncodedMaps out;
+  if (codec == Codec::raw) {
+    out.colour.assign(rgb.begin(), rgb.end());
+    out.depth.assign(depth.begin(), depth.end());
+    return out;
+  }
+  if (!block_encoder_available()) {
+    return unexpected(Error::unsupported_codec);
+  }
+  const std::size_t raw_colour = colour_map_bytes(Codec::raw, resolution);
+  const std::size_t raw_depth = depth_map_bytes(Codec::raw, resolution);
+  const std::size_t colour_bytes = colour_map_bytes(codec, resolution);
+  const std::size_t depth_bytes = depth_map_bytes(codec, resolution);
+  out.colour.resize(colour_bytes * cameras);
+  out.depth.resize(depth_bytes * cameras);
+  std::atomic<std::uint32_t> next{0};
+  auto worker = [&] {
+    for (std::uint32_t cam = next++; cam < cameras; cam = next++) {
+      encode_camera_blocks(codec, resolution, rgb.data() + cam * raw_colour,
+                           depth.data() + cam * raw_depth, out.colour.data() + cam * colour_bytes,
+                           out.depth.data() + cam * depth_bytes);
+    }
+  };
+  const unsigned n = std::max(1u, threads == 0 ? std::thread::hardware_concurrency() : threads);
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < n; ++t) {
+    pool.emplace_back(worker);
+  }
+  for (auto& t : pool) {
+    t.join();
+  }
+  return out;
+}
+
+}  // namespace lfr::lf

@@ -1,0 +1,442 @@
+#include "lfr/lf/render/cpu_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "lfr/lf/geometry/camera_frame.hpp"
+#include "render/colour_byte.hpp"
+#include "render/ray_cast_geometry.hpp"
+
+namespace lfr::lf {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+// Stretch lengths (in samples) that `fast` tries to skip whole: it starts and grows up to
+// kLongestStretch, halves near a surface, and samples a stretch of kShortestStretch or fewer.
+constexpr std::uint32_t kLongestStretch = 64;
+constexpr std::uint32_t kShortestStretch = 8;
+// Slack in depth codes for rounding differences between a bound and a sample.
+constexpr float kCodeSlack = 0.5f;
+
+// Bilinear footprint: calls f(texel index, weight) for each of the (up to) four texels around
+// the continuous position `texel` that lie in the map and see the object (depth code not
+// empty); returns the weights' sum, which is 1 inside the object and falls off across its
+// silhouette.
+template <class F>
+float for_each_object_texel(const std::uint16_t* depth_map, std::uint32_t resolution,
+                            const glm::vec2& texel, F&& f) noexcept {
+  const float x = texel.x - 0.5f;
+  const float y = texel.y - 0.5f;
+  const float fx = std::floor(x);
+  const float fy = std::floor(y);
+  const float ax = x - fx;
+  const float ay = y - fy;
+  const auto x0 = static_cast<int>(fx);
+  const auto y0 = static_cast<int>(fy);
+  const int r = static_cast<int>(resolution);
+  float weight = 0.0f;
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < 2; ++i) {
+      const int tx = x0 + i;
+      const int ty = y0 + j;
+      if (tx < 0 || ty < 0 || tx >= r || ty >= r) {
+        continue;
+      }
+      const std::size_t t =
+          static_cast<std::size_t>(ty) * resolution + static_cast<std::size_t>(tx);
+      if (depth_map[t] == kDepthEmpty) {
+        continue;
+      }
+      const float w = (i == 0 ? 1.0f - ax : ax) * (j == 0 ? 1.0f - ay : ay);
+      f(t, w);
+      weight += w;
+    }
+  }
+  return weight;
+}
+
+}  // namespace
+
+CpuRenderer::CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere)
+    : info_(lf.info()), settings_(settings), sphere_(std::move(sphere)), map_(info_.max_angle) {}
+
+CpuRenderer::CpuRenderer(CpuRenderer&&) noexcept = default;
+CpuRenderer& CpuRenderer::operator=(CpuRenderer&&) noexcept = default;
+CpuRenderer::~CpuRenderer() = default;
+
+expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
+                                                 RenderSettings settings) {
+  if (!(settings.step > 0.0f) || !(settings.tolerance > 0.0f) ||
+      !(settings.discard_factor >= 1.0f) || settings.threads < 1 || settings.threads > 256) {
+    return unexpected(Error::invalid_argument);
+  }
+  auto sphere = Icosphere::create(lf.info().level);
+  if (!sphere) {
+    return unexpected(sphere.error());
+  }
+  CpuRenderer r(lf, settings, std::move(*sphere));
+  r.res_ = r.info_.resolution;
+  const auto depth = lf.depth();
+  const bool in_place =
+      r.info_.codec == Codec::raw &&
+      reinterpret_cast<std::uintptr_t>(depth.data()) % alignof(std::uint16_t) == 0;
+  if (in_place) {
+    r.colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
+    r.depth_ = reinterpret_cast<const std::uint16_t*>(depth.data());
+  } else {
+    // Block codecs (and a misaligned raw section) are decoded once, here.
+    const std::size_t texels = std::size_t{r.res_} * r.res_;
+    r.colour_copy_.resize(texels * 3 * r.info_.cameras);
+    r.depth_copy_.resize(texels * r.info_.cameras);
+    for (std::uint32_t cam = 0; cam < r.info_.cameras; ++cam) {
+      decode_maps(r.info_.codec, r.res_, lf.colour_map(cam), lf.depth_map(cam),
+                  std::span(r.colour_copy_).subspan(cam * texels * 3, texels * 3),
+                  std::span(r.depth_copy_).subspan(cam * texels, texels));
+    }
+    r.colour_ = r.colour_copy_.data();
+    r.depth_ = r.depth_copy_.data();
+  }
+  auto pyramid = DepthPyramid::create(
+      std::span(r.depth_, std::size_t{r.res_} * r.res_ * r.info_.cameras), r.res_, r.info_.cameras);
+  if (!pyramid) {
+    return unexpected(pyramid.error());
+  }
+  r.pyramid_ = std::move(*pyramid);
+  const detail::RayCastGeometry g =
+      detail::ray_cast_geometry(r.info_, r.sphere_, r.map_, r.depth_, settings);
+  r.depth_scale_ = g.depth_scale;
+  r.tolerance_ = g.tolerance;
+  r.texels_per_q_ = g.texels_per_q;
+  r.half_res_ = g.half_res;
+  r.codes_per_metre_ = 1.0f / r.depth_scale_;
+  r.box_min_ = g.box_min;
+  r.box_max_ = g.box_max;
+  r.cameras_.reserve(r.info_.cameras);
+  for (const CameraFrame& f : g.cameras) {
+    r.cameras_.push_back({f.position, f.to_camera});
+  }
+  if (settings.threads > 1) {
+    auto pool = WorkerPool::create(settings.threads, "lfr-render");
+    if (!pool) {
+      return unexpected(Error::no_threads);
+    }
+    r.pool_ = std::move(*pool);
+  }
+  return r;
+}
+
+float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept {
+  const std::uint16_t* map = depth_ + std::size_t{cam} * res_ * res_;
+  float sum = 0.0f;
+  const float weight = for_each_object_texel(
+      map, res_, texel, [&](std::size_t t, float w) { sum += w * static_cast<float>(map[t]); });
+  // Less than half the bilinear footprint on the object: outside its silhouette (the
+  // silhouette then sits where the map's coverage crosses one half, as in the acquisition).
+  if (weight < 0.5f) {
+    return kInfinity;
+  }
+  return info_.depth_near + (sum / weight) * depth_scale_;
+}
+
+bool CpuRenderer::colour_at(std::uint32_t cam, const glm::vec2& texel,
+                            glm::vec3& out) const noexcept {
+  const std::size_t base = std::size_t{cam} * res_ * res_;
+  const std::uint8_t* map = colour_ + base * 3;
+  glm::vec3 sum(0.0f);
+  // Background texels are left out: they would darken the silhouettes.
+  const float weight =
+      for_each_object_texel(depth_ + base, res_, texel, [&](std::size_t t, float w) {
+        sum += w * glm::vec3(map[t * 3], map[t * 3 + 1], map[t * 3 + 2]);
+      });
+  if (weight <= 1e-6f) {
+    return false;
+  }
+  out = sum / (weight * 255.0f);
+  return true;
+}
+
+// With local = R (x - c) and l = |x - c|, the unit direction is local / l and the map's disk
+// coordinate q = d.xy / (1 + d.z) = local.xy / (l + local.z): one division, no normalisation.
+CpuRenderer::Projection CpuRenderer::project(std::uint32_t cam, const glm::vec3& x) const noexcept {
+  const Camera& c = cameras_[cam];
+  const glm::vec3 v = x - c.position;
+  const glm::vec3 local = c.to_camera * v;
+  Projection p{};
+  p.distance = glm::length(v);
+  p.covered = local.z >= map_.cos_max_angle() * p.distance;
+  const float s = texels_per_q_ / (p.distance + local.z);
+  p.texel = glm::vec2(half_res_ + s * local.x, half_res_ + s * local.y);
+  return p;
+}
+
+CpuRenderer::Sample CpuRenderer::probe(std::uint32_t cam, const glm::vec3& x) const noexcept {
+  const Projection p = project(cam, x);
+  return {p.covered ? depth_at(cam, p.texel) : kInfinity, p.distance, p.texel, p.covered};
+}
+
+CpuRenderer::Hit CpuRenderer::shade(const SphericalHit& cams, const glm::vec3& x,
+                                    bool check_depth) const noexcept {
+  const float discard = settings_.tolerance * settings_.discard_factor * info_.object_radius;
+  Hit h{glm::vec3(0.0f), x, false};
+  float total = 0.0f;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const float w = cams.weights[k];
+    if (w <= 0.0f) {
+      continue;
+    }
+    const Sample s = probe(cams.vertices[k], x);
+    if (!s.covered || (check_depth && !(std::abs(s.depth - s.distance) <= discard))) {
+      continue;  // this camera sees another surface here (occlusion, silhouette)
+    }
+    glm::vec3 c;
+    if (!colour_at(cams.vertices[k], s.texel, c)) {
+      continue;
+    }
+    h.colour += w * c;
+    total += w;
+  }
+  if (total > 0.0f) {
+    h.colour /= total;
+    h.found = true;
+  }
+  return h;
+}
+
+bool CpuRenderer::agrees(std::uint32_t cam, const Projection& p) const noexcept {
+  return p.covered && std::abs(depth_at(cam, p.texel) - p.distance) <= tolerance_;
+}
+
+// How far from ta no sample of the ray can agree with the camera, looking at the stretch
+// ta .. tb (projected to a and b): +inf when no sample in it can, ta when nothing is known.
+// A sample agrees when the camera's bilinear depth D there is within the tolerance of its
+// distance r, and D is a weighted mean of the object texels around the sample's projection,
+// so it lies in their [min, max]. The stretch's projection into the map is an arc of a
+// circle (the map is a stereographic projection, which takes the line's great circle to a
+// circle of radius at least texels_per_q_), so it stays within the sagitta C^2 / (4 rho) of
+// its chord C; the rectangle around the chord widened by that and the bilinear footprint
+// holds every texel the samples can read. r over the stretch lies between the ray's nearest
+// approach to the camera (clamped to the stretch) and the farther end, and grows by at most
+// the distance travelled: samples before ta + (min D - tolerance - r(ta)) are still in front
+// of every surface the camera sees there.
+float CpuRenderer::clear_until(const RayToCamera& rc, float ta, float tb, const Projection& a,
+                               const Projection& b) const noexcept {
+  if (!a.covered || !b.covered) {
+    return ta;  // rare (a stretch at the cone's edge): sample it
+  }
+  const float chord = glm::length(a.texel - b.texel);
+  if (chord > texels_per_q_) {
+    return ta;
+  }
+  const float margin = chord * chord / (4.0f * texels_per_q_) + 0.5f;
+  const glm::vec2 lo = glm::min(a.texel, b.texel) - margin;
+  const glm::vec2 hi = glm::max(a.texel, b.texel) + margin;
+  const DepthPyramid::Range range = pyramid_.bounds(
+      rc.cam, static_cast<int>(std::floor(lo.x)), static_cast<int>(std::floor(lo.y)),
+      static_cast<int>(std::floor(hi.x)), static_cast<int>(std::floor(hi.y)));
+  if (range.empty()) {
+    return kInfinity;  // every sample sees nothing: infinite depth
+  }
+  const float d_min =
+      info_.depth_near + (static_cast<float>(range.min) - kCodeSlack) * depth_scale_;
+  const float d_max =
+      info_.depth_near + (static_cast<float>(range.max) + kCodeSlack) * depth_scale_;
+  const float off = std::clamp(rc.t_nearest, ta, tb) - rc.t_nearest;
+  const float r_min = std::sqrt(rc.nearest2 + off * off);
+  const float r_max = std::max(a.distance, b.distance);
+  if (d_max < r_min - tolerance_ || d_min > r_max + tolerance_) {
+    return kInfinity;
+  }
+  // The first agreement usually sits right at this bound (the camera looks along the ray,
+  // so r grows at nearly one metre per metre): a sixteenth of a step keeps rounding from
+  // pushing the bound past it.
+  return ta + std::max(d_min - tolerance_ - a.distance - rc.margin, 0.0f);
+}
+
+// The first sample in [begin, end) where camera `cam` agrees, or `end`. Stretches [i, i + n]
+// share their ends, so a test that skips projects one new point.
+std::uint32_t CpuRenderer::first_agreement(std::uint32_t cam, const Ray& ray, std::uint32_t begin,
+                                           std::uint32_t end) const noexcept {
+  const glm::vec3 oc = cameras_[cam].position - ray.origin;
+  const float t_nearest = glm::dot(oc, ray.direction);
+  const RayToCamera rc{cam, t_nearest, std::max(glm::dot(oc, oc) - t_nearest * t_nearest, 0.0f),
+                       ray.step / 16.0f};
+  std::uint32_t i = begin;
+  std::uint32_t n = kLongestStretch;
+  Projection start = project(cam, ray.point(i));
+  while (i < end) {
+    n = std::min(n, end - i);
+    const Projection stop = project(cam, ray.point(i + n));
+    const float t_clear = clear_until(rc, ray.t(i), ray.t(i + n), start, stop);
+    if (t_clear == kInfinity) {
+      i += n;
+      start = stop;
+      n = std::min(2 * n, kLongestStretch);
+      continue;
+    }
+    // The first sample not proven clear.
+    const float ahead = static_cast<float>(i) + std::ceil((t_clear - ray.t(i)) / ray.step);
+    if (ahead > static_cast<float>(i)) {
+      i = std::min(static_cast<std::uint32_t>(ahead), i + n);
+      if (i >= end) {
+        break;
+      }
+      start = project(cam, ray.point(i));
+      continue;
+    }
+    // Nothing proven clear at the stretch's start: a surface is near. Sample the next few.
+    const std::uint32_t m = std::min(kShortestStretch, end - i);
+    if (agrees(cam, start)) {
+      return i;
+    }
+    for (std::uint32_t j = i + 1; j < i + m; ++j) {
+      if (agrees(cam, project(cam, ray.point(j)))) {
+        return j;
+      }
+    }
+    i += m;
+    start = project(cam, ray.point(i));
+    n = 2 * kShortestStretch;
+  }
+  return end;
+}
+
+CpuRenderer::Hit CpuRenderer::trace(const glm::vec3& o, const glm::vec3& d,
+                                    RenderMode mode) const noexcept {
+  const Hit miss{glm::vec3(0.0f), glm::vec3(0.0f), false};
+  // The ray's span inside the object's bounding sphere.
+  const glm::vec3 oc = o - info_.centre;
+  const float b = glm::dot(oc, d);
+  const float oc2 = glm::dot(oc, oc);
+  const float disc = b * b - (oc2 - info_.object_radius * info_.object_radius);
+  if (disc <= 0.0f) {
+    return miss;
+  }
+  const float root = std::sqrt(disc);
+  const float t_exit = -b + root;
+  if (t_exit <= 0.0f) {
+    return miss;
+  }
+  const float t_enter = std::max(-b - root, 0.0f);
+  // The cameras: the camera-sphere triangle where the ray's line enters the camera sphere.
+  const float disc_cam = b * b - (oc2 - info_.camera_radius * info_.camera_radius);
+  const float t_cam = -b - std::sqrt(std::max(disc_cam, 0.0f));
+  const SphericalHit cams = sphere_.locate(oc + t_cam * d);
+
+  if (mode == RenderMode::naive) {
+    return shade(cams, o + t_enter * d, false);
+  }
+  const float step = settings_.step * info_.object_radius;
+  Ray ray{o,    d,      t_enter,
+          step, t_exit, static_cast<std::uint32_t>(std::ceil((t_exit - t_enter) / step))};
+  // Samples outside the object's box cannot agree: start at the box, stop after it.
+  float box_in = t_enter;
+  float box_out = t_exit;
+  for (int a = 0; a < 3; ++a) {
+    const float inv = 1.0f / d[a];
+    float t1 = (box_min_[a] - o[a]) * inv;
+    float t2 = (box_max_[a] - o[a]) * inv;
+    if (t1 > t2) {
+      std::swap(t1, t2);
+    }
+    box_in = std::max(box_in, t1);
+    box_out = std::min(box_out, t2);
+  }
+  if (!(box_in <= box_out)) {
+    return miss;
+  }
+  const auto box_first =
+      static_cast<std::uint32_t>(std::max(std::floor((box_in - t_enter) / step), 0.0f));
+  const auto box_last = std::min(
+      static_cast<std::uint32_t>(std::max(std::ceil((box_out - t_enter) / step), 0.0f)), ray.last);
+  if (mode == RenderMode::paper) {
+    // The first sample where one camera sees the surface within the tolerance.
+    for (std::uint32_t i = box_first; i <= box_last; ++i) {
+      const glm::vec3 x = ray.point(i);
+      for (std::size_t k = 0; k < 3; ++k) {
+        if (cams.weights[k] > 0.0f && agrees(cams.vertices[k], project(cams.vertices[k], x))) {
+          const Hit h = shade(cams, x, true);
+          if (h.found) {
+            return h;
+          }
+          break;
+        }
+      }
+    }
+    return miss;
+  }
+  // fast: the same first sample, as the earliest of each camera's first agreement.
+  std::uint32_t begin = box_first;
+  while (begin <= box_last) {
+    std::uint32_t first = box_last + 1;
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (cams.weights[k] > 0.0f) {
+        first = first_agreement(cams.vertices[k], ray, begin, first);
+      }
+    }
+    if (first > box_last) {
+      break;
+    }
+    const Hit h = shade(cams, ray.point(first), true);
+    if (h.found) {
+      return h;
+    }
+    begin = first + 1;
+  }
+  return miss;
+}
+
+expected<void, Error> CpuRenderer::render(const Intrinsics& k, const Pose& pose, RenderMode mode,
+                                          const ViewBuffers& out) const noexcept {
+  const std::size_t n = k.pixels();
+  if (!k.valid() || (!out.rgb.empty() && out.rgb.size() != n * 3) ||
+      (!out.depth.empty() && out.depth.size() != n) ||
+      (!out.mask.empty() && out.mask.size() != n)) {
+    return unexpected(Error::invalid_argument);
+  }
+  if (pool_) {
+    // Task i renders the rows i, i + lanes, ...: interleaved rows share the work evenly
+    // whatever the object covers, and every row is rendered the same on any lane.
+    const auto lanes = static_cast<std::uint32_t>(pool_->lanes());
+    auto rows = [&](std::size_t first, std::size_t) noexcept {
+      render_rows(k, pose, mode, out, static_cast<std::uint32_t>(first), lanes);
+    };
+    pool_->run(lanes, rows);
+  } else {
+    render_rows(k, pose, mode, out, 0, 1);
+  }
+  return {};
+}
+
+void CpuRenderer::render_rows(const Intrinsics& k, const Pose& pose, RenderMode mode,
+                              const ViewBuffers& out, std::uint32_t first,
+                              std::uint32_t stride) const noexcept {
+  const glm::mat3 to_model = glm::transpose(pose.rotation);
+  const glm::vec3 origin = pose.camera_centre();
+  for (std::uint32_t y = first; y < k.height; y += stride) {
+    for (std::uint32_t x = 0; x < k.width; ++x) {
+      const std::size_t i = std::size_t{y} * k.width + x;
+      const glm::vec3 d_cam((static_cast<float>(x) + 0.5f - k.cx) / k.fx,
+                            (static_cast<float>(y) + 0.5f - k.cy) / k.fy, 1.0f);
+      const glm::vec3 d = glm::normalize(to_model * d_cam);
+      const Hit h = trace(origin, d, mode);
+      if (!out.rgb.empty()) {
+        out.rgb[i * 3 + 0] = detail::to_u8(h.colour.r);
+        out.rgb[i * 3 + 1] = detail::to_u8(h.colour.g);
+        out.rgb[i * 3 + 2] = detail::to_u8(h.colour.b);
+      }
+      if (!out.depth.empty()) {
+        out.depth[i] = h.found ? (pose.rotation * h.point + pose.translation).z : 0.0f;
+      }
+      if (!out.mask.empty()) {
+        out.mask[i] = h.found ? 255 : 0;
+      }
+    }
+  }
+}
+
+}  // namespace lfr::lf

@@ -1,0 +1,157 @@
+#include "lfr/lf/storage/codec.hpp"
+
+#include <array>
+#include <cstring>
+
+namespace lfr::lf {
+namespace {
+
+std::uint16_t load_u16(const std::byte* p) {
+  return static_cast<std::uint16_t>(static_cast<unsigned>(p[0]) |
+                                    (static_cast<unsigned>(p[1]) << 8));
+}
+
+// Widens an n-bit depth code (n = 4 or 8) to the uint16 scale; the empty code stays empty.
+std::uint16_t widen_depth(unsigned code, unsigned empty, unsigned max_code) {
+  if (code == empty) {
+    return kDepthEmpty;
+  }
+  return static_cast<std::uint16_t>((code * kDepthMaxCode + max_code / 2) / max_code);
+}
+
+}  // namespace
+
+LFR_DEFINE_NAMED_ENUM(Codec, LFR_LF_CODECS)
+
+std::uint64_t colour_map_bytes(Codec c, std::uint32_t resolution) noexcept {
+  const std::uint64_t texels = std::uint64_t{resolution} * resolution;
+  switch (c) {
+    case Codec::raw:
+      return texels * 3;
+    case Codec::dxt3:
+      return texels;  // 16 bytes per 16 texels
+    case Codec::bc1_bc4:
+      return texels / 2;  // 8 bytes per 16 texels
+  }
+  return 0;
+}
+
+std::uint64_t depth_map_bytes(Codec c, std::uint32_t resolution) noexcept {
+  const std::uint64_t texels = std::uint64_t{resolution} * resolution;
+  switch (c) {
+    case Codec::raw:
+      return texels * 2;
+    case Codec::dxt3:
+      return 0;
+    case Codec::bc1_bc4:
+      return texels / 2;
+  }
+  return 0;
+}
+
+void decode_bc1_block(const std::byte* block, std::uint8_t rgb[16][3]) noexcept {
+  const std::uint16_t c0 = load_u16(block);
+  const std::uint16_t c1 = load_u16(block + 2);
+  std::array<std::array<int, 3>, 4> palette{};
+  auto expand = [](std::uint16_t c) {
+    const int r = (c >> 11) & 31;
+    const int g = (c >> 5) & 63;
+    const int b = c & 31;
+    return std::array<int, 3>{(r << 3) | (r >> 2), (g << 2) | (g >> 4), (b << 3) | (b >> 2)};
+  };
+  palette[0] = expand(c0);
+  palette[1] = expand(c1);
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (c0 > c1) {
+      palette[2][k] = (2 * palette[0][k] + palette[1][k]) / 3;
+      palette[3][k] = (palette[0][k] + 2 * palette[1][k]) / 3;
+    } else {
+      palette[2][k] = (palette[0][k] + palette[1][k]) / 2;
+      palette[3][k] = 0;  // transparent black in BC1; never produced for opaque maps
+    }
+  }
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, block + 4, 4);
+  for (int i = 0; i < 16; ++i) {
+    const auto& p = palette[(bits >> (2 * i)) & 3];
+    for (std::size_t k = 0; k < 3; ++k) {
+      rgb[i][k] = static_cast<std::uint8_t>(p[k]);
+    }
+  }
+}
+
+void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept {
+  const auto a0 = static_cast<int>(block[0]);
+  const auto a1 = static_cast<int>(block[1]);
+  std::array<int, 8> palette{a0, a1, 0, 0, 0, 0, 0, 0};
+  if (a0 > a1) {
+    for (int i = 1; i < 7; ++i) {
+      const auto slot = static_cast<std::size_t>(i) + 1;
+      palette[slot] = ((7 - i) * a0 + i * a1) / 7;
+    }
+  } else {
+    for (int i = 1; i < 5; ++i) {
+      const auto slot = static_cast<std::size_t>(i) + 1;
+      palette[slot] = ((5 - i) * a0 + i * a1) / 5;
+    }
+    palette[6] = 0;
+    palette[7] = 255;
+  }
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, block + 2, 6);
+  for (int i = 0; i < 16; ++i) {
+    values[i] = static_cast<std::uint8_t>(palette[(bits >> (3 * i)) & 7]);
+  }
+}
+
+void decode_dxt3_alpha(const std::byte* block, std::uint8_t alpha4[16]) noexcept {
+  for (std::size_t i = 0; i < 8; ++i) {
+    const auto b = static_cast<unsigned>(block[i]);
+    alpha4[2 * i] = static_cast<std::uint8_t>(b & 0x0F);
+    alpha4[2 * i + 1] = static_cast<std::uint8_t>(b >> 4);
+  }
+}
+
+void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> colour,
+                 std::span<const std::byte> depth, std::span<std::uint8_t> rgb_out,
+                 std::span<std::uint16_t> depth_out) noexcept {
+  const std::uint32_t r = resolution;
+  if (c == Codec::raw) {
+    std::memcpy(rgb_out.data(), colour.data(), colour.size());
+    std::memcpy(depth_out.data(), depth.data(), depth.size());
+    return;
+  }
+  const std::uint32_t blocks = r / 4;
+  for (std::uint32_t by = 0; by < blocks; ++by) {
+    for (std::uint32_t bx = 0; bx < blocks; ++bx) {
+      const std::size_t b = std::size_t{by} * blocks + bx;
+      std::uint8_t rgb[16][3];
+      std::uint16_t d[16];
+      if (c == Codec::dxt3) {
+        const std::byte* block = colour.data() + b * 16;
+        std::uint8_t alpha[16];
+        decode_dxt3_alpha(block, alpha);
+        decode_bc1_block(block + 8, rgb);
+        for (int i = 0; i < 16; ++i) {
+          d[i] = widen_depth(alpha[i], kDepth4Empty, kDepth4MaxCode);
+        }
+      } else {
+        decode_bc1_block(colour.data() + b * 8, rgb);
+        std::uint8_t v[16];
+        decode_bc4_block(depth.data() + b * 8, v);
+        for (int i = 0; i < 16; ++i) {
+          d[i] = widen_depth(v[i], kDepth8Empty, kDepth8MaxCode);
+        }
+      }
+      for (int i = 0; i < 16; ++i) {
+        const std::size_t x = std::size_t{bx} * 4 + static_cast<std::size_t>(i % 4);
+        const std::size_t y = std::size_t{by} * 4 + static_cast<std::size_t>(i / 4);
+        const std::size_t t = y * r + x;
+        std::memcpy(rgb_out.data() + t * 3, rgb[i], 3);
+        depth_out[t] = d[i];
+      }
+    }
+  }
+}
+
+}  // namespace lfr::lf

@@ -1,0 +1,169 @@
+#include "lfr/recog/prestage/paper_tree.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace lfr::recog {
+namespace {
+
+glm::vec3 mean_of(std::span<const std::uint32_t> members, const std::vector<glm::vec3>& centres) {
+  glm::vec3 sum(0.0f);
+  for (const std::uint32_t m : members) {
+    sum += centres[m];
+  }
+  return sum / static_cast<float>(members.size());
+}
+
+// The direction of largest spread of the centres (power iteration on their covariance).
+glm::vec3 principal_axis(std::span<const std::uint32_t> members,
+                         const std::vector<glm::vec3>& centres, const glm::vec3& mean) {
+  glm::mat3 cov(0.0f);
+  for (const std::uint32_t m : members) {
+    const glm::vec3 d = centres[m] - mean;
+    cov += glm::mat3(d * d.x, d * d.y, d * d.z);
+  }
+  glm::vec3 axis(1.0f, 0.8f, 0.6f);  // any start that is not orthogonal to the answer
+  for (int i = 0; i < 32; ++i) {
+    const glm::vec3 next = cov * axis;
+    const float n = glm::length(next);
+    if (!(n > 1e-20f)) {
+      break;  // all centres equal: any axis splits them
+    }
+    axis = next / n;
+  }
+  return axis;
+}
+
+}  // namespace
+
+expected<PaperTree, Error> PaperTree::train(std::span<const glm::vec3> features,
+                                            std::span<const std::uint16_t> classes) {
+  if (features.empty() || features.size() != classes.size()) {
+    return unexpected(Error::invalid_input);
+  }
+  // Class centres (centres of gravity of each class's feature points), in class-id order.
+  std::map<std::uint16_t, std::pair<glm::vec3, std::size_t>> sums;
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    if (classes[i] == 0xFFFF) {
+      return unexpected(Error::invalid_input);
+    }
+    auto& [sum, count] = sums[classes[i]];
+    sum += features[i];
+    ++count;
+  }
+  std::vector<glm::vec3> centres;
+  std::vector<std::uint16_t> ids;
+  for (const auto& [id, sc] : sums) {
+    centres.push_back(sc.first / static_cast<float>(sc.second));
+    ids.push_back(id);
+  }
+  std::vector<std::uint32_t> members(centres.size());
+  for (std::uint32_t i = 0; i < members.size(); ++i) {
+    members[i] = i;
+  }
+  PaperTree t;
+  t.nodes_.reserve(2 * centres.size() - 1);
+  t.build(members, centres, ids, 0);
+  return t;
+}
+
+// NOLINTNEXTLINE(misc-no-recursion): offline training; depth is log2 of the class count.
+std::int32_t PaperTree::build(std::span<std::uint32_t> members,
+                              const std::vector<glm::vec3>& centres,
+                              const std::vector<std::uint16_t>& ids, int depth) {
+  const auto index = static_cast<std::int32_t>(nodes_.size());
+  const glm::vec3 mean = mean_of(members, centres);
+  nodes_.push_back({mean, -1, -1, 0});
+  depth_ = std::max(depth_, depth);
+  if (members.size() == 1) {
+    nodes_[static_cast<std::size_t>(index)].class_id = ids[members[0]];
+    return index;
+  }
+  const glm::vec3 axis = principal_axis(members, centres, mean);
+  // Ties broken by class id, so training is deterministic.
+  std::sort(members.begin(), members.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const float pa = glm::dot(centres[a], axis);
+    const float pb = glm::dot(centres[b], axis);
+    return pa < pb || (pa == pb && a < b);
+  });
+  const std::size_t half = members.size() / 2;
+  const std::int32_t left = build(members.first(half), centres, ids, depth + 1);
+  const std::int32_t right = build(members.subspan(half), centres, ids, depth + 1);
+  nodes_[static_cast<std::size_t>(index)].left = left;
+  nodes_[static_cast<std::size_t>(index)].right = right;
+  return index;
+}
+
+TreeResult PaperTree::classify(const glm::vec3& feature) const noexcept {
+  std::size_t n = 0;
+  while (nodes_[n].left >= 0) {
+    const Node& l = nodes_[static_cast<std::size_t>(nodes_[n].left)];
+    const Node& r = nodes_[static_cast<std::size_t>(nodes_[n].right)];
+    const glm::vec3 dl = feature - l.centre;
+    const glm::vec3 dr = feature - r.centre;
+    n = static_cast<std::size_t>(glm::dot(dl, dl) <= glm::dot(dr, dr) ? nodes_[n].left
+                                                                      : nodes_[n].right);
+  }
+  return {nodes_[n].class_id, glm::length(feature - nodes_[n].centre)};
+}
+
+}  // namespace lfr::recog
+
+namespace lfr::recog {
+
+expected<PaperTree, Error> PaperTree::from_nodes(std::vector<Node> nodes) {
+  const std::size_t n = nodes.size();
+  if (n == 0 || n % 2 == 0 || n > (1U << 20)) {
+    return unexpected(Error::bad_model_file);
+  }
+  std::vector<std::uint8_t> parents(n, 0);
+  std::vector<int> depth(n, 0);
+  std::vector<bool> seen_class(0x10000, false);
+  PaperTree t;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Node& node = nodes[i];
+    const bool leaf = node.left < 0 && node.right < 0;
+    if (leaf) {
+      if (node.left != -1 || node.right != -1 || node.class_id == 0xFFFF ||
+          seen_class[node.class_id]) {
+        return unexpected(Error::bad_model_file);
+      }
+      seen_class[node.class_id] = true;
+      continue;
+    }
+    for (const std::int32_t child : {node.left, node.right}) {
+      if (child <= static_cast<std::int32_t>(i) || static_cast<std::size_t>(child) >= n ||
+          parents[static_cast<std::size_t>(child)]++ != 0) {
+        return unexpected(Error::bad_model_file);
+      }
+      depth[static_cast<std::size_t>(child)] = depth[i] + 1;
+      t.depth_ = std::max(t.depth_, depth[i] + 1);
+    }
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    if (parents[i] != 1) {
+      return unexpected(Error::bad_model_file);
+    }
+  }
+  t.nodes_ = std::move(nodes);
+  return t;
+}
+
+TreeResult PaperTree::nearest_centre(const glm::vec3& feature) const noexcept {
+  TreeResult best{0, std::numeric_limits<float>::infinity()};
+  for (const Node& n : nodes_) {
+    if (n.left < 0) {
+      const float d = glm::length(feature - n.centre);
+      if (d < best.distance) {
+        best = {n.class_id, d};
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace lfr::recog
