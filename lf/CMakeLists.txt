@@ -33,6 +33,7 @@ lfr_add_room(lf
     src/render/cpu_renderer.cpp
     src/render/cpu_renderer_compare.cpp
     src/render/depth_pyramid.cpp
+    src/render/prepared_light_field.cpp
     src/render/ray_cast_geometry.cpp
     src/render/view_comparison.cpp
     ${lf_gl_sources}

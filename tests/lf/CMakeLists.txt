@@ -10,6 +10,7 @@ lfr_add_test(lfr_lf_tests
     mesh_rasteriser_test.cpp
     mesh_test.cpp
     parabolic_map_test.cpp
+    prepared_light_field_test.cpp
     view_comparison_test.cpp
   LIBS lfr::lf_offline
   LABEL lf)

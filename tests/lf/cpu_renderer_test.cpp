@@ -29,16 +29,9 @@ lfr::lf::Mesh striped_sphere() {
   return mesh;
 }
 
-struct Fixture {
-  lfr::lf::Mesh mesh = striped_sphere();
+const lfr::testing::MeshLightField& fixture() {
   // 162 cameras: enough for the checks, cheap under sanitizers and qemu.
-  std::unique_ptr<lfr::testing::AcquiredLightField> acquired =
-      lfr::testing::acquire_file(mesh, 2, 64);
-  const lfr::lf::LightFieldFile& file = acquired->file();
-};
-
-const Fixture& fixture() {
-  static const Fixture f;
+  static const lfr::testing::MeshLightField f(striped_sphere(), 2, 64);
   return f;
 }
 

@@ -40,15 +40,8 @@ lfr::lf::Mesh two_spheres() {
   return mesh;
 }
 
-struct Fixture {
-  lfr::lf::Mesh mesh = two_spheres();
-  std::unique_ptr<lfr::testing::AcquiredLightField> acquired =
-      lfr::testing::acquire_file(mesh, 2, 64);
-  const lfr::lf::LightFieldFile& file = acquired->file();
-};
-
-const Fixture& fixture() {
-  static const Fixture f;
+const lfr::testing::MeshLightField& fixture() {
+  static const lfr::testing::MeshLightField f(two_spheres(), 2, 64);
   return f;
 }
 

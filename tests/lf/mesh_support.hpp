@@ -5,6 +5,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -12,6 +13,7 @@
 #include "lfr/lf/geometry/icosphere.hpp"
 #include "lfr/lf/geometry/view.hpp"
 #include "lfr/lf/offline/acquisition.hpp"
+#include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/offline/mesh.hpp"
 #include "lfr/lf/render/view_image.hpp"
 #include "lfr/lf/storage/light_field_file.hpp"
@@ -55,19 +57,35 @@ struct AcquiredLightField {
   [[nodiscard]] const lf::LightFieldFile& file() const { return *parsed; }
 };
 
+// Acquired raw, then stored in `codec`.
 inline std::unique_ptr<AcquiredLightField> acquire_file(const lf::Mesh& mesh, int level,
-                                                        std::uint32_t resolution) {
+                                                        std::uint32_t resolution,
+                                                        lf::Codec codec = lf::Codec::raw) {
   lf::AcquisitionOptions o;
   o.level = level;
   o.resolution = resolution;
-  const auto lf = lf::acquire(mesh, o).value();
+  auto lf = lf::acquire(mesh, o).value();
+  const auto maps =
+      lf::encode_maps(codec, lf.info.resolution, lf.info.cameras, lf.colour, lf.depth, 1).value();
+  lf.info.codec = codec;
   auto out = std::make_unique<AcquiredLightField>();
-  out->bytes = lf::serialise_light_field(lf.info, lf.colour, lf.depth).value();
+  out->bytes = lf::serialise_light_field(lf.info, maps.colour, maps.depth).value();
   out->parsed = lf::LightFieldFile::parse(
                     std::as_bytes(std::span<const char>(out->bytes.data(), out->bytes.size())))
                     .value();
   return out;
 }
+
+// A mesh and its light field, acquired once per test program and shared read-only.
+struct MeshLightField {
+  lf::Mesh mesh;
+  std::unique_ptr<AcquiredLightField> acquired;
+  const lf::LightFieldFile& file;
+  MeshLightField(lf::Mesh m, int level, std::uint32_t resolution)
+      : mesh(std::move(m)),
+        acquired(acquire_file(mesh, level, resolution)),
+        file(acquired->file()) {}
+};
 
 // Colour, depth and mask of one rendered view.
 using Image = lf::ViewImage;

@@ -1,6 +1,8 @@
 lfr_add_test(lfr_platform_tests
   SOURCES
     arena_test.cpp
+    byte_io_test.cpp
+    byte_order_test.cpp
     clock_test.cpp
     crc32c_test.cpp
     named_enum_test.cpp

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "../lf/mesh_support.hpp"
 #include "../lf/view_parity.hpp"
 #include "cli_values.hpp"
 #include "lfr/lf/gles/gles_renderer.hpp"
@@ -33,15 +34,8 @@ TEST_P(GlesModelParity, EveryModeMatchesTheCpu) {
   auto& context = gl.context;
   const auto mesh = lfr::tools::load_mesh(path, 1.0f);
   ASSERT_TRUE(mesh) << mesh.error();
-  lfr::lf::AcquisitionOptions o;
-  o.level = 2;
-  o.resolution = 64;
-  const auto acquired = lfr::lf::acquire(*mesh, o).value();
-  const std::string bytes =
-      lfr::lf::serialise_light_field(acquired.info, acquired.colour, acquired.depth).value();
-  const auto file = lfr::lf::LightFieldFile::parse(
-                        std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
-                        .value();
+  const auto acquired = lfr::testing::acquire_file(*mesh, 2, 64);
+  const auto& file = acquired->file();
   const auto& info = file.info();
   const auto cpu = lfr::lf::CpuRenderer::create(file).value();
   auto gles = lfr::lf::GlesRenderer::create(*context, file, {}, {96, 80, 1});
@@ -77,19 +71,9 @@ TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
   auto& context = gl.context;
   const auto mesh = lfr::tools::load_mesh(path, 1.0f);
   ASSERT_TRUE(mesh) << mesh.error();
-  lfr::lf::AcquisitionOptions o;
-  o.level = 2;
-  o.resolution = 64;
-  const auto acquired = lfr::lf::acquire(*mesh, o).value();
-  lfr::lf::LightFieldInfo info = acquired.info;
-  const auto maps = lfr::lf::encode_maps(GetParam(), info.resolution, info.cameras, acquired.colour,
-                                         acquired.depth, 1)
-                        .value();
-  info.codec = GetParam();
-  const std::string bytes = lfr::lf::serialise_light_field(info, maps.colour, maps.depth).value();
-  const auto file = lfr::lf::LightFieldFile::parse(
-                        std::as_bytes(std::span<const char>(bytes.data(), bytes.size())))
-                        .value();
+  const auto acquired = lfr::testing::acquire_file(*mesh, 2, 64, GetParam());
+  const auto& file = acquired->file();
+  const auto& info = file.info();
   const auto cpu = lfr::lf::CpuRenderer::create(file).value();
   auto gles = lfr::lf::GlesRenderer::create(*context, file, {}, {96, 80, 1});
   ASSERT_TRUE(gles) << lfr::lf::message(gles.error().error) << ": " << gles.error().log;
@@ -99,8 +83,8 @@ TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
                                                 : ext.texture_compression_dxt1);
   lfr::tools::RandomViews views(3);
   for (int v = 0; v < 3; ++v) {
-    const lfr::lf::Pose pose = views.next(file.info(), 2.0f);
-    const lfr::lf::Intrinsics k = lfr::tools::framing_intrinsics(file.info(), pose, 96, 80);
+    const lfr::lf::Pose pose = views.next(info, 2.0f);
+    const lfr::lf::Intrinsics k = lfr::tools::framing_intrinsics(info, pose, 96, 80);
     SCOPED_TRACE(testing::Message() << "view " << v);
     lfr::testing::Image a(k.pixels());
     lfr::testing::Image b(k.pixels());
@@ -110,7 +94,7 @@ TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
     EXPECT_GT(p.covered, 500u);
     EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0);
     EXPECT_GE(p.iou, 0.99);
-    EXPECT_LE(p.depth_error_p99, 0.01 * file.info().object_radius);
+    EXPECT_LE(p.depth_error_p99, 0.01 * info.object_radius);
   }
 }
 

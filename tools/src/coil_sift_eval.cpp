@@ -7,6 +7,8 @@
 #include <fstream>
 #include <map>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+#include <utility>
 
 #include "lfr/recog/match/descriptor_database.hpp"
 #include "lfr/recog/match/model_file.hpp"
@@ -118,179 +120,289 @@ void squeeze(const CoilImage& im, std::uint32_t width, std::uint32_t height, flo
       cv::Rect((static_cast<int>(width) - narrow) / 2, 0, narrow, static_cast<int>(height))));
 }
 
-}  // namespace
+bool is_training_view(const CoilImage& im, std::uint16_t step) {
+  return im.angle % step == 0;
+}
 
-expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
-    const CoilDataset& data, const CoilSiftSettings& settings,
-    const std::function<void(std::size_t, std::size_t)>& progress) {
-  const auto trained = [&](std::uint16_t angle) { return angle % settings.step == 0; };
-  recog::SiftOptions training_options;
-  training_options.upsample = settings.upsample_training;
-  recog::SiftOptions query_options;
-  query_options.upsample = settings.upsample_query;
-  query_options.max_octaves = settings.max_octaves;
-  auto train_sift =
-      recog::Sift::create(data.width, data.height, kCapacity, training_options).value();
-  // The query's keypoint budget: the strongest `budget` are kept (0: no budget).
-  const std::size_t budget = settings.budget > 0 ? std::min(settings.budget, kCapacity) : kCapacity;
-  auto sift = recog::Sift::create(data.width, data.height, budget, query_options).value();
-
-  // Training: every training view's SIFT features and colour histogram.
+// What training gives: the SIFT features of every database view, each view's extent, and the
+// pre-stage's colour histogram of every training image.
+struct TrainingSet {
   std::vector<recog::TrainingFeature> features;
-  std::vector<recog::ViewExtent> extents;
-  std::vector<recog::TrainingView> views;
+  std::vector<recog::ViewExtent> extents;  // one per database view: images and simulated views
+  std::vector<recog::TrainingView> views;  // one per training image
+};
+
+// One database view of `im`: `grey` (the image itself, or a simulated view of it) as view
+// `view` of its class. A view whose extraction fails still counts, with no features.
+void add_database_view(const CoilImage& im, const std::uint8_t* grey, const CoilDataset& data,
+                       std::uint16_t view, recog::Sift& sift, TrainingSet& set) {
+  set.extents.push_back({im.object, view, float(data.width), float(data.height)});
+  const auto stats =
+      sift.extract(recog::GreyView<std::uint8_t>{grey, data.width, data.height, data.width});
+  if (!stats) {
+    return;
+  }
+  for (std::size_t k = 0; k < stats->keypoints; ++k) {
+    recog::TrainingFeature f;
+    f.class_id = im.object;
+    f.view_id = view;
+    f.yaw = im.angle;
+    f.keypoint = sift.keypoints()[k];
+    f.descriptor = sift.descriptors()[k];
+    set.features.push_back(f);
+  }
+}
+
+// Training: every training view's SIFT features (with the upsampled octave when asked: this
+// runs offline) and colour histogram; each --tilts factor adds a squeezed copy of the view to
+// the database, numbered as its class's next view.
+TrainingSet collect_training(const CoilDataset& data, const CoilSiftSettings& settings) {
+  recog::SiftOptions options;
+  options.upsample = settings.upsample_training;
+  auto sift = recog::Sift::create(data.width, data.height, kCapacity, options).value();
+  TrainingSet set;
   std::map<std::uint16_t, std::uint16_t> view_ids;  // per class, the next view id
   std::vector<std::uint8_t> squeezed(std::size_t{data.width} * data.height);
-  const auto add_view = [&](const CoilImage& im, const std::uint8_t* grey) {
-    const std::uint16_t view = view_ids[im.object]++;
-    extents.push_back({im.object, view, float(data.width), float(data.height)});
-    const auto stats = train_sift.extract(
-        recog::GreyView<std::uint8_t>{grey, data.width, data.height, data.width});
-    if (!stats) {
-      return;
-    }
-    for (std::size_t k = 0; k < stats->keypoints; ++k) {
-      recog::TrainingFeature f;
-      f.class_id = im.object;
-      f.view_id = view;
-      f.yaw = im.angle;
-      f.keypoint = train_sift.keypoints()[k];
-      f.descriptor = train_sift.descriptors()[k];
-      features.push_back(f);
-    }
-  };
   for (const CoilImage& im : data.images) {
-    if (!trained(im.angle)) {
+    if (!is_training_view(im, settings.step)) {
       continue;
     }
-    views.push_back({im.histogram, im.object, im.angle});
-    add_view(im, im.grey.data());
+    set.views.push_back({im.histogram, im.object, im.angle});
+    add_database_view(im, im.grey.data(), data, view_ids[im.object]++, sift, set);
     for (const float t : settings.tilts) {
       squeeze(im, data.width, data.height, t, squeezed);
-      add_view(im, squeezed.data());
+      add_database_view(im, squeezed.data(), data, view_ids[im.object]++, sift, set);
     }
   }
-  auto database = recog::DescriptorDatabase::build(features, extents).value();
-  if (!settings.database_out.empty()) {
-    std::ofstream file(settings.database_out, std::ios::binary);
-    file << recog::serialise_database(database);
-    if (!file.flush()) {
-      return unexpected("cannot write " + settings.database_out);
-    }
-  }
-  auto prestage = recog::HistogramPrestage::train(views).value();
-  recog::PoseClusterCapacity capacity;
-  capacity.max_matches = kCapacity;
-  auto clusters = recog::PoseClusters::create({}, capacity).value();
+  return set;
+}
 
-  Tally pre;
-  Tally all;
-  Tally two;
-  std::vector<recog::Match> matches(kCapacity);
-  std::array<recog::PoseHypothesis, kHypotheses> hypotheses{};
-  std::vector<recog::Candidate> top(std::max<std::size_t>(settings.candidates, 1));
-  std::vector<std::uint16_t> classes;
-  std::vector<std::uint8_t> mask(std::size_t{data.width} * data.height);
-  std::size_t tests = 0;
-  for (const CoilImage& im : data.images) {
-    tests += trained(im.angle) ? 0U : 1U;
+// --database-out: the training database as a model file, so that it need not be trained
+// again. The error, if it cannot be written.
+std::optional<std::string> save_database(const recog::DescriptorDatabase& database,
+                                         const std::string& path) {
+  std::ofstream file(path, std::ios::binary);
+  file << recog::serialise_database(database);
+  if (!file.flush()) {
+    return "cannot write " + path;
   }
-  std::size_t done = 0;
-  for (const CoilImage& im : data.images) {
-    if (trained(im.angle)) {
-      continue;
+  return std::nullopt;
+}
+
+// The three methods' tallies over the test views.
+struct Tallies {
+  Tally prestage;
+  Tally sift_all;
+  Tally two_stage;
+};
+
+// The pre-stage's answer for one test view: its first `n` candidates (in the tester's buffer)
+// and its time.
+struct PrestageAnswer {
+  std::size_t n = 0;
+  double ms = 0.0;
+};
+
+// The query's SIFT features (views into the query extractor's buffers) and their time.
+struct QueryFeatures {
+  std::span<const recog::Keypoint> keypoints;
+  std::span<const recog::Descriptor> descriptors;
+  double ms = 0.0;
+};
+
+// Tests the held-out views one at a time with the three methods. The extractor, the
+// verifier and the match, candidate and mask buffers are made here, once, not per image.
+class HeldOutViewTester {
+ public:
+  HeldOutViewTester(const CoilDataset& data, const CoilSiftSettings& settings,
+                    recog::DescriptorDatabase& database, recog::HistogramPrestage& prestage)
+      : data_(data),
+        settings_(settings),
+        database_(database),
+        prestage_(prestage),
+        sift_(query_sift(data, settings)),
+        clusters_(pose_clusters()),
+        matches_(kCapacity),
+        top_(std::max<std::size_t>(settings.candidates, 1)),
+        mask_(std::size_t{data.width} * data.height) {}
+
+  void test(const CoilImage& im) {
+    const PrestageAnswer pre = test_prestage(im);
+    // The query's SIFT, shared by both SIFT methods.
+    const QueryFeatures query = extract_query(im);
+    if (settings_.sift_all) {
+      test_sift_all(im, query);
     }
-    // The pre-stage alone (its histogram was taken at load; its time is the median there).
+    test_two_stage(im, pre, query);
+  }
+
+  [[nodiscard]] const Tallies& tallies() const { return tallies_; }
+
+ private:
+  // The query's extractor: the real-time options, and the strongest `budget` keypoints kept
+  // (0: no budget).
+  static recog::Sift query_sift(const CoilDataset& data, const CoilSiftSettings& settings) {
+    recog::SiftOptions options;
+    options.upsample = settings.upsample_query;
+    options.max_octaves = settings.max_octaves;
+    const std::size_t budget =
+        settings.budget > 0 ? std::min(settings.budget, kCapacity) : kCapacity;
+    return recog::Sift::create(data.width, data.height, budget, options).value();
+  }
+
+  static recog::PoseClusters pose_clusters() {
+    recog::PoseClusterCapacity capacity;
+    capacity.max_matches = kCapacity;
+    return recog::PoseClusters::create({}, capacity).value();
+  }
+
+  // The pre-stage alone (its histogram was taken at load; its time is the median there).
+  PrestageAnswer test_prestage(const CoilImage& im) {
     const auto t_pre = Clock::now();
-    const std::size_t n = prestage.classify(im.histogram, top);
-    const double pre_ms = ms_since(t_pre) + data.ms_histogram_median;
+    const std::size_t n = prestage_.classify(im.histogram, top_);
+    const double pre_ms = ms_since(t_pre) + data_.ms_histogram_median;
+    Tally& pre = tallies_.prestage;
     ++pre.tested;
     pre.ms.push_back(pre_ms);
-    if (n > 0 && top[0].class_id == im.object) {
+    if (n > 0 && top_[0].class_id == im.object) {
       ++pre.correct;
-      pre.yaw_error_deg.push_back(yaw_error(top[0].yaw, im.angle));
+      pre.yaw_error_deg.push_back(yaw_error(top_[0].yaw, im.angle));
     }
-    // The query's SIFT, shared by both SIFT methods; the mask is an input, like the image.
-    if (settings.mask) {
-      object_mask(im, data.width, data.height, mask);
+    return {n, pre_ms};
+  }
+
+  // The mask is an input, like the image: it is made before the clock starts.
+  QueryFeatures extract_query(const CoilImage& im) {
+    if (settings_.mask) {
+      object_mask(im, data_.width, data_.height, mask_);
     }
     const auto t_sift = Clock::now();
-    const auto stats = sift.extract(
-        recog::GreyView<std::uint8_t>{im.grey.data(), data.width, data.height, data.width},
-        settings.mask
-            ? recog::GreyView<std::uint8_t>{mask.data(), data.width, data.height, data.width}
+    const auto stats = sift_.extract(
+        recog::GreyView<std::uint8_t>{im.grey.data(), data_.width, data_.height, data_.width},
+        settings_.mask
+            ? recog::GreyView<std::uint8_t>{mask_.data(), data_.width, data_.height, data_.width}
             : recog::GreyView<std::uint8_t>{});
     const double sift_ms = ms_since(t_sift);
     const std::size_t kept = stats ? stats->keypoints : 0;
-    const std::span<const recog::Keypoint> keypoints = sift.keypoints().first(kept);
-    const std::span<const recog::Descriptor> descriptors = sift.descriptors().first(kept);
-    std::size_t m = 0;
-    const auto verified = [&](std::span<const std::uint16_t> searched, double& match_ms) {
-      const auto t0 = Clock::now();
-      m = database.match(descriptors, searched, settings.ratio, matches);
-      match_ms = ms_since(t0);
-      const auto found =
-          clusters.verify(keypoints, std::span(matches).first(m), database, hypotheses);
-      return found ? *found : std::size_t{0};
-    };
-    const auto score = [&](Tally& t, std::size_t found, std::optional<recog::Candidate> fallback,
-                           double ms, double match_ms) {
-      ++t.tested;
-      t.ms.push_back(ms);
-      t.match_ms.push_back(match_ms);
-      if (found > 0) {
-        if (hypotheses[0].class_id == im.object) {
-          ++t.correct;
-          t.yaw_error_deg.push_back(
-              yaw_error(estimated_yaw(std::span(hypotheses).first(found), database, settings.step),
-                        im.angle));
-        } else {
-          ++t.verified_wrong;
-        }
-      } else if (fallback) {
-        ++t.fallbacks;
-        if (fallback->class_id == im.object) {
-          ++t.correct;
-          t.yaw_error_deg.push_back(yaw_error(fallback->yaw, im.angle));
-        } else {
-          ++t.fallback_wrong;
-        }
+    return {sift_.keypoints().first(kept), sift_.descriptors().first(kept), sift_ms};
+  }
+
+  // Ratio-test matches against the searched classes (empty: all), then verification; the
+  // verified hypotheses' count. The matches stay in matches_ (their count in matched_) for
+  // the vote fallback.
+  std::size_t verified(const QueryFeatures& query, std::span<const std::uint16_t> searched,
+                       double& match_ms) {
+    const auto t0 = Clock::now();
+    matched_ = database_.match(query.descriptors, searched, settings_.ratio, matches_);
+    match_ms = ms_since(t0);
+    const auto found = clusters_.verify(query.keypoints, std::span(matches_).first(matched_),
+                                        database_, hypotheses_);
+    return found ? *found : std::size_t{0};
+  }
+
+  // SIFT over every class, with nothing to fall back on.
+  void test_sift_all(const CoilImage& im, const QueryFeatures& query) {
+    const auto t0 = Clock::now();
+    double match_ms = 0.0;
+    const std::size_t found = verified(query, {}, match_ms);
+    score(tallies_.sift_all, im, found, std::nullopt, query.ms + ms_since(t0), match_ms);
+  }
+
+  // SIFT trimmed to the pre-stage's candidates; its time includes the pre-stage's.
+  void test_two_stage(const CoilImage& im, const PrestageAnswer& pre, const QueryFeatures& query) {
+    const auto t0 = Clock::now();
+    classes_.clear();
+    for (std::size_t i = 0; i < pre.n; ++i) {
+      classes_.push_back(top_[i].class_id);
+    }
+    double match_ms = 0.0;
+    const std::size_t found = verified(query, classes_, match_ms);
+    // Nothing verified: the candidate with clearly more ratio-test matches than the
+    // pre-stage's first, else the pre-stage's first.
+    std::optional<recog::Candidate> fallback;
+    if (pre.n > 0) {
+      fallback = top_[recog::choose_by_votes(std::span(top_).first(pre.n),
+                                             std::span(matches_).first(matched_), database_,
+                                             settings_.vote_margin)];
+    }
+    score(tallies_.two_stage, im, found, fallback, pre.ms + query.ms + ms_since(t0), match_ms);
+  }
+
+  // One method's answer for `im`: the best verified hypothesis, else the fallback, else none.
+  void score(Tally& t, const CoilImage& im, std::size_t found,
+             std::optional<recog::Candidate> fallback, double ms, double match_ms) {
+    ++t.tested;
+    t.ms.push_back(ms);
+    t.match_ms.push_back(match_ms);
+    if (found > 0) {
+      if (hypotheses_[0].class_id == im.object) {
+        ++t.correct;
+        t.yaw_error_deg.push_back(
+            yaw_error(estimated_yaw(std::span(hypotheses_).first(found), database_, settings_.step),
+                      im.angle));
       } else {
-        ++t.unanswered;
+        ++t.verified_wrong;
       }
-    };
-    if (settings.sift_all) {
-      const auto t0 = Clock::now();
-      double match_ms = 0.0;
-      const std::size_t found = verified({}, match_ms);
-      score(all, found, std::nullopt, sift_ms + ms_since(t0), match_ms);
+    } else if (fallback) {
+      ++t.fallbacks;
+      if (fallback->class_id == im.object) {
+        ++t.correct;
+        t.yaw_error_deg.push_back(yaw_error(fallback->yaw, im.angle));
+      } else {
+        ++t.fallback_wrong;
+      }
+    } else {
+      ++t.unanswered;
     }
-    {
-      const auto t0 = Clock::now();
-      classes.clear();
-      for (std::size_t i = 0; i < n; ++i) {
-        classes.push_back(top[i].class_id);
-      }
-      double match_ms = 0.0;
-      const std::size_t found = verified(classes, match_ms);
-      // Nothing verified: the candidate with clearly more ratio-test matches than the
-      // pre-stage's first, else the pre-stage's first.
-      std::optional<recog::Candidate> fallback;
-      if (n > 0) {
-        fallback = top[recog::choose_by_votes(std::span(top).first(n), std::span(matches).first(m),
-                                              database, settings.vote_margin)];
-      }
-      score(two, found, fallback, pre_ms + sift_ms + ms_since(t0), match_ms);
+  }
+
+  const CoilDataset& data_;
+  const CoilSiftSettings& settings_;
+  recog::DescriptorDatabase& database_;
+  recog::HistogramPrestage& prestage_;
+  recog::Sift sift_;
+  recog::PoseClusters clusters_;
+  std::vector<recog::Match> matches_;
+  std::size_t matched_ = 0;  // of matches_, from the last verified()
+  std::array<recog::PoseHypothesis, kHypotheses> hypotheses_{};
+  std::vector<recog::Candidate> top_;
+  std::vector<std::uint16_t> classes_;
+  std::vector<std::uint8_t> mask_;
+  Tallies tallies_;
+};
+
+// Every view that is not a training view, through the three methods; `progress` follows them.
+Tallies test_held_out_views(const CoilDataset& data, const CoilSiftSettings& settings,
+                            recog::DescriptorDatabase& database, recog::HistogramPrestage& prestage,
+                            const std::function<void(std::size_t, std::size_t)>& progress) {
+  HeldOutViewTester tester(data, settings, database, prestage);
+  std::size_t tests = 0;
+  for (const CoilImage& im : data.images) {
+    tests += is_training_view(im, settings.step) ? 0U : 1U;
+  }
+  std::size_t done = 0;
+  for (const CoilImage& im : data.images) {
+    if (is_training_view(im, settings.step)) {
+      continue;
     }
+    tester.test(im);
     if (progress) {
       progress(++done, tests);
     }
   }
+  return tester.tallies();
+}
+
+// The JSON that evaluate_coil_sift() promises: the settings, the database's size, then each
+// method's tally.
+nlohmann::ordered_json summary(const CoilDataset& data, const CoilSiftSettings& settings,
+                               const TrainingSet& training,
+                               const recog::DescriptorDatabase& database, const Tallies& tallies) {
   nlohmann::ordered_json out = {{"config", "every" + std::to_string(settings.step)},
                                 {"protocol", "heldout"},
                                 {"objects", data.objects.size()},
-                                {"training_views", views.size()},
-                                {"database_views", extents.size()},
+                                {"training_views", training.views.size()},
+                                {"database_views", training.extents.size()},
                                 {"database_entries", database.size()},
                                 {"candidates", settings.candidates},
                                 {"upsample_training", settings.upsample_training},
@@ -299,12 +411,29 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
                                 {"max_octaves", settings.max_octaves},
                                 {"mask", settings.mask},
                                 {"tilts", settings.tilts},
-                                {"prestage", pre.json()}};
+                                {"prestage", tallies.prestage.json()}};
   if (settings.sift_all) {
-    out["sift_all"] = all.json();
+    out["sift_all"] = tallies.sift_all.json();
   }
-  out["two_stage"] = two.json();
+  out["two_stage"] = tallies.two_stage.json();
   return out;
+}
+
+}  // namespace
+
+expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
+    const CoilDataset& data, const CoilSiftSettings& settings,
+    const std::function<void(std::size_t, std::size_t)>& progress) {
+  const TrainingSet training = collect_training(data, settings);
+  auto database = recog::DescriptorDatabase::build(training.features, training.extents).value();
+  if (!settings.database_out.empty()) {
+    if (auto error = save_database(database, settings.database_out)) {
+      return unexpected(std::move(*error));
+    }
+  }
+  auto prestage = recog::HistogramPrestage::train(training.views).value();
+  const Tallies tallies = test_held_out_views(data, settings, database, prestage, progress);
+  return summary(data, settings, training, database, tallies);
 }
 
 }  // namespace lfr::tools

@@ -227,6 +227,209 @@ int run_eval_sift_stages(const EvalArgs& a, const CoilDataset& data) {
   return 0;
 }
 
+// The rows to evaluate: Table 1's, or the one tree of a sparse configuration.
+std::vector<ForestConfig> row_configs(const EvalArgs& a) {
+  if (a.config == "table1") {
+    return table1_configs();
+  }
+  return {every_config(a.config == "every35" ? 35 : 90)};
+}
+
+// What the summary needs from the rows, gathered as each row is evaluated.
+struct RowTotals {
+  // Top-k recall over the rows: the mean of the rows' recalls (rows with nothing to test left
+  // out); for a single-row configuration, that row's.
+  double topk_sum[4] = {};
+  std::size_t topk_rows = 0;
+  std::vector<double> yaw_errors;
+  nlohmann::json rows = nlohmann::json::array();
+  nlohmann::json readings = nlohmann::json::array();
+  std::vector<double> single;   // single trees' accuracies
+  std::vector<double> forests;  // forests' accuracies
+  std::vector<double> classify_ms;
+};
+
+// A row's JSON: null figures where it had nothing to test.
+nlohmann::json row_json(const ForestConfig& c, const RowResult& r, bool improved) {
+  nlohmann::json row = {{"trees", c.trees.size()},
+                        {"angles", angles_text(c.trees)},
+                        {"label", c.label},
+                        {"tested", r.tested}};
+  row["accuracy"] = r.tested > 0 ? nlohmann::json(r.accuracy) : nullptr;
+  if (improved) {
+    nlohmann::json topk;
+    for (std::size_t k = 0; k < 4; ++k) {
+      topk[std::to_string(kTopK[k])] = r.tested > 0 ? nlohmann::json(r.topk[k]) : nullptr;
+    }
+    row["topk"] = topk;
+    row["yaw_error_deg_median"] =
+        r.yaw_error_deg.empty() ? nlohmann::json(nullptr) : nlohmann::json(median(r.yaw_error_deg));
+  } else {
+    row["nearest_centre_accuracy"] =
+        r.tested > 0 ? nlohmann::json(r.nearest_centre_accuracy) : nullptr;
+  }
+  row["paper_accuracy"] = c.paper_accuracy >= 0.0 ? nlohmann::json(c.paper_accuracy) : nullptr;
+  if (!c.reading.empty()) {
+    row["reading"] = c.reading;
+  }
+  return row;
+}
+
+void add_row(RowTotals& totals, const ForestConfig& c, const RowResult& r, bool improved) {
+  totals.classify_ms.insert(totals.classify_ms.end(), r.classify_ms.begin(), r.classify_ms.end());
+  // A row whose trees saw every view has nothing to test under heldout: no figure, and
+  // it stays out of the averages.
+  if (r.tested > 0) {
+    (c.trees.size() == 1 ? totals.single : totals.forests).push_back(r.accuracy);
+  }
+  if (improved) {
+    if (r.tested > 0) {
+      for (std::size_t k = 0; k < 4; ++k) {
+        totals.topk_sum[k] += r.topk[k];
+      }
+      ++totals.topk_rows;
+    }
+    totals.yaw_errors.insert(totals.yaw_errors.end(), r.yaw_error_deg.begin(),
+                             r.yaw_error_deg.end());
+  }
+  if (!c.reading.empty()) {
+    totals.readings.push_back(c.label + ": " + c.reading);
+  }
+  totals.rows.push_back(row_json(c, r, improved));
+}
+
+void print_prestage_header(const EvalArgs& a, const CoilDataset& data, bool improved) {
+  std::cout << "pre-stage, method " << a.method << ", protocol " << a.protocol << ", "
+            << data.objects.size() << " objects, " << data.images.size() << " images\n"
+            << (improved ? "trees  top-1     top-10   paper   training angles\n"
+                         : "trees  accuracy  nearest  paper   training angles\n"
+                           "(nearest: the class of the nearest centre over all leaves, "
+                           "which the tree's O(log N) descent approximates)\n");
+}
+
+// A row of the table, printed as soon as the row is evaluated, before the next is trained.
+void print_row(const ForestConfig& c, const RowResult& r, bool improved) {
+  std::cout << std::setw(5) << c.trees.size() << "  " << std::fixed << std::setprecision(2);
+  if (r.tested > 0) {
+    std::cout << std::setw(7) << 100.0 * r.accuracy << "%  " << std::setw(7)
+              << 100.0 * (improved ? r.topk[3] : r.nearest_centre_accuracy) << "%  ";
+  } else {
+    std::cout << "  (none)   (none)  ";
+  }
+  if (c.paper_accuracy >= 0.0) {
+    std::cout << std::setw(5) << 100.0 * c.paper_accuracy << "%";
+  } else {
+    std::cout << "     -";
+  }
+  std::cout << "  " << c.label << '\n';
+}
+
+// The JSON of `lfr eval coil --stage prestage`: the rows, their averages (null where no row
+// of the kind had anything to test) and the time per image.
+nlohmann::json prestage_summary(const EvalArgs& a, const CoilDataset& data, const RowTotals& totals,
+                                bool improved) {
+  const double ms_feature = improved ? data.ms_histogram_median : data.ms_feature_median;
+  const double ms_classify = median(totals.classify_ms);
+  nlohmann::json out = {{"method", a.method},
+                        {"stage", a.stage},
+                        {"protocol", a.protocol},
+                        {"config", a.config},
+                        {"objects", data.objects.size()},
+                        {"images", data.images.size()},
+                        {"rows", totals.rows},
+                        {"readings", totals.readings},
+                        {"ms_feature_median", ms_feature},
+                        {"ms_classify_median", ms_classify},
+                        {"ms_per_image", ms_feature + ms_classify}};
+  if (improved) {
+    nlohmann::json topk_all;
+    for (std::size_t k = 0; k < 4; ++k) {
+      topk_all[std::to_string(kTopK[k])] =
+          totals.topk_rows > 0 ? nlohmann::json(totals.topk_sum[k] / double(totals.topk_rows))
+                               : nullptr;
+    }
+    out["topk"] = topk_all;
+    out["topk_rows"] = totals.topk_rows;
+    out["yaw_error_deg_median"] = totals.yaw_errors.empty()
+                                      ? nlohmann::json(nullptr)
+                                      : nlohmann::json(median(totals.yaw_errors));
+  }
+  out["single_tree_avg"] = nullptr;
+  out["single_tree_std"] = nullptr;
+  out["forest_avg"] = nullptr;
+  out["forest_std"] = nullptr;
+  if (!totals.single.empty()) {
+    const auto [m, s] = mean_std(totals.single);
+    out["single_tree_avg"] = m;
+    out["single_tree_std"] = s;
+  }
+  if (!totals.forests.empty()) {
+    const auto [m, s] = mean_std(totals.forests);
+    out["forest_avg"] = m;
+    out["forest_std"] = s;
+  }
+  return out;
+}
+
+// The text under the table, from the summary's figures; the stream is still fixed with two
+// decimals from the rows.
+void print_prestage_summary(const EvalArgs& a, const nlohmann::json& out, const RowTotals& totals,
+                            bool improved) {
+  if (!totals.single.empty()) {
+    std::cout << "single trees: " << 100.0 * out["single_tree_avg"].get<double>() << "% +- "
+              << 100.0 * out["single_tree_std"].get<double>() << "%"
+              << (a.config == "table1" ? "  (paper: 65.67% +- 3.44%)" : "") << '\n';
+  }
+  if (!totals.forests.empty()) {
+    std::cout << "forests:      " << 100.0 * out["forest_avg"].get<double>() << "% +- "
+              << 100.0 * out["forest_std"].get<double>() << "%  (paper: 74.72% +- 3.38%)\n";
+  }
+  if (improved && totals.topk_rows > 0) {
+    std::cout << (totals.topk_rows == 1 ? "top-k recall:" : "top-k recall, mean over the rows:");
+    for (const std::size_t k : kTopK) {
+      std::cout << "  top-" << k << " " << 100.0 * out["topk"][std::to_string(k)].get<double>()
+                << "%";
+    }
+    std::cout << '\n';
+  }
+  if (improved && !totals.yaw_errors.empty()) {
+    std::cout << "yaw of the best view, where the class is right: median error "
+              << median(totals.yaw_errors) << " degrees\n";
+  }
+  for (const auto& r : totals.readings) {
+    std::cout << "reading: " << r.get<std::string>() << '\n';
+  }
+  std::cout << "time per image: " << std::setprecision(4) << out["ms_per_image"].get<double>()
+            << " ms (features " << out["ms_feature_median"].get<double>() << " ms, classification "
+            << out["ms_classify_median"].get<double>() << " ms; medians)\n";
+}
+
+// --stage prestage: the rows of the configuration, one table row each as it is evaluated
+// (text), then the averages and the time per image.
+int run_eval_prestage(const EvalArgs& a, const CoilDataset& data) {
+  const bool heldout = a.protocol == "heldout";
+  const bool improved = a.method == "improved";
+  if (!a.json) {
+    print_prestage_header(a, data, improved);
+  }
+  RowTotals totals;
+  for (const auto& c : row_configs(a)) {
+    const RowResult r =
+        improved ? evaluate_improved(data, c, heldout) : evaluate_paper(data, c, heldout);
+    add_row(totals, c, r, improved);
+    if (!a.json) {
+      print_row(c, r, improved);
+    }
+  }
+  const nlohmann::json out = prestage_summary(a, data, totals, improved);
+  if (a.json) {
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  print_prestage_summary(a, out, totals, improved);
+  return 0;
+}
+
 int run_eval(const EvalArgs& a) {
   const bool sift_stage = a.stage != "prestage";
   if (sift_stage && (a.config == "table1" || a.protocol != "heldout")) {
@@ -236,168 +439,16 @@ int run_eval(const EvalArgs& a) {
   }
   ProgressBar bar("lfr eval coil: loading", "images");
   CoilLoadOptions load;
-  load.grey = sift_stage;
+  load.grey = sift_stage;  // only SIFT needs the grey copies
   load.max_objects = a.objects;
-  auto data = load_coil(
+  const auto data = load_coil(
       a.dir, [&](std::size_t done, std::size_t total) { bar.update(done, total); }, load);
   bar.finish();
   if (!data) {
     std::cerr << "lfr eval coil: " << data.error() << '\n';
     return 1;
   }
-  if (sift_stage) {
-    return run_eval_sift_stages(a, *data);
-  }
-  std::vector<ForestConfig> configs;
-  if (a.config == "table1") {
-    configs = table1_configs();
-  } else {
-    configs.push_back(every_config(a.config == "every35" ? 35 : 90));
-  }
-  const bool heldout = a.protocol == "heldout";
-  const bool improved = a.method == "improved";
-  // Top-k recall over the rows: the mean of the rows' recalls (rows with nothing to test left
-  // out); for a single-row configuration, that row's.
-  double topk_sum[4] = {};
-  std::size_t topk_rows = 0;
-  std::vector<double> yaw_errors;
-  nlohmann::json rows = nlohmann::json::array();
-  nlohmann::json readings = nlohmann::json::array();
-  std::vector<double> single;
-  std::vector<double> forests;
-  std::vector<double> classify_ms;
-  if (!a.json) {
-    std::cout << "pre-stage, method " << a.method << ", protocol " << a.protocol << ", "
-              << data->objects.size() << " objects, " << data->images.size() << " images\n"
-              << (improved ? "trees  top-1     top-10   paper   training angles\n"
-                           : "trees  accuracy  nearest  paper   training angles\n"
-                             "(nearest: the class of the nearest centre over all leaves, "
-                             "which the tree's O(log N) descent approximates)\n");
-  }
-  for (const auto& c : configs) {
-    const RowResult r =
-        improved ? evaluate_improved(*data, c, heldout) : evaluate_paper(*data, c, heldout);
-    classify_ms.insert(classify_ms.end(), r.classify_ms.begin(), r.classify_ms.end());
-    // A row whose trees saw every view has nothing to test under heldout: no figure, and
-    // it stays out of the averages.
-    if (r.tested > 0) {
-      (c.trees.size() == 1 ? single : forests).push_back(r.accuracy);
-    }
-    nlohmann::json row = {{"trees", c.trees.size()},
-                          {"angles", angles_text(c.trees)},
-                          {"label", c.label},
-                          {"tested", r.tested}};
-    row["accuracy"] = r.tested > 0 ? nlohmann::json(r.accuracy) : nullptr;
-    if (improved) {
-      nlohmann::json topk;
-      for (std::size_t k = 0; k < 4; ++k) {
-        topk[std::to_string(kTopK[k])] = r.tested > 0 ? nlohmann::json(r.topk[k]) : nullptr;
-      }
-      row["topk"] = topk;
-      row["yaw_error_deg_median"] = r.yaw_error_deg.empty()
-                                        ? nlohmann::json(nullptr)
-                                        : nlohmann::json(median(r.yaw_error_deg));
-      if (r.tested > 0) {
-        for (std::size_t k = 0; k < 4; ++k) {
-          topk_sum[k] += r.topk[k];
-        }
-        ++topk_rows;
-      }
-      yaw_errors.insert(yaw_errors.end(), r.yaw_error_deg.begin(), r.yaw_error_deg.end());
-    } else {
-      row["nearest_centre_accuracy"] =
-          r.tested > 0 ? nlohmann::json(r.nearest_centre_accuracy) : nullptr;
-    }
-    row["paper_accuracy"] = c.paper_accuracy >= 0.0 ? nlohmann::json(c.paper_accuracy) : nullptr;
-    if (!c.reading.empty()) {
-      row["reading"] = c.reading;
-      readings.push_back(c.label + ": " + c.reading);
-    }
-    rows.push_back(row);
-    if (!a.json) {
-      std::cout << std::setw(5) << c.trees.size() << "  " << std::fixed << std::setprecision(2);
-      if (r.tested > 0) {
-        std::cout << std::setw(7) << 100.0 * r.accuracy << "%  " << std::setw(7)
-                  << 100.0 * (improved ? r.topk[3] : r.nearest_centre_accuracy) << "%  ";
-      } else {
-        std::cout << "  (none)   (none)  ";
-      }
-      if (c.paper_accuracy >= 0.0) {
-        std::cout << std::setw(5) << 100.0 * c.paper_accuracy << "%";
-      } else {
-        std::cout << "     -";
-      }
-      std::cout << "  " << c.label << '\n';
-    }
-  }
-  const double ms_feature = improved ? data->ms_histogram_median : data->ms_feature_median;
-  const double ms = ms_feature + median(classify_ms);
-  nlohmann::json out = {{"method", a.method},
-                        {"stage", a.stage},
-                        {"protocol", a.protocol},
-                        {"config", a.config},
-                        {"objects", data->objects.size()},
-                        {"images", data->images.size()},
-                        {"rows", rows},
-                        {"readings", readings},
-                        {"ms_feature_median", ms_feature},
-                        {"ms_classify_median", median(classify_ms)},
-                        {"ms_per_image", ms}};
-  nlohmann::json topk_all;
-  for (std::size_t k = 0; k < 4; ++k) {
-    topk_all[std::to_string(kTopK[k])] =
-        topk_rows > 0 ? nlohmann::json(topk_sum[k] / double(topk_rows)) : nullptr;
-  }
-  if (improved) {
-    out["topk"] = topk_all;
-    out["topk_rows"] = topk_rows;
-    out["yaw_error_deg_median"] =
-        yaw_errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(median(yaw_errors));
-  }
-  out["single_tree_avg"] = nullptr;
-  out["single_tree_std"] = nullptr;
-  out["forest_avg"] = nullptr;
-  out["forest_std"] = nullptr;
-  if (!single.empty()) {
-    const auto [m, s] = mean_std(single);
-    out["single_tree_avg"] = m;
-    out["single_tree_std"] = s;
-  }
-  if (!forests.empty()) {
-    const auto [m, s] = mean_std(forests);
-    out["forest_avg"] = m;
-    out["forest_std"] = s;
-  }
-  if (a.json) {
-    std::cout << out.dump() << '\n';
-    return 0;
-  }
-  if (!single.empty()) {
-    std::cout << "single trees: " << 100.0 * out["single_tree_avg"].get<double>() << "% +- "
-              << 100.0 * out["single_tree_std"].get<double>() << "%"
-              << (a.config == "table1" ? "  (paper: 65.67% +- 3.44%)" : "") << '\n';
-  }
-  if (!forests.empty()) {
-    std::cout << "forests:      " << 100.0 * out["forest_avg"].get<double>() << "% +- "
-              << 100.0 * out["forest_std"].get<double>() << "%  (paper: 74.72% +- 3.38%)\n";
-  }
-  if (improved && topk_rows > 0) {
-    std::cout << (topk_rows == 1 ? "top-k recall:" : "top-k recall, mean over the rows:");
-    for (const std::size_t k : kTopK) {
-      std::cout << "  top-" << k << " " << 100.0 * topk_all[std::to_string(k)].get<double>() << "%";
-    }
-    std::cout << '\n';
-  }
-  if (improved && !yaw_errors.empty()) {
-    std::cout << "yaw of the best view, where the class is right: median error "
-              << median(yaw_errors) << " degrees\n";
-  }
-  for (const auto& r : readings) {
-    std::cout << "reading: " << r.get<std::string>() << '\n';
-  }
-  std::cout << "time per image: " << std::setprecision(4) << ms << " ms (features " << ms_feature
-            << " ms, classification " << median(classify_ms) << " ms; medians)\n";
-  return 0;
+  return sift_stage ? run_eval_sift_stages(a, *data) : run_eval_prestage(a, *data);
 }
 
 }  // namespace

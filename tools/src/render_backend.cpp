@@ -12,6 +12,11 @@ LFR_DEFINE_NAMED_ENUM(Backend, LFR_TOOLS_BACKENDS)
 expected<RenderBackend, std::string> RenderBackend::open(
     const lf::LightFieldFile& lf, Backend backend, const lf::RenderSettings& settings,
     const lf::GlesRendererOptions& capacity, std::string_view who, std::ostream& notes) {
+  // One preparation (a block codec decoded once) for GLES and, should it fail, the CPU.
+  auto prepared = lf::PreparedLightField::create(lf, settings);
+  if (!prepared) {
+    return unexpected(std::string(lf::message(prepared.error())));
+  }
   RenderBackend b;
   if (backend == Backend::gles) {
     auto context = lf::EglContext::create();
@@ -19,7 +24,7 @@ expected<RenderBackend, std::string> RenderBackend::open(
       b.fallback_ = std::string(lf::message(context.error()));
     } else {
       b.context_ = std::make_unique<lf::EglContext>(std::move(*context));
-      auto gles = lf::GlesRenderer::create(*b.context_, lf, settings, capacity);
+      auto gles = lf::GlesRenderer::create(*b.context_, **prepared, capacity);
       if (gles) {
         b.gl_ = b.context_->describe();
         b.gles_.emplace(std::move(*gles));
@@ -33,7 +38,7 @@ expected<RenderBackend, std::string> RenderBackend::open(
     }
     notes << who << ": GLES unavailable (" << b.fallback_ << "); rendering on the CPU\n";
   }
-  auto cpu = lf::CpuRenderer::create(lf, settings);
+  auto cpu = lf::CpuRenderer::create(std::move(*prepared));
   if (!cpu) {
     return unexpected(std::string(lf::message(cpu.error())));
   }

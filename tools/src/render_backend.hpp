@@ -19,7 +19,7 @@
 #include "lfr/platform/expected.hpp"
 #include "lfr/platform/named_enum.hpp"
 
-namespace CLI {
+namespace CLI {  // NOLINT(readability-identifier-naming): CLI11's own name
 class App;
 class Option;
 }  // namespace CLI

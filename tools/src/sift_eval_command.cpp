@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core/persistence.hpp>
@@ -229,106 +230,151 @@ void draw(const fs::path& path, const cv::Mat& a, const SiftFeatures& fa, const 
   cv::imwrite(path.string(), out);
 }
 
-int run_eval_sift(const EvalSiftArgs& args) {
-  // OpenCV on one thread: the comparison stays like for like, and OpenCV's own worker
-  // threads (not instrumented) would otherwise be reported by ThreadSanitizer builds.
-  cv::setNumThreads(1);
-  const fs::path dir(args.dir);
-  const char* names[] = {"box.pgm",   "box.sift",   "box.png",    "box_in_scene.png", "graf1.png",
-                         "graf3.png", "H1to3p.xml", "roofs1.jpg", "roofs2.jpg"};
-  for (const char* name : names) {
+// The reference files, every one checked for before any is read, and the images among them.
+constexpr const char* kFiles[] = {"box.pgm",          "box.sift",   "box.png",
+                                  "box_in_scene.png", "graf1.png",  "graf3.png",
+                                  "H1to3p.xml",       "roofs1.jpg", "roofs2.jpg"};
+constexpr const char* kImages[] = {"box.pgm",   "box.png",    "box_in_scene.png", "graf1.png",
+                                   "graf3.png", "roofs1.jpg", "roofs2.jpg"};
+
+// The object -> scene pairs whose verified inliers are counted, under their JSON keys.
+struct ScenePair {
+  const char* key;
+  const char* object;
+  const char* scene;
+};
+constexpr ScenePair kPairs[] = {{"box_scene", "box.png", "box_in_scene.png"},
+                                {"roofs", "roofs1.jpg", "roofs2.jpg"}};
+
+// The reference folder, read.
+struct References {
+  std::map<std::string, cv::Mat> images;  // by file name, grey
+  std::vector<LoweKeypoint> lowe;         // box.sift
+  Homography graf13;                      // H1to3p.xml
+};
+
+// graf1 -> graf3's ground truth: the 3x3 matrix of doubles H13 of an OpenCV XML file. Says
+// why on stderr where it cannot.
+std::optional<Homography> read_homography(const fs::path& path) {
+  cv::FileStorage fs_h;
+  cv::Mat m;
+  try {
+    fs_h.open(path.string(), cv::FileStorage::READ);
+    fs_h["H13"] >> m;
+  } catch (const cv::Exception&) {
+    m.release();
+  }
+  if (m.rows != 3 || m.cols != 3 || m.type() != CV_64F) {
+    std::cerr << "lfr eval sift: " << path.string()
+              << ": expected a 3x3 matrix of doubles named H13\n";
+    return std::nullopt;
+  }
+  Homography h;
+  h.h = cv::Matx33d(m.ptr<double>());
+  h.inverse = h.h.inv();
+  return h;
+}
+
+// Every reference, or nothing with the first problem on stderr: a missing file before any
+// is read, so that an incomplete folder is reported as such.
+std::optional<References> read_references(const fs::path& dir) {
+  for (const char* name : kFiles) {
     if (!fs::exists(dir / name)) {
       std::cerr << "lfr eval sift: " << (dir / name).string() << " is missing\n";
-      return 1;
+      return std::nullopt;
     }
   }
-  std::map<std::string, cv::Mat> images;
-  for (const char* name : {"box.pgm", "box.png", "box_in_scene.png", "graf1.png", "graf3.png",
-                           "roofs1.jpg", "roofs2.jpg"}) {
-    images[name] = load_grey((dir / name).string());
-    if (images[name].empty()) {
+  References refs;
+  for (const char* name : kImages) {
+    refs.images[name] = load_grey((dir / name).string());
+    if (refs.images[name].empty()) {
       std::cerr << "lfr eval sift: cannot read " << (dir / name).string() << " as an image\n";
-      return 1;
+      return std::nullopt;
     }
   }
   std::string error;
-  const auto lowe = read_lowe(dir / "box.sift", error);
+  auto lowe = read_lowe(dir / "box.sift", error);
   if (!lowe) {
     std::cerr << "lfr eval sift: " << (dir / "box.sift").string() << ": " << error << '\n';
-    return 1;
+    return std::nullopt;
   }
-  Homography h;
-  {
-    cv::FileStorage fs_h;
-    cv::Mat m;
-    try {
-      fs_h.open((dir / "H1to3p.xml").string(), cv::FileStorage::READ);
-      fs_h["H13"] >> m;
-    } catch (const cv::Exception&) {
-      m.release();
-    }
-    if (m.rows != 3 || m.cols != 3 || m.type() != CV_64F) {
-      std::cerr << "lfr eval sift: " << (dir / "H1to3p.xml").string()
-                << ": expected a 3x3 matrix of doubles named H13\n";
-      return 1;
-    }
-    h.h = cv::Matx33d(m.ptr<double>());
-    h.inverse = h.h.inv();
+  refs.lowe = std::move(*lowe);
+  const auto h = read_homography(dir / "H1to3p.xml");
+  if (!h) {
+    return std::nullopt;
   }
+  refs.graf13 = *h;
+  return refs;
+}
 
-  // Ours: the default (recognition-trimmed: no upsampled octave) and Lowe's full method with
-  // the upsampled first octave. OpenCV always upsamples.
-  recog::SiftOptions trimmed;
+// One SIFT implementation under test, by its name in the JSON.
+struct Side {
+  std::string name;
+  std::function<SiftFeatures(const cv::Mat&)> run;
+};
+
+// Lowe's full method: the first octave on the image doubled.
+recog::SiftOptions upsampled() {
   recog::SiftOptions full;
   full.upsample = true;
-  struct Side {
-    std::string name;
-    std::function<SiftFeatures(const cv::Mat&)> run;
-  };
-  const std::vector<Side> sides = {
-      {"ours", [&](const cv::Mat& m) { return run_ours(m, trimmed); }},
-      {"ours_upsampled", [&](const cv::Mat& m) { return run_ours(m, full); }},
+  return full;
+}
+
+// Ours: the default (recognition-trimmed: no upsampled octave) and Lowe's full method with
+// the upsampled first octave. OpenCV always upsamples.
+std::vector<Side> sides() {
+  const recog::SiftOptions trimmed;
+  const recog::SiftOptions full = upsampled();
+  return {
+      {"ours", [trimmed](const cv::Mat& m) { return run_ours(m, trimmed); }},
+      {"ours_upsampled", [full](const cv::Mat& m) { return run_ours(m, full); }},
       {"opencv", [](const cv::Mat& m) { return run_opencv(m); }},
   };
-  json out;
-  // Lowe's keypoints come from his own doubling of the image: ours with the same one, and
-  // with the (default) bilinear doubling.
+}
+
+// Lowe's keypoints come from his own doubling of the image: ours with the same one, and
+// with the (default) bilinear doubling; ours trimmed and OpenCV's beside them.
+void add_lowe_box(json& out, const References& refs) {
+  const cv::Mat& box = refs.images.at("box.pgm");
+  const recog::SiftOptions full = upsampled();
   recog::SiftOptions like_lowe = full;
   like_lowe.doubling = recog::Doubling::lowe;
-  out["lowe_box"] = lowe_box(*lowe, run_ours(images["box.pgm"], like_lowe));
+  out["lowe_box"] = lowe_box(refs.lowe, run_ours(box, like_lowe));
   out["lowe_box"]["options"] = "upsampled, Lowe's doubling";
-  out["lowe_box_bilinear"] = lowe_box(*lowe, run_ours(images["box.pgm"], full));
-  out["lowe_box_trimmed"] = lowe_box(*lowe, run_ours(images["box.pgm"], trimmed));
-  out["lowe_box_opencv"] = lowe_box(*lowe, run_opencv(images["box.pgm"]));
-  const struct {
-    const char* key;
-    const char* object;
-    const char* scene;
-  } pairs[] = {{"box_scene", "box.png", "box_in_scene.png"}, {"roofs", "roofs1.jpg", "roofs2.jpg"}};
-  for (const Side& side : sides) {
-    const SiftFeatures g1 = side.run(images["graf1.png"]);
-    const SiftFeatures g3 = side.run(images["graf3.png"]);
-    out["graf13"][side.name] = graffiti(g1, images["graf1.png"], g3, images["graf3.png"], h);
-    for (const auto& p : pairs) {
-      const SiftFeatures object = side.run(images[p.object]);
-      const SiftFeatures scene = side.run(images[p.scene]);
-      const Verified v = verify(object, images[p.object], scene);
-      out[p.key][side.name + "_inliers"] = v.inliers;
-      out[p.key][side.name + "_keypoints"] = {object.keypoints.size(), scene.keypoints.size()};
-      if (!args.png.empty()) {
-        fs::create_directories(args.png);
-        draw(fs::path(args.png) / (std::string(p.key) + "_" + side.name + ".png"), images[p.object],
-             object, images[p.scene], scene, v);
-      }
+  out["lowe_box_bilinear"] = lowe_box(refs.lowe, run_ours(box, full));
+  out["lowe_box_trimmed"] = lowe_box(refs.lowe, run_ours(box, recog::SiftOptions{}));
+  out["lowe_box_opencv"] = lowe_box(refs.lowe, run_opencv(box));
+}
+
+// One side on the graffiti pair and on each scene pair; with --png, a picture of each pair's
+// verified matches.
+void add_side(json& out, const Side& side, const References& refs, const std::string& png) {
+  const cv::Mat& graf1 = refs.images.at("graf1.png");
+  const cv::Mat& graf3 = refs.images.at("graf3.png");
+  const SiftFeatures g1 = side.run(graf1);
+  const SiftFeatures g3 = side.run(graf3);
+  out["graf13"][side.name] = graffiti(g1, graf1, g3, graf3, refs.graf13);
+  for (const ScenePair& p : kPairs) {
+    const cv::Mat& object_image = refs.images.at(p.object);
+    const cv::Mat& scene_image = refs.images.at(p.scene);
+    const SiftFeatures object = side.run(object_image);
+    const SiftFeatures scene = side.run(scene_image);
+    const Verified v = verify(object, object_image, scene);
+    out[p.key][side.name + "_inliers"] = v.inliers;
+    out[p.key][side.name + "_keypoints"] = {object.keypoints.size(), scene.keypoints.size()};
+    if (!png.empty()) {
+      fs::create_directories(png);
+      draw(fs::path(png) / (std::string(p.key) + "_" + side.name + ".png"), object_image, object,
+           scene_image, scene, v);
     }
   }
-  out["ratio"] = kRatio;
-  if (args.json) {
-    std::cout << out.dump() << '\n';
-    return 0;
-  }
+}
+
+// The text report, from the JSON's figures.
+void print_report(const json& out, std::size_t lowe_keypoints, const std::vector<Side>& sides,
+                  const std::string& png) {
   std::cout << std::fixed << std::setprecision(3);
-  std::cout << "Lowe's box keypoints (" << lowe->size() << "): recall "
+  std::cout << "Lowe's box keypoints (" << lowe_keypoints << "): recall "
             << out["lowe_box"]["recall"].get<double>() << ", precision "
             << out["lowe_box"]["precision"].get<double>() << " (ours, upsampled like Lowe); recall "
             << out["lowe_box_bilinear"]["recall"].get<double>() << " (ours, bilinear doubling), "
@@ -342,16 +388,38 @@ int run_eval_sift(const EvalSiftArgs& args) {
               << g["matching_score"].get<double>() << std::setw(11)
               << g["keypoints"].get<std::size_t>() << '\n';
   }
-  for (const auto& p : pairs) {
+  for (const ScenePair& p : kPairs) {
     std::cout << p.object << " -> " << p.scene << " verified inliers:";
     for (const Side& side : sides) {
       std::cout << ' ' << side.name << ' ' << out[p.key][side.name + "_inliers"].get<std::size_t>();
     }
     std::cout << '\n';
   }
-  if (!args.png.empty()) {
-    std::cout << "pictures of the verified matches in " << args.png << '\n';
+  if (!png.empty()) {
+    std::cout << "pictures of the verified matches in " << png << '\n';
   }
+}
+
+int run_eval_sift(const EvalSiftArgs& args) {
+  // OpenCV on one thread: the comparison stays like for like, and OpenCV's own worker
+  // threads (not instrumented) would otherwise be reported by ThreadSanitizer builds.
+  cv::setNumThreads(1);
+  const auto refs = read_references(fs::path(args.dir));
+  if (!refs) {
+    return 1;
+  }
+  json out;
+  add_lowe_box(out, *refs);
+  const std::vector<Side> all_sides = sides();
+  for (const Side& side : all_sides) {
+    add_side(out, side, *refs, args.png);
+  }
+  out["ratio"] = kRatio;
+  if (args.json) {
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  print_report(out, refs->lowe.size(), all_sides, args.png);
   return 0;
 }
 

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/streaming_camera.hpp"
 #include "gige/gige_pixel_format.hpp"
 #include "gige/gige_status.hpp"
 #include "gige/gio_udp.hpp"
@@ -132,19 +133,12 @@ enum class Slot : std::uint8_t { idle, queued, delivered };
 
 }  // namespace gige_detail
 
-struct GigeCamera::Impl {
+struct GigeCamera::Impl : detail::StreamingCamera {
   using Reaper = gige_detail::Reaper;
   using Slot = gige_detail::Slot;
   GigeCameraOptions options;
-  SteadyClock steady;
-  const Clock* clock = nullptr;
-  // Read by release_frame() on whatever thread the consumer uses (a callback: the receiver).
-  std::atomic<CameraState> state{CameraState::available};
-  CameraConfig config;
   std::size_t frame_bytes = 0;
   std::optional<BufferPool> pool;
-  std::optional<FrameQueue> queue;
-  CameraStats stats;
   std::unique_ptr<Reaper> reaper;
 
   std::mutex mutex;  // guards camera, stream, slots, control_lost between receiver and consumer
@@ -506,25 +500,26 @@ struct GigeCamera::Impl {
   void reconnect() {
     close_device(true);
     gap_counter.reset();
-    auto backoff = options.reconnect_backoff_min;
-    while (receiving.load()) {
-      // The old connection finalised first (quick once the device answers again).
-      if (!reaper->drain(receiving)) {
-        return;
-      }
-      // One probe (or discovery, which follows a new address) a turn: the backoff retries.
-      // A device opened through Aravis by its own name is probed where it was, since Aravis
-      // takes seconds to give up on one that is absent.
-      const bool may_answer =
-          !options.interface_address.empty() ||
-          detail::gvcp_device_answers(interface_address, control_address, kProbeMicroseconds, 1);
-      if (may_answer && open_device(1) && apply_config() && start_stream()) {
-        stats.reconnects.add();
-        return;
-      }
-      close_device(true);
-      std::this_thread::sleep_for(backoff);
-      backoff = std::min(backoff * 2, options.reconnect_backoff_max);
+    const bool back = detail::retry_with_backoff(
+        receiving, options.reconnect_backoff_min, options.reconnect_backoff_max, [this] {
+          // The old connection finalised first (quick once the device answers again).
+          if (!reaper->drain(receiving)) {
+            return false;
+          }
+          // One probe (or discovery, which follows a new address) a turn: the backoff
+          // retries. A device opened through Aravis by its own name is probed where it was,
+          // since Aravis takes seconds to give up on one that is absent.
+          const bool may_answer = !options.interface_address.empty() ||
+                                  detail::gvcp_device_answers(interface_address, control_address,
+                                                              kProbeMicroseconds, 1);
+          if (may_answer && open_device(1) && apply_config() && start_stream()) {
+            return true;
+          }
+          close_device(true);
+          return false;
+        });
+    if (back) {
+      stats.reconnects.add();
     }
   }
 
@@ -547,19 +542,11 @@ struct GigeCamera::Impl {
       }
     }
   }
-
-  expected<void, Error> advance(CameraCall call) {
-    auto next = transition(state.load(), call);
-    if (!next) {
-      return unexpected(next.error());
-    }
-    return {};
-  }
 };
 
 expected<std::unique_ptr<GigeCamera>, Error> GigeCamera::create(const GigeCameraOptions& options) {
-  if (options.device.empty() || options.reconnect_backoff_min.count() <= 0 ||
-      options.reconnect_backoff_max < options.reconnect_backoff_min) {
+  if (options.device.empty() ||
+      !detail::valid_backoff(options.reconnect_backoff_min, options.reconnect_backoff_max)) {
     return unexpected(Error::invalid_configuration);
   }
   auto impl = std::make_unique<Impl>();
@@ -568,7 +555,7 @@ expected<std::unique_ptr<GigeCamera>, Error> GigeCamera::create(const GigeCamera
   impl->discovery_target = options.discovery_address.empty()
                                ? detail::interface_broadcast(options.interface_address)
                                : options.discovery_address;
-  impl->clock = options.clock != nullptr ? options.clock : &impl->steady;
+  impl->use_clock(options.clock);
   return std::unique_ptr<GigeCamera>(new GigeCamera(std::move(impl)));
 }
 
@@ -648,14 +635,7 @@ expected<void, Error> GigeCamera::start() {
 }
 
 expected<Frame, Error> GigeCamera::pop(Duration timeout) {
-  Impl& s = *impl_;
-  if (auto ok = s.advance(CameraCall::pop); !ok) {
-    return unexpected(ok.error());
-  }
-  if (s.config.on_frame != nullptr) {
-    return unexpected(Error::wrong_state);
-  }
-  return s.queue->pop(timeout);
+  return impl_->pop(timeout);
 }
 
 expected<void, Error> GigeCamera::release_frame(const Frame& frame) {

@@ -26,14 +26,12 @@ GvcpString<N> string_at(const std::uint8_t* p) noexcept {
 std::array<std::uint8_t, kGvcpDiscoveryCmdBytes> gvcp_discovery_cmd(
     std::uint16_t request_id) noexcept {
   // key, flags, command, payload length 0, request id
-  return {kKey,
-          static_cast<std::uint8_t>(kFlagAcknowledge | kFlagAllowBroadcastAck),
-          0,
-          static_cast<std::uint8_t>(kDiscoveryCmd),
-          0,
-          0,
-          static_cast<std::uint8_t>(request_id >> 8),
-          static_cast<std::uint8_t>(request_id)};
+  std::array<std::uint8_t, kGvcpDiscoveryCmdBytes> cmd = {
+      kKey, static_cast<std::uint8_t>(kFlagAcknowledge | kFlagAllowBroadcastAck)};
+  put_be16(cmd.data() + 2, kDiscoveryCmd);
+  put_be16(cmd.data() + 4, 0);
+  put_be16(cmd.data() + 6, request_id);
+  return cmd;
 }
 
 expected<GvcpDeviceInfo, Error> parse_gvcp_discovery_ack(std::span<const std::uint8_t> datagram,

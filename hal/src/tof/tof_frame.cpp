@@ -2,42 +2,17 @@
 
 #include <algorithm>
 
+#include "lfr/platform/byte_io.hpp"
 #include "lfr/platform/crc32c.hpp"
+#include "lfr/platform/panic.hpp"
 
 namespace lfr::hal {
 namespace {
 
 constexpr std::size_t kHeaderCrcAt = 60;
+constexpr std::size_t kReservedBytes = 16;  // [44, 60)
 constexpr std::uint32_t kMinModulationHz = 1'000;
 constexpr std::uint32_t kMaxModulationHz = 500'000'000;
-
-std::uint16_t get16(const std::uint8_t* p) noexcept {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-}
-std::uint32_t get32(const std::uint8_t* p) noexcept {
-  return std::uint32_t{p[0]} | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16) |
-         (std::uint32_t{p[3]} << 24);
-}
-std::uint64_t get64(const std::uint8_t* p) noexcept {
-  return std::uint64_t{get32(p)} | (std::uint64_t{get32(p + 4)} << 32);
-}
-void put16(std::uint8_t* p, std::uint16_t v) noexcept {
-  p[0] = static_cast<std::uint8_t>(v);
-  p[1] = static_cast<std::uint8_t>(v >> 8);
-}
-void put32(std::uint8_t* p, std::uint32_t v) noexcept {
-  for (int i = 0; i < 4; ++i) {
-    p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-  }
-}
-void put64(std::uint8_t* p, std::uint64_t v) noexcept {
-  put32(p, static_cast<std::uint32_t>(v));
-  put32(p + 4, static_cast<std::uint32_t>(v >> 32));
-}
-
-std::uint32_t crc_of(const std::uint8_t* p, std::size_t n) noexcept {
-  return crc32c(std::as_bytes(std::span(p, n)));
-}
 
 bool header_in_range(const TofFrameHeader& h) noexcept {
   return h.width >= 1 && h.width <= kTofMaxSide && h.height >= 1 && h.height <= kTofMaxSide &&
@@ -50,44 +25,53 @@ LFR_DEFINE_ERROR_ENUM(TofFrameError, LFR_HAL_TOF_FRAME_ERRORS)
 
 expected<TofFrameView, TofFrameError> parse_tof_frame(
     std::span<const std::uint8_t> bytes) noexcept {
-  const std::uint8_t* b = bytes.data();
   if (bytes.size() < kTofHeaderBytes) {
     return unexpected(TofFrameError::truncated);
   }
-  if (!std::equal(kTofMagic.begin(), kTofMagic.end(), b)) {
-    return unexpected(TofFrameError::bad_magic);
-  }
-  if (get16(b + 4) != kTofVersion) {
-    return unexpected(TofFrameError::bad_version);
-  }
-  if (!crc32c_matches(get32(b + kHeaderCrcAt), std::as_bytes(bytes.first(kHeaderCrcAt)))) {
-    return unexpected(TofFrameError::header_checksum);
-  }
+  // The header's fields in file order (the table in tof_frame.hpp); after the size check
+  // none of these reads can be refused. They are judged below, in the order that decides
+  // which error a bad frame reports.
+  ByteReader r(bytes);
   TofFrameView v;
   TofFrameHeader& h = v.header;
-  h.sequence = get32(b + 8);
-  h.device_time_ns = get64(b + 12);
-  h.trigger_id = get32(b + 20);
-  h.modulation_hz = get32(b + 24);
-  h.exposure_us = get32(b + 28);
-  h.temperature_centi_c = static_cast<std::int16_t>(get16(b + 32));
-  h.width = get16(b + 34);
-  h.height = get16(b + 36);
-  const std::size_t payload = kTofPhases * std::size_t{h.width} * h.height * 2;
-  bool reserved_zero = true;
-  for (std::size_t i = 44; i < kHeaderCrcAt; ++i) {
-    reserved_zero = reserved_zero && b[i] == 0;
-  }
-  if (get16(b + 6) != kTofHeaderBytes || b[38] != kTofPhases || b[39] != kTofSampleBits ||
-      !header_in_range(h) || get32(b + 40) != payload || !reserved_zero) {
-    return unexpected(TofFrameError::bad_header);
-  }
-  if (bytes.size() < kTofHeaderBytes + payload + 4) {
+  std::array<std::uint8_t, 4> magic{};
+  std::uint16_t version = 0;
+  std::uint16_t header_bytes = 0;
+  std::uint8_t phases = 0;
+  std::uint8_t sample_bits = 0;
+  std::uint32_t payload_bytes = 0;
+  std::span<const std::byte> reserved;
+  std::uint32_t header_crc = 0;
+  if (!r.read_bytes(std::span(magic)) || !r.read(version) || !r.read(header_bytes) ||
+      !r.read(h.sequence) || !r.read(h.device_time_ns) || !r.read(h.trigger_id) ||
+      !r.read(h.modulation_hz) || !r.read(h.exposure_us) || !r.read(h.temperature_centi_c) ||
+      !r.read(h.width) || !r.read(h.height) || !r.read(phases) || !r.read(sample_bits) ||
+      !r.read(payload_bytes) || !r.take(kReservedBytes, reserved) || !r.read(header_crc)) {
     return unexpected(TofFrameError::truncated);
   }
-  v.payload = b + kTofHeaderBytes;
-  if (!crc32c_matches(get32(v.payload + payload),
-                      std::as_bytes(bytes.subspan(kTofHeaderBytes, payload)))) {
+  if (magic != kTofMagic) {
+    return unexpected(TofFrameError::bad_magic);
+  }
+  if (version != kTofVersion) {
+    return unexpected(TofFrameError::bad_version);
+  }
+  if (!crc32c_matches(header_crc, std::as_bytes(bytes.first(kHeaderCrcAt)))) {
+    return unexpected(TofFrameError::header_checksum);
+  }
+  const std::size_t payload = kTofPhases * std::size_t{h.width} * h.height * 2;
+  const bool reserved_zero =
+      std::all_of(reserved.begin(), reserved.end(), [](std::byte b) { return b == std::byte{0}; });
+  if (header_bytes != kTofHeaderBytes || phases != kTofPhases || sample_bits != kTofSampleBits ||
+      !header_in_range(h) || payload_bytes != payload || !reserved_zero) {
+    return unexpected(TofFrameError::bad_header);
+  }
+  std::span<const std::byte> samples;
+  std::uint32_t payload_crc = 0;
+  if (!r.take(payload, samples) || !r.read(payload_crc)) {
+    return unexpected(TofFrameError::truncated);
+  }
+  v.payload = bytes.data() + kTofHeaderBytes;
+  if (!crc32c_matches(payload_crc, samples)) {
     return unexpected(TofFrameError::payload_checksum);
   }
   for (std::size_t i = 1; i < payload; i += 2) {
@@ -111,28 +95,29 @@ expected<std::size_t, Error> write_tof_frame(const TofFrameHeader& h,
                   [](std::uint16_t s) { return s > kTofMaxSample; })) {
     return unexpected(Error::invalid_configuration);
   }
-  std::uint8_t* b = out.data();
-  std::fill(b, b + kTofHeaderBytes, std::uint8_t{0});
-  std::copy(kTofMagic.begin(), kTofMagic.end(), b);
-  put16(b + 4, kTofVersion);
-  put16(b + 6, static_cast<std::uint16_t>(kTofHeaderBytes));
-  put32(b + 8, h.sequence);
-  put64(b + 12, h.device_time_ns);
-  put32(b + 20, h.trigger_id);
-  put32(b + 24, h.modulation_hz);
-  put32(b + 28, h.exposure_us);
-  put16(b + 32, static_cast<std::uint16_t>(h.temperature_centi_c));
-  put16(b + 34, h.width);
-  put16(b + 36, h.height);
-  b[38] = static_cast<std::uint8_t>(kTofPhases);
-  b[39] = static_cast<std::uint8_t>(kTofSampleBits);
-  put32(b + 40, static_cast<std::uint32_t>(2 * count));
-  put32(b + kHeaderCrcAt, crc_of(b, kHeaderCrcAt));
-  std::uint8_t* p = b + kTofHeaderBytes;
-  for (std::size_t i = 0; i < count; ++i) {
-    put16(p + 2 * i, samples[i]);
+  ByteWriter w(out.first(total));
+  w.write_bytes(std::span(kTofMagic));
+  w.write(kTofVersion);
+  w.write(static_cast<std::uint16_t>(kTofHeaderBytes));
+  w.write(h.sequence);
+  w.write(h.device_time_ns);
+  w.write(h.trigger_id);
+  w.write(h.modulation_hz);
+  w.write(h.exposure_us);
+  w.write(h.temperature_centi_c);
+  w.write(h.width);
+  w.write(h.height);
+  w.write(static_cast<std::uint8_t>(kTofPhases));
+  w.write(static_cast<std::uint8_t>(kTofSampleBits));
+  w.write(static_cast<std::uint32_t>(2 * count));
+  w.write_zeros(kReservedBytes);
+  w.write(crc32c(w.written()));
+  for (const std::uint16_t s : samples) {
+    w.write(s);
   }
-  put32(p + 2 * count, crc_of(p, 2 * count));
+  w.write(crc32c(w.written().subspan(kTofHeaderBytes)));
+  // `out` was checked to hold `total`, and the layout adds up to it.
+  LFR_ASSERT(w.ok() && w.remaining() == 0, "ToF frame layout does not add up");
   return total;
 }
 

@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/streaming_camera.hpp"
 #include "lfr/hal/core/camera_state.hpp"
 #include "lfr/hal/core/frame_queue.hpp"
 #include "lfr/hal/tof/tof_frame.hpp"
@@ -23,18 +24,12 @@ constexpr int kEventMicroseconds = 10'000;  // the event thread's turn: transfer
 
 }  // namespace
 
-struct UsbTofCamera::Impl {
+struct UsbTofCamera::Impl : detail::StreamingCamera {
   UsbTofOptions options;
-  SteadyClock steady;
-  const Clock* clock = nullptr;
-  std::atomic<CameraState> state{CameraState::available};
-  CameraConfig config;
-  CameraStats stats;
 
   libusb_context* context = nullptr;
   libusb_device_handle* handle = nullptr;  // null while the device is gone
   std::optional<TofStream> stream;
-  std::optional<FrameQueue> queue;
   std::vector<libusb_transfer*> transfers;
   std::vector<std::vector<std::uint8_t>> transfer_buffers;
   std::vector<DepthFrame> delivered;  // per pool slot: the frame handed out from it
@@ -144,22 +139,18 @@ struct UsbTofCamera::Impl {
 
   void reconnect() {
     close();
-    auto backoff = options.reconnect_backoff_min;
-    while (running.load()) {
-      if (open()) {
-        stream->restart();
-        lost = false;
-        for (libusb_transfer* t : transfers) {
-          if (!submit(t)) {
-            lost = true;  // gone again: the event loop reconnects once the rest are back
-          }
-        }
-        stats.reconnects.add();
-        return;
-      }
-      std::this_thread::sleep_for(backoff);
-      backoff = std::min(backoff * 2, options.reconnect_backoff_max);
+    if (!detail::retry_with_backoff(running, options.reconnect_backoff_min,
+                                    options.reconnect_backoff_max, [this] { return open(); })) {
+      return;
     }
+    stream->restart();
+    lost = false;
+    for (libusb_transfer* t : transfers) {
+      if (!submit(t)) {
+        lost = true;  // gone again: the event loop reconnects once the rest are back
+      }
+    }
+    stats.reconnects.add();
   }
 
   void event_loop() {
@@ -171,25 +162,16 @@ struct UsbTofCamera::Impl {
       }
     }
   }
-
-  expected<void, Error> advance(CameraCall call) const {
-    auto next = transition(state.load(), call);
-    if (!next) {
-      return unexpected(next.error());
-    }
-    return {};
-  }
 };
 
 expected<std::unique_ptr<UsbTofCamera>, Error> UsbTofCamera::create(const UsbTofOptions& options) {
   if (options.transfers == 0 || options.decoder.width == 0 || options.decoder.height == 0 ||
-      options.reconnect_backoff_min.count() <= 0 ||
-      options.reconnect_backoff_max < options.reconnect_backoff_min) {
+      !detail::valid_backoff(options.reconnect_backoff_min, options.reconnect_backoff_max)) {
     return unexpected(Error::invalid_configuration);
   }
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  impl->clock = options.clock != nullptr ? options.clock : &impl->steady;
+  impl->use_clock(options.clock);
   return std::unique_ptr<UsbTofCamera>(new UsbTofCamera(std::move(impl)));
 }
 
@@ -287,14 +269,7 @@ expected<void, Error> UsbTofCamera::start() {
 }
 
 expected<Frame, Error> UsbTofCamera::pop(Duration timeout) {
-  Impl& s = *impl_;
-  if (auto ok = s.advance(CameraCall::pop); !ok) {
-    return unexpected(ok.error());
-  }
-  if (s.config.on_frame != nullptr) {
-    return unexpected(Error::wrong_state);
-  }
-  return s.queue->pop(timeout);
+  return impl_->pop(timeout);
 }
 
 expected<void, Error> UsbTofCamera::release_frame(const Frame& frame) {

@@ -174,8 +174,7 @@ struct GlesRenderer::State {
                                                  const DepthPyramid& levels,
                                                  const ParabolicMap& map,
                                                  const RenderSettings& settings);
-  expected<void, GlShaderFailure> upload(const LightFieldFile& lf, const Icosphere& sphere,
-                                         const DepthPyramid& pyramid_levels);
+  expected<void, GlShaderFailure> upload(const PreparedLightField& prepared);
   expected<void, GlShaderFailure> build_targets();
   void build_proxy();
   void draw(const Intrinsics& k, const Pose& pose, RenderMode mode, std::uint32_t tile);
@@ -186,23 +185,27 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
                                                              const LightFieldFile& lf,
                                                              RenderSettings settings,
                                                              GlesRendererOptions options) {
+  auto prepared = PreparedLightField::create(lf, settings);
+  if (!prepared) {
+    return unexpected(failure(prepared.error()));
+  }
+  return create(context, **prepared, options);
+}
+
+expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& context,
+                                                             const PreparedLightField& prepared,
+                                                             GlesRendererOptions options) {
   if (auto ok = context.check_thread(); !ok) {
     return unexpected(failure(ok.error()));
   }
-  if (!(settings.step > 0.0f) || !(settings.tolerance > 0.0f) ||
-      !(settings.discard_factor >= 1.0f) || options.max_width == 0 || options.max_height == 0 ||
-      options.max_batch == 0 || options.max_width > 16384 || options.max_height > 16384 ||
-      options.max_batch > 4096) {
+  if (options.max_width == 0 || options.max_height == 0 || options.max_batch == 0 ||
+      options.max_width > 16384 || options.max_height > 16384 || options.max_batch > 4096) {
     return unexpected(failure(Error::invalid_argument));
-  }
-  auto sphere = Icosphere::create(lf.info().level);
-  if (!sphere) {
-    return unexpected(failure(sphere.error()));
   }
   auto state = std::make_unique<State>();
   State& s = *state;
   s.context = &context;
-  s.info = lf.info();
+  s.info = prepared.info();
   s.options = options;
 
   GLint max_layers = 0;
@@ -216,37 +219,16 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
       std::cmp_greater(s.info.resolution, max_size) ||
       std::cmp_greater(((options.max_batch + s.columns - 1) / s.columns) * options.max_height,
                        max_size) ||
-      std::cmp_greater(options.max_batch, max_size)) {
+      std::cmp_greater(options.max_batch, max_size) ||
+      prepared.pyramid().level_count() > static_cast<std::size_t>(kMaxPyramidLevels)) {
     return unexpected(failure(Error::gl_limit));
   }
-
-  // The maps as the renderer samples them: raw in place, block codecs decoded once.
-  const std::uint32_t res = s.info.resolution;
-  const std::size_t texels = std::size_t{res} * res;
-  std::vector<std::uint16_t> depth(texels * s.info.cameras);
-  if (s.info.codec == Codec::raw) {
-    std::memcpy(depth.data(), lf.depth().data(), depth.size() * sizeof(std::uint16_t));
-  } else {
-    std::vector<std::uint8_t> rgb(texels * 3);
-    for (std::uint32_t cam = 0; cam < s.info.cameras; ++cam) {
-      decode_maps(s.info.codec, res, lf.colour_map(cam), lf.depth_map(cam), rgb,
-                  std::span(depth).subspan(cam * texels, texels));
-    }
-  }
-  auto pyramid = DepthPyramid::create(depth, res, s.info.cameras);
-  if (!pyramid) {
-    return unexpected(failure(pyramid.error()));
-  }
-  if (pyramid->level_count() > static_cast<std::size_t>(kMaxPyramidLevels)) {
-    return unexpected(failure(Error::gl_limit));
-  }
-  if (auto ok = s.upload(lf, *sphere, *pyramid); !ok) {
+  if (auto ok = s.upload(prepared); !ok) {
     return unexpected(ok.error());
   }
-  const ParabolicMap map(s.info.max_angle);
-  const detail::RayCastGeometry geometry =
-      detail::ray_cast_geometry(s.info, *sphere, map, depth.data(), settings);
-  if (auto ok = s.build_programs(geometry, *sphere, *pyramid, map, settings); !ok) {
+  if (auto ok = s.build_programs(prepared.geometry(), prepared.sphere(), prepared.pyramid(),
+                                 prepared.map(), prepared.settings());
+      !ok) {
     return unexpected(ok.error());
   }
   if (auto ok = s.build_targets(); !ok) {
@@ -259,20 +241,20 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
   return GlesRenderer(std::move(state));
 }
 
-expected<void, GlShaderFailure> GlesRenderer::State::upload(const LightFieldFile& lf,
-                                                            const Icosphere& sphere,
-                                                            const DepthPyramid& levels) {
+expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightField& prepared) {
+  const LightFieldFile& lf = prepared.file();
+  const Icosphere& sphere = prepared.sphere();
+  const DepthPyramid& levels = prepared.pyramid();
   const std::uint32_t res = info.resolution;
   const auto r = static_cast<GLsizei>(res);
   const auto cams = static_cast<GLsizei>(info.cameras);
-  const std::size_t texels = std::size_t{res} * res;
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
 
-  // Colour and depth, camera by camera (a block codec decoded into one camera's scratch).
-  // The S3TC codecs' colour blocks go up as they are stored where the driver samples S3TC
-  // (BC1 for bc1_bc4, BC2 = DXT3 for dxt3): a quarter or a third of the memory, and texel
-  // fetches decode them. Depth is always decoded to exact codes (agreement tests and the
-  // pyramid compare codes, and the codecs' depth is not a GL format).
+  // Colour and depth, camera by camera, as prepared (a block codec decoded once there). The
+  // S3TC codecs' colour blocks go up as they are stored where the driver samples S3TC (BC1
+  // for bc1_bc4, BC2 = DXT3 for dxt3): a quarter or a third of the memory, and texel fetches
+  // decode them. Depth is always the decoded exact codes (agreement tests and the pyramid
+  // compare codes, and the codecs' depth is not a GL format).
   const GlesExtensions& ext = context->info().extensions;
   native_colour = (info.codec == Codec::bc1_bc4 && ext.texture_compression_dxt1) ||
                   (info.codec == Codec::dxt3 && ext.texture_compression_s3tc);
@@ -283,19 +265,9 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const LightFieldFile
   glGenTextures(1, &depth);
   glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
   glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R16UI, r, r, cams);
-  std::vector<std::uint8_t> rgb(texels * 3);
-  std::vector<std::uint16_t> codes(texels);
   for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
-    const void* colour_data = nullptr;
-    const void* depth_data = nullptr;
-    if (info.codec == Codec::raw) {
-      colour_data = lf.colour_map(cam).data();
-      std::memcpy(codes.data(), lf.depth_map(cam).data(), texels * sizeof(std::uint16_t));
-    } else {
-      decode_maps(info.codec, res, lf.colour_map(cam), lf.depth_map(cam), rgb, codes);
-      colour_data = rgb.data();
-    }
-    depth_data = codes.data();
+    const void* colour_data = prepared.colour_map(cam).data();
+    const void* depth_data = prepared.depth_map(cam).data();
     const auto layer = static_cast<GLint>(cam);
     glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
     if (native_colour) {

@@ -16,6 +16,12 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& /
   return unexpected(GlShaderFailure{Error::gl_unavailable, "", "built without GLES"});
 }
 
+expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& /*context*/,
+                                                             const PreparedLightField& /*prepared*/,
+                                                             GlesRendererOptions /*options*/) {
+  return unexpected(GlShaderFailure{Error::gl_unavailable, "", "built without GLES"});
+}
+
 GlesRenderer::GlesRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
 GlesRenderer::GlesRenderer(GlesRenderer&&) noexcept = default;
 GlesRenderer& GlesRenderer::operator=(GlesRenderer&&) noexcept = default;

@@ -10,7 +10,7 @@ bool block_encoder_available() noexcept {
 
 void encode_camera_blocks(Codec, std::uint32_t, const std::byte*, const std::byte*, std::byte*,
                           std::byte*) {
-  LFR_ASSERT(false && "encode_maps checks block_encoder_available() first");
+  LFR_ASSERT(false, "encode_maps checks block_encoder_available() first");
 }
 
 }  // namespace lfr::lf

@@ -62,8 +62,15 @@ float for_each_object_texel(const std::uint16_t* depth_map, std::uint32_t resolu
 
 }  // namespace
 
-CpuRenderer::CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere)
-    : info_(lf.info()), settings_(settings), sphere_(std::move(sphere)), map_(info_.max_angle) {}
+CpuRenderer::CpuRenderer(std::shared_ptr<const PreparedLightField> prepared)
+    : prepared_(std::move(prepared)),
+      info_(prepared_->info()),
+      settings_(prepared_->settings()),
+      sphere_(&prepared_->sphere()),
+      map_(prepared_->map()),
+      colour_(prepared_->colour()),
+      depth_(prepared_->depth()),
+      pyramid_(&prepared_->pyramid()) {}
 
 CpuRenderer::CpuRenderer(CpuRenderer&&) noexcept = default;
 CpuRenderer& CpuRenderer::operator=(CpuRenderer&&) noexcept = default;
@@ -71,44 +78,21 @@ CpuRenderer::~CpuRenderer() = default;
 
 expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
                                                  RenderSettings settings) {
-  if (!(settings.step > 0.0f) || !(settings.tolerance > 0.0f) ||
-      !(settings.discard_factor >= 1.0f) || settings.threads < 1 || settings.threads > 256) {
+  auto prepared = PreparedLightField::create(lf, settings);
+  if (!prepared) {
+    return unexpected(prepared.error());
+  }
+  return create(std::move(*prepared));
+}
+
+expected<CpuRenderer, Error> CpuRenderer::create(
+    std::shared_ptr<const PreparedLightField> prepared) {
+  if (!prepared) {
     return unexpected(Error::invalid_argument);
   }
-  auto sphere = Icosphere::create(lf.info().level);
-  if (!sphere) {
-    return unexpected(sphere.error());
-  }
-  CpuRenderer r(lf, settings, std::move(*sphere));
+  CpuRenderer r(std::move(prepared));
   r.res_ = r.info_.resolution;
-  const auto depth = lf.depth();
-  const bool in_place =
-      r.info_.codec == Codec::raw &&
-      reinterpret_cast<std::uintptr_t>(depth.data()) % alignof(std::uint16_t) == 0;
-  if (in_place) {
-    r.colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
-    r.depth_ = reinterpret_cast<const std::uint16_t*>(depth.data());
-  } else {
-    // Block codecs (and a misaligned raw section) are decoded once, here.
-    const std::size_t texels = std::size_t{r.res_} * r.res_;
-    r.colour_copy_.resize(texels * 3 * r.info_.cameras);
-    r.depth_copy_.resize(texels * r.info_.cameras);
-    for (std::uint32_t cam = 0; cam < r.info_.cameras; ++cam) {
-      decode_maps(r.info_.codec, r.res_, lf.colour_map(cam), lf.depth_map(cam),
-                  std::span(r.colour_copy_).subspan(cam * texels * 3, texels * 3),
-                  std::span(r.depth_copy_).subspan(cam * texels, texels));
-    }
-    r.colour_ = r.colour_copy_.data();
-    r.depth_ = r.depth_copy_.data();
-  }
-  auto pyramid = DepthPyramid::create(
-      std::span(r.depth_, std::size_t{r.res_} * r.res_ * r.info_.cameras), r.res_, r.info_.cameras);
-  if (!pyramid) {
-    return unexpected(pyramid.error());
-  }
-  r.pyramid_ = std::move(*pyramid);
-  const detail::RayCastGeometry g =
-      detail::ray_cast_geometry(r.info_, r.sphere_, r.map_, r.depth_, settings);
+  const detail::RayCastGeometry& g = r.prepared_->geometry();
   r.depth_scale_ = g.depth_scale;
   r.tolerance_ = g.tolerance;
   r.texels_per_q_ = g.texels_per_q;
@@ -120,8 +104,8 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
   for (const CameraFrame& f : g.cameras) {
     r.cameras_.push_back({f.position, f.to_camera});
   }
-  if (settings.threads > 1) {
-    auto pool = WorkerPool::create(settings.threads, "lfr-render");
+  if (r.settings_.threads > 1) {
+    auto pool = WorkerPool::create(r.settings_.threads, "lfr-render");
     if (!pool) {
       return unexpected(Error::no_threads);
     }
@@ -235,7 +219,7 @@ float CpuRenderer::clear_until(const RayToCamera& rc, float ta, float tb, const 
   const float margin = chord * chord / (4.0f * texels_per_q_) + 0.5f;
   const glm::vec2 lo = glm::min(a.texel, b.texel) - margin;
   const glm::vec2 hi = glm::max(a.texel, b.texel) + margin;
-  const DepthPyramid::Range range = pyramid_.bounds(
+  const DepthPyramid::Range range = pyramid_->bounds(
       rc.cam, static_cast<int>(std::floor(lo.x)), static_cast<int>(std::floor(lo.y)),
       static_cast<int>(std::floor(hi.x)), static_cast<int>(std::floor(hi.y)));
   if (range.empty()) {
@@ -325,7 +309,7 @@ CpuRenderer::Hit CpuRenderer::trace(const glm::vec3& o, const glm::vec3& d,
   // The cameras: the camera-sphere triangle where the ray's line enters the camera sphere.
   const float disc_cam = b * b - (oc2 - info_.camera_radius * info_.camera_radius);
   const float t_cam = -b - std::sqrt(std::max(disc_cam, 0.0f));
-  const SphericalHit cams = sphere_.locate(oc + t_cam * d);
+  const SphericalHit cams = sphere_->locate(oc + t_cam * d);
 
   if (mode == RenderMode::naive) {
     return shade(cams, o + t_enter * d, false);

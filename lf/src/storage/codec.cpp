@@ -3,13 +3,10 @@
 #include <array>
 #include <cstring>
 
+#include "lfr/platform/byte_order.hpp"
+
 namespace lfr::lf {
 namespace {
-
-std::uint16_t load_u16(const std::byte* p) {
-  return static_cast<std::uint16_t>(static_cast<unsigned>(p[0]) |
-                                    (static_cast<unsigned>(p[1]) << 8));
-}
 
 // Widens an n-bit depth code (n = 4 or 8) to the uint16 scale; the empty code stays empty.
 std::uint16_t widen_depth(unsigned code, unsigned empty, unsigned max_code) {
@@ -50,8 +47,8 @@ std::uint64_t depth_map_bytes(Codec c, std::uint32_t resolution) noexcept {
 }
 
 void decode_bc1_block(const std::byte* block, std::uint8_t rgb[16][3]) noexcept {
-  const std::uint16_t c0 = load_u16(block);
-  const std::uint16_t c1 = load_u16(block + 2);
+  const std::uint16_t c0 = get_le16(block);
+  const std::uint16_t c1 = get_le16(block + 2);
   std::array<std::array<int, 3>, 4> palette{};
   auto expand = [](std::uint16_t c) {
     const int r = (c >> 11) & 31;
@@ -70,8 +67,7 @@ void decode_bc1_block(const std::byte* block, std::uint8_t rgb[16][3]) noexcept 
       palette[3][k] = 0;  // transparent black in BC1; never produced for opaque maps
     }
   }
-  std::uint32_t bits = 0;
-  std::memcpy(&bits, block + 4, 4);
+  const std::uint32_t bits = get_le32(block + 4);
   for (int i = 0; i < 16; ++i) {
     const auto& p = palette[(bits >> (2 * i)) & 3];
     for (std::size_t k = 0; k < 3; ++k) {
@@ -97,8 +93,9 @@ void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept 
     palette[6] = 0;
     palette[7] = 255;
   }
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, block + 2, 6);
+  // 48 bits of 3-bit indices, little-endian.
+  const std::uint64_t bits =
+      std::uint64_t{get_le16(block + 2)} | (std::uint64_t{get_le32(block + 4)} << 16);
   for (int i = 0; i < 16; ++i) {
     values[i] = static_cast<std::uint8_t>(palette[(bits >> (3 * i)) & 7]);
   }
@@ -117,6 +114,8 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
                  std::span<std::uint16_t> depth_out) noexcept {
   const std::uint32_t r = resolution;
   if (c == Codec::raw) {
+    // Little-endian uint16 depth codes copied as they are: a little-endian host's (asserted
+    // in light_field_file.cpp, which also uses them in place).
     std::memcpy(rgb_out.data(), colour.data(), colour.size());
     std::memcpy(depth_out.data(), depth.data(), depth.size());
     return;

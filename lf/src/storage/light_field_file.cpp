@@ -1,5 +1,6 @@
 #include "lfr/lf/storage/light_field_file.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -7,13 +8,20 @@
 #include <numbers>
 
 #include "lfr/lf/geometry/icosphere.hpp"
+#include "lfr/platform/byte_io.hpp"
 #include "lfr/platform/crc32c.hpp"
 
 namespace lfr::lf {
 namespace {
 
+// The header and the section table are read and written field by field (ByteReader,
+// ByteWriter), so they are the same on any host. The sections are not: raw depth maps are
+// used where they lie in the mapping as arrays of uint16 depth codes (the renderers'
+// prepared light field) or copied as they are (decode_maps), which only a little-endian host
+// reads right. A big-endian port needs byte swaps there (or a converting copy at load), not
+// here; the block codecs' decoders already read their fields byte by byte.
 static_assert(std::endian::native == std::endian::little,
-              "the .lf format is little-endian and read in place");
+              "the .lf sections are little-endian and used in place");
 
 constexpr std::array<char, 8> kMagic = {'L', 'F', 'R', 'L', 'F', '\r', '\n', '\x1a'};
 constexpr std::size_t kHeaderBytes = 256;
@@ -24,39 +32,91 @@ constexpr std::uint32_t kMaxResolution = 4096;
 
 enum class SectionType : std::uint32_t { colour = 1, depth = 2 };
 
+// The header, field by field in file order.
 struct DiskHeader {
-  char magic[8];
-  std::uint32_t version;
-  std::uint32_t header_size;
-  std::uint32_t level;
-  std::uint32_t cameras;
-  std::uint32_t resolution;
-  std::uint32_t codec;
-  float max_angle;
-  float camera_radius;
-  float object_radius;
-  float centre[3];
-  float scale;
-  float depth_near;
-  float depth_far;
-  std::uint32_t section_count;
-  std::uint32_t table_crc;
-  char name[kLightFieldNameCapacity];
-  std::uint8_t reserved[112];  // zero; room for later fields
-  std::uint32_t header_crc;    // CRC32C of the 252 bytes before it
+  std::array<char, 8> magic{};
+  std::uint32_t version = 0;
+  std::uint32_t header_size = 0;
+  std::uint32_t level = 0;
+  std::uint32_t cameras = 0;
+  std::uint32_t resolution = 0;
+  std::uint32_t codec = 0;
+  float max_angle = 0.0f;
+  float camera_radius = 0.0f;
+  float object_radius = 0.0f;
+  std::array<float, 3> centre{};
+  float scale = 0.0f;
+  float depth_near = 0.0f;
+  float depth_far = 0.0f;
+  std::uint32_t section_count = 0;
+  std::uint32_t table_crc = 0;
+  std::array<char, kLightFieldNameCapacity> name{};
+  // kReservedBytes here, zero: room for later fields
+  std::uint32_t header_crc = 0;  // CRC32C of the 252 bytes before it
 };
-static_assert(sizeof(DiskHeader) == kHeaderBytes);
-static_assert(offsetof(DiskHeader, header_crc) == kHeaderBytes - 4);
+constexpr std::size_t kReservedBytes = 112;
+constexpr std::size_t kHeaderCrcAt = kHeaderBytes - 4;
 
+// One entry of the section table.
 struct DiskSection {
-  std::uint32_t type;
-  std::uint32_t flags;
-  std::uint64_t offset;
-  std::uint64_t length;
-  std::uint32_t crc;
-  std::uint32_t reserved;
+  std::uint32_t type = 0;
+  std::uint32_t flags = 0;
+  std::uint64_t offset = 0;
+  std::uint64_t length = 0;
+  std::uint32_t crc = 0;
+  std::uint32_t reserved = 0;
 };
-static_assert(sizeof(DiskSection) == 32);
+constexpr std::size_t kSectionBytes = 32;
+
+// Everything but header_crc, `reserved` in place; false when `r` holds fewer than the 252
+// bytes.
+bool read_header_fields(ByteReader& r, DiskHeader& h,
+                        std::span<const std::byte>& reserved) noexcept {
+  return r.read_bytes(std::span(h.magic)) && r.read(h.version) && r.read(h.header_size) &&
+         r.read(h.level) && r.read(h.cameras) && r.read(h.resolution) && r.read(h.codec) &&
+         r.read(h.max_angle) && r.read(h.camera_radius) && r.read(h.object_radius) &&
+         r.read(h.centre[0]) && r.read(h.centre[1]) && r.read(h.centre[2]) && r.read(h.scale) &&
+         r.read(h.depth_near) && r.read(h.depth_far) && r.read(h.section_count) &&
+         r.read(h.table_crc) && r.read_bytes(std::span(h.name)) && r.take(kReservedBytes, reserved);
+}
+
+// Everything but header_crc, with the reserved bytes zero.
+void write_header_fields(ByteWriter& w, const DiskHeader& h) noexcept {
+  w.write_bytes(std::span(h.magic));
+  w.write(h.version);
+  w.write(h.header_size);
+  w.write(h.level);
+  w.write(h.cameras);
+  w.write(h.resolution);
+  w.write(h.codec);
+  w.write(h.max_angle);
+  w.write(h.camera_radius);
+  w.write(h.object_radius);
+  for (const float c : h.centre) {
+    w.write(c);
+  }
+  w.write(h.scale);
+  w.write(h.depth_near);
+  w.write(h.depth_far);
+  w.write(h.section_count);
+  w.write(h.table_crc);
+  w.write_bytes(std::span(h.name));
+  w.write_zeros(kReservedBytes);
+}
+
+bool read_section(ByteReader& r, DiskSection& s) noexcept {
+  return r.read(s.type) && r.read(s.flags) && r.read(s.offset) && r.read(s.length) &&
+         r.read(s.crc) && r.read(s.reserved);
+}
+
+void write_section(ByteWriter& w, const DiskSection& s) noexcept {
+  w.write(s.type);
+  w.write(s.flags);
+  w.write(s.offset);
+  w.write(s.length);
+  w.write(s.crc);
+  w.write(s.reserved);
+}
 
 bool all_zero(std::span<const std::byte> bytes) {
   for (std::byte b : bytes) {
@@ -146,15 +206,19 @@ expected<LightFieldFile, Error> LightFieldFile::parse(std::span<const std::byte>
   if (bytes.size() < kHeaderBytes) {
     return unexpected(Error::truncated);
   }
-  DiskHeader h{};
-  std::memcpy(&h, bytes.data(), sizeof(h));
+  ByteReader header(bytes);
+  DiskHeader h;
+  std::span<const std::byte> reserved;
+  if (!read_header_fields(header, h, reserved) || !header.read(h.header_crc)) {
+    return unexpected(Error::truncated);  // cannot happen: the size was checked
+  }
   if (h.version != kLightFieldVersion) {
     return unexpected(Error::unsupported_version);
   }
-  if (!crc32c_matches(h.header_crc, bytes.first(offsetof(DiskHeader, header_crc)))) {
+  if (!crc32c_matches(h.header_crc, bytes.first(kHeaderCrcAt))) {
     return unexpected(Error::checksum_mismatch);
   }
-  if (h.header_size != kHeaderBytes || !all_zero(std::as_bytes(std::span(h.reserved)))) {
+  if (h.header_size != kHeaderBytes || !all_zero(reserved)) {
     return unexpected(Error::invalid_header);
   }
   if (!from_value<Codec>(h.codec)) {
@@ -173,14 +237,14 @@ expected<LightFieldFile, Error> LightFieldFile::parse(std::span<const std::byte>
   info.scale = h.scale;
   info.depth_near = h.depth_near;
   info.depth_far = h.depth_far;
-  std::memcpy(info.name.data(), h.name, info.name.size());
+  info.name = h.name;
   if (auto ok = validate(info); !ok) {
     return unexpected(ok.error());
   }
   if (h.section_count < 2 || h.section_count > kMaxSections) {
     return unexpected(Error::invalid_header);
   }
-  const std::size_t table_end = kHeaderBytes + std::size_t{h.section_count} * sizeof(DiskSection);
+  const std::size_t table_end = kHeaderBytes + std::size_t{h.section_count} * kSectionBytes;
   if (bytes.size() < table_end) {
     return unexpected(Error::truncated);
   }
@@ -192,12 +256,15 @@ expected<LightFieldFile, Error> LightFieldFile::parse(std::span<const std::byte>
   LightFieldFile file;
   file.info_ = info;
   file.file_bytes_ = bytes.size();
+  ByteReader entries(table);
   std::uint64_t previous_end = table_end;
   bool seen_colour = false;
   bool seen_depth = false;
   for (std::uint32_t i = 0; i < h.section_count; ++i) {
-    DiskSection s{};
-    std::memcpy(&s, table.data() + i * sizeof(DiskSection), sizeof(s));
+    DiskSection s;
+    if (!read_section(entries, s)) {
+      return unexpected(Error::truncated);  // cannot happen: the table's size was checked
+    }
     if (s.flags != 0 || s.reserved != 0 || s.offset % kSectionAlignment != 0 ||
         s.offset < previous_end || s.offset - previous_end >= kSectionAlignment) {
       return unexpected(Error::invalid_header);  // out of order, overlapping or misaligned
@@ -276,8 +343,8 @@ expected<std::string, Error> serialise_light_field(const LightFieldInfo& info,
     return unexpected(Error::invalid_argument);
   }
   constexpr std::uint32_t kSections = 2;
-  const std::uint64_t table_end = kHeaderBytes + kSections * sizeof(DiskSection);
-  DiskSection sections[kSections] = {};
+  const std::uint64_t table_end = kHeaderBytes + kSections * kSectionBytes;
+  std::array<DiskSection, kSections> sections;
   sections[0] = {static_cast<std::uint32_t>(SectionType::colour),
                  0,
                  align_up(table_end),
@@ -291,8 +358,8 @@ expected<std::string, Error> serialise_light_field(const LightFieldInfo& info,
                  crc32c(depth),
                  0};
 
-  DiskHeader h{};
-  std::memcpy(h.magic, kMagic.data(), kMagic.size());
+  DiskHeader h;
+  h.magic = kMagic;
   h.version = kLightFieldVersion;
   h.header_size = kHeaderBytes;
   h.level = static_cast<std::uint32_t>(info.level);
@@ -302,28 +369,31 @@ expected<std::string, Error> serialise_light_field(const LightFieldInfo& info,
   h.max_angle = info.max_angle;
   h.camera_radius = info.camera_radius;
   h.object_radius = info.object_radius;
-  h.centre[0] = info.centre.x;
-  h.centre[1] = info.centre.y;
-  h.centre[2] = info.centre.z;
+  h.centre = {info.centre.x, info.centre.y, info.centre.z};
   h.scale = info.scale;
   h.depth_near = info.depth_near;
   h.depth_far = info.depth_far;
   h.section_count = kSections;
-  h.table_crc = crc32c(std::as_bytes(std::span(sections)));
-  std::memcpy(h.name, info.name.data(), info.name.size());
-  h.header_crc = crc32c(std::as_bytes(std::span(&h, 1)).first(offsetof(DiskHeader, header_crc)));
+  h.name = info.name;
 
+  // Zero-filled, so padding between sections is zero without being written.
   std::string out(sections[1].offset + depth.size(), '\0');
-  std::memcpy(out.data(), &h, sizeof(h));
-  std::memcpy(out.data() + kHeaderBytes, sections, sizeof(sections));
-  // memcpy from an empty span's null pointer is undefined even for 0 bytes (dxt3 has no
-  // depth section payload).
-  if (!colour.empty()) {
-    std::memcpy(out.data() + sections[0].offset, colour.data(), colour.size());
+  const std::span<std::byte> file = std::as_writable_bytes(std::span(out));
+  // The table first: the header holds its checksum.
+  ByteWriter table(file.subspan(kHeaderBytes, kSections * kSectionBytes));
+  for (const DiskSection& s : sections) {
+    write_section(table, s);
   }
-  if (!depth.empty()) {
-    std::memcpy(out.data() + sections[1].offset, depth.data(), depth.size());
-  }
+  h.table_crc = crc32c(table.written());
+  ByteWriter header(file.first(kHeaderBytes));
+  write_header_fields(header, h);
+  header.write(crc32c(header.written()));
+  LFR_ASSERT(table.ok() && table.remaining() == 0 && header.ok() && header.remaining() == 0,
+             "light field header or table layout does not add up");
+  std::copy(colour.begin(), colour.end(),
+            file.begin() + static_cast<std::ptrdiff_t>(sections[0].offset));
+  std::copy(depth.begin(), depth.end(),
+            file.begin() + static_cast<std::ptrdiff_t>(sections[1].offset));
   return out;
 }
 

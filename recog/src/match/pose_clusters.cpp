@@ -18,7 +18,7 @@ constexpr std::size_t kVotesPerMatch = 16;  // two bins in each of four dimensio
 constexpr float kMaxLog2Scale = 20.0f;
 constexpr float kMaxLocationBin = 30000.0f;
 
-enum MatchState : std::uint8_t { kFree = 0, kInFit = 1, kClaimed = 2 };
+enum MatchState : std::uint8_t { match_free = 0, match_in_fit = 1, match_claimed = 2 };
 
 float wrap_two_pi(float a) noexcept {
   a = std::fmod(a, kFullTurn);
@@ -219,7 +219,7 @@ std::size_t PoseClusters::refine(std::size_t count, Fit& f, float view_size) noe
       if (agrees(i, f, cut)) {
         work_[kept++] = i;
       } else {
-        state_[i] = kFree;
+        state_[i] = match_free;
       }
     }
     if (kept == count && worst <= threshold) {
@@ -230,20 +230,11 @@ std::size_t PoseClusters::refine(std::size_t count, Fit& f, float view_size) noe
   return 0;
 }
 
-expected<std::size_t, Error> PoseClusters::verify(std::span<const Keypoint> query,
-                                                  std::span<const Match> matches,
-                                                  const DescriptorDatabase& database,
-                                                  std::span<PoseHypothesis> out) noexcept {
+// Every match votes for the two closest bins in each of the four pose dimensions.
+std::size_t PoseClusters::cast_votes(std::span<const Keypoint> query,
+                                     std::span<const Match> matches,
+                                     const DescriptorDatabase& database) noexcept {
   const std::size_t n = matches.size();
-  if (n > capacity_.max_matches) {
-    return unexpected(Error::capacity_exceeded);
-  }
-  for (const Match& m : matches) {
-    if (m.query >= query.size() || m.entry >= database.size()) {
-      return unexpected(Error::invalid_input);
-    }
-  }
-  // Votes.
   bin_count_ = 0;
   std::size_t votes = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -252,7 +243,7 @@ expected<std::size_t, Error> PoseClusters::verify(std::span<const Keypoint> quer
     const std::uint32_t view = database.view_of(m.entry);
     const float ex = database.x(m.entry);
     const float ey = database.y(m.entry);
-    state_[i] = kFree;
+    state_[i] = match_free;
     match_view_[i] = view;
     const float ratio =
         m.second > 0 ? std::sqrt(static_cast<float>(m.best) / static_cast<float>(m.second)) : 1.0f;
@@ -301,7 +292,12 @@ expected<std::size_t, Error> PoseClusters::verify(std::span<const Keypoint> quer
       }
     }
   }
-  // Each bin's members, contiguous (a counting sort of the votes by bin).
+  return votes;
+}
+
+// Each bin's members made contiguous; the bins with enough votes, most votes first.
+std::size_t PoseClusters::order_bins(std::size_t votes) noexcept {
+  // A counting sort of the votes by bin.
   bin_offset_[0] = 0;
   std::size_t candidate_count = 0;
   for (std::size_t b = 0; b < bin_count_; ++b) {
@@ -318,14 +314,18 @@ expected<std::size_t, Error> PoseClusters::verify(std::span<const Keypoint> quer
     bin_offset_[b] = bin_offset_[b - 1];
   }
   bin_offset_[0] = 0;
-  const auto bin_votes = [&](std::uint32_t b) { return bin_offset_[b + 1] - bin_offset_[b]; };
   std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(candidate_count),
             [&](std::uint32_t a, std::uint32_t b) {
               return bin_votes(a) > bin_votes(b) || (bin_votes(a) == bin_votes(b) && a < b);
             });
-  candidate_count = std::min(candidate_count, capacity_.max_clusters);
+  return std::min(candidate_count, capacity_.max_clusters);
+}
 
-  // Verification, largest bin first.
+// The candidate bins verified, largest first: an affine fit refined over the bin's matches
+// (and, top down, the view's other free matches); each match joins one hypothesis at most.
+std::size_t PoseClusters::verify_bins(std::size_t candidate_count, std::size_t n,
+                                      const DescriptorDatabase& database,
+                                      std::span<PoseHypothesis> out) noexcept {
   inlier_count_ = 0;
   std::size_t written = 0;
   for (std::size_t k = 0; k < candidate_count && written < out.size(); ++k) {
@@ -334,8 +334,8 @@ expected<std::size_t, Error> PoseClusters::verify(std::span<const Keypoint> quer
     std::size_t count = 0;
     for (std::uint32_t j = bin_offset_[b]; j < bin_offset_[b + 1]; ++j) {
       const std::uint32_t i = members_[j];
-      if (state_[i] == kFree) {
-        state_[i] = kInFit;
+      if (state_[i] == match_free) {
+        state_[i] = match_in_fit;
         work_[count++] = i;
       }
     }
@@ -347,9 +347,9 @@ expected<std::size_t, Error> PoseClusters::verify(std::span<const Keypoint> quer
           std::max(options_.residual_px, options_.residual_fraction * view_size * f.scale);
       const std::size_t before = count;
       for (std::size_t i = 0; i < n; ++i) {
-        if (state_[i] == kFree && match_view_[i] == view &&
+        if (state_[i] == match_free && match_view_[i] == view &&
             agrees(static_cast<std::uint32_t>(i), f, threshold)) {
-          state_[i] = kInFit;
+          state_[i] = match_in_fit;
           work_[count++] = static_cast<std::uint32_t>(i);
         }
       }
@@ -359,8 +359,8 @@ expected<std::size_t, Error> PoseClusters::verify(std::span<const Keypoint> quer
     }
     if (count == 0) {
       for (std::size_t i = 0; i < n; ++i) {  // the bin's members and top-down additions
-        if (state_[i] == kInFit) {
-          state_[i] = kFree;
+        if (state_[i] == match_in_fit) {
+          state_[i] = match_free;
         }
       }
       continue;
@@ -380,12 +380,31 @@ expected<std::size_t, Error> PoseClusters::verify(std::span<const Keypoint> quer
       const float r = residual(f.a, p.tx, p.ty, p.qx, p.qy);
       squares += double{r} * r;
       h.score += weight_[i];
-      state_[i] = kClaimed;
+      state_[i] = match_claimed;
       inliers_[inlier_count_++] = i;
     }
     h.rms_residual = static_cast<float>(std::sqrt(squares / static_cast<double>(count)));
     out[written++] = h;
   }
+  return written;
+}
+
+expected<std::size_t, Error> PoseClusters::verify(std::span<const Keypoint> query,
+                                                  std::span<const Match> matches,
+                                                  const DescriptorDatabase& database,
+                                                  std::span<PoseHypothesis> out) noexcept {
+  const std::size_t n = matches.size();
+  if (n > capacity_.max_matches) {
+    return unexpected(Error::capacity_exceeded);
+  }
+  for (const Match& m : matches) {
+    if (m.query >= query.size() || m.entry >= database.size()) {
+      return unexpected(Error::invalid_input);
+    }
+  }
+  const std::size_t votes = cast_votes(query, matches, database);
+  const std::size_t candidate_count = order_bins(votes);
+  const std::size_t written = verify_bins(candidate_count, n, database, out);
   std::sort(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(written),
             [](const PoseHypothesis& a, const PoseHypothesis& b) {
               return a.inliers > b.inliers || (a.inliers == b.inliers && a.score > b.score);

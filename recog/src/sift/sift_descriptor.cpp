@@ -162,6 +162,49 @@ void Sift::describe() noexcept {
   parallel((count_ + kChunk - 1) / kChunk, task);
 }
 
+namespace {
+
+// The two histograms summed, the orientation wrap folded in, and Lowe's normalisation: unit
+// length, clipped at kDescriptorClip, unit length again, scaled to bytes.
+void finish_descriptor(float* hist, Descriptor& out) noexcept {
+  constexpr int d = kDescriptorWidth;
+  constexpr int n = kDescriptorBins;
+  constexpr std::ptrdiff_t kHist = (d + 2) * kRow;
+  for (int i = 0; i < (d + 2) * (d + 2) * (n + 2); ++i) {
+    hist[i] += hist[kHist + i];
+  }
+  float v[d * d * n];
+  float norm2 = 0.0f;
+  for (int i = 0; i < d; ++i) {
+    for (int j = 0; j < d; ++j) {
+      float* cell = hist + (i + 1) * kRow + (j + 1) * kCell;
+      cell[0] += cell[n];
+      cell[1] += cell[n + 1];
+      for (int o = 0; o < n; ++o) {
+        const float value = cell[o];
+        v[(i * d + j) * n + o] = value;
+        norm2 += value * value;
+      }
+    }
+  }
+  const float clip = kDescriptorClip * std::sqrt(norm2);
+  norm2 = 0.0f;
+  for (float& value : v) {
+    value = std::min(value, clip);
+    norm2 += value * value;
+  }
+  const float scale = 512.0f / std::max(std::sqrt(norm2), 1e-12f);
+  for (int i = 0; i < d * d * n; ++i) {
+    out[static_cast<std::size_t>(i)] =
+        static_cast<std::uint8_t>(std::min(255.0f, std::round(v[i] * scale)));
+  }
+}
+
+}  // namespace
+
+// One loop over the window's samples with its vector path and scalar twin side by side, so
+// that the two cannot drift apart: longer than the function-size limit on purpose.
+// NOLINTNEXTLINE(readability-function-size)
 void Sift::describe_one(const Candidate& cand, Descriptor& out, Lane& lane) const noexcept {
   constexpr int d = kDescriptorWidth;
   constexpr int n = kDescriptorBins;
@@ -309,34 +352,7 @@ void Sift::describe_one(const Candidate& cand, Descriptor& out, Lane& lane) cons
       scatter(hist + (r0 + 1) * kRow + (c0 + 1) * kCell + o0, shares);
     }
   }
-  for (int i = 0; i < (d + 2) * (d + 2) * (n + 2); ++i) {
-    hist[i] += hist[kHist + i];
-  }
-  float v[d * d * n];
-  float norm2 = 0.0f;
-  for (int i = 0; i < d; ++i) {
-    for (int j = 0; j < d; ++j) {
-      float* cell = hist + (i + 1) * kRow + (j + 1) * kCell;
-      cell[0] += cell[n];
-      cell[1] += cell[n + 1];
-      for (int o = 0; o < n; ++o) {
-        const float value = cell[o];
-        v[(i * d + j) * n + o] = value;
-        norm2 += value * value;
-      }
-    }
-  }
-  const float clip = kDescriptorClip * std::sqrt(norm2);
-  norm2 = 0.0f;
-  for (float& value : v) {
-    value = std::min(value, clip);
-    norm2 += value * value;
-  }
-  const float scale = 512.0f / std::max(std::sqrt(norm2), 1e-12f);
-  for (int i = 0; i < d * d * n; ++i) {
-    out[static_cast<std::size_t>(i)] =
-        static_cast<std::uint8_t>(std::min(255.0f, std::round(v[i] * scale)));
-  }
+  finish_descriptor(hist, out);
 }
 
 }  // namespace lfr::recog

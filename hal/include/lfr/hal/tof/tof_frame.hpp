@@ -32,6 +32,7 @@
 #include <span>
 
 #include "lfr/hal/error.hpp"
+#include "lfr/platform/byte_order.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::hal {
@@ -80,7 +81,7 @@ struct TofFrameView {
   // Sample of phase p at pixel index i (row-major).
   [[nodiscard]] std::uint16_t sample(std::size_t p, std::size_t i) const noexcept {
     const std::uint8_t* s = payload + 2 * (p * std::size_t{header.width} * header.height + i);
-    return static_cast<std::uint16_t>(s[0] | (s[1] << 8));
+    return get_le16(s);
   }
 };
 

@@ -27,6 +27,7 @@
 #include "lfr/lf/geometry/view.hpp"
 #include "lfr/lf/gles/egl_context.hpp"
 #include "lfr/lf/gles/gl_program.hpp"
+#include "lfr/lf/render/prepared_light_field.hpp"
 #include "lfr/lf/render/render_settings.hpp"
 #include "lfr/lf/render/view_comparison.hpp"
 #include "lfr/lf/storage/light_field_file.hpp"
@@ -51,6 +52,11 @@ class GlesRenderer {
   static expected<GlesRenderer, GlShaderFailure> create(const EglContext& context,
                                                         const LightFieldFile& lf,
                                                         RenderSettings settings = {},
+                                                        GlesRendererOptions options = {});
+  // From a light field prepared once (its maps decoded, pyramid and geometry built), which
+  // may also serve a CpuRenderer; read only during create(), as is its file.
+  static expected<GlesRenderer, GlShaderFailure> create(const EglContext& context,
+                                                        const PreparedLightField& prepared,
                                                         GlesRendererOptions options = {});
 
   GlesRenderer(GlesRenderer&&) noexcept;

@@ -12,8 +12,8 @@
 //          with far less work: per camera, stretches of the ray that a min/max depth
 //          pyramid proves cannot agree are skipped whole, growing while they can be skipped
 //          and halving near the surface, and only the stretches left are sampled.
-// A raw light field is used in place, block codecs are decoded once at create(); render()
-// allocates nothing.
+// A raw light field is used in place, block codecs are decoded once, when the light field is
+// prepared (PreparedLightField, shareable with the GLES renderer); render() allocates nothing.
 
 #include <algorithm>
 #include <cstdint>
@@ -30,6 +30,7 @@
 #include "lfr/lf/geometry/parabolic_map.hpp"
 #include "lfr/lf/geometry/view.hpp"
 #include "lfr/lf/render/depth_pyramid.hpp"
+#include "lfr/lf/render/prepared_light_field.hpp"
 #include "lfr/lf/render/render_settings.hpp"
 #include "lfr/lf/render/view_comparison.hpp"
 #include "lfr/lf/storage/light_field_file.hpp"
@@ -43,6 +44,9 @@ class CpuRenderer {
   // `lf` must outlive the renderer (its maps are read in place).
   static expected<CpuRenderer, Error> create(const LightFieldFile& lf,
                                              RenderSettings settings = {});
+  // From a light field prepared once (and perhaps shared with other renderers); its
+  // settings are the renderer's.
+  static expected<CpuRenderer, Error> create(std::shared_ptr<const PreparedLightField> prepared);
 
   CpuRenderer(CpuRenderer&&) noexcept;
   CpuRenderer& operator=(CpuRenderer&&) noexcept;
@@ -114,7 +118,7 @@ class CpuRenderer {
     }
   };
 
-  CpuRenderer(const LightFieldFile& lf, RenderSettings settings, Icosphere sphere);
+  explicit CpuRenderer(std::shared_ptr<const PreparedLightField> prepared);
   [[nodiscard]] Projection project(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] float depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept;
@@ -130,16 +134,17 @@ class CpuRenderer {
                                               std::uint32_t end) const noexcept;
   [[nodiscard]] Hit trace(const glm::vec3& o, const glm::vec3& d, RenderMode mode) const noexcept;
 
+  // The maps, pyramid and geometry (shared); what the hot loops read is copied or pointed
+  // to here, one indirection away.
+  std::shared_ptr<const PreparedLightField> prepared_;
   LightFieldInfo info_;
   RenderSettings settings_;
-  Icosphere sphere_;
+  const Icosphere* sphere_;
   ParabolicMap map_;
+  const std::uint8_t* colour_;
+  const std::uint16_t* depth_;
+  const DepthPyramid* pyramid_;
   std::vector<Camera> cameras_;
-  const std::uint8_t* colour_ = nullptr;
-  const std::uint16_t* depth_ = nullptr;
-  // Decoded maps, for block codecs (and a misaligned raw section); empty when used in place.
-  std::vector<std::uint8_t> colour_copy_;
-  std::vector<std::uint16_t> depth_copy_;
   std::uint32_t res_ = 0;
   float depth_scale_ = 0.0f;  // metres per depth code
   float tolerance_ = 0.0f;    // metres
@@ -152,7 +157,6 @@ class CpuRenderer {
   glm::vec3 box_max_{0.0f};
   float half_res_ = 0.0f;
   float codes_per_metre_ = 0.0f;
-  DepthPyramid pyramid_;
   std::unique_ptr<WorkerPool> pool_;  // null for one thread
 };
 

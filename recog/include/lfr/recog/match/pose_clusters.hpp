@@ -142,6 +142,16 @@ class PoseClusters {
   bool fit(std::span<const std::uint32_t> members, Fit& out) const noexcept;
   bool agrees(std::uint32_t match, const Fit& f, float threshold) const noexcept;
   std::size_t refine(std::size_t count, Fit& f, float view_size) noexcept;
+  // verify()'s three steps: the votes cast, the bins ordered, the candidates verified.
+  std::size_t cast_votes(std::span<const Keypoint> query, std::span<const Match> matches,
+                         const DescriptorDatabase& database) noexcept;
+  std::size_t order_bins(std::size_t votes) noexcept;
+  std::size_t verify_bins(std::size_t candidate_count, std::size_t matches,
+                          const DescriptorDatabase& database,
+                          std::span<PoseHypothesis> out) noexcept;
+  [[nodiscard]] std::uint32_t bin_votes(std::uint32_t bin) const noexcept {
+    return bin_offset_[bin + 1] - bin_offset_[bin];
+  }
 
   PoseClusterOptions options_;
   PoseClusterCapacity capacity_;

@@ -1,0 +1,72 @@
+#pragma once
+// What both light-field renderers derive from a light field before their first frame, made
+// in one place: the settings checked, the icosphere, the maps decoded once (raw maps used in
+// place where they are aligned), the min/max depth pyramid and the ray-cast geometry (camera
+// frames, depth scale, the object's box). Shared, read-only, by every renderer made from it:
+// a block-codec light field is decoded once even when the GLES renderer falls back to the
+// CPU's, and two renderers of one light field hold one copy of its maps.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "lfr/lf/error.hpp"
+#include "lfr/lf/geometry/icosphere.hpp"
+#include "lfr/lf/geometry/parabolic_map.hpp"
+#include "lfr/lf/render/depth_pyramid.hpp"
+#include "lfr/lf/render/render_settings.hpp"
+#include "lfr/lf/storage/light_field_file.hpp"
+#include "lfr/platform/expected.hpp"
+
+namespace lfr::lf {
+
+namespace detail {
+struct RayCastGeometry;
+}  // namespace detail
+
+class PreparedLightField {
+ public:
+  // `lf` must outlive every renderer made from the result (raw maps are read in place).
+  // invalid_argument for settings out of range (step, tolerance > 0; discard_factor >= 1;
+  // threads 1 to 256).
+  static expected<std::shared_ptr<const PreparedLightField>, Error> create(
+      const LightFieldFile& lf, const RenderSettings& settings = {});
+
+  PreparedLightField(const PreparedLightField&) = delete;
+  PreparedLightField& operator=(const PreparedLightField&) = delete;
+  ~PreparedLightField();
+
+  [[nodiscard]] const LightFieldFile& file() const noexcept { return *file_; }
+  [[nodiscard]] const LightFieldInfo& info() const noexcept { return info_; }
+  [[nodiscard]] const RenderSettings& settings() const noexcept { return settings_; }
+  [[nodiscard]] const Icosphere& sphere() const noexcept { return sphere_; }
+  [[nodiscard]] const ParabolicMap& map() const noexcept { return map_; }
+  [[nodiscard]] const DepthPyramid& pyramid() const noexcept { return pyramid_; }
+  [[nodiscard]] const detail::RayCastGeometry& geometry() const noexcept { return *geometry_; }
+  // Every camera's maps, camera after camera: RGB8 colour and uint16 depth codes.
+  [[nodiscard]] const std::uint8_t* colour() const noexcept { return colour_; }
+  [[nodiscard]] const std::uint16_t* depth() const noexcept { return depth_; }
+  [[nodiscard]] std::span<const std::uint8_t> colour_map(std::uint32_t cam) const noexcept;
+  [[nodiscard]] std::span<const std::uint16_t> depth_map(std::uint32_t cam) const noexcept;
+  // Whether the maps are the file's own bytes (raw, aligned) rather than a decoded copy.
+  [[nodiscard]] bool in_place() const noexcept { return colour_copy_.empty(); }
+
+ private:
+  PreparedLightField(const LightFieldFile& lf, const RenderSettings& settings, Icosphere sphere);
+
+  const LightFieldFile* file_;
+  LightFieldInfo info_;
+  RenderSettings settings_;
+  Icosphere sphere_;
+  ParabolicMap map_;
+  const std::uint8_t* colour_ = nullptr;
+  const std::uint16_t* depth_ = nullptr;
+  // Decoded maps, for block codecs (and a misaligned raw section); empty when used in place.
+  std::vector<std::uint8_t> colour_copy_;
+  std::vector<std::uint16_t> depth_copy_;
+  DepthPyramid pyramid_;
+  std::unique_ptr<const detail::RayCastGeometry> geometry_;
+};
+
+}  // namespace lfr::lf

@@ -1,0 +1,72 @@
+#include "lfr/lf/render/prepared_light_field.hpp"
+
+#include <cstdint>
+#include <utility>
+
+#include "lfr/lf/storage/codec.hpp"
+#include "render/ray_cast_geometry.hpp"
+
+namespace lfr::lf {
+
+PreparedLightField::PreparedLightField(const LightFieldFile& lf, const RenderSettings& settings,
+                                       Icosphere sphere)
+    : file_(&lf),
+      info_(lf.info()),
+      settings_(settings),
+      sphere_(std::move(sphere)),
+      map_(info_.max_angle) {}
+
+PreparedLightField::~PreparedLightField() = default;
+
+expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::create(
+    const LightFieldFile& lf, const RenderSettings& settings) {
+  if (!(settings.step > 0.0f) || !(settings.tolerance > 0.0f) ||
+      !(settings.discard_factor >= 1.0f) || settings.threads < 1 || settings.threads > 256) {
+    return unexpected(Error::invalid_argument);
+  }
+  auto sphere = Icosphere::create(lf.info().level);
+  if (!sphere) {
+    return unexpected(sphere.error());
+  }
+  // make_shared cannot reach the private constructor.
+  std::shared_ptr<PreparedLightField> p(new PreparedLightField(lf, settings, std::move(*sphere)));
+  const std::uint32_t res = p->info_.resolution;
+  const std::size_t texels = std::size_t{res} * res;
+  const auto depth = lf.depth();
+  if (p->info_.codec == Codec::raw &&
+      reinterpret_cast<std::uintptr_t>(depth.data()) % alignof(std::uint16_t) == 0) {
+    p->colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
+    p->depth_ = reinterpret_cast<const std::uint16_t*>(depth.data());
+  } else {
+    p->colour_copy_.resize(texels * 3 * p->info_.cameras);
+    p->depth_copy_.resize(texels * p->info_.cameras);
+    for (std::uint32_t cam = 0; cam < p->info_.cameras; ++cam) {
+      decode_maps(p->info_.codec, res, lf.colour_map(cam), lf.depth_map(cam),
+                  std::span(p->colour_copy_).subspan(cam * texels * 3, texels * 3),
+                  std::span(p->depth_copy_).subspan(cam * texels, texels));
+    }
+    p->colour_ = p->colour_copy_.data();
+    p->depth_ = p->depth_copy_.data();
+  }
+  auto pyramid =
+      DepthPyramid::create(std::span(p->depth_, texels * p->info_.cameras), res, p->info_.cameras);
+  if (!pyramid) {
+    return unexpected(pyramid.error());
+  }
+  p->pyramid_ = std::move(*pyramid);
+  p->geometry_ = std::make_unique<const detail::RayCastGeometry>(
+      detail::ray_cast_geometry(p->info_, p->sphere_, p->map_, p->depth_, settings));
+  return std::shared_ptr<const PreparedLightField>(std::move(p));
+}
+
+std::span<const std::uint8_t> PreparedLightField::colour_map(std::uint32_t cam) const noexcept {
+  const std::size_t texels = std::size_t{info_.resolution} * info_.resolution;
+  return {colour_ + cam * texels * 3, texels * 3};
+}
+
+std::span<const std::uint16_t> PreparedLightField::depth_map(std::uint32_t cam) const noexcept {
+  const std::size_t texels = std::size_t{info_.resolution} * info_.resolution;
+  return {depth_ + cam * texels, texels};
+}
+
+}  // namespace lfr::lf

@@ -1,0 +1,81 @@
+// A light field prepared once for every renderer: raw maps read in place, block codecs
+// decoded once, and renderers made from one preparation render what renderers made from the
+// file do.
+#include "lfr/lf/render/prepared_light_field.hpp"
+
+#include <gtest/gtest.h>
+
+#include "lfr/lf/render/cpu_renderer.hpp"
+#include "mesh_support.hpp"
+
+namespace {
+
+using lfr::lf::Codec;
+using lfr::lf::CpuRenderer;
+using lfr::lf::PreparedLightField;
+using lfr::lf::RenderMode;
+
+const lfr::lf::Mesh& sphere() {
+  static const lfr::lf::Mesh mesh = lfr::testing::sphere_mesh({0.0f, 0.01f, 0.0f}, 0.1f, 4);
+  return mesh;
+}
+
+TEST(PreparedLightField, RefusesSettingsOutOfRange) {
+  const auto lf = lfr::testing::acquire_file(sphere(), 1, 32);
+  for (const auto& bad : {lfr::lf::RenderSettings{0.0f, 1.0f / 64.0f, 2.0f, 1},
+                          lfr::lf::RenderSettings{1.0f / 128.0f, -1.0f, 2.0f, 1},
+                          lfr::lf::RenderSettings{1.0f / 128.0f, 1.0f / 64.0f, 0.5f, 1},
+                          lfr::lf::RenderSettings{1.0f / 128.0f, 1.0f / 64.0f, 2.0f, 0},
+                          lfr::lf::RenderSettings{1.0f / 128.0f, 1.0f / 64.0f, 2.0f, 257}}) {
+    EXPECT_EQ(PreparedLightField::create(lf->file(), bad).error(),
+              lfr::lf::Error::invalid_argument);
+  }
+  EXPECT_EQ(CpuRenderer::create(nullptr).error(), lfr::lf::Error::invalid_argument);
+}
+
+TEST(PreparedLightField, UsesRawMapsInPlace) {
+  const auto lf = lfr::testing::acquire_file(sphere(), 1, 32);
+  const auto prepared = PreparedLightField::create(lf->file()).value();
+  EXPECT_TRUE(prepared->in_place());
+  EXPECT_EQ(static_cast<const void*>(prepared->colour()), lf->file().colour().data());
+  EXPECT_EQ(static_cast<const void*>(prepared->depth()), lf->file().depth().data());
+  EXPECT_EQ(prepared->depth_map(3).data(), prepared->depth() + 3 * 32 * 32);
+  EXPECT_EQ(prepared->colour_map(3).size(), std::size_t{32} * 32 * 3);
+}
+
+class PreparedCodec : public ::testing::TestWithParam<Codec> {};
+
+TEST_P(PreparedCodec, RenderersSharingOnePreparationRenderWhatTheFilesOwnDo) {
+  const auto lf = lfr::testing::acquire_file(sphere(), 2, 32, GetParam());
+  const auto prepared = PreparedLightField::create(lf->file()).value();
+  EXPECT_EQ(prepared->in_place(), GetParam() == Codec::raw);
+  const auto first = CpuRenderer::create(prepared).value();
+  const auto second = CpuRenderer::create(prepared).value();
+  EXPECT_EQ(prepared.use_count(), 3) << "both renderers hold the one preparation";
+  const auto own = CpuRenderer::create(lf->file()).value();
+  const auto& info = lf->file().info();
+  const lfr::lf::Pose pose = lfr::lf::Pose::look_at(
+      info.centre + glm::vec3(0.0f, 0.0f, -2.0f * info.camera_radius), info.centre, {0, 1, 0});
+  const lfr::lf::Intrinsics k{60.0f, 60.0f, 24.0f, 20.0f, 48, 40};
+  for (const RenderMode mode : lfr::lf::kAllRenderModes) {
+    lfr::testing::Image a(k.pixels());
+    lfr::testing::Image b(k.pixels());
+    lfr::testing::Image c(k.pixels());
+    ASSERT_TRUE(first.render(k, pose, mode, a.buffers()));
+    ASSERT_TRUE(second.render(k, pose, mode, b.buffers()));
+    ASSERT_TRUE(own.render(k, pose, mode, c.buffers()));
+    EXPECT_EQ(a.rgb, c.rgb) << lfr::lf::name(mode);
+    EXPECT_EQ(a.mask, c.mask);
+    EXPECT_EQ(b.rgb, c.rgb);
+    std::size_t covered = 0;
+    for (const auto m : a.mask) {
+      covered += m != 0 ? 1 : 0;
+    }
+    EXPECT_GT(covered, 200u) << "the view shows the object";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Codecs, PreparedCodec, ::testing::ValuesIn(lfr::lf::kAllCodecs),
+                         [](const auto& p) { return std::string(lfr::lf::name(p.param)); });
+
+}  // namespace
