@@ -27,16 +27,16 @@ add_custom_target(lfr_git_revision
 
 add_executable(lfr
   src/acquire_command.cpp
-  src/bench_command.cpp
+  src/bench_render_command.cpp
+  src/bench_sift_command.cpp
   src/camera_command.cpp
   src/command.cpp
-  src/eval_command.cpp
+  src/eval_coil_command.cpp
+  src/eval_sift_command.cpp
   src/inspect_command.cpp
   src/main.cpp
   src/lf_quality_command.cpp
   src/render_command.cpp
-  src/sift_bench_command.cpp
-  src/sift_eval_command.cpp
   src/version.cpp
   ${git_revision_cpp})
 add_dependencies(lfr lfr_git_revision)

@@ -161,7 +161,7 @@ Command add_acquire_command(CLI::App& lfr) {
   app->add_option("--threads", args->threads, "Worker threads (0: all cores)")
       ->capture_default_str();
   app->add_flag("--json", args->json, "Print one JSON object with the result");
-  return {app, [args] { return run_acquire(*args); }, {}};
+  return {app, [args] { return run_acquire(*args); }};
 }
 
 }  // namespace lfr::tools

@@ -438,7 +438,7 @@ Command add_camera_command(CLI::App& lfr) {
                   "With --simulate: the simulated camera shows this picture (else a test pattern)");
   app->add_option("--save", args->save, "Write the last frame as a PNG");
   app->add_flag("--json", args->json, "Print one JSON object");
-  return {app, [args] { return run_camera(*args); }, {}};
+  return {app, [args] { return run_camera(*args); }};
 }
 
 }  // namespace lfr::tools

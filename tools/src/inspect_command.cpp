@@ -138,7 +138,7 @@ Command add_inspect_command(CLI::App& lfr) {
       ->check(CLI::Range(1u, 10242u))
       ->capture_default_str();
   app->add_flag("--json", args->json, "Print one JSON object");
-  return {app, [args] { return run_inspect(*args); }, {}};
+  return {app, [args] { return run_inspect(*args); }};
 }
 
 }  // namespace lfr::tools

@@ -246,7 +246,7 @@ Command add_lf_quality_command(CLI::App& lfr) {
   app->add_option("--seed", args->seed, "Seed of the random viewpoints")->capture_default_str();
   app->add_option("--picture", args->picture, "PNG of the first view: truth, naive, paper, fast");
   app->add_flag("--json", args->json, "Print one JSON object");
-  return {app, [args] { return run_quality(*args); }, {}};
+  return {app, [args] { return run_quality(*args); }};
 }
 
 }  // namespace lfr::tools

@@ -21,12 +21,13 @@ int run(int argc, char** argv) {
   app.add_flag("-V,--version", show_version,
                "Print version, git revision, build type and the optional parts compiled in");
   app.add_flag("--json", json, "With --version: print one JSON object instead of text");
-  const std::vector<lfr::tools::Command> commands = {
+  // In the order `lfr --help` lists them.
+  std::vector<lfr::tools::Command> commands = {
       lfr::tools::add_acquire_command(app), lfr::tools::add_inspect_command(app),
-      lfr::tools::add_render_command(app),  lfr::tools::add_lf_quality_command(app),
-      lfr::tools::add_bench_command(app),   lfr::tools::add_eval_command(app),
-      lfr::tools::add_camera_command(app),
-  };
+      lfr::tools::add_render_command(app), lfr::tools::add_lf_quality_command(app)};
+  lfr::tools::add_bench_commands(app, commands);
+  lfr::tools::add_eval_commands(app, commands);
+  commands.push_back(lfr::tools::add_camera_command(app));
 
   try {
     app.parse(argc, argv);

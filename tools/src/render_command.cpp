@@ -108,7 +108,7 @@ Command add_render_command(CLI::App& lfr) {
   app->add_option("--depth-out", args->depth_out, "Depth image (16-bit PNG, millimetres)");
   app->add_option("--mask-out", args->mask_out, "Coverage mask (8-bit PNG)");
   app->add_flag("--json", args->json, "Print one JSON object");
-  return {app, [args] { return run_render(*args); }, {}};
+  return {app, [args] { return run_render(*args); }};
 }
 
 }  // namespace lfr::tools

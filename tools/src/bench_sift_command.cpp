@@ -121,7 +121,7 @@ Command add_bench_sift_command(CLI::App& bench) {
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
   sift->add_flag("--json", args->json, "Print one JSON object");
-  return {sift, [args] { return run_bench_sift(*args); }, {}};
+  return {sift, [args] { return run_bench_sift(*args); }};
 }
 
 }  // namespace lfr::tools

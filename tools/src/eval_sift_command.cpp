@@ -434,7 +434,7 @@ Command add_eval_sift_command(CLI::App& eval) {
   sift->add_option("--dir", args->dir, "The reference folder (../shared/data/sift)")->required();
   sift->add_option("--png", args->png, "Write pictures of the verified matches to this folder");
   sift->add_flag("--json", args->json, "Print one JSON object");
-  return {sift, [args] { return run_eval_sift(*args); }, {}};
+  return {sift, [args] { return run_eval_sift(*args); }};
 }
 
 }  // namespace lfr::tools

@@ -1,4 +1,5 @@
-// lfr bench ...: timings of the real-time parts, medians and tails over many runs.
+// lfr bench render: light-field rendering speed over random views, medians and tails over
+// many runs.
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -142,11 +143,6 @@ int run_bench_render(const BenchRenderArgs& a) {
 
 }  // namespace
 
-Command add_bench_command(CLI::App& lfr) {
-  return add_command_group(lfr, "bench", "Measure the real-time parts",
-                           {add_bench_render_command, add_bench_sift_command});
-}
-
 Command add_bench_render_command(CLI::App& bench) {
   auto args = std::make_shared<BenchRenderArgs>();
   CLI::App* render =
@@ -171,7 +167,7 @@ Command add_bench_render_command(CLI::App& bench) {
       ->check(CLI::Range(0u, 100u))
       ->capture_default_str();
   render->add_flag("--json", args->json, "Print one JSON object");
-  return {render, [args] { return run_bench_render(*args); }, {}};
+  return {render, [args] { return run_bench_render(*args); }};
 }
 
 }  // namespace lfr::tools

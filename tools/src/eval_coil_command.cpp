@@ -453,11 +453,6 @@ int run_eval(const EvalArgs& a) {
 
 }  // namespace
 
-Command add_eval_command(CLI::App& lfr) {
-  return add_command_group(lfr, "eval", "Evaluate recognition stages on image sets",
-                           {add_eval_coil_command, add_eval_sift_command});
-}
-
 Command add_eval_coil_command(CLI::App& eval) {
   auto* coil = eval.add_subcommand(
       "coil", "Pre-stage classification on a COIL-100 folder (objN__A.png): the paper's Table 1");
@@ -519,7 +514,7 @@ Command add_eval_coil_command(CLI::App& eval) {
       ->check(CLI::IsMember({"paper", "heldout"}))
       ->capture_default_str();
   coil->add_flag("--json", args->json, "Print one JSON object");
-  return {coil, [args] { return run_eval(*args); }, {}};
+  return {coil, [args] { return run_eval(*args); }};
 }
 
 }  // namespace lfr::tools
