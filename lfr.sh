@@ -82,8 +82,10 @@ cmd_build() {
   local preset="${1:-release}"
   known_preset "$preset"
   cmd_deps
-  # Configure once; an interrupted or failed configure leaves no build.ninja and is redone.
-  if [ ! -f "build/$preset/build.ninja" ]; then
+  # Configure once, and again when the presets changed since (ninja re-runs CMake for a
+  # changed CMakeLists.txt, but a preset's cache variables reach the cache only through
+  # `cmake --preset`); an interrupted or failed configure leaves no build.ninja and is redone.
+  if [ ! -f "build/$preset/build.ninja" ] || [ CMakePresets.json -nt "build/$preset/CMakeCache.txt" ]; then
     cmake --preset "$preset"
   fi
   # Ninja re-runs CMake by itself when a CMakeLists.txt changes.

@@ -10,18 +10,14 @@ install(DIRECTORY ${_lfr_room_includes} "${PROJECT_BINARY_DIR}/generated/include
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 set(LFR_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lfr)
-# One export set per kind: lfrTargets (runtime), lfrSimTargets, lfrOfflineTargets.
-foreach(_lfr_kind RUNTIME SIM OFFLINE)
+# One export set per kind (KIND:export set).
+foreach(_lfr_pair RUNTIME:lfrTargets SIM:lfrSimTargets OFFLINE:lfrOfflineTargets)
+  string(REPLACE ":" ";" _lfr_pair "${_lfr_pair}")
+  list(GET _lfr_pair 0 _lfr_kind)
+  list(GET _lfr_pair 1 _lfr_export)
   get_property(_lfr_targets GLOBAL PROPERTY LFR_${_lfr_kind}_TARGETS)
   if(NOT _lfr_targets)
     continue()
-  endif()
-  if(_lfr_kind STREQUAL "RUNTIME")
-    set(_lfr_export lfrTargets)
-  elseif(_lfr_kind STREQUAL "SIM")
-    set(_lfr_export lfrSimTargets)
-  else()
-    set(_lfr_export lfrOfflineTargets)
   endif()
   install(TARGETS ${_lfr_targets}
     EXPORT ${_lfr_export}
@@ -44,26 +40,26 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/lfrConfigVersion.cmake"
 install(FILES "${PROJECT_BINARY_DIR}/lfrConfig.cmake" "${PROJECT_BINARY_DIR}/lfrConfigVersion.cmake"
   DESTINATION ${LFR_CMAKE_INSTALL_DIR})
 
-# Link order for pkg-config: the room that uses comes before the room it uses.
+# One pkg-config file per kind: lfr.pc (runtime), lfr-sim.pc and lfr-offline.pc, which
+# require lfr.pc. Libraries in link order: the room that uses comes before the room it uses.
 # Relocatable: the prefix is found from the .pc file's own place, so `--prefix` at install
 # time works without reconfiguring.
 file(RELATIVE_PATH LFR_PC_PREFIX_REL "/root/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/root")
-set(LFR_PC_NAME lfr)
-set(LFR_PC_DESCRIPTION "${PROJECT_DESCRIPTION}")
-set(LFR_PC_REQUIRES "")
-set(LFR_PC_LIBS "-llfr_recog -llfr_lf -llfr_hal -llfr_platform")
-configure_file(cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/lfr.pc" @ONLY)
-set(LFR_PC_REQUIRES "lfr = ${PROJECT_VERSION}")
-set(LFR_PC_NAME lfr-sim)
-set(LFR_PC_DESCRIPTION "lfr's simulated devices (for hardware-in-the-loop runs and tests)")
-set(LFR_PC_LIBS "-llfr_hal_sim")
-configure_file(cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/lfr-sim.pc" @ONLY)
-set(LFR_PC_NAME lfr-offline)
-set(LFR_PC_DESCRIPTION "lfr's offline code: meshes, ground truth, acquisition, codec encoders")
-set(LFR_PC_LIBS "-llfr_lf_offline")
+function(lfr_write_pc name description requires libs)
+  # configure_file reads these names from the function's scope (@ONLY).
+  set(LFR_PC_NAME ${name})
+  set(LFR_PC_DESCRIPTION "${description}")
+  set(LFR_PC_REQUIRES "${requires}")
+  set(LFR_PC_LIBS "${libs}")
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/${name}.pc" @ONLY)
+  install(FILES "${PROJECT_BINARY_DIR}/${name}.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endfunction()
+set(_lfr_offline_libs "-llfr_lf_offline")
 if(LFR_OFFLINE_SQUISH)
-  string(APPEND LFR_PC_LIBS " -lsquish")
+  string(APPEND _lfr_offline_libs " -lsquish")
 endif()
-configure_file(cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/lfr-offline.pc" @ONLY)
-install(FILES "${PROJECT_BINARY_DIR}/lfr.pc" "${PROJECT_BINARY_DIR}/lfr-sim.pc"
-  "${PROJECT_BINARY_DIR}/lfr-offline.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+lfr_write_pc(lfr "${PROJECT_DESCRIPTION}" "" "-llfr_recog -llfr_lf -llfr_hal -llfr_platform")
+lfr_write_pc(lfr-sim "lfr's simulated devices (for hardware-in-the-loop runs and tests)"
+  "lfr = ${PROJECT_VERSION}" "-llfr_hal_sim")
+lfr_write_pc(lfr-offline "lfr's offline code: meshes, ground truth, acquisition, codec encoders"
+  "lfr = ${PROJECT_VERSION}" "${_lfr_offline_libs}")

@@ -1,5 +1,5 @@
 #pragma once
-// The GLES renderer's shader sources (lf/shaders/), embedded at build time by
+// The GLES renderer's shader sources (lf/src/gles/shaders/), embedded at build time by
 // cmake/LfrEmbedText.cmake. Internal.
 
 namespace lfr::lf::shaders {
