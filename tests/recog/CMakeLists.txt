@@ -1,6 +1,7 @@
 lfr_add_test(lfr_recog_tests
   SOURCES
     named_enums_test.cpp
+    colour_feature_test.cpp
     octave_pyramid_test.cpp
     histogram_prestage_test.cpp
     model_file_test.cpp

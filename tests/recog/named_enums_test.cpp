@@ -1,4 +1,5 @@
 #include "lfr/recog/error.hpp"
+#include "lfr/recog/prestage/colour_feature.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,4 +7,5 @@
 
 TEST(RecogError, EveryValueHasItsOwnNameAndMessage) {
   lfr::testing::expect_complete_named_enum<lfr::recog::Error>();
+  lfr::testing::expect_complete_named_enum<lfr::recog::PrestageFeature>();
 }

@@ -24,7 +24,25 @@ foreach(protocol paper heldout)
     message(FATAL_ERROR "implausible accuracies: single ${single}, forest ${forest}, 10 trees ${ten}")
   endif()
   message(STATUS "${protocol}: single trees ${single}, forests ${forest}, 10 trees ${ten}")
+  if(protocol STREQUAL "paper")
+    set(object "${out}")
+  endif()
 endforeach()
+# The paper method's feature: the object's mean colour by default, closer to Table 1 than the
+# whole image's (bench/RESULTS.md: 14.9 against 19.9 points on average).
+string(JSON feature GET "${out}" feature)
+if(NOT feature STREQUAL "object_mean")
+  message(FATAL_ERROR "the paper method's default feature must be object_mean, got ${feature}")
+endif()
+lfr_run(whole eval coil --dir "${DIR}" --method paper --config table1 --protocol paper
+        --feature image-mean --json)
+string(JSON whole_difference GET "${whole}" paper_mean_abs_difference)
+string(JSON object_difference GET "${object}" paper_mean_abs_difference)
+message(STATUS "against Table 1: image_mean ${whole_difference}, object_mean ${object_difference}")
+if(NOT object_difference LESS whole_difference)
+  message(FATAL_ERROR "object_mean (${object_difference}) must be closer to Table 1 than "
+                      "image_mean (${whole_difference})")
+endif()
 # heldout: the row trained on every view has nothing left to test.
 string(JSON first TYPE "${out}" rows 0 accuracy)
 if(NOT first STREQUAL "NULL")

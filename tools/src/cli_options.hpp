@@ -58,7 +58,10 @@ CLI::Option* add_enum_option(CLI::App& app, const std::string& flag, E& value,
   auto* option = app.add_option_function<std::string>(
       flag,
       [&value, permitted, choices, flag](const std::string& text) {
-        const auto parsed = from_name<E>(text);
+        // object-mean as well as object_mean: hyphens are how command lines spell it.
+        std::string spelled = text;
+        std::replace(spelled.begin(), spelled.end(), '-', '_');
+        const auto parsed = from_name<E>(spelled);
         if (!parsed || std::find(permitted.begin(), permitted.end(), *parsed) == permitted.end()) {
           throw CLI::ValidationError(flag, "must be one of " + choices + " (not '" + text + "')");
         }

@@ -121,7 +121,9 @@ expected<CoilDataset, std::string> load_coil(
     if (!built) {
       return unexpected("cannot reduce " + entries[i].path);
     }
-    const glm::vec3 f = recog::mean_rgb(pyramid->level(pyramid->levels() - 1));
+    const recog::PyramidLevel reduced = pyramid->level(pyramid->levels() - 1);
+    const glm::vec3 f = recog::mean_rgb(reduced);
+    const glm::vec3 object_f = recog::object_mean_rgb(reduced);
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     const auto t1 = std::chrono::steady_clock::now();
@@ -133,7 +135,7 @@ expected<CoilDataset, std::string> load_coil(
     if (!histogram) {
       return unexpected("cannot take the histogram of " + entries[i].path);
     }
-    out.images.push_back({entries[i].object, entries[i].angle, f, *histogram, {}});
+    out.images.push_back({entries[i].object, entries[i].angle, f, object_f, *histogram, {}});
     if (options.grey) {
       cv::Mat grey;
       cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);

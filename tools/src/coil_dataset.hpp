@@ -12,6 +12,7 @@
 #include <glm/vec3.hpp>
 
 #include "lfr/platform/expected.hpp"
+#include "lfr/recog/prestage/colour_feature.hpp"
 #include "lfr/recog/prestage/colour_histogram.hpp"
 
 namespace lfr::tools {
@@ -19,10 +20,17 @@ namespace lfr::tools {
 struct CoilImage {
   std::uint16_t object = 0;          // N of objN
   std::uint16_t angle = 0;           // degrees
-  glm::vec3 mean_rgb{0.0f};          // the paper's feature
+  glm::vec3 mean_rgb{0.0f};          // the paper's feature over the whole image
+  glm::vec3 object_mean_rgb{0.0f};   // ... and over the object's pixels
   recog::ColourHistogram histogram;  // the improved pre-stage's
   std::vector<std::uint8_t> grey;    // the image in grey (SIFT), when asked for
 };
+
+// The paper's feature of an image, read as `feature` says.
+[[nodiscard]] inline const glm::vec3& feature_of(const CoilImage& image,
+                                                 recog::PrestageFeature feature) noexcept {
+  return feature == recog::PrestageFeature::object_mean ? image.object_mean_rgb : image.mean_rgb;
+}
 
 struct CoilDataset {
   std::vector<CoilImage> images;       // sorted by object, then angle

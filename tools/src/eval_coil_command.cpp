@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include "cli_options.hpp"
 #include "coil_dataset.hpp"
 #include "coil_sift_eval.hpp"
 #include "command.hpp"
@@ -31,6 +32,7 @@ struct EvalArgs {
   std::string method = "paper";
   std::string config = "table1";
   std::string protocol = "paper";
+  recog::PrestageFeature feature = recog::PrestageFeature::object_mean;  // the paper method's
   std::size_t candidates = 10;
   std::size_t objects = 0;
   float ratio = 0.9f;
@@ -59,7 +61,8 @@ double since_ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bool heldout) {
+RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bool heldout,
+                         recog::PrestageFeature feature) {
   std::vector<recog::PaperTree> trees;
   std::set<std::uint16_t> trained_angles;
   for (const auto& angles : config.trees) {
@@ -69,7 +72,7 @@ RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bo
     std::vector<std::uint16_t> classes;
     for (const auto& im : data.images) {
       if (want.count(im.angle) != 0) {
-        features.push_back(im.mean_rgb);
+        features.push_back(feature_of(im, feature));
         classes.push_back(im.object);
       }
     }
@@ -84,10 +87,11 @@ RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bo
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const auto result = forest.classify(im.mean_rgb);
+    const auto result = forest.classify(feature_of(im, feature));
     r.classify_ms.push_back(since_ms(t0));
     correct += result.class_id == im.object ? 1 : 0;
-    correct_exhaustive += forest.nearest_centre(im.mean_rgb).class_id == im.object ? 1U : 0U;
+    correct_exhaustive +=
+        forest.nearest_centre(feature_of(im, feature)).class_id == im.object ? 1U : 0U;
     ++r.tested;
   }
   r.accuracy = r.tested > 0 ? double(correct) / double(r.tested) : 0.0;
@@ -244,8 +248,9 @@ struct RowTotals {
   std::vector<double> yaw_errors;
   nlohmann::json rows = nlohmann::json::array();
   nlohmann::json readings = nlohmann::json::array();
-  std::vector<double> single;   // single trees' accuracies
-  std::vector<double> forests;  // forests' accuracies
+  std::vector<double> single;             // single trees' accuracies
+  std::vector<double> forests;            // forests' accuracies
+  std::vector<double> paper_differences;  // |accuracy - Table 1's| of the rows that have both
   std::vector<double> classify_ms;
 };
 
@@ -281,6 +286,9 @@ void add_row(RowTotals& totals, const ForestConfig& c, const RowResult& r, bool 
   // it stays out of the averages.
   if (r.tested > 0) {
     (c.trees.size() == 1 ? totals.single : totals.forests).push_back(r.accuracy);
+    if (c.paper_accuracy >= 0.0) {
+      totals.paper_differences.push_back(std::abs(r.accuracy - c.paper_accuracy));
+    }
   }
   if (improved) {
     if (r.tested > 0) {
@@ -299,8 +307,12 @@ void add_row(RowTotals& totals, const ForestConfig& c, const RowResult& r, bool 
 }
 
 void print_prestage_header(const EvalArgs& a, const CoilDataset& data, bool improved) {
-  std::cout << "pre-stage, method " << a.method << ", protocol " << a.protocol << ", "
-            << data.objects.size() << " objects, " << data.images.size() << " images\n"
+  std::cout << "pre-stage, method " << a.method;
+  if (!improved) {
+    std::cout << " (feature " << recog::name(a.feature) << ")";
+  }
+  std::cout << ", protocol " << a.protocol << ", " << data.objects.size() << " objects, "
+            << data.images.size() << " images\n"
             << (improved ? "trees  top-1     top-10   paper   training angles\n"
                          : "trees  accuracy  nearest  paper   training angles\n"
                            "(nearest: the class of the nearest centre over all leaves, "
@@ -354,6 +366,19 @@ nlohmann::json prestage_summary(const EvalArgs& a, const CoilDataset& data, cons
                                       ? nlohmann::json(nullptr)
                                       : nlohmann::json(median(totals.yaw_errors));
   }
+  if (!improved) {
+    out["feature"] = recog::name(a.feature);
+  }
+  // How far the rows are from Table 1's (the paper method's target): the mean absolute
+  // difference, in accuracy (0..1), over the rows that have both figures.
+  double difference = 0.0;
+  for (const double d : totals.paper_differences) {
+    difference += d;
+  }
+  out["paper_mean_abs_difference"] =
+      totals.paper_differences.empty()
+          ? nlohmann::json(nullptr)
+          : nlohmann::json(difference / double(totals.paper_differences.size()));
   out["single_tree_avg"] = nullptr;
   out["single_tree_std"] = nullptr;
   out["forest_avg"] = nullptr;
@@ -396,6 +421,11 @@ void print_prestage_summary(const EvalArgs& a, const nlohmann::json& out, const 
     std::cout << "yaw of the best view, where the class is right: median error "
               << median(totals.yaw_errors) << " degrees\n";
   }
+  if (!out["paper_mean_abs_difference"].is_null()) {
+    std::cout << "rows against Table 1: mean absolute difference "
+              << 100.0 * out["paper_mean_abs_difference"].get<double>() << " points over "
+              << totals.paper_differences.size() << " rows\n";
+  }
   for (const auto& r : totals.readings) {
     std::cout << "reading: " << r.get<std::string>() << '\n';
   }
@@ -414,8 +444,8 @@ int run_eval_prestage(const EvalArgs& a, const CoilDataset& data) {
   }
   RowTotals totals;
   for (const auto& c : row_configs(a)) {
-    const RowResult r =
-        improved ? evaluate_improved(data, c, heldout) : evaluate_paper(data, c, heldout);
+    const RowResult r = improved ? evaluate_improved(data, c, heldout)
+                                 : evaluate_paper(data, c, heldout, a.feature);
     add_row(totals, c, r, improved);
     if (!a.json) {
       print_row(c, r, improved);
@@ -463,6 +493,9 @@ Command add_eval_coil_command(CLI::App& eval) {
                    "together, SIFT trimmed to the pre-stage's candidates (full)")
       ->check(CLI::IsMember({"prestage", "sift", "full"}))
       ->capture_default_str();
+  add_enum_option(*coil, "--feature", args->feature,
+                  "--method paper: the mean colour over the whole reduced image or over its "
+                  "object's pixels");
   coil->add_option("--candidates", args->candidates,
                    "--stage full: the pre-stage's candidate classes that SIFT searches")
       ->check(CLI::Range(std::size_t{1}, recog::kMaxFallbackCandidates))
