@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
+#include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/render/cpu_renderer.hpp"
 #include "mesh_support.hpp"
 
@@ -46,6 +49,14 @@ TEST(PreparedLightField, UsesRawMapsInPlace) {
 class PreparedCodec : public ::testing::TestWithParam<Codec> {};
 
 TEST_P(PreparedCodec, RenderersSharingOnePreparationRenderWhatTheFilesOwnDo) {
+  if (!lfr::lf::can_encode(GetParam())) {
+    // A build without libsquish (the cross-compiled one) says so instead of encoding.
+    const std::vector<std::byte> rgb(std::size_t{12} * 32 * 32 * 3);
+    const std::vector<std::byte> depth(std::size_t{12} * 32 * 32 * 2);
+    EXPECT_EQ(lfr::lf::encode_maps(GetParam(), 32, 12, rgb, depth, 1).error(),
+              lfr::lf::Error::unsupported_codec);
+    GTEST_SKIP() << "this build has no " << lfr::lf::name(GetParam()) << " encoder";
+  }
   const auto lf = lfr::testing::acquire_file(sphere(), 2, 32, GetParam());
   const auto prepared = PreparedLightField::create(lf->file()).value();
   EXPECT_EQ(prepared->in_place(), GetParam() == Codec::raw);

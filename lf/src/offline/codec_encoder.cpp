@@ -23,6 +23,10 @@ expected<void, Error> check_raw_maps(std::uint32_t resolution, std::uint32_t cam
 
 }  // namespace
 
+bool can_encode(Codec codec) noexcept {
+  return codec == Codec::raw || block_encoder_available();
+}
+
 expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
                                          std::uint32_t cameras, std::span<const std::byte> rgb,
                                          std::span<const std::byte> depth, unsigned threads) {
@@ -35,7 +39,7 @@ expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
     out.depth.assign(depth.begin(), depth.end());
     return out;
   }
-  if (!block_encoder_available()) {
+  if (!can_encode(codec)) {
     return unexpected(Error::unsupported_codec);
   }
   const std::size_t raw_colour = colour_map_bytes(Codec::raw, resolution);

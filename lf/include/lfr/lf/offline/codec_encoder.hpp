@@ -17,6 +17,10 @@ struct EncodedMaps {
   std::vector<std::byte> depth;
 };
 
+// Whether this build encodes `codec`: raw always, the block codecs where it has libsquish
+// (the cross-compiled builds may not).
+[[nodiscard]] bool can_encode(Codec codec) noexcept;
+
 // All cameras' maps, camera-major: `rgb` RGB8 and `depth` uint16 codes as acquired (raw).
 // Fails with unsupported_codec for a block codec in a build without libsquish, and with
 // invalid_argument when the spans do not hold `cameras` raw maps of `resolution`.
