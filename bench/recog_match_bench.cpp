@@ -1,13 +1,17 @@
 // Exact nearest-two descriptor search (DescriptorDatabase::match): 500 query descriptors
 // against 5 000, 20 000 and 80 000 entries, SIMD path against its scalar twin. The counter
-// "per_cmp" is the time per descriptor comparison (query x entry).
+// "per_cmp" is the time per descriptor comparison (query x entry). And the PnP + RANSAC pose
+// initialiser (PnpRansac::solve) on 100 correspondences with 40 % outliers and 1 px noise,
+// cycling through 64 scenes.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
 #include <random>
 #include <vector>
 
+#include "../tests/recog/pnp_scenes.hpp"
 #include "lfr/recog/match/descriptor_database.hpp"
+#include "lfr/recog/pose/pnp.hpp"
 
 namespace {
 
@@ -63,6 +67,24 @@ BENCHMARK(BM_NearestTwo)
     ->ArgsProduct({{5000, 20000, 80000}, {0, 1}})
     ->ArgNames({"entries", "scalar"})
     ->Unit(benchmark::kMillisecond);
+
+void BM_PnpRansac(benchmark::State& state) {
+  std::mt19937 rng(1);
+  std::vector<lfr::testing::pnp::Scene> scenes;
+  for (int i = 0; i < 64; ++i) {
+    scenes.push_back(lfr::testing::pnp::make_scene(
+        rng, {.points = 100, .outlier_ratio = 0.4, .noise_px = 1.0f}));
+  }
+  auto pnp = lfr::recog::PnpRansac::create(100).value();
+  const auto k = lfr::testing::pnp::vga_camera();
+  std::size_t next = 0;
+  for (auto _ : state) {
+    const auto& s = scenes[next++ % scenes.size()];
+    benchmark::DoNotOptimize(pnp.solve(s.object, s.image, k));
+  }
+}
+
+BENCHMARK(BM_PnpRansac)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -1,7 +1,7 @@
 # cmake --install gives: the static archives, public headers, a CMake package
 # (find_package(lfr CONFIG REQUIRED) -> lfr::platform, lfr::hal, lfr::lf, lfr::recog; the
-# components `sim` -> lfr::hal_sim and `offline` -> lfr::lf_offline on request) and
-# pkg-config files (lfr.pc for the runtime, lfr-sim.pc and lfr-offline.pc beside it).
+# components `sim` -> lfr::hal_sim and `offline` -> lfr::lf_offline and lfr::recog_offline on
+# request) and pkg-config files (lfr.pc for the runtime, lfr-sim.pc and lfr-offline.pc beside it).
 include(CMakePackageConfigHelpers)
 
 get_property(_lfr_room_includes GLOBAL PROPERTY LFR_ROOM_INCLUDE_DIRS)
@@ -54,7 +54,7 @@ function(lfr_write_pc name description requires libs)
   configure_file(${PROJECT_SOURCE_DIR}/cmake/lfr.pc.in "${PROJECT_BINARY_DIR}/${name}.pc" @ONLY)
   install(FILES "${PROJECT_BINARY_DIR}/${name}.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endfunction()
-set(_lfr_offline_libs "-llfr_lf_offline")
+set(_lfr_offline_libs "-llfr_recog_offline -llfr_lf_offline")
 if(LFR_OFFLINE_SQUISH)
   string(APPEND _lfr_offline_libs " -lsquish")
 endif()

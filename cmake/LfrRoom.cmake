@@ -3,7 +3,8 @@
 # library, so that what a vehicle links holds what runs in the vehicle and nothing else:
 #   runtime  (default) the onboard module's code: lfr::platform, lfr::hal, lfr::lf, lfr::recog
 #   sim      simulated devices, for the hardware-in-the-loop runner and the tests: lfr::hal_sim
-#   offline  database and ground-truth building, for the lfr program: lfr::lf_offline
+#   offline  database and ground-truth building, for the lfr program: lfr::lf_offline,
+#            lfr::recog_offline
 # The kinds are kept in LFR_<KIND>_TARGETS (the install exports the runtime libraries by
 # default and the others as components; a test checks no runtime archive holds their code).
 function(lfr_add_room name)

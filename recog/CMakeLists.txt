@@ -13,6 +13,18 @@ lfr_add_room(recog
     src/sift/sift_extrema.cpp
     src/match/descriptor_database.cpp
     src/match/model_file.cpp
+    src/match/model_records.cpp
     src/match/pose_clusters.cpp
     src/match/vote_fallback.cpp
+    src/pose/p3p.cpp
+    src/pose/pnp_ransac.cpp
+    src/pose/pose_refine.cpp
+    src/database/object_database.cpp
+    src/database/object_database_file.cpp
   PUBLIC_DEPS lfr::platform lfr::lf lfr::hal glm::glm)
+
+# Offline: training the recogniser's database from light fields (lfr train). The lfr program
+# and the tests link it; the onboard module never does.
+lfr_add_room(recog_offline KIND offline
+  SOURCES src/offline/object_trainer.cpp
+  PUBLIC_DEPS lfr::recog lfr::lf)

@@ -13,7 +13,7 @@ add_library(lfr_tools STATIC
   src/sift_runs.cpp)
 target_include_directories(lfr_tools PUBLIC src)
 target_link_libraries(lfr_tools PUBLIC
-  lfr::platform lfr::lf lfr::lf_offline lfr::recog
+  lfr::platform lfr::lf lfr::lf_offline lfr::recog lfr::recog_offline
   assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d CLI11::CLI11)
 lfr_target_warnings(lfr_tools)
 
@@ -37,6 +37,7 @@ add_executable(lfr
   src/main.cpp
   src/lf_quality_command.cpp
   src/render_command.cpp
+  src/train_command.cpp
   src/version.cpp
   ${git_revision_cpp})
 add_dependencies(lfr lfr_git_revision)

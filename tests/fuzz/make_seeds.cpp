@@ -9,6 +9,7 @@
 #include "lfr/hal/sim/tof_simulator.hpp"
 #include "lfr/lf/geometry/icosphere.hpp"
 #include "lfr/lf/storage/light_field_file.hpp"
+#include "lfr/recog/database/object_database.hpp"
 #include "lfr/recog/match/model_file.hpp"
 
 int main(int argc, char** argv) {
@@ -83,6 +84,26 @@ int main(int argc, char** argv) {
   }
   std::ofstream(dir + "/database.lfm", std::ios::binary)
       << lfr::recog::serialise_database(*database);
+  // An object database: two objects, a view each, the features above moved into them.
+  std::vector<lfr::recog::DatabaseObject> objects = {{"cube", 1u, 0.1f, {}}, {"cup", 2u, 0.2f, {}}};
+  std::vector<lfr::recog::DatabaseView> object_views(2);
+  for (std::uint16_t c = 0; c < 2; ++c) {
+    object_views[c].class_id = c;
+    object_views[c].pose.translation = {0.0f, 0.0f, 1.0f};
+    object_views[c].k = {100.0f, 100.0f, 32.0f, 32.0f, 64, 64};
+    object_views[c].histogram = views[c].histogram;
+  }
+  for (auto& f : sift) {
+    f.class_id = static_cast<std::uint16_t>(f.class_id - 1);
+    f.view_id = 0;
+    f.yaw = 0;
+  }
+  auto object_database = lfr::recog::ObjectDatabase::create(objects, object_views, sift);
+  if (!object_database) {
+    return 1;
+  }
+  std::ofstream(dir + "/objects.lfm", std::ios::binary)
+      << lfr::recog::serialise_object_database(*object_database);
   // A ToF frame from the simulator: a slanted plane.
   auto tof = lfr::hal::TofSimulator::create({}, 16, 12);
   if (!tof) {

@@ -29,6 +29,7 @@ lfr_add_test(lfr_alloc_guard_tests
     ../recog/matching_no_allocation_test.cpp
     ../recog/sift_no_allocation_test.cpp
     ../recog/prestage_no_allocation_test.cpp
+    ../recog/pnp_no_allocation_test.cpp
     ../hal/camera_no_allocation_test.cpp
     ../hal/tof_no_allocation_test.cpp
   LIBS lfr::platform lfr::hal_sim lfr::lf_offline lfr::recog lfr::alloc_guard

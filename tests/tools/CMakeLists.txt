@@ -1,5 +1,5 @@
-lfr_add_test(lfr_tools_tests SOURCES codec_test.cpp debayer_oracle_test.cpp LIBS lfr_tools lfr::hal
-  LABEL tools)
+lfr_add_test(lfr_tools_tests SOURCES codec_test.cpp debayer_oracle_test.cpp pnp_oracle_test.cpp
+  LIBS lfr_tools lfr::hal opencv_calib3d opencv_core LABEL tools)
 
 # The lfr program behaves as documented: help, version (text and JSON), clear usage errors.
 function(lfr_cli_test name)
@@ -88,6 +88,15 @@ lfr_script_test(bench_render SCRIPT bench_render DATA TIMEOUT 300
 lfr_script_test(render_backends SCRIPT render_backends DATA TIMEOUT 300
   DEFINES "MODEL=${LFR_DATA_DIR}/models/duck/duck.obj" "OUT=${CMAKE_CURRENT_BINARY_DIR}/backends_duck"
           "GLES=${LFR_WITH_GLES}")
+# The recogniser's database from light fields.
+lfr_script_test(train_models SCRIPT train_models DATA TIMEOUT 300
+  DEFINES "DUCK=${LFR_DATA_DIR}/models/duck/duck.obj" "SPOT=${LFR_DATA_DIR}/models/spot/spot_triangulated.obj"
+          "WORK=${CMAKE_CURRENT_BINARY_DIR}/train")
+lfr_cli_test(train_needs_light_fields ARGS "train --out x.lfm" RC 2 REGEX "--lf is required")
+lfr_cli_test(train_reports_missing_files ARGS "train --lf /nonexistent.lf --out x.lfm" RC 2
+  REGEX "File does not exist")
+lfr_cli_test(train_refuses_zero_views ARGS "train --lf /dev/null --views 0 --out x.lfm" RC 2
+  REGEX "--views")
 lfr_cli_test(render_refuses_bad_backends ARGS "render --lf x.lf --backend vulkan --out x.png" RC 2
   REGEX "--backend")
 lfr_cli_test(render_refuses_bad_sizes ARGS "render --lf x.lf --size 12 --out x.png" RC 2

@@ -255,6 +255,7 @@ expected<LightFieldFile, Error> LightFieldFile::parse(std::span<const std::byte>
 
   LightFieldFile file;
   file.info_ = info;
+  file.identity_ = h.header_crc;
   file.file_bytes_ = bytes.size();
   ByteReader entries(table);
   std::uint64_t previous_end = table_end;

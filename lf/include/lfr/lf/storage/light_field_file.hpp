@@ -67,6 +67,10 @@ class LightFieldFile {
   [[nodiscard]] std::span<const std::byte> colour_map(std::uint32_t camera) const;
   [[nodiscard]] std::span<const std::byte> depth_map(std::uint32_t camera) const;
   [[nodiscard]] std::size_t file_bytes() const noexcept { return file_bytes_; }
+  // What tells this light field from every other: the header's CRC32C, which covers the
+  // section table's, which covers every section's, so any change to the file changes it.
+  // Databases trained from a light field record it (not its path) and refuse another.
+  [[nodiscard]] std::uint32_t identity() const noexcept { return identity_; }
 
  private:
   LightFieldFile() = default;
@@ -76,6 +80,7 @@ class LightFieldFile {
   std::span<const std::byte> colour_;
   std::span<const std::byte> depth_;
   std::size_t file_bytes_ = 0;
+  std::uint32_t identity_ = 0;
 };
 
 // Writes a light field (offline). `colour` and `depth` hold all cameras' maps, camera-major,

@@ -6,9 +6,10 @@
 // like every lfr file:
 //
 //   header, 64 bytes: magic "LFRMODEL", u32 version (1), u32 kind (1 forest, 2 histogram
-//     views, 3 descriptor database), u64 payload bytes, u32 payload CRC32C, u32 record count
-//     (trees, views or features), u32 nodes (forest: all trees'; views: 0; database: its
-//     training views), 24 zero bytes, u32 CRC32C of the 60 bytes before;
+//     views, 3 descriptor database, 4 object database), u64 payload bytes, u32 payload
+//     CRC32C, u32 record count (trees, views or features; object database: views), u32 nodes
+//     (forest: all trees'; views: 0; database: its training views; object database:
+//     features), 24 zero bytes, u32 CRC32C of the 60 bytes before;
 //   forest payload: per tree a u32 node count, then per node 3 x f32 centre, i32 left,
 //     i32 right, u16 class id, u16 zero (24 bytes);
 //   views payload: per view u16 class id, u16 yaw, u16 bins used, u16 zero, then per bin
@@ -37,7 +38,8 @@ namespace lfr::recog {
 enum class ModelKind : std::uint32_t {
   paper_forest = 1,
   histogram_views = 2,
-  descriptor_database = 3
+  descriptor_database = 3,
+  object_database = 4  // lfr train's (recog/database/object_database.hpp)
 };
 
 inline constexpr std::uint32_t kModelFileVersion = 1;

@@ -1,0 +1,46 @@
+# lfr train on two real models' light fields: a database with every view of both objects,
+# their features with 3D points, the same bytes whatever the thread count; and a clear
+# refusal of two light fields of one name.
+#   -DLFR=<lfr> -DDUCK=<obj> -DSPOT=<obj> -DWORK=<dir> [-DEMULATOR=...]
+include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
+lfr_require_data("${DUCK}")
+lfr_require_data("${SPOT}")
+file(MAKE_DIRECTORY "${WORK}")
+lfr_run(duck acquire --model "${DUCK}" --cameras 162 --res 128 --out "${WORK}/duck.lf")
+lfr_run(spot acquire --model "${SPOT}" --cameras 162 --res 128 --out "${WORK}/spot.lf")
+lfr_run(out train --lf "${WORK}/duck.lf" --lf "${WORK}/spot.lf" --views 24 --size 128
+        --threads 2 --out "${WORK}/objects.lfm" --json)
+lfr_expect_json_keys("lfr train" "${out}" objects views features bytes seconds)
+string(JSON views GET "${out}" views)
+if(NOT views EQUAL 48)
+  message(FATAL_ERROR "expected 2 x 24 views:\n${out}")
+endif()
+foreach(i 0 1)
+  string(JSON name GET "${out}" objects ${i} name)
+  string(JSON features GET "${out}" objects ${i} features)
+  string(JSON with_point GET "${out}" objects ${i} features_with_point)
+  math(EXPR half "${features} / 2")
+  if(features LESS 24 OR with_point LESS half)
+    message(FATAL_ERROR "${name}: too few features, or too few with a 3D point:\n${out}")
+  endif()
+endforeach()
+file(SIZE "${WORK}/objects.lfm" size)
+string(JSON bytes GET "${out}" bytes)
+if(NOT size EQUAL bytes)
+  message(FATAL_ERROR "the file holds ${size} bytes, the report says ${bytes}")
+endif()
+lfr_run(again train --lf "${WORK}/duck.lf" --lf "${WORK}/spot.lf" --views 24 --size 128
+        --threads 1 --out "${WORK}/objects1.lfm")
+file(SHA256 "${WORK}/objects.lfm" two_threads)
+file(SHA256 "${WORK}/objects1.lfm" one_thread)
+if(NOT two_threads STREQUAL one_thread)
+  message(FATAL_ERROR "one thread and two trained different databases")
+endif()
+separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
+execute_process(COMMAND ${emulator} "${LFR}" train --lf "${WORK}/duck.lf" --lf "${WORK}/duck.lf"
+                        --out "${WORK}/twice.lfm"
+  RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "both hold an object named 'duck'")
+  message(FATAL_ERROR "two light fields of one name: expected exit 1 and a clear error, got ${rc}: ${err}")
+endif()
+message(STATUS "${out}")
