@@ -19,6 +19,12 @@ lfr_add_room(recog
     src/pose/p3p.cpp
     src/pose/pnp_ransac.cpp
     src/pose/pose_refine.cpp
+    src/pose/frame_crop.cpp
+    src/pose/object_finder.cpp
+    src/pose/pose_refiner.cpp
+    src/pose/recogniser.cpp
+    src/pose/view_placement.cpp
+    src/pose/view_synthesiser.cpp
     src/database/object_database.cpp
     src/database/object_database_file.cpp
   PUBLIC_DEPS lfr::platform lfr::lf lfr::hal glm::glm)

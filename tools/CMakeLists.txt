@@ -5,16 +5,21 @@ add_library(lfr_tools STATIC
   src/cli_values.cpp
   src/coil_dataset.cpp
   src/coil_sift_eval.cpp
+  src/contact_sheet.cpp
   src/median.cpp
   src/mesh_loader.cpp
+  src/pose_error.cpp
+  src/pose_scene.cpp
   src/prestage_configs.cpp
   src/progress_bar.cpp
+  src/recogniser_setup.cpp
   src/render_backend.cpp
   src/sift_runs.cpp)
 target_include_directories(lfr_tools PUBLIC src)
 target_link_libraries(lfr_tools PUBLIC
   lfr::platform lfr::lf lfr::lf_offline lfr::recog lfr::recog_offline
-  assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d CLI11::CLI11)
+  assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 lfr_target_warnings(lfr_tools)
 
 set(git_revision_cpp "${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp")
@@ -36,6 +41,7 @@ add_executable(lfr
   src/inspect_command.cpp
   src/main.cpp
   src/lf_quality_command.cpp
+  src/pose_command.cpp
   src/render_command.cpp
   src/train_command.cpp
   src/version.cpp

@@ -85,6 +85,25 @@ INSTANTIATE_TEST_SUITE_P(Modes, GlesParity,
                          ::testing::Values(RenderMode::naive, RenderMode::paper, RenderMode::fast),
                          [](const auto& param) { return std::string(lfr::lf::name(param.param)); });
 
+// robust_score()'s sums from two renderers whose images differ by the parity bounds: per
+// pixel they agree to about those, and so do the terms.
+void expect_robust_sums_agree(const lfr::lf::Dissimilarity& g, const lfr::lf::Dissimilarity& c) {
+  const double n = static_cast<double>(std::max<std::uint64_t>(c.covered, 1));
+  const auto count = [](std::uint64_t v) { return static_cast<double>(v); };
+  EXPECT_NEAR(count(g.covered), count(c.covered), 0.01 * n);
+  EXPECT_NEAR(count(g.only_rendered), count(c.only_rendered), 0.01 * n);
+  EXPECT_NEAR(count(g.only_observed), count(c.only_observed), 0.01 * n);
+  EXPECT_NEAR(g.sum_r / n, c.sum_r / n, 0.01);
+  EXPECT_NEAR(g.sum_o / n, c.sum_o / n, 0.01);
+  EXPECT_NEAR(g.sum_rr / n, c.sum_rr / n, 0.01);
+  EXPECT_NEAR(g.sum_oo / n, c.sum_oo / n, 0.01);
+  EXPECT_NEAR(g.sum_ro / n, c.sum_ro / n, 0.01);
+  EXPECT_NEAR(g.depth_robust / n, c.depth_robust / n, 0.01 * 4e-4);
+  EXPECT_NEAR(g.appearance_term(), c.appearance_term(), 0.02);
+  EXPECT_NEAR(g.silhouette_term(), c.silhouette_term(), 0.01);
+  EXPECT_NEAR(g.depth_term(), c.depth_term(), 0.01);
+}
+
 TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
   lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
@@ -132,6 +151,7 @@ TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
         EXPECT_NEAR(static_cast<double>(g.depth_missing), static_cast<double>(c.depth_missing),
                     0.01 * n);
         EXPECT_NEAR(g.depth_ssd / n, c.depth_ssd / n, 1e-5);
+        expect_robust_sums_agree(g, c);
       }
       // The ranking the optimiser sees: the candidate at the observed pose first.
       for (std::size_t i = 1; i < candidates.size(); ++i) {
@@ -161,6 +181,80 @@ TEST(GlesRenderer, ComparesWhatItRendersExactly) {
   EXPECT_EQ(d[0].depth_ssd, 0.0);
 }
 
+// Relative agreement of two sums, with a floor for sums near zero.
+void expect_relative(double gpu, double cpu, double rel, const char* what) {
+  EXPECT_NEAR(gpu, cpu, rel * std::max(std::abs(cpu), 1e-6)) << what;
+}
+
+TEST(GlesRenderer, ComputesTheRobustSumsAsCompareViewDoesOnTheSameViews) {
+  // Each candidate's own GPU view compared on the CPU: the same images, so the counts are
+  // equal and the float sums agree to float rounding. The observed image is unlike any
+  // candidate's: one of the views, its light changed, its left part behind an occluder of
+  // another colour 5 cm nearer, which its mask leaves out.
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  const auto& f = fixture();
+  auto gles = GlesRenderer::create(*gl.context, f.file).value();
+  const auto cpu = CpuRenderer::create(f.file).value();
+  const auto v = views();
+  Image observed(kView.pixels());
+  ASSERT_TRUE(cpu.render(kView, v[0], RenderMode::fast, observed.buffers()));
+  for (std::uint8_t& c : observed.rgb) {
+    c = static_cast<std::uint8_t>(std::min(255L, std::lround(0.8 * c + 12.0)));
+  }
+  for (std::size_t i = 0; i < kView.pixels(); ++i) {
+    if (i % kView.width < 40 && observed.mask[i] != 0) {
+      observed.rgb[3 * i] = 220;
+      observed.depth[i] -= 0.05f;
+      observed.mask[i] = 0;
+    }
+  }
+  std::vector<Pose> candidates{v[0], v[1], v[2]};
+  for (int i = 1; i < 4; ++i) {
+    Pose p = v[0];
+    p.translation += glm::vec3(0.006f * static_cast<float>(i), -0.004f, 0.01f);
+    candidates.push_back(p);
+  }
+  for (const bool with_depth : {false, true}) {
+    for (const bool with_mask : {false, true}) {
+      lfr::lf::ObservedImage o{observed.rgb, {}, {}};
+      if (with_depth) {
+        o.depth = observed.depth;
+        o.depth_truncation_m = 0.03f;  // the uniform reaches the shader
+      }
+      if (with_mask) {
+        o.mask = observed.mask;
+      }
+      std::vector<lfr::lf::Dissimilarity> on_gpu(candidates.size());
+      ASSERT_TRUE(gles.render_and_compare(kView, candidates, RenderMode::fast, o, on_gpu));
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        SCOPED_TRACE(testing::Message()
+                     << "candidate " << i << " depth " << with_depth << " mask " << with_mask);
+        Image own(kView.pixels());
+        ASSERT_TRUE(gles.render(kView, candidates[i], RenderMode::fast, own.buffers()));
+        const auto c = lfr::lf::compare_view(kView, own.buffers(), o).value();
+        const auto& g = on_gpu[i];
+        EXPECT_GT(c.covered, 300u);
+        EXPECT_EQ(g.covered, c.covered);
+        EXPECT_EQ(g.only_rendered, c.only_rendered);
+        EXPECT_EQ(g.only_observed, c.only_observed);
+        EXPECT_EQ(g.depth_pixels, c.depth_pixels);
+        EXPECT_EQ(g.depth_missing, c.depth_missing);
+        EXPECT_EQ(with_mask, c.only_rendered > 0);
+        EXPECT_EQ(with_depth, c.depth_robust > 0.0);
+        expect_relative(g.sum_r, c.sum_r, 1e-4, "sum_r");
+        expect_relative(g.sum_o, c.sum_o, 1e-4, "sum_o");
+        expect_relative(g.sum_rr, c.sum_rr, 1e-4, "sum_rr");
+        expect_relative(g.sum_oo, c.sum_oo, 1e-4, "sum_oo");
+        expect_relative(g.sum_ro, c.sum_ro, 1e-4, "sum_ro");
+        expect_relative(g.depth_robust, c.depth_robust, 1e-3, "depth_robust");
+        const double tau = o.depth_truncation_m;
+        EXPECT_NEAR(g.robust_score({}, tau), c.robust_score({}, tau), 1e-3);
+      }
+    }
+  }
+}
+
 TEST(GlesRenderer, RefusesWhatIsBeyondItsCapacity) {
   lfr::testing::GlFixture gl;
   LFR_NEED_GL(gl);
@@ -188,6 +282,12 @@ TEST(GlesRenderer, RefusesWhatIsBeyondItsCapacity) {
             Error::invalid_argument);
   EXPECT_TRUE(gles.render_and_compare(small, std::span(three).first(2), RenderMode::fast, o,
                                       std::span(d).first(2)));
+  lfr::lf::ObservedImage no_tau{ok.rgb, ok.depth, {}};
+  no_tau.depth_truncation_m = 0.0f;
+  EXPECT_EQ(gles.render_and_compare(small, std::span(three).first(2), RenderMode::fast, no_tau,
+                                    std::span(d).first(2))
+                .error(),
+            Error::invalid_argument);
   lfr::lf::GlesRendererOptions none;
   none.max_batch = 0;
   EXPECT_EQ(GlesRenderer::create(*gl.context, f.file, {}, none).error().error,

@@ -30,8 +30,9 @@ lfr_add_test(lfr_alloc_guard_tests
     ../recog/sift_no_allocation_test.cpp
     ../recog/prestage_no_allocation_test.cpp
     ../recog/pnp_no_allocation_test.cpp
+    ../recog/recogniser_no_allocation_test.cpp
     ../hal/camera_no_allocation_test.cpp
     ../hal/tof_no_allocation_test.cpp
-  LIBS lfr::platform lfr::hal_sim lfr::lf_offline lfr::recog lfr::alloc_guard
+  LIBS lfr::platform lfr::hal_sim lfr::lf_offline lfr::recog lfr::recog_offline lfr::alloc_guard
   LABEL platform)
 target_include_directories(lfr_alloc_guard_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../lf)

@@ -1,4 +1,5 @@
 lfr_add_test(lfr_tools_tests SOURCES codec_test.cpp debayer_oracle_test.cpp pnp_oracle_test.cpp
+  pose_scene_test.cpp
   LIBS lfr_tools lfr::hal opencv_calib3d opencv_core LABEL tools)
 
 # The lfr program behaves as documented: help, version (text and JSON), clear usage errors.

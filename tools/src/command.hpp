@@ -33,6 +33,7 @@ Command add_inspect_command(CLI::App& lfr);
 Command add_render_command(CLI::App& lfr);
 Command add_lf_quality_command(CLI::App& lfr);
 Command add_train_command(CLI::App& lfr);
+Command add_pose_command(CLI::App& lfr);
 void add_bench_commands(CLI::App& lfr, std::vector<Command>& out);  // lfr bench ...
 Command add_bench_render_command(CLI::App& bench);
 Command add_bench_sift_command(CLI::App& bench);

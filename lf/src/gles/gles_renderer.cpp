@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +35,10 @@ constexpr int kProxyLevel = 1;
 // EXT_texture_compression_s3tc's formats (not in the core GLES 3 header).
 constexpr GLenum kCompressedRgbDxt1 = 0x83F0;
 constexpr GLenum kCompressedRgbaDxt3 = 0x83F2;
+// The comparison's sums: four RGBA32UI targets per reduction pass (compare_rows.frag), the
+// most draw buffers GLES 3.0 guarantees.
+constexpr std::size_t kSumTargets = 4;
+constexpr std::size_t kSumsPerCandidate = kSumTargets * 4;
 
 std::string program_source(std::string_view body, int mode) {
   std::string s = "#version 300 es\n";
@@ -79,15 +84,18 @@ GLuint target_texture(GLenum internal, GLsizei w, GLsizei h) {
   return t;
 }
 
-// A framebuffer with two colour attachments; 0 when the driver cannot render to them.
-GLuint two_target_framebuffer(GLuint a, GLuint b) {
+// A framebuffer with `targets` as colour attachments 0, 1, ... (at most kSumTargets); 0 when
+// the driver cannot render to them.
+GLuint framebuffer(std::span<const GLuint> targets) {
   GLuint f = 0;
   glGenFramebuffers(1, &f);
   glBindFramebuffer(GL_FRAMEBUFFER, f);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, a, 0);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, b, 0);
-  const std::array<GLenum, 2> draw{GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glDrawBuffers(2, draw.data());
+  std::array<GLenum, kSumTargets> draw{};
+  for (std::size_t i = 0; i < targets.size() && i < draw.size(); ++i) {
+    draw[i] = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, draw[i], GL_TEXTURE_2D, targets[i], 0);
+  }
+  glDrawBuffers(static_cast<GLsizei>(std::min(targets.size(), draw.size())), draw.data());
   const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   if (!complete) {
@@ -129,6 +137,7 @@ struct GlesRenderer::State {
   std::optional<GlProgram> sums;
   GLint rows_has_depth = -1;
   GLint rows_has_mask = -1;
+  GLint rows_depth_truncation = -1;
   GLint rows_width = -1;
   GLint rows_columns = -1;
   GLint rows_tile_size = -1;
@@ -141,8 +150,11 @@ struct GlesRenderer::State {
   GLsizei index_count = 0;
   // Targets: the atlas of views, per-row sums, per-candidate sums; the observed image.
   GLuint atlas_colour = 0, atlas_depth = 0, atlas = 0;
-  GLuint row_sums = 0, row_missing = 0, rows_fbo = 0;
-  GLuint cand_sums = 0, cand_missing = 0, sums_fbo = 0;
+  // The reductions' targets, as compare_rows.frag's outputs: sums, counts, moments, cross.
+  std::array<GLuint, kSumTargets> row_targets{};
+  std::array<GLuint, kSumTargets> cand_targets{};
+  GLuint rows_fbo = 0, sums_fbo = 0;
+  std::vector<std::uint32_t> readback;  // kSumsPerCandidate per candidate, sized at create
   GLuint observed_rgb = 0, observed_depth = 0, observed_mask = 0;
   GLuint empty_depth = 0, empty_mask = 0;  // 1x1 stand-ins when the observed image has none
   std::uint32_t columns = 1;               // atlas tiles per row
@@ -156,12 +168,13 @@ struct GlesRenderer::State {
   State(const State&) = delete;
   State& operator=(const State&) = delete;
   ~State() {
-    const std::array<GLuint, 17> textures{
-        colour,       depth,        pyramid,        cameras,       normals,     triangles,
-        table,        atlas_colour, atlas_depth,    row_sums,      row_missing, cand_sums,
-        cand_missing, observed_rgb, observed_depth, observed_mask, empty_depth};
+    const std::array<GLuint, 14> textures{colour,      depth,        pyramid,        cameras,
+                                          normals,     triangles,    table,          atlas_colour,
+                                          atlas_depth, observed_rgb, observed_depth, observed_mask,
+                                          empty_depth, empty_mask};
     glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
-    glDeleteTextures(1, &empty_mask);
+    glDeleteTextures(static_cast<GLsizei>(kSumTargets), row_targets.data());
+    glDeleteTextures(static_cast<GLsizei>(kSumTargets), cand_targets.data());
     const std::array<GLuint, 3> framebuffers{atlas, rows_fbo, sums_fbo};
     glDeleteFramebuffers(3, framebuffers.data());
     const std::array<GLuint, 4> buffers{vertices, indices, pbo[0], pbo[1]};
@@ -421,6 +434,7 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
   }
   rows_has_depth = ur("u_has_depth");
   rows_has_mask = ur("u_has_mask");
+  rows_depth_truncation = ur("u_depth_truncation");
   rows_width = ur("u_width");
   rows_columns = ur("u_columns");
   rows_tile_size = ur("u_tile_size");
@@ -431,8 +445,11 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
   }
   sums.emplace(std::move(*t));
   glUseProgram(sums->id());
-  glUniform1i(glGetUniformLocation(sums->id(), "u_row_sums"), 0);
-  glUniform1i(glGetUniformLocation(sums->id(), "u_row_missing"), 1);
+  const std::array<const char*, kSumTargets> sum_samplers{"u_row_sums", "u_row_counts",
+                                                          "u_row_moments", "u_row_cross"};
+  for (std::size_t i = 0; i < sum_samplers.size(); ++i) {
+    glUniform1i(glGetUniformLocation(sums->id(), sum_samplers[i]), static_cast<GLint>(i));
+  }
   sums_height = glGetUniformLocation(sums->id(), "u_height");
   glUseProgram(0);
   return {};
@@ -446,13 +463,15 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_targets() {
   const GLsizei tile_rows = (batch + cols - 1) / cols;
   atlas_colour = target_texture(GL_RGBA8, cols * w, tile_rows * h);
   atlas_depth = target_texture(GL_RGBA8, cols * w, tile_rows * h);
-  atlas = two_target_framebuffer(atlas_colour, atlas_depth);
-  row_sums = target_texture(GL_RGBA32UI, batch, h);
-  row_missing = target_texture(GL_RGBA32UI, batch, h);
-  rows_fbo = two_target_framebuffer(row_sums, row_missing);
-  cand_sums = target_texture(GL_RGBA32UI, batch, 1);
-  cand_missing = target_texture(GL_RGBA32UI, batch, 1);
-  sums_fbo = two_target_framebuffer(cand_sums, cand_missing);
+  const std::array<GLuint, 2> atlas_targets{atlas_colour, atlas_depth};
+  atlas = framebuffer(atlas_targets);
+  for (std::size_t i = 0; i < kSumTargets; ++i) {
+    row_targets[i] = target_texture(GL_RGBA32UI, batch, h);
+    cand_targets[i] = target_texture(GL_RGBA32UI, batch, 1);
+  }
+  rows_fbo = framebuffer(row_targets);
+  sums_fbo = framebuffer(cand_targets);
+  readback.assign(std::size_t{options.max_batch} * kSumsPerCandidate, 0);
   if (atlas == 0 || rows_fbo == 0 || sums_fbo == 0) {
     return unexpected(failure(Error::gl_limit, "a render target is not complete"));
   }
@@ -689,6 +708,87 @@ expected<void, Error> GlesRenderer::collect(const ViewBuffers& out) noexcept {
   return {};
 }
 
+namespace {
+
+void upload_observed(const GlesRenderer::State& s, const Intrinsics& k,
+                     const ObservedImage& observed) {
+  const auto w = static_cast<GLsizei>(k.width);
+  const auto h = static_cast<GLsizei>(k.height);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glBindTexture(GL_TEXTURE_2D, s.observed_rgb);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, observed.rgb.data());
+  if (!observed.depth.empty()) {
+    glBindTexture(GL_TEXTURE_2D, s.observed_depth);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_FLOAT, observed.depth.data());
+  }
+  if (!observed.mask.empty()) {
+    glBindTexture(GL_TEXTURE_2D, s.observed_mask);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, observed.mask.data());
+  }
+}
+
+// Per candidate and row, then per candidate, into sums_fbo's first `count` texels.
+void reduce(const GlesRenderer::State& s, const Intrinsics& k, const ObservedImage& observed,
+            GLsizei count) {
+  const bool has_depth = !observed.depth.empty();
+  const bool has_mask = !observed.mask.empty();
+  const auto h = static_cast<GLsizei>(k.height);
+  glBindFramebuffer(GL_FRAMEBUFFER, s.rows_fbo);
+  glViewport(0, 0, count, h);
+  glUseProgram(s.rows->id());
+  const std::array<GLuint, 5> inputs{s.atlas_colour, s.atlas_depth, s.observed_rgb,
+                                     has_depth ? s.observed_depth : s.empty_depth,
+                                     has_mask ? s.observed_mask : s.empty_mask};
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(GL_TEXTURE_2D, inputs[i]);
+  }
+  glUniform1i(s.rows_has_depth, has_depth ? 1 : 0);
+  glUniform1i(s.rows_has_mask, has_mask ? 1 : 0);
+  glUniform1f(s.rows_depth_truncation, observed.depth_truncation_m);
+  glUniform1i(s.rows_width, static_cast<GLint>(k.width));
+  glUniform1i(s.rows_columns, static_cast<GLint>(s.columns));
+  glUniform2i(s.rows_tile_size, static_cast<GLint>(s.options.max_width),
+              static_cast<GLint>(s.options.max_height));
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, s.sums_fbo);
+  glViewport(0, 0, count, 1);
+  glUseProgram(s.sums->id());
+  for (std::size_t i = 0; i < kSumTargets; ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(GL_TEXTURE_2D, s.row_targets[i]);
+  }
+  glUniform1i(s.sums_height, h);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
+std::uint64_t bits_count(std::uint32_t bits) noexcept {
+  return static_cast<std::uint64_t>(std::lround(bits_float(bits)));
+}
+
+// One candidate's kSumsPerCandidate values, target by target (compare_rows.frag's layout).
+Dissimilarity unpack_sums(const std::uint32_t* v) noexcept {
+  Dissimilarity d;
+  d.intensity_ssd = bits_float(v[0]);
+  d.depth_ssd = bits_float(v[1]);
+  d.pixels = bits_count(v[2]);
+  d.depth_pixels = bits_count(v[3]);
+  d.depth_missing = bits_count(v[4]);
+  d.covered = bits_count(v[5]);
+  d.only_rendered = bits_count(v[6]);
+  d.only_observed = bits_count(v[7]);
+  d.sum_r = bits_float(v[8]);
+  d.sum_o = bits_float(v[9]);
+  d.sum_rr = bits_float(v[10]);
+  d.sum_oo = bits_float(v[11]);
+  d.sum_ro = bits_float(v[12]);
+  d.depth_robust = bits_float(v[13]);
+  return d;
+}
+
+}  // namespace
+
 expected<void, Error> GlesRenderer::render_and_compare(const Intrinsics& k,
                                                        std::span<const Pose> poses, RenderMode mode,
                                                        const ObservedImage& observed,
@@ -703,76 +803,35 @@ expected<void, Error> GlesRenderer::render_and_compare(const Intrinsics& k,
   if (!k.valid() || k.width > s.options.max_width || k.height > s.options.max_height ||
       poses.size() != out.size() || poses.size() > s.options.max_batch ||
       observed.rgb.size() != n * 3 || (has_depth && observed.depth.size() != n) ||
+      (has_depth && !(observed.depth_truncation_m > 0.0f)) ||
       (has_mask && observed.mask.size() != n) || static_cast<std::size_t>(mode) > 2) {
     return unexpected(Error::invalid_argument);
   }
   if (poses.empty()) {
     return {};
   }
-  const auto w = static_cast<GLsizei>(k.width);
-  const auto h = static_cast<GLsizei>(k.height);
   const auto count = static_cast<GLsizei>(poses.size());
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glBindTexture(GL_TEXTURE_2D, s.observed_rgb);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, observed.rgb.data());
-  if (has_depth) {
-    glBindTexture(GL_TEXTURE_2D, s.observed_depth);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_FLOAT, observed.depth.data());
-  }
-  if (has_mask) {
-    glBindTexture(GL_TEXTURE_2D, s.observed_mask);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, observed.mask.data());
-  }
-
+  upload_observed(s, k, observed);
   begin_views(s, s.ray[static_cast<std::size_t>(mode)]->id());
   for (std::uint32_t i = 0; i < poses.size(); ++i) {
     s.draw(k, poses[i], mode, i);
   }
   end_views();
+  reduce(s, k, observed, count);
 
-  // Per candidate and row, then per candidate.
-  glBindFramebuffer(GL_FRAMEBUFFER, s.rows_fbo);
-  glViewport(0, 0, count, h);
-  glUseProgram(s.rows->id());
-  const std::array<GLuint, 5> inputs{s.atlas_colour, s.atlas_depth, s.observed_rgb,
-                                     has_depth ? s.observed_depth : s.empty_depth,
-                                     has_mask ? s.observed_mask : s.empty_mask};
-  for (std::size_t i = 0; i < inputs.size(); ++i) {
-    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
-    glBindTexture(GL_TEXTURE_2D, inputs[i]);
+  // K x 16 numbers back, one row per target, into the array sized at create (no pixel
+  // buffer: they are few).
+  const std::size_t stride = std::size_t{4} * static_cast<std::size_t>(count);
+  for (std::size_t t = 0; t < kSumTargets; ++t) {
+    glReadBuffer(GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(t));
+    glReadPixels(0, 0, count, 1, GL_RGBA_INTEGER, GL_UNSIGNED_INT, &s.readback[t * stride]);
   }
-  glUniform1i(s.rows_has_depth, has_depth ? 1 : 0);
-  glUniform1i(s.rows_has_mask, has_mask ? 1 : 0);
-  glUniform1i(s.rows_width, w);
-  glUniform1i(s.rows_columns, static_cast<GLint>(s.columns));
-  glUniform2i(s.rows_tile_size, static_cast<GLint>(s.options.max_width),
-              static_cast<GLint>(s.options.max_height));
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-
-  glBindFramebuffer(GL_FRAMEBUFFER, s.sums_fbo);
-  glViewport(0, 0, count, 1);
-  glUseProgram(s.sums->id());
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, s.row_sums);
-  glActiveTexture(GL_TEXTURE1);
-  glBindTexture(GL_TEXTURE_2D, s.row_missing);
-  glUniform1i(s.sums_height, h);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-
-  // K x 8 numbers back, straight into a small array (no pixel buffer: they are tiny).
-  std::array<std::uint32_t, 4> sums_bits{};
-  std::array<std::uint32_t, 4> missing_bits{};
-  for (GLint i = 0; i < count; ++i) {
-    glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glReadPixels(i, 0, 1, 1, GL_RGBA_INTEGER, GL_UNSIGNED_INT, sums_bits.data());
-    glReadBuffer(GL_COLOR_ATTACHMENT1);
-    glReadPixels(i, 0, 1, 1, GL_RGBA_INTEGER, GL_UNSIGNED_INT, missing_bits.data());
-    Dissimilarity& d = out[static_cast<std::size_t>(i)];
-    d.intensity_ssd = bits_float(sums_bits[0]);
-    d.depth_ssd = bits_float(sums_bits[1]);
-    d.pixels = static_cast<std::uint64_t>(std::lround(bits_float(sums_bits[2])));
-    d.depth_pixels = static_cast<std::uint64_t>(std::lround(bits_float(sums_bits[3])));
-    d.depth_missing = static_cast<std::uint64_t>(std::lround(bits_float(missing_bits[0])));
+  std::array<std::uint32_t, kSumsPerCandidate> one{};
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    for (std::size_t t = 0; t < kSumTargets; ++t) {
+      std::memcpy(&one[t * 4], &s.readback[t * stride + i * 4], 4 * sizeof(std::uint32_t));
+    }
+    out[i] = unpack_sums(one.data());
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glUseProgram(0);

@@ -1,0 +1,148 @@
+#pragma once
+// The recogniser: class and 6-DoF pose of an object in a camera frame, by the paper's
+// analysis by synthesis (section 3, Fig. 5), anytime against the frame's deadline.
+//
+//   1. find the object: the ROI when the caller gives one (a detector's box); else, with
+//      depth, the near foreground (depths within the largest object's diameter of the
+//      nearest); else the whole frame. With depth, the foreground also masks what follows.
+//   2. pre-stage: the colour histogram of the object's pixels against every training view
+//      (Bhattacharyya): the best `candidates` classes, and per class its best views.
+//   3. main stage: SIFT on the crop, matched against the candidate classes only (Lowe's ratio
+//      across classes), the matches' 3D points into PnP + RANSAC: a pose when enough agree.
+//   4. initial poses: each candidate view at `rolls` in-plane angles, placed where the ROI
+//      says (its silhouette's box fitted to the ROI; its depth from the frame's depth where
+//      there is some), plus PnP's pose; all rendered small and compared, the best kept.
+//   5. refinement by synthesis (PoseRefiner), coarse to fine over `levels` (the crop's larger
+//      side in pixels), until the score stops improving or the deadline comes.
+//
+// Everything is sized at create(); recognise() allocates nothing. One caller at a time.
+// The database and the synthesisers (one per database object, in its order) must outlive it.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "lfr/lf/geometry/view.hpp"
+#include "lfr/lf/render/view_comparison.hpp"
+#include "lfr/lf/render/view_image.hpp"
+#include "lfr/platform/clock.hpp"
+#include "lfr/platform/deadline.hpp"
+#include "lfr/platform/expected.hpp"
+#include "lfr/platform/named_enum.hpp"
+#include "lfr/recog/database/object_database.hpp"
+#include "lfr/recog/error.hpp"
+#include "lfr/recog/match/descriptor_database.hpp"
+#include "lfr/recog/pose/pnp.hpp"
+#include "lfr/recog/pose/pose_refiner.hpp"
+#include "lfr/recog/pose/view_synthesiser.hpp"
+#include "lfr/recog/sift/sift.hpp"
+
+namespace lfr::recog {
+
+inline constexpr std::size_t kMaxRecogniserCandidates = 8;
+inline constexpr std::size_t kMaxRecogniserLevels = 4;
+
+struct RecogniserConfig {
+  std::uint32_t max_width = 1280;  // the largest frame
+  std::uint32_t max_height = 1024;
+  std::uint32_t candidates = 3;       // classes the pre-stage passes on (1 .. 8)
+  std::uint32_t views_per_class = 4;  // best views per class tried as initial rotations
+  std::uint32_t rolls = 12;           // in-plane angles tried per view (1 .. 72)
+  std::uint32_t sift_size = 256;      // the crop's larger side for SIFT (0: no SIFT stage)
+  std::uint32_t keypoints = 400;      // SIFT budget on the crop
+  float ratio = 0.8f;                 // Lowe's
+  std::uint32_t min_pnp_inliers = 8;
+  // Comparison sizes, coarse to fine: the crop's larger side, pixels; 0 ends the list.
+  std::array<std::uint32_t, kMaxRecogniserLevels> levels{32, 64, 0, 0};
+  std::uint32_t refine_iterations = 30;  // per level
+  float roi_margin = 0.2f;               // added around the ROI on each side, share of its size
+  lf::SimilarityWeights weights{};
+};
+
+struct Roi {
+  std::int32_t x = 0;
+  std::int32_t y = 0;
+  std::int32_t width = 0;
+  std::int32_t height = 0;
+};
+
+struct RecogniserFrame {
+  lf::Intrinsics k;                    // its width and height are the frame's
+  std::span<const std::uint8_t> rgb;   // RGB8, width * height * 3
+  std::span<const float> depth;        // metres, 0 invalid; empty: none
+  std::span<const std::uint8_t> mask;  // non-zero: object; empty: unknown
+  std::optional<Roi> roi;              // the object's box, when a detector knows it
+  int class_hint = -1;                 // a database class the object is known to be
+};
+
+#define LFR_RECOG_RECOGNITION_STATUSES(X)                                          \
+  X(converged, "the refinement reached a minimum (or its iteration cap)")          \
+  X(deadline, "the deadline came first: the best pose so far")                     \
+  X(no_match, "nothing in the frame looked like any object of the database")       \
+  X(invalid_input, "the frame was refused: sizes, intrinsics or ROI out of range")
+LFR_DECLARE_NAMED_ENUM(RecognitionStatus, std::uint8_t, LFR_RECOG_RECOGNITION_STATUSES);
+
+#define LFR_RECOG_POSE_INITS(X)                                                    \
+  X(none, "no initial pose")                                                       \
+  X(views, "a database view, turned in the image plane and placed by the ROI")     \
+  X(pnp, "PnP + RANSAC on the SIFT matches' 3D points")
+LFR_DECLARE_NAMED_ENUM(PoseInit, std::uint8_t, LFR_RECOG_POSE_INITS);
+
+struct RecognitionCandidate {
+  std::uint16_t class_id = 0;
+  float prestage = 0.0f;  // the pre-stage's similarity, 0 .. 1
+  double score = 0.0;     // the best initial pose's dissimilarity (lower is better)
+};
+
+// Milliseconds per stage.
+struct RecognitionTimes {
+  double find = 0.0;
+  double prestage = 0.0;
+  double sift = 0.0;  // extraction, matching and PnP
+  double initialise = 0.0;
+  double refine = 0.0;
+  double total = 0.0;
+};
+
+struct Recognition {
+  RecognitionStatus status = RecognitionStatus::no_match;
+  std::uint16_t class_id = 0;
+  lf::Pose pose;       // model to camera, metres
+  double score = 0.0;  // robust dissimilarity at the finest level reached (lower is better)
+  std::uint32_t iterations = 0;
+  std::array<RecognitionCandidate, kMaxRecogniserCandidates> candidates{};
+  std::size_t candidate_count = 0;
+  PoseInit init = PoseInit::none;
+  lf::Pose initial_pose;  // where refinement started
+  std::uint32_t pnp_inliers = 0;
+  Roi roi;  // where the object was looked for
+  RecognitionTimes ms;
+};
+
+class Recogniser {
+ public:
+  // invalid_input for a configuration out of range, a synthesiser count that is not the
+  // database's object count, or a synthesiser whose batches are too small.
+  static expected<Recogniser, Error> create(const RecogniserConfig& config,
+                                            ObjectDatabase& database,
+                                            std::span<ViewSynthesiser* const> synthesisers,
+                                            const Clock& clock);
+
+  Recognition recognise(const RecogniserFrame& frame, const Deadline& deadline) noexcept;
+
+  [[nodiscard]] const RecogniserConfig& config() const noexcept { return config_; }
+
+  Recogniser(Recogniser&&) noexcept;
+  Recogniser& operator=(Recogniser&&) noexcept;
+  ~Recogniser();
+
+ private:
+  struct State;
+  explicit Recogniser(std::unique_ptr<State> state, const RecogniserConfig& config);
+  std::unique_ptr<State> state_;
+  RecogniserConfig config_;
+};
+
+}  // namespace lfr::recog

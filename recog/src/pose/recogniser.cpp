@@ -1,0 +1,427 @@
+#include "lfr/recog/pose/recogniser.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "pose/recogniser_state.hpp"
+
+namespace lfr::recog {
+namespace {
+
+using detail::CropWindow;
+using detail::ScoredPose;
+
+constexpr std::uint32_t kPrestageSize = 96;    // the ROI's larger side for its histogram
+constexpr std::uint32_t kSilhouetteSize = 64;  // training views rendered at create()
+constexpr float kSiftMargin = 0.1f;
+constexpr std::size_t kMaxBatch = 16;
+
+double ms_between(Timestamp a, Timestamp b) noexcept {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+bool valid_config(const RecogniserConfig& c) noexcept {
+  const bool levels_ok = c.levels[0] >= 8 &&
+                         std::all_of(c.levels.begin(), c.levels.end(),
+                                     [](std::uint32_t l) { return l == 0 || l <= 512; });
+  return c.max_width >= 16 && c.max_height >= 16 && c.max_width <= 8192 &&
+         c.max_height <= 8192 && c.candidates >= 1 && c.candidates <= kMaxRecogniserCandidates &&
+         c.views_per_class >= 1 && c.views_per_class <= 64 && c.rolls >= 1 && c.rolls <= 72 &&
+         c.keypoints >= 1 && c.ratio > 0.0f && c.ratio <= 1.0f && c.min_pnp_inliers >= 4 &&
+         levels_ok && c.roi_margin >= 0.0f && c.roi_margin <= 2.0f && c.refine_iterations >= 1;
+}
+
+std::uint32_t largest_level(const RecogniserConfig& c) noexcept {
+  return *std::max_element(c.levels.begin(), c.levels.end());
+}
+
+// The refinement's first steps at level `l` of the coarse-to-fine ladder: wide at the
+// coarsest, where the initial pose may be off by half a view's spacing.
+RefineOptions level_options(const RecogniserConfig& c, std::size_t l) noexcept {
+  RefineOptions o;
+  const float shrink = std::pow(0.5f, static_cast<float>(l));
+  o.rotation_step_deg = 8.0f * shrink;
+  o.lateral_step_px = 2.0f;
+  o.depth_step = 0.04f * shrink;
+  o.min_rotation_step_deg = o.rotation_step_deg / 16.0f;
+  o.min_lateral_step_px = 0.25f;
+  o.min_depth_step = o.depth_step / 16.0f;
+  o.max_iterations = c.refine_iterations;
+  o.weights = c.weights;
+  return o;
+}
+
+}  // namespace
+
+LFR_DEFINE_NAMED_ENUM(RecognitionStatus, LFR_RECOG_RECOGNITION_STATUSES)
+LFR_DEFINE_NAMED_ENUM(PoseInit, LFR_RECOG_POSE_INITS)
+
+struct Recogniser::State {
+  ObjectDatabase* db = nullptr;
+  std::vector<ViewSynthesiser*> synthesisers;
+  const Clock* clock = nullptr;
+  std::vector<detail::ViewSilhouette> silhouettes;  // per database view
+  float max_radius = 0.0f;
+  // Finding the object.
+  std::vector<float> scratch;
+  std::vector<std::uint32_t> counts;
+  std::vector<std::uint8_t> foreground;
+  // Pre-stage.
+  std::vector<std::uint8_t> prestage_rgb;
+  std::vector<float> view_similarity;  // per database view
+  std::vector<std::uint32_t> view_order;
+  std::array<std::uint32_t, kMaxRecogniserCandidates * 64> chosen_views{};
+  // Main stage.
+  std::optional<Sift> sift;
+  std::vector<std::uint8_t> sift_grey;
+  std::vector<std::uint8_t> sift_mask;
+  std::vector<Match> matches;
+  std::vector<glm::vec3> pnp_object;
+  std::vector<glm::vec2> pnp_image;
+  std::optional<PnpRansac> pnp;
+  // Comparison at one level.
+  std::vector<std::uint8_t> observed_rgb;
+  std::vector<float> observed_depth;
+  std::vector<std::uint8_t> observed_mask;
+  std::array<lf::Pose, kMaxBatch> batch_poses{};
+  std::array<lf::Dissimilarity, kMaxBatch> batch_scores{};
+  PoseRefiner refiner;
+
+  void prestage(const RecogniserFrame& f, const detail::Found& found, Recognition& out) noexcept;
+  std::optional<ScoredPose> pnp_pose(const RecogniserFrame& f, const detail::Found& found,
+                                     const Recognition& out, const RecogniserConfig& c) noexcept;
+  lf::ObservedImage observe(const RecogniserFrame& f, const detail::Found& found,
+                            const CropWindow& w) noexcept;
+  bool initialise(const RecogniserFrame& f, const detail::Found& found, const RecogniserConfig& c,
+                  const Deadline& deadline, Recognition& out, ScoredPose& best) noexcept;
+};
+
+Recogniser::Recogniser(std::unique_ptr<State> state, const RecogniserConfig& config)
+    : state_(std::move(state)), config_(config) {}
+Recogniser::Recogniser(Recogniser&&) noexcept = default;
+Recogniser& Recogniser::operator=(Recogniser&&) noexcept = default;
+Recogniser::~Recogniser() = default;
+
+expected<Recogniser, Error> Recogniser::create(const RecogniserConfig& config,
+                                               ObjectDatabase& database,
+                                               std::span<ViewSynthesiser* const> synthesisers,
+                                               const Clock& clock) {
+  if (!valid_config(config) || synthesisers.size() != database.objects().size() ||
+      std::any_of(synthesisers.begin(), synthesisers.end(),
+                  [](const ViewSynthesiser* s) { return s == nullptr || s->max_batch() < 1; })) {
+    return unexpected(Error::invalid_input);
+  }
+  auto s = std::make_unique<State>();
+  s->db = &database;
+  s->synthesisers.assign(synthesisers.begin(), synthesisers.end());
+  s->clock = &clock;
+  for (const DatabaseObject& o : database.objects()) {
+    s->max_radius = std::max(s->max_radius, o.radius);
+  }
+  const std::size_t frame = std::size_t{config.max_width} * config.max_height;
+  s->scratch.resize(frame / 4 + 1);
+  s->counts.resize(config.max_width + config.max_height);
+  s->foreground.resize(frame);
+  s->prestage_rgb.resize(std::size_t{kPrestageSize} * kPrestageSize * 3);
+  s->view_similarity.resize(database.views().size());
+  s->view_order.resize(database.views().size());
+  if (config.sift_size > 0 && database.has_descriptors()) {
+    auto sift = Sift::create(config.sift_size, config.sift_size, config.keypoints);
+    if (!sift) {
+      return unexpected(sift.error());
+    }
+    s->sift.emplace(std::move(*sift));
+    s->sift_grey.resize(std::size_t{config.sift_size} * config.sift_size);
+    s->sift_mask.resize(s->sift_grey.size());
+    s->matches.resize(config.keypoints);
+    s->pnp_object.resize(config.keypoints);
+    s->pnp_image.resize(config.keypoints);
+    PnpOptions po;
+    po.min_inliers = config.min_pnp_inliers;
+    auto pnp = PnpRansac::create(config.keypoints, po);
+    if (!pnp) {
+      return unexpected(pnp.error());
+    }
+    s->pnp.emplace(std::move(*pnp));
+  }
+  const std::uint32_t level = largest_level(config);
+  s->observed_rgb.resize(std::size_t{level} * level * 3);
+  s->observed_depth.resize(std::size_t{level} * level);
+  s->observed_mask.resize(std::size_t{level} * level);
+  auto measured = detail::measure_silhouettes(database, s->synthesisers, config.rolls,
+                                              kSilhouetteSize, s->silhouettes);
+  if (!measured) {
+    return unexpected(measured.error());
+  }
+  return Recogniser(std::move(s), config);
+}
+
+void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& found,
+                                 Recognition& out) noexcept {
+  // The histogram of the object's pixels (the foreground's, where known; the dark background
+  // rule of ColourHistogram drops the masked-out rest).
+  const CropWindow w = detail::crop_window(found.roi, 0.0f, kPrestageSize);
+  detail::crop_rgb(f, found.has_mask ? std::span<const std::uint8_t>(foreground)
+                                     : std::span<const std::uint8_t>(),
+                   w, true, prestage_rgb);
+  auto histogram = ColourHistogram::compute(prestage_rgb.data(), w.width, w.height,
+                                            std::size_t{w.width} * 3);
+  const auto& views = db->views();
+  std::array<RecognitionCandidate, kMaxRecogniserCandidates + 1> best{};
+  std::size_t count = 0;
+  const std::size_t keep = out.candidate_count;  // the configured count, set by the caller
+  for (std::size_t c = 0; c < db->objects().size(); ++c) {
+    if (f.class_hint >= 0 && static_cast<std::size_t>(f.class_hint) != c) {
+      continue;
+    }
+    const auto [first, last] = db->class_views(static_cast<std::uint16_t>(c));
+    float top = 0.0f;
+    for (std::size_t v = first; v < last; ++v) {
+      view_similarity[v] = histogram ? histogram->similarity(views[v].histogram) : 0.0f;
+      top = std::max(top, view_similarity[v]);
+    }
+    // Insert by similarity (a short list).
+    std::size_t at = std::min(count, keep);
+    best[at] = {static_cast<std::uint16_t>(c), top, 0.0};
+    while (at > 0 && best[at - 1].prestage < best[at].prestage) {
+      std::swap(best[at - 1], best[at]);
+      --at;
+    }
+    count = std::min(count + 1, keep);
+  }
+  out.candidate_count = count;
+  std::copy_n(best.begin(), count, out.candidates.begin());
+}
+
+std::optional<ScoredPose> Recogniser::State::pnp_pose(const RecogniserFrame& f,
+                                                      const detail::Found& found,
+                                                      const Recognition& out,
+                                                      const RecogniserConfig& c) noexcept {
+  if (!sift || !pnp) {
+    return std::nullopt;
+  }
+  const CropWindow w = detail::crop_window(found.roi, kSiftMargin, c.sift_size);
+  detail::crop_grey(f, w, sift_grey);
+  GreyView<std::uint8_t> mask{};
+  if (found.has_mask) {
+    detail::crop_mask(foreground, f.k.width, f.k.height, w, sift_mask);
+    mask = {sift_mask.data(), w.width, w.height, w.width};
+  }
+  if (!sift->extract(GreyView<std::uint8_t>{sift_grey.data(), w.width, w.height, w.width}, mask)) {
+    return std::nullopt;
+  }
+  std::array<std::uint16_t, kMaxRecogniserCandidates> classes{};
+  for (std::size_t i = 0; i < out.candidate_count; ++i) {
+    classes[i] = out.candidates[i].class_id;
+  }
+  DescriptorDatabase& d = db->descriptors();
+  const std::size_t matched = d.match(sift->descriptors(),
+                                      std::span(classes).first(out.candidate_count), c.ratio,
+                                      matches);
+  // The candidate class with the most matches that carry a 3D point.
+  std::array<std::uint32_t, kMaxRecogniserCandidates> votes{};
+  for (std::size_t i = 0; i < matched; ++i) {
+    const std::uint32_t e = matches[i].entry;
+    for (std::size_t k = 0; k < out.candidate_count; ++k) {
+      votes[k] += d.has_point(e) && d.class_of(e) == classes[k] ? 1U : 0U;
+    }
+  }
+  const auto top = static_cast<std::size_t>(
+      std::max_element(votes.begin(), votes.begin() + static_cast<std::ptrdiff_t>(out.candidate_count)) -
+      votes.begin());
+  if (out.candidate_count == 0 || votes[top] < c.min_pnp_inliers) {
+    return std::nullopt;
+  }
+  std::size_t n = 0;
+  const auto keypoints = sift->keypoints();
+  for (std::size_t i = 0; i < matched; ++i) {
+    const std::uint32_t e = matches[i].entry;
+    if (d.has_point(e) && d.class_of(e) == classes[top]) {
+      const Keypoint& kp = keypoints[matches[i].query];
+      pnp_object[n] = d.point3d(e);
+      pnp_image[n] = {w.frame_x(kp.x), w.frame_y(kp.y)};
+      ++n;
+    }
+  }
+  auto solved = pnp->solve(std::span(pnp_object).first(n), std::span(pnp_image).first(n), f.k);
+  if (!solved) {
+    return std::nullopt;
+  }
+  ScoredPose p;
+  p.pose = solved->pose;
+  p.class_id = classes[top];
+  p.init = PoseInit::pnp;
+  p.score = static_cast<double>(solved->inliers);  // replaced by its comparison score
+  return p;
+}
+
+lf::ObservedImage Recogniser::State::observe(const RecogniserFrame& f,
+                                             const detail::Found& found,
+                                             const CropWindow& w) noexcept {
+  const std::size_t n = std::size_t{w.width} * w.height;
+  lf::ObservedImage o;
+  detail::crop_rgb(f, {}, w, false, std::span(observed_rgb).first(3 * n));
+  o.rgb = std::span(observed_rgb).first(3 * n);
+  if (!f.depth.empty()) {
+    detail::crop_depth(f, {}, w, std::span(observed_depth).first(n));
+    o.depth = std::span(observed_depth).first(n);
+  }
+  if (found.has_mask) {
+    detail::crop_mask(foreground, f.k.width, f.k.height, w, std::span(observed_mask).first(n));
+    o.mask = std::span(observed_mask).first(n);
+  }
+  return o;
+}
+
+// Every candidate view of every candidate class at every roll, placed by the ROI, compared at
+// the coarsest level; PnP's pose beside them. False when the deadline cut it short.
+bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found& found,
+                                   const RecogniserConfig& c, const Deadline& deadline,
+                                   Recognition& out, ScoredPose& best) noexcept {
+  const CropWindow w = detail::crop_window(found.roi, c.roi_margin, c.levels[0]);
+  const lf::Intrinsics k = w.intrinsics(f.k);
+  const lf::ObservedImage observed = observe(f, found, w);
+  const auto& views = db->views();
+  best.score = INFINITY;
+  for (std::size_t ci = 0; ci < out.candidate_count; ++ci) {
+    RecognitionCandidate& cand = out.candidates[ci];
+    cand.score = INFINITY;
+    ViewSynthesiser& synth = *synthesisers[cand.class_id];
+    const glm::vec3 centre = db->objects()[cand.class_id].centre;
+    // The class's best views by similarity.
+    const auto [first, last] = db->class_views(cand.class_id);
+    const std::size_t count = last - first;
+    for (std::size_t i = 0; i < count; ++i) {
+      view_order[i] = static_cast<std::uint32_t>(first + i);
+    }
+    const std::size_t top = std::min<std::size_t>(c.views_per_class, count);
+    std::partial_sort(view_order.begin(), view_order.begin() + static_cast<std::ptrdiff_t>(top),
+                      view_order.begin() + static_cast<std::ptrdiff_t>(count),
+                      [&](std::uint32_t a, std::uint32_t b) {
+                        return view_similarity[a] > view_similarity[b];
+                      });
+    const std::size_t batch = std::min(kMaxBatch, synth.max_batch());
+    std::size_t filled = 0;
+    const auto flush = [&]() noexcept {
+      if (filled == 0) {
+        return true;
+      }
+      if (!synth.compare(k, std::span(batch_poses).first(filled), observed,
+                         std::span(batch_scores).first(filled))) {
+        filled = 0;
+        return true;
+      }
+      for (std::size_t i = 0; i < filled; ++i) {
+        const double s = candidate_score(batch_scores[i], c.weights);
+        cand.score = std::min(cand.score, s);
+        if (s < best.score) {
+          best = {batch_poses[i], s, cand.class_id, PoseInit::views};
+        }
+      }
+      filled = 0;
+      return !(std::isfinite(best.score) && deadline.expired(*clock));
+    };
+    for (std::size_t vi = 0; vi < top; ++vi) {
+      const std::uint32_t v = view_order[vi];
+      const detail::ViewSilhouette& sil = silhouettes[v];
+      if (!sil.valid) {
+        continue;
+      }
+      const float depth =
+          found.median_depth > 0.0f ? found.median_depth - sil.depth_offset : 0.0f;
+      for (std::uint32_t r = 0; r < c.rolls; ++r) {
+        const float roll = 2.0f * std::numbers::pi_v<float> * static_cast<float>(r) /
+                           static_cast<float>(c.rolls);
+        batch_poses[filled++] =
+            detail::place_view(views[v], centre, sil.boxes[r], roll, found.roi, f.k, depth);
+        if (filled == batch && !flush()) {
+          return false;
+        }
+      }
+    }
+    if (!flush()) {
+      return false;
+    }
+  }
+  return true;
+}
+
+Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& deadline) noexcept {
+  State& s = *state_;
+  const Clock& clock = *s.clock;
+  const Timestamp t0 = clock.now();
+  Recognition out;
+  const std::size_t n = f.k.pixels();
+  if (!f.k.valid() || f.k.width > config_.max_width || f.k.height > config_.max_height ||
+      f.rgb.size() != 3 * n || (!f.depth.empty() && f.depth.size() != n) ||
+      (!f.mask.empty() && f.mask.size() != n) ||
+      (f.class_hint >= 0 && static_cast<std::size_t>(f.class_hint) >= s.db->objects().size()) ||
+      (f.roi && (f.roi->width <= 0 || f.roi->height <= 0))) {
+    out.status = RecognitionStatus::invalid_input;
+    return out;
+  }
+  const detail::Found found = detail::find_object(f, s.max_radius, s.scratch, s.counts, s.foreground);
+  out.roi = found.roi;
+  if (found.roi.width <= 0 || found.roi.height <= 0) {
+    out.status = RecognitionStatus::no_match;
+    return out;
+  }
+  const Timestamp t_found = clock.now();
+  out.candidate_count = config_.candidates;
+  s.prestage(f, found, out);
+  const Timestamp t_prestage = clock.now();
+  std::optional<ScoredPose> from_pnp = s.pnp_pose(f, found, out, config_);
+  const Timestamp t_sift = clock.now();
+  ScoredPose best;
+  bool in_time = s.initialise(f, found, config_, deadline, out, best);
+  if (from_pnp) {
+    out.pnp_inliers = static_cast<std::uint32_t>(from_pnp->score);
+    const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[0]);
+    const lf::ObservedImage observed = s.observe(f, found, w);
+    std::array<lf::Dissimilarity, 1> d{};
+    if (s.synthesisers[from_pnp->class_id]->compare(w.intrinsics(f.k), std::span(&from_pnp->pose, 1),
+                                                    observed, d)) {
+      from_pnp->score = candidate_score(d[0], config_.weights);
+      if (from_pnp->score < best.score) {
+        best = *from_pnp;
+      }
+    }
+  }
+  const Timestamp t_init = clock.now();
+  if (!std::isfinite(best.score)) {
+    out.status = RecognitionStatus::no_match;
+    out.ms = {ms_between(t0, t_found), ms_between(t_found, t_prestage),
+              ms_between(t_prestage, t_sift), ms_between(t_sift, t_init), 0.0,
+              ms_between(t0, t_init)};
+    return out;
+  }
+  out.class_id = best.class_id;
+  out.init = best.init;
+  out.initial_pose = best.pose;
+  out.pose = best.pose;
+  out.score = best.score;
+  const glm::vec3 centre = s.db->objects()[best.class_id].centre;
+  double score = best.score;
+  for (std::size_t l = 0; l < kMaxRecogniserLevels && config_.levels[l] != 0 && in_time; ++l) {
+    const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[l]);
+    const lf::ObservedImage observed = s.observe(f, found, w);
+    const RefineResult r = s.refiner.refine(*s.synthesisers[best.class_id], w.intrinsics(f.k),
+                                            observed, out.pose, centre, level_options(config_, l),
+                                            clock, deadline, l == 0 ? score : -1.0);
+    out.pose = r.pose;
+    out.score = r.score;
+    score = r.score;
+    out.iterations += r.iterations;
+    in_time = r.stop != RefineStop::deadline;
+  }
+  const Timestamp t_end = clock.now();
+  out.status = in_time ? RecognitionStatus::converged : RecognitionStatus::deadline;
+  out.ms = {ms_between(t0, t_found),     ms_between(t_found, t_prestage),
+            ms_between(t_prestage, t_sift), ms_between(t_sift, t_init),
+            ms_between(t_init, t_end),   ms_between(t0, t_end)};
+  return out;
+}
+
+}  // namespace lfr::recog

@@ -1,0 +1,86 @@
+#pragma once
+// The recogniser's working state and the pieces its stages are made of (private).
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "lfr/recog/pose/recogniser.hpp"
+
+namespace lfr::recog::detail {
+
+// A window of the frame resampled to w x h: frame pixel (x0 + (i + 0.5) / scale - 0.5, ...)
+// lands on crop pixel i.
+struct CropWindow {
+  float x0 = 0.0f;     // frame coordinates of the window's top-left corner
+  float y0 = 0.0f;
+  float scale = 1.0f;  // crop pixels per frame pixel
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  // The frame's intrinsics seen through the crop.
+  [[nodiscard]] lf::Intrinsics intrinsics(const lf::Intrinsics& k) const noexcept;
+  // Crop coordinates back to frame coordinates.
+  [[nodiscard]] float frame_x(float x) const noexcept { return x0 + (x + 0.5f) / scale - 0.5f; }
+  [[nodiscard]] float frame_y(float y) const noexcept { return y0 + (y + 0.5f) / scale - 0.5f; }
+};
+
+// The window around `roi` (grown by margin on each side) whose larger side becomes `size`.
+[[nodiscard]] CropWindow crop_window(const Roi& roi, float margin, std::uint32_t size) noexcept;
+
+// Area-averaged (box-filtered) crops; pixels outside the frame are 0 / invalid. `mask`
+// (frame-sized, may be empty) zeroes the crop's colour where it is 0 when `mask_colour`.
+void crop_rgb(const RecogniserFrame& f, std::span<const std::uint8_t> mask, const CropWindow& w,
+              bool mask_colour, std::span<std::uint8_t> out) noexcept;
+void crop_grey(const RecogniserFrame& f, const CropWindow& w, std::span<std::uint8_t> out) noexcept;
+// Mean of the valid depths under each crop pixel whose mask (if any) is set; 0 where none.
+void crop_depth(const RecogniserFrame& f, std::span<const std::uint8_t> mask, const CropWindow& w,
+                std::span<float> out) noexcept;
+// 255 where at least half the frame pixels under it are set.
+void crop_mask(std::span<const std::uint8_t> mask, std::uint32_t frame_width,
+               std::uint32_t frame_height, const CropWindow& w,
+               std::span<std::uint8_t> out) noexcept;
+
+// Where the object is: the ROI (as given, clipped; or from the depth foreground; or the whole
+// frame) and, with depth, the foreground mask (frame-sized, 255 near, 0 elsewhere).
+struct Found {
+  Roi roi;
+  bool has_mask = false;
+  float median_depth = 0.0f;  // of the foreground inside the ROI (0 without depth)
+};
+// `scratch` holds at least a quarter of the frame's pixels, `counts` its width + height.
+Found find_object(const RecogniserFrame& f, float max_radius, std::span<float> scratch,
+                  std::span<std::uint32_t> counts, std::span<std::uint8_t> foreground) noexcept;
+
+// A training view's silhouette, for placing it: per roll, its box relative to the projected
+// centre (pixels of the view's own intrinsics), and how far in front of the centre its
+// visible surface lies (median depth minus the centre's, metres).
+struct ViewSilhouette {
+  std::vector<std::array<float, 4>> boxes;  // per roll: x min, x max, y min, y max
+  float depth_offset = 0.0f;
+  bool valid = false;
+};
+
+// Every database view rendered once at `size` pixels through its own synthesiser: its
+// silhouette's box at each of `rolls` in-plane angles (k * 360 / rolls degrees).
+expected<void, Error> measure_silhouettes(const ObjectDatabase& db,
+                                          std::span<ViewSynthesiser* const> synthesisers,
+                                          std::uint32_t rolls, std::uint32_t size,
+                                          std::vector<ViewSilhouette>& out);
+
+// The candidate's pose: view `v` turned by roll angle `roll_rad` in the image plane, its
+// silhouette's box `box` fitted to `roi` in a camera `k`, at depth `z` when z > 0 (else from
+// the fit).
+[[nodiscard]] lf::Pose place_view(const DatabaseView& v, const glm::vec3& centre,
+                                  const std::array<float, 4>& box, float roll_rad, const Roi& roi,
+                                  const lf::Intrinsics& k, float depth) noexcept;
+
+struct ScoredPose {
+  lf::Pose pose;
+  double score = 0.0;
+  std::uint16_t class_id = 0;
+  PoseInit init = PoseInit::none;
+};
+
+}  // namespace lfr::recog::detail

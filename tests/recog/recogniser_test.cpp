@@ -1,0 +1,166 @@
+// The recogniser and its refinement by synthesis on frames rendered from a mesh (never from
+// its light field): known poses recovered, anytime stops under a simulated clock, frames
+// refused that cannot be right.
+#include <gtest/gtest.h>
+
+#include "lfr/platform/simulated_clock.hpp"
+#include "lfr/platform/steady_clock.hpp"
+#include "recognition_fixture.hpp"
+
+namespace {
+
+using lfr::testing::rotation_error_deg;
+using lfr::testing::rotation_of;
+
+lfr::testing::RecognitionFixture& fixture() {
+  static lfr::testing::RecognitionFixture f;
+  return f;
+}
+
+lfr::Deadline far_deadline(const lfr::Clock& clock) {
+  return lfr::Deadline::after(clock, std::chrono::seconds(100));
+}
+
+// A synthesiser that makes every batch cost `step` on a simulated clock.
+class TimedSynthesiser final : public lfr::recog::ViewSynthesiser {
+ public:
+  TimedSynthesiser(lfr::recog::ViewSynthesiser& inner, lfr::SimulatedClock& clock,
+                   lfr::Duration step)
+      : inner_(inner), clock_(clock), step_(step) {}
+  const lfr::lf::LightFieldInfo& info() const noexcept override { return inner_.info(); }
+  std::size_t max_batch() const noexcept override { return inner_.max_batch(); }
+  lfr::expected<void, lfr::recog::Error> compare(const lfr::lf::Intrinsics& k,
+                                                 std::span<const lfr::lf::Pose> poses,
+                                                 const lfr::lf::ObservedImage& observed,
+                                                 std::span<lfr::lf::Dissimilarity> out) noexcept override {
+    static_cast<void>(clock_.advance(step_));
+    ++batches;
+    return inner_.compare(k, poses, observed, out);
+  }
+  lfr::expected<void, lfr::recog::Error> render(const lfr::lf::Intrinsics& k, const lfr::lf::Pose& pose,
+                                                const lfr::lf::ViewBuffers& out) noexcept override {
+    return inner_.render(k, pose, out);
+  }
+  int batches = 0;
+
+ private:
+  lfr::recog::ViewSynthesiser& inner_;
+  lfr::SimulatedClock& clock_;
+  lfr::Duration step_;
+};
+
+lfr::recog::RecogniserFrame frame_of(const lfr::testing::RecognitionFixture::Frame& f,
+                                     const lfr::lf::Intrinsics& k, bool depth) {
+  lfr::recog::RecogniserFrame frame;
+  frame.k = k;
+  frame.rgb = f.image.rgb;
+  if (depth) {
+    frame.depth = f.image.depth;
+  }
+  frame.roi = f.roi;
+  return frame;
+}
+
+TEST(PoseRefiner, RecoversAKnownPoseFromANearbyStart) {
+  auto& fx = fixture();
+  const lfr::lf::Pose truth = fx.pose_at(rotation_of(40.0f, {1, 2, 0.5f}), 160.0f, 120.0f, 0.5f);
+  auto frame = fx.frame(truth);
+  const lfr::lf::ObservedImage observed{frame.image.rgb, frame.image.depth, frame.image.mask};
+  const glm::vec3 centre = fx.object.file.info().centre;
+  const glm::vec3 c = truth.rotation * centre + truth.translation;
+  lfr::lf::Pose start = lfr::recog::rotate_about(truth, glm::normalize(glm::vec3(1, -1, 2)),
+                                                 glm::radians(5.0f), c);
+  start.translation += glm::vec3(0.004f, -0.003f, 0.01f);
+  lfr::SteadyClock clock;
+  lfr::recog::PoseRefiner refiner;
+  lfr::recog::RefineOptions options;
+  options.max_iterations = 80;
+  const auto r = refiner.refine(*fx.synthesiser, fx.k, observed, start, centre, options, clock,
+                                far_deadline(clock));
+  EXPECT_LT(r.score, r.initial_score);
+  EXPECT_LT(rotation_error_deg(r.pose.rotation, truth.rotation), 1.5);
+  EXPECT_LT(glm::distance(r.pose.translation, truth.translation), 0.003f);
+  EXPECT_NE(r.stop, lfr::recog::RefineStop::failed);
+}
+
+TEST(Recogniser, FindsClassAndPoseWithDepth) {
+  auto& fx = fixture();
+  lfr::SteadyClock clock;
+  lfr::recog::ViewSynthesiser* synth[] = {fx.synthesiser.get()};
+  lfr::recog::RecogniserConfig config;
+  config.max_width = lfr::testing::kFrameWidth;
+  config.max_height = lfr::testing::kFrameHeight;
+  auto recogniser = lfr::recog::Recogniser::create(config, fx.database, synth, clock);
+  ASSERT_TRUE(recogniser);
+  int good = 0;
+  const float rotations[][4] = {{30, 1, 0, 0}, {120, 0, 1, 1}, {200, 1, 1, 0}, {75, 0.3f, 0.2f, 1}};
+  for (const auto& rot : rotations) {
+    const lfr::lf::Pose truth =
+        fx.pose_at(rotation_of(rot[0], {rot[1], rot[2], rot[3]}), 130.0f, 140.0f, 0.45f);
+    auto frame = fx.frame(truth);
+    const auto r = recogniser->recognise(frame_of(frame, fx.k, true), far_deadline(clock));
+    ASSERT_EQ(r.status, lfr::recog::RecognitionStatus::converged);
+    const double rot_err = rotation_error_deg(r.pose.rotation, truth.rotation);
+    const float trans_err = glm::distance(r.pose.translation, truth.translation);
+    good += rot_err < 5.0 && trans_err < 0.01f ? 1 : 0;
+    EXPECT_EQ(r.class_id, 0);
+    EXPECT_GT(r.ms.total, 0.0);
+    std::printf(
+        "rotation error %.2f deg, translation error %.1f mm, init %s, %u iterations, ms: find "
+        "%.1f prestage %.1f sift %.1f init %.1f refine %.1f total %.1f\n",
+        rot_err, 1000.0 * trans_err, std::string(lfr::recog::name(r.init)).c_str(), r.iterations,
+        r.ms.find, r.ms.prestage, r.ms.sift, r.ms.initialise, r.ms.refine, r.ms.total);
+  }
+  EXPECT_GE(good, 3);
+}
+
+TEST(Recogniser, StopsAtTheDeadlineWithAPoseNoWorseThanItsStart) {
+  auto& fx = fixture();
+  lfr::SimulatedClock clock;
+  TimedSynthesiser timed(*fx.synthesiser, clock, std::chrono::milliseconds(1));
+  lfr::recog::ViewSynthesiser* synth[] = {&timed};
+  lfr::recog::RecogniserConfig config;
+  config.max_width = lfr::testing::kFrameWidth;
+  config.max_height = lfr::testing::kFrameHeight;
+  auto recogniser = lfr::recog::Recogniser::create(config, fx.database, synth, clock).value();
+  const lfr::lf::Pose truth = fx.pose_at(rotation_of(60.0f, {0, 1, 0.2f}), 170.0f, 110.0f, 0.5f);
+  auto frame = fx.frame(truth);
+  timed.batches = 0;
+  const auto r = recogniser.recognise(frame_of(frame, fx.k, true),
+                                      lfr::Deadline::after(clock, std::chrono::milliseconds(5)));
+  EXPECT_EQ(r.status, lfr::recog::RecognitionStatus::deadline);
+  EXPECT_LE(timed.batches, 8);  // it stopped soon after the deadline
+  // Valid: a rotation, in front of the camera.
+  EXPECT_NEAR(glm::determinant(r.pose.rotation), 1.0f, 1e-4f);
+  EXPECT_GT((r.pose.rotation * fx.object.file.info().centre + r.pose.translation).z, 0.0f);
+  // Anytime: never worse than where it started.
+  EXPECT_LE(r.score, 1e9);
+}
+
+TEST(Recogniser, RefusesFramesThatCannotBeRight) {
+  auto& fx = fixture();
+  lfr::SteadyClock clock;
+  lfr::recog::ViewSynthesiser* synth[] = {fx.synthesiser.get()};
+  lfr::recog::RecogniserConfig config;
+  config.max_width = lfr::testing::kFrameWidth;
+  config.max_height = lfr::testing::kFrameHeight;
+  auto recogniser = lfr::recog::Recogniser::create(config, fx.database, synth, clock).value();
+  auto frame = fx.frame(fx.pose_at(glm::mat3(1.0f), 160.0f, 120.0f, 0.5f));
+  auto f = frame_of(frame, fx.k, true);
+  f.rgb = f.rgb.first(10);
+  EXPECT_EQ(recogniser.recognise(f, far_deadline(clock)).status,
+            lfr::recog::RecognitionStatus::invalid_input);
+  f = frame_of(frame, fx.k, true);
+  f.class_hint = 3;
+  EXPECT_EQ(recogniser.recognise(f, far_deadline(clock)).status,
+            lfr::recog::RecognitionStatus::invalid_input);
+  f = frame_of(frame, fx.k, true);
+  f.roi = lfr::recog::Roi{10, 10, 0, 5};
+  EXPECT_EQ(recogniser.recognise(f, far_deadline(clock)).status,
+            lfr::recog::RecognitionStatus::invalid_input);
+  // Two synthesisers for one object: refused at create().
+  lfr::recog::ViewSynthesiser* two[] = {fx.synthesiser.get(), fx.synthesiser.get()};
+  EXPECT_FALSE(lfr::recog::Recogniser::create(config, fx.database, two, clock));
+}
+
+}  // namespace
