@@ -8,6 +8,7 @@ add_library(lfr_tools STATIC
   src/contact_sheet.cpp
   src/median.cpp
   src/mesh_loader.cpp
+  src/model_cache.cpp
   src/pose_error.cpp
   src/pose_scene.cpp
   src/prestage_configs.cpp
@@ -37,6 +38,7 @@ add_executable(lfr
   src/camera_command.cpp
   src/command.cpp
   src/eval_coil_command.cpp
+  src/eval_pose_command.cpp
   src/eval_sift_command.cpp
   src/inspect_command.cpp
   src/main.cpp

@@ -95,8 +95,9 @@ TEST(ObjectTrainer, PosesEveryViewAndFindsFeaturesOnTheSurface) {
     // ... and seen where the keypoint is, from its view.
     const auto& v = db.views()[db.find_view(d.class_of(i), d.view_id_of(i))];
     const glm::vec3 cam = v.pose.rotation * d.point3d(i) + v.pose.translation;
-    EXPECT_NEAR(v.k.fx * cam.x / cam.z + v.k.cx, d.x(i), 0.05f);
-    EXPECT_NEAR(v.k.fy * cam.y / cam.z + v.k.cy, d.y(i), 0.05f);
+    // (Renderers project to edge coordinates, SIFT puts pixel centres at integers.)
+    EXPECT_NEAR(v.k.fx * cam.x / cam.z + v.k.cx, d.x(i) + 0.5f, 0.05f);
+    EXPECT_NEAR(v.k.fy * cam.y / cam.z + v.k.cy, d.y(i) + 0.5f, 0.05f);
   }
   EXPECT_GT(with_point, d.size() * 8 / 10);
 }

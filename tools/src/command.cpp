@@ -30,7 +30,7 @@ void add_bench_commands(CLI::App& lfr, std::vector<Command>& out) {
 
 void add_eval_commands(CLI::App& lfr, std::vector<Command>& out) {
   add_command_group(lfr, "eval", "Evaluate recognition stages on image sets",
-                    {add_eval_coil_command, add_eval_sift_command}, out);
+                    {add_eval_coil_command, add_eval_sift_command, add_eval_pose_command}, out);
 }
 
 }  // namespace lfr::tools

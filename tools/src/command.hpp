@@ -40,6 +40,7 @@ Command add_bench_sift_command(CLI::App& bench);
 void add_eval_commands(CLI::App& lfr, std::vector<Command>& out);  // lfr eval ...
 Command add_eval_coil_command(CLI::App& eval);
 Command add_eval_sift_command(CLI::App& eval);
+Command add_eval_pose_command(CLI::App& eval);
 Command add_camera_command(CLI::App& lfr);
 
 }  // namespace lfr::tools

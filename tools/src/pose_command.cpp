@@ -11,8 +11,6 @@
 
 #include "cli_options.hpp"
 #include "command.hpp"
-#include "contact_sheet.hpp"
-#include "lfr/lf/render/view_image.hpp"
 #include "lfr/platform/steady_clock.hpp"
 #include "recogniser_setup.hpp"
 
@@ -69,25 +67,9 @@ nlohmann::ordered_json pose_json(const recog::Recognition& r, const recog::Objec
             {"refine", r.ms.refine}}}};
 }
 
-// The frame with the estimated pose drawn on it: the rendered object blended in, its axes
-// and bounding sphere's outline on top.
 bool write_overlay(const std::string& path, cv::Mat rgb, const lf::Intrinsics& k,
                    const recog::Recognition& r, LoadedRecogniser& loaded) {
-  lf::ViewImage view(k.pixels());
-  auto& synth = *loaded.synthesisers[r.class_id];
-  if (synth.render(k, r.pose, view.buffers())) {
-    for (std::size_t i = 0; i < k.pixels(); ++i) {
-      if (view.mask[i] != 0) {
-        for (std::size_t c = 0; c < 3; ++c) {
-          rgb.data[3 * i + c] =
-              static_cast<std::uint8_t>((rgb.data[3 * i + c] + 3 * view.rgb[3 * i + c]) / 4);
-        }
-      }
-    }
-  }
-  const auto& o = loaded.database->objects()[r.class_id];
-  static_cast<void>(draw_pose_overlay(std::span(rgb.data, rgb.total() * 3), k, r.pose, o.radius,
-                                      {255, 255, 0}, o.centre));
+  draw_recognition(std::span(rgb.data, rgb.total() * 3), k, r, loaded);
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   return cv::imwrite(path, bgr);

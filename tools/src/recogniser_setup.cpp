@@ -1,5 +1,8 @@
 #include "recogniser_setup.hpp"
 
+#include "contact_sheet.hpp"
+#include "lfr/lf/render/view_image.hpp"
+
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -100,6 +103,20 @@ expected<LoadedRecogniser, std::string> load_recogniser(
   }
   out.recogniser = std::make_unique<recog::Recogniser>(std::move(*recogniser));
   return out;
+}
+
+void draw_recognition(std::span<std::uint8_t> rgb, const lf::Intrinsics& k,
+                      const recog::Recognition& r, LoadedRecogniser& loaded) {
+  lf::ViewImage view(k.pixels());
+  if (loaded.synthesisers[r.class_id]->render(k, r.pose, view.buffers())) {
+    for (std::size_t i = 0; i < k.pixels(); ++i) {
+      for (std::size_t c = 0; view.mask[i] != 0 && c < 3; ++c) {
+        rgb[3 * i + c] = static_cast<std::uint8_t>((rgb[3 * i + c] + 3 * view.rgb[3 * i + c]) / 4);
+      }
+    }
+  }
+  const auto& o = loaded.database->objects()[r.class_id];
+  static_cast<void>(draw_pose_overlay(rgb, k, r.pose, o.radius, {255, 255, 0}, o.centre));
 }
 
 }  // namespace lfr::tools

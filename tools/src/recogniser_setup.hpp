@@ -57,4 +57,9 @@ expected<LoadedRecogniser, std::string> load_recogniser(
     Backend backend, const recog::RecogniserConfig& config, const Clock& clock,
     std::string_view who);
 
+// The estimate drawn over its RGB8 frame (k's size), for a person to check: the object
+// rendered at the estimated pose blended in, its axes and bounding sphere's outline on top.
+void draw_recognition(std::span<std::uint8_t> rgb, const lf::Intrinsics& k,
+                      const recog::Recognition& r, LoadedRecogniser& loaded);
+
 }  // namespace lfr::tools

@@ -57,8 +57,8 @@ DatabaseView view_pose(const lf::LightFieldInfo& info, const glm::vec3& directio
                              glm::vec3(0.0f, 1.0f, 0.0f));
   const float half_angle = std::asin(std::min(info.object_radius / distance, 0.99f));
   const float f = 0.5f * kFill * static_cast<float>(size) / std::tan(half_angle);
-  v.k = {f,    f,   0.5f * static_cast<float>(size - 1), 0.5f * static_cast<float>(size - 1),
-         size, size};
+  // Edge coordinates, as the renderers project: the image's centre is size / 2.
+  v.k = {f, f, 0.5f * static_cast<float>(size), 0.5f * static_cast<float>(size), size, size};
   return v;
 }
 
@@ -123,7 +123,8 @@ bool point_under(const lf::ViewImage& image, const DatabaseView& v, float x, flo
   if (!(z > 0.0f)) {
     return false;
   }
-  const glm::vec3 cam((x - v.k.cx) / v.k.fx * z, (y - v.k.cy) / v.k.fy * z, z);
+  // SIFT's positions put pixel i's centre at i; the renderers' rays at i + 0.5.
+  const glm::vec3 cam((x + 0.5f - v.k.cx) / v.k.fx * z, (y + 0.5f - v.k.cy) / v.k.fy * z, z);
   point = glm::transpose(v.pose.rotation) * (cam - v.pose.translation);
   return true;
 }

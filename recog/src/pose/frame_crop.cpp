@@ -51,8 +51,9 @@ lf::Intrinsics CropWindow::intrinsics(const lf::Intrinsics& k) const noexcept {
   lf::Intrinsics c;
   c.fx = k.fx * scale;
   c.fy = k.fy * scale;
-  c.cx = (k.cx + 0.5f - x0) * scale - 0.5f;
-  c.cy = (k.cy + 0.5f - y0) * scale - 0.5f;
+  // Edge coordinates (pixel i spans [i, i + 1)), as the renderers project.
+  c.cx = (k.cx - x0) * scale;
+  c.cy = (k.cy - y0) * scale;
   c.width = width;
   c.height = height;
   return c;

@@ -54,8 +54,9 @@ bool converged(const Steps& s, const RefineOptions& o) noexcept {
 
 LFR_DEFINE_NAMED_ENUM(RefineStop, LFR_RECOG_REFINE_STOPS)
 
-double candidate_score(const lf::Dissimilarity& d, const lf::SimilarityWeights& weights) noexcept {
-  return d.robust_score(weights);
+double candidate_score(const lf::Dissimilarity& d, const lf::SimilarityWeights& weights,
+                       float depth_truncation_m) noexcept {
+  return d.robust_score(weights, depth_truncation_m);
 }
 
 lf::Pose rotate_about(const lf::Pose& pose, const glm::vec3& axis, float angle_rad,
@@ -82,7 +83,7 @@ RefineResult PoseRefiner::refine(ViewSynthesiser& synthesiser, const lf::Intrins
       r.initial_score = INFINITY;
       return r;
     }
-    initial_score = candidate_score(first[0], options.weights);
+    initial_score = candidate_score(first[0], options.weights, observed.depth_truncation_m);
     r.evaluations = 1;
   }
   r.score = initial_score;
@@ -123,7 +124,7 @@ RefineResult PoseRefiner::refine(ViewSynthesiser& synthesiser, const lf::Intrins
     std::size_t best = kCandidates;
     double best_score = r.score;
     for (std::size_t i = 0; i < kCandidates; ++i) {
-      const double s = candidate_score(scores_[i], options.weights);
+      const double s = candidate_score(scores_[i], options.weights, observed.depth_truncation_m);
       if (s < best_score) {
         best_score = s;
         best = i;

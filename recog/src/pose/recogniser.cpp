@@ -17,6 +17,8 @@ constexpr std::uint32_t kPrestageSize = 96;    // the ROI's larger side for its 
 constexpr std::uint32_t kSilhouetteSize = 64;  // training views rendered at create()
 constexpr float kSiftMargin = 0.1f;
 constexpr std::size_t kMaxBatch = 16;
+// Depth differences count up to this share of the object's radius (lf's truncated loss).
+constexpr float kDepthTruncation = 0.1f;
 
 double ms_between(Timestamp a, Timestamp b) noexcept {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -30,7 +32,8 @@ bool valid_config(const RecogniserConfig& c) noexcept {
          c.max_height <= 8192 && c.candidates >= 1 && c.candidates <= kMaxRecogniserCandidates &&
          c.views_per_class >= 1 && c.views_per_class <= 64 && c.rolls >= 1 && c.rolls <= 72 &&
          c.keypoints >= 1 && c.ratio > 0.0f && c.ratio <= 1.0f && c.min_pnp_inliers >= 4 &&
-         levels_ok && c.roi_margin >= 0.0f && c.roi_margin <= 2.0f && c.refine_iterations >= 1;
+         levels_ok && c.roi_margin >= 0.0f && c.roi_margin <= 2.0f && c.refine_iterations >= 1 &&
+         (c.pnp_init || c.view_init);
 }
 
 std::uint32_t largest_level(const RecogniserConfig& c) noexcept {
@@ -71,8 +74,13 @@ struct Recogniser::State {
   // Pre-stage.
   std::vector<std::uint8_t> prestage_rgb;
   std::vector<float> view_similarity;  // per database view
-  std::vector<std::uint32_t> view_order;
-  std::array<std::uint32_t, kMaxRecogniserCandidates * 64> chosen_views{};
+  detail::ObservedTemplate observed_template;
+  struct Pair {
+    float distance;
+    std::uint32_t view;
+    std::uint32_t roll;
+  };
+  std::array<Pair, 64> pairs{};
   // Main stage.
   std::optional<Sift> sift;
   std::vector<std::uint8_t> sift_grey;
@@ -92,8 +100,10 @@ struct Recogniser::State {
   void prestage(const RecogniserFrame& f, const detail::Found& found, Recognition& out) noexcept;
   std::optional<ScoredPose> pnp_pose(const RecogniserFrame& f, const detail::Found& found,
                                      const Recognition& out, const RecogniserConfig& c) noexcept;
+  // The frame seen through window w; depth differences truncated at a share of class c's
+  // radius (an occluder or clutter costs at most that much, at any object size).
   lf::ObservedImage observe(const RecogniserFrame& f, const detail::Found& found,
-                            const CropWindow& w) noexcept;
+                            const CropWindow& w, std::uint16_t c) noexcept;
   bool initialise(const RecogniserFrame& f, const detail::Found& found, const RecogniserConfig& c,
                   const Deadline& deadline, Recognition& out, ScoredPose& best) noexcept;
 };
@@ -126,7 +136,6 @@ expected<Recogniser, Error> Recogniser::create(const RecogniserConfig& config,
   s->foreground.resize(frame);
   s->prestage_rgb.resize(std::size_t{kPrestageSize} * kPrestageSize * 3);
   s->view_similarity.resize(database.views().size());
-  s->view_order.resize(database.views().size());
   if (config.sift_size > 0 && database.has_descriptors()) {
     auto sift = Sift::create(config.sift_size, config.sift_size, config.keypoints);
     if (!sift) {
@@ -258,10 +267,11 @@ std::optional<ScoredPose> Recogniser::State::pnp_pose(const RecogniserFrame& f,
 }
 
 lf::ObservedImage Recogniser::State::observe(const RecogniserFrame& f,
-                                             const detail::Found& found,
-                                             const CropWindow& w) noexcept {
+                                             const detail::Found& found, const CropWindow& w,
+                                             std::uint16_t c) noexcept {
   const std::size_t n = std::size_t{w.width} * w.height;
   lf::ObservedImage o;
+  o.depth_truncation_m = kDepthTruncation * db->objects()[c].radius;
   detail::crop_rgb(f, {}, w, false, std::span(observed_rgb).first(3 * n));
   o.rgb = std::span(observed_rgb).first(3 * n);
   if (!f.depth.empty()) {
@@ -282,7 +292,6 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
                                    Recognition& out, ScoredPose& best) noexcept {
   const CropWindow w = detail::crop_window(found.roi, c.roi_margin, c.levels[0]);
   const lf::Intrinsics k = w.intrinsics(f.k);
-  const lf::ObservedImage observed = observe(f, found, w);
   const auto& views = db->views();
   best.score = INFINITY;
   for (std::size_t ci = 0; ci < out.candidate_count; ++ci) {
@@ -290,18 +299,26 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
     cand.score = INFINITY;
     ViewSynthesiser& synth = *synthesisers[cand.class_id];
     const glm::vec3 centre = db->objects()[cand.class_id].centre;
-    // The class's best views by similarity.
+    const lf::ObservedImage observed = observe(f, found, w, cand.class_id);
+    // The class's (view, roll) pairs whose templates look most like the ROI.
     const auto [first, last] = db->class_views(cand.class_id);
-    const std::size_t count = last - first;
-    for (std::size_t i = 0; i < count; ++i) {
-      view_order[i] = static_cast<std::uint32_t>(first + i);
+    std::size_t kept = 0;
+    const std::size_t keep = std::min<std::size_t>(c.views_per_class, pairs.size());
+    for (std::size_t v = first; v < last; ++v) {
+      const detail::ViewSilhouette& sil = silhouettes[v];
+      for (std::uint32_t r = 0; sil.valid && r < c.rolls; ++r) {
+        const float d = detail::template_distance(sil.templates[r], observed_template);
+        if (kept == keep && !(d < pairs[keep - 1].distance)) {
+          continue;
+        }
+        std::size_t at = kept < keep ? kept++ : keep - 1;
+        while (at > 0 && pairs[at - 1].distance > d) {
+          pairs[at] = pairs[at - 1];
+          --at;
+        }
+        pairs[at] = {d, static_cast<std::uint32_t>(v), r};
+      }
     }
-    const std::size_t top = std::min<std::size_t>(c.views_per_class, count);
-    std::partial_sort(view_order.begin(), view_order.begin() + static_cast<std::ptrdiff_t>(top),
-                      view_order.begin() + static_cast<std::ptrdiff_t>(count),
-                      [&](std::uint32_t a, std::uint32_t b) {
-                        return view_similarity[a] > view_similarity[b];
-                      });
     const std::size_t batch = std::min(kMaxBatch, synth.max_batch());
     std::size_t filled = 0;
     const auto flush = [&]() noexcept {
@@ -314,7 +331,7 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
         return true;
       }
       for (std::size_t i = 0; i < filled; ++i) {
-        const double s = candidate_score(batch_scores[i], c.weights);
+        const double s = candidate_score(batch_scores[i], c.weights, observed.depth_truncation_m);
         cand.score = std::min(cand.score, s);
         if (s < best.score) {
           best = {batch_poses[i], s, cand.class_id, PoseInit::views};
@@ -323,22 +340,18 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
       filled = 0;
       return !(std::isfinite(best.score) && deadline.expired(*clock));
     };
-    for (std::size_t vi = 0; vi < top; ++vi) {
-      const std::uint32_t v = view_order[vi];
+    for (std::size_t i = 0; i < kept; ++i) {
+      const std::uint32_t v = pairs[i].view;
+      const std::uint32_t r = pairs[i].roll;
       const detail::ViewSilhouette& sil = silhouettes[v];
-      if (!sil.valid) {
-        continue;
-      }
       const float depth =
           found.median_depth > 0.0f ? found.median_depth - sil.depth_offset : 0.0f;
-      for (std::uint32_t r = 0; r < c.rolls; ++r) {
-        const float roll = 2.0f * std::numbers::pi_v<float> * static_cast<float>(r) /
-                           static_cast<float>(c.rolls);
-        batch_poses[filled++] =
-            detail::place_view(views[v], centre, sil.boxes[r], roll, found.roi, f.k, depth);
-        if (filled == batch && !flush()) {
-          return false;
-        }
+      const float roll = 2.0f * std::numbers::pi_v<float> * static_cast<float>(r) /
+                         static_cast<float>(c.rolls);
+      batch_poses[filled++] =
+          detail::place_view(views[v], centre, sil.boxes[r], roll, found.roi, f.k, depth);
+      if (filled == batch && !flush()) {
+        return false;
       }
     }
     if (!flush()) {
@@ -346,6 +359,37 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
     }
   }
   return true;
+}
+
+double Recogniser::score(const RecogniserFrame& f, std::uint16_t class_id,
+                         const lf::Pose& pose) noexcept {
+  State& s = *state_;
+  if (class_id >= s.db->objects().size() || !f.k.valid() || f.k.width > config_.max_width ||
+      f.k.height > config_.max_height || f.rgb.size() != 3 * f.k.pixels()) {
+    return INFINITY;
+  }
+  const detail::Found found = detail::find_object(f, s.max_radius, s.scratch, s.counts, s.foreground);
+  std::uint32_t level = config_.levels[0];
+  for (const std::uint32_t l : config_.levels) {
+    level = l != 0 ? l : level;
+  }
+  const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, level);
+  const lf::ObservedImage observed = s.observe(f, found, w, class_id);
+  std::array<lf::Dissimilarity, 1> d{};
+  if (!s.synthesisers[class_id]->compare(w.intrinsics(f.k), std::span(&pose, 1), observed, d)) {
+    return INFINITY;
+  }
+  return candidate_score(d[0], config_.weights, observed.depth_truncation_m);
+}
+
+expected<void, Error> Recogniser::set_stages(bool pnp_init, bool view_init, bool refine) noexcept {
+  if (!pnp_init && !view_init) {
+    return unexpected(Error::invalid_input);
+  }
+  config_.pnp_init = pnp_init;
+  config_.view_init = view_init;
+  config_.refine = refine;
+  return {};
 }
 
 Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& deadline) noexcept {
@@ -371,19 +415,24 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
   const Timestamp t_found = clock.now();
   out.candidate_count = config_.candidates;
   s.prestage(f, found, out);
+  detail::observe_template(f, s.foreground, found.has_mask, found.roi, s.observed_template);
   const Timestamp t_prestage = clock.now();
-  std::optional<ScoredPose> from_pnp = s.pnp_pose(f, found, out, config_);
+  std::optional<ScoredPose> from_pnp;
+  if (config_.pnp_init) {
+    from_pnp = s.pnp_pose(f, found, out, config_);
+  }
   const Timestamp t_sift = clock.now();
   ScoredPose best;
-  bool in_time = s.initialise(f, found, config_, deadline, out, best);
+  best.score = INFINITY;
+  bool in_time = !config_.view_init || s.initialise(f, found, config_, deadline, out, best);
   if (from_pnp) {
     out.pnp_inliers = static_cast<std::uint32_t>(from_pnp->score);
     const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[0]);
-    const lf::ObservedImage observed = s.observe(f, found, w);
+    const lf::ObservedImage observed = s.observe(f, found, w, from_pnp->class_id);
     std::array<lf::Dissimilarity, 1> d{};
     if (s.synthesisers[from_pnp->class_id]->compare(w.intrinsics(f.k), std::span(&from_pnp->pose, 1),
                                                     observed, d)) {
-      from_pnp->score = candidate_score(d[0], config_.weights);
+      from_pnp->score = candidate_score(d[0], config_.weights, observed.depth_truncation_m);
       if (from_pnp->score < best.score) {
         best = *from_pnp;
       }
@@ -404,9 +453,10 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
   out.score = best.score;
   const glm::vec3 centre = s.db->objects()[best.class_id].centre;
   double score = best.score;
-  for (std::size_t l = 0; l < kMaxRecogniserLevels && config_.levels[l] != 0 && in_time; ++l) {
+  for (std::size_t l = 0;
+       config_.refine && l < kMaxRecogniserLevels && config_.levels[l] != 0 && in_time; ++l) {
     const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[l]);
-    const lf::ObservedImage observed = s.observe(f, found, w);
+    const lf::ObservedImage observed = s.observe(f, found, w, best.class_id);
     const RefineResult r = s.refiner.refine(*s.synthesisers[best.class_id], w.intrinsics(f.k),
                                             observed, out.pose, centre, level_options(config_, l),
                                             clock, deadline, l == 0 ? score : -1.0);

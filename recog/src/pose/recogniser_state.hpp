@@ -11,8 +11,9 @@
 
 namespace lfr::recog::detail {
 
-// A window of the frame resampled to w x h: frame pixel (x0 + (i + 0.5) / scale - 0.5, ...)
-// lands on crop pixel i.
+// A window of the frame resampled to w x h. Coordinates are edge coordinates, as the
+// renderers project (pixel i spans [i, i + 1), its centre at i + 0.5): frame point x0 + u /
+// scale lands on crop point u.
 struct CropWindow {
   float x0 = 0.0f;     // frame coordinates of the window's top-left corner
   float y0 = 0.0f;
@@ -21,9 +22,10 @@ struct CropWindow {
   std::uint32_t height = 0;
   // The frame's intrinsics seen through the crop.
   [[nodiscard]] lf::Intrinsics intrinsics(const lf::Intrinsics& k) const noexcept;
-  // Crop coordinates back to frame coordinates.
-  [[nodiscard]] float frame_x(float x) const noexcept { return x0 + (x + 0.5f) / scale - 0.5f; }
-  [[nodiscard]] float frame_y(float y) const noexcept { return y0 + (y + 0.5f) / scale - 0.5f; }
+  // A crop position in SIFT's convention (pixel i's centre at i) as a frame position in
+  // edge coordinates, the renderers' and PnP's here.
+  [[nodiscard]] float frame_x(float x) const noexcept { return x0 + (x + 0.5f) / scale; }
+  [[nodiscard]] float frame_y(float y) const noexcept { return y0 + (y + 0.5f) / scale; }
 };
 
 // The window around `roi` (grown by margin on each side) whose larger side becomes `size`.
@@ -56,11 +58,43 @@ Found find_object(const RecogniserFrame& f, float max_radius, std::span<float> s
 // A training view's silhouette, for placing it: per roll, its box relative to the projected
 // centre (pixels of the view's own intrinsics), and how far in front of the centre its
 // visible surface lies (median depth minus the centre's, metres).
+// A view's look at one roll, sampled on a kTemplateSide^2 grid stretched over its
+// silhouette's box: which cells the object covers and their grey levels. Matching these
+// against the same grid over the frame's ROI ranks every view and roll in microseconds,
+// where rendering each would take milliseconds: the initialisation renders only the best.
+inline constexpr std::uint32_t kTemplateSide = 20;
+inline constexpr std::uint32_t kTemplateCells = kTemplateSide * kTemplateSide;
+inline constexpr std::uint32_t kTemplateWords = (kTemplateCells + 63) / 64;
+struct ViewTemplate {
+  std::array<std::uint8_t, kTemplateCells> grey{};
+  std::array<std::uint64_t, kTemplateWords> mask{};
+  float sum = 0.0f;     // of grey over the covered cells
+  float sum_sq = 0.0f;  // of grey^2 over the covered cells
+  std::uint32_t covered = 0;
+  float aspect = 1.0f;  // box width / height
+};
+
 struct ViewSilhouette {
   std::vector<std::array<float, 4>> boxes;  // per roll: x min, x max, y min, y max
+  std::vector<ViewTemplate> templates;      // per roll
   float depth_offset = 0.0f;
   bool valid = false;
 };
+
+// The frame's ROI on the same grid: grey levels, and the foreground where it is known.
+struct ObservedTemplate {
+  std::array<float, kTemplateCells> grey{};
+  std::array<std::uint64_t, kTemplateWords> mask{};
+  bool has_mask = false;
+  std::uint32_t covered = 0;
+  float aspect = 1.0f;
+};
+void observe_template(const RecogniserFrame& f, std::span<const std::uint8_t> foreground,
+                      bool has_mask, const Roi& roi, ObservedTemplate& out) noexcept;
+// How unlike the view's template the observation is: 1 - NCC of the grey levels over the
+// view's covered cells, plus 1 - IoU of the masks where the observation has one, plus the
+// aspect ratios' log difference. Lower is better.
+[[nodiscard]] float template_distance(const ViewTemplate& t, const ObservedTemplate& o) noexcept;
 
 // Every database view rendered once at `size` pixels through its own synthesiser: its
 // silhouette's box at each of `rolls` in-plane angles (k * 360 / rolls degrees).

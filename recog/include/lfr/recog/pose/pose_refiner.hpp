@@ -55,9 +55,11 @@ struct RefineResult {
   RefineStop stop = RefineStop::converged;
 };
 
-// The scores the recogniser ranks candidates by: lf::Dissimilarity::robust_score.
+// The scores the recogniser ranks candidates by: lf::Dissimilarity::robust_score, with the
+// depth truncation the sums were taken with (the observed image's).
 [[nodiscard]] double candidate_score(const lf::Dissimilarity& d,
-                                     const lf::SimilarityWeights& weights) noexcept;
+                                     const lf::SimilarityWeights& weights,
+                                     float depth_truncation_m) noexcept;
 
 // The pose turned by `angle_rad` about the camera-frame `axis` (unit) through `centre_cam`
 // (the object's centre in the camera frame): R' = dR R, t' = dR (t - c) + c.

@@ -9,9 +9,11 @@
 //      (Bhattacharyya): the best `candidates` classes, and per class its best views.
 //   3. main stage: SIFT on the crop, matched against the candidate classes only (Lowe's ratio
 //      across classes), the matches' 3D points into PnP + RANSAC: a pose when enough agree.
-//   4. initial poses: each candidate view at `rolls` in-plane angles, placed where the ROI
-//      says (its silhouette's box fitted to the ROI; its depth from the frame's depth where
-//      there is some), plus PnP's pose; all rendered small and compared, the best kept.
+//   4. initial poses: every view of the candidate classes at `rolls` in-plane angles, ranked
+//      by a 20x20 template of each (grey levels, silhouette) against the ROI; the best
+//      placed where the ROI says (the silhouette's box fitted to it, the depth from the
+//      frame's where there is some), plus PnP's pose; rendered small and compared, the best
+//      kept.
 //   5. refinement by synthesis (PoseRefiner), coarse to fine over `levels` (the crop's larger
 //      side in pixels), until the score stops improving or the deadline comes.
 //
@@ -48,7 +50,9 @@ struct RecogniserConfig {
   std::uint32_t max_width = 1280;  // the largest frame
   std::uint32_t max_height = 1024;
   std::uint32_t candidates = 3;       // classes the pre-stage passes on (1 .. 8)
-  std::uint32_t views_per_class = 4;  // best views per class tried as initial rotations
+  // (view, roll) pairs per class rendered as initial poses: those whose small templates
+  // (grey levels and silhouette over the box) look most like the ROI (1 .. 64).
+  std::uint32_t views_per_class = 12;
   std::uint32_t rolls = 12;           // in-plane angles tried per view (1 .. 72)
   std::uint32_t sift_size = 256;      // the crop's larger side for SIFT (0: no SIFT stage)
   std::uint32_t keypoints = 400;      // SIFT budget on the crop
@@ -59,6 +63,11 @@ struct RecogniserConfig {
   std::uint32_t refine_iterations = 30;  // per level
   float roi_margin = 0.2f;               // added around the ROI on each side, share of its size
   lf::SimilarityWeights weights{};
+  // Which initial poses are tried (at least one) and whether they are refined: the variants
+  // `lfr eval pose` compares (PnP alone, PnP + refinement, the views alone + refinement).
+  bool pnp_init = true;
+  bool view_init = true;
+  bool refine = true;
 };
 
 struct Roi {
@@ -132,7 +141,15 @@ class Recogniser {
 
   Recognition recognise(const RecogniserFrame& frame, const Deadline& deadline) noexcept;
 
+  // The dissimilarity recognise() would give `pose` of `class_id` on this frame at its finest
+  // level (for evaluation: the score at the true pose); +infinity for a frame it refuses.
+  [[nodiscard]] double score(const RecogniserFrame& frame, std::uint16_t class_id,
+                             const lf::Pose& pose) noexcept;
+
   [[nodiscard]] const RecogniserConfig& config() const noexcept { return config_; }
+  // Switches the initialisations and the refinement (config's pnp_init, view_init, refine)
+  // between frames; invalid_input when neither initialisation is left.
+  expected<void, Error> set_stages(bool pnp_init, bool view_init, bool refine) noexcept;
 
   Recogniser(Recogniser&&) noexcept;
   Recogniser& operator=(Recogniser&&) noexcept;

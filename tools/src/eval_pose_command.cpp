@@ -1,0 +1,354 @@
+// lfr eval pose: the recogniser on synthetic camera frames rendered from meshes with the
+// ground-truth rasteriser (never from the light fields it recognises with): class accuracy,
+// ADD-0.1d, rotation and translation errors, time per frame; for the full recogniser and
+// its variants (PnP alone, PnP + refinement, the views alone + refinement).
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli_options.hpp"
+#include "command.hpp"
+#include "contact_sheet.hpp"
+#include "lfr/platform/steady_clock.hpp"
+#include "mesh_loader.hpp"
+#include "model_cache.hpp"
+#include "pose_error.hpp"
+#include "pose_scene.hpp"
+#include "progress_bar.hpp"
+#include "recogniser_setup.hpp"
+
+namespace lfr::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvalPoseArgs {
+  std::vector<std::string> models;
+  std::size_t n = 20;
+  std::uint64_t seed = 1;
+  bool depth = false;
+  bool clutter = false;
+  float occlusion = 0.0f;
+  bool lighting = false;
+  bool noise = false;
+  double deadline_ms = 1000.0;
+  Backend backend = Backend::cpu;
+  std::uint32_t cameras = 642;
+  std::uint32_t resolution = 256;
+  std::uint32_t views = 162;
+  std::uint32_t view_size = 160;
+  std::string cache;
+  std::vector<std::string> backgrounds;
+  std::vector<std::string> symmetric;
+  bool no_variants = false;
+  std::string pictures;
+  bool per_frame = false;
+  bool json = false;
+};
+
+struct Variant {
+  const char* name;
+  bool pnp_init;
+  bool view_init;
+  bool refine;
+};
+// The full recogniser first; the others are what the issue asks to compare it with.
+constexpr Variant kVariants[] = {{"full", true, true, true},
+                                 {"pnp_only", true, false, false},
+                                 {"pnp_refine", true, false, true},
+                                 {"views_refine", false, true, true}};
+
+std::string default_cache() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') {
+    return std::string(xdg) + "/lfr";
+  }
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+    return std::string(home) + "/.cache/lfr";
+  }
+  return ".lfr-cache";
+}
+
+// The photographs behind cluttered scenes: the given files, or every image in the given
+// folders.
+std::vector<std::string> photographs(const std::vector<std::string>& specs) {
+  std::vector<std::string> out;
+  for (const std::string& s : specs) {
+    if (fs::is_directory(s)) {
+      for (const fs::path& e : sorted_entries(s)) {
+        const std::string ext = e.extension().string();
+        const bool depth_image = e.stem().string().find("depth") != std::string::npos;
+        if ((ext == ".png" || ext == ".jpg") && !depth_image) {
+          out.push_back(e.string());
+        }
+      }
+    } else {
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+struct SceneOutcome {
+  double add_ratio = INFINITY;  // ADD (or ADD-S) over the diameter
+  std::size_t scene = 0;
+  std::vector<std::uint8_t> picture;
+  std::string caption;
+};
+
+struct Evaluation {
+  std::vector<PoseErrorSummary> summaries{std::size(kVariants)};
+  std::map<std::string, std::size_t> statuses;  // of the full recogniser
+  std::size_t no_worse_than_init = 0;
+  std::vector<SceneOutcome> outcomes;
+  nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+};
+
+double pose_error(const lf::Pose& estimate, const lf::Pose& truth,
+                  std::span<const glm::vec3> points, bool symmetric) {
+  return symmetric ? adds_error(estimate, truth, points) : add_error(estimate, truth, points);
+}
+
+}  // namespace
+
+namespace {
+
+int run_eval_pose(const EvalPoseArgs& a) {
+  auto models = find_models(a.models);
+  if (!models) {
+    std::cerr << "lfr eval pose: " << models.error() << '\n';
+    return 1;
+  }
+  const std::string cache = a.cache.empty() ? default_cache() : a.cache;
+  std::vector<std::string> lfs;
+  std::vector<SceneObject> objects;
+  std::vector<std::vector<glm::vec3>> points;
+  std::vector<bool> symmetric;
+  for (const std::string& m : *models) {
+    auto lf = cached_light_field(m, a.cameras, a.resolution, cache);
+    if (!lf) {
+      std::cerr << "lfr eval pose: " << lf.error() << '\n';
+      return 1;
+    }
+    lfs.push_back(*lf);
+    auto mesh = load_mesh(m, 1.0f);
+    if (!mesh) {
+      std::cerr << "lfr eval pose: " << m << ": " << mesh.error() << '\n';
+      return 1;
+    }
+    const std::string name = model_name(m);
+    points.push_back(sample_model_points(*mesh, 1000, 7));
+    symmetric.push_back(std::find(a.symmetric.begin(), a.symmetric.end(), name) !=
+                        a.symmetric.end());
+    const lf::BoundingSphere sphere = mesh->bounding_sphere();
+    objects.push_back({std::move(*mesh), name, sphere});
+  }
+  auto db_path = cached_database(lfs, a.views, a.view_size, cache);
+  if (!db_path) {
+    std::cerr << "lfr eval pose: " << db_path.error() << '\n';
+    return 1;
+  }
+  SceneOptions scene_options;
+  scene_options.clutter = a.clutter;
+  scene_options.occlusion = a.occlusion;
+  scene_options.lighting = a.lighting;
+  scene_options.noise = a.noise;
+  scene_options.depth = a.depth;
+  scene_options.seed = a.seed;
+  std::vector<std::string> names;
+  for (const auto& o : objects) {
+    names.push_back(o.name);
+  }
+  auto generator =
+      PoseSceneGenerator::create(std::move(objects), photographs(a.backgrounds), scene_options);
+  if (!generator) {
+    std::cerr << "lfr eval pose: " << generator.error() << '\n';
+    return 1;
+  }
+  recog::RecogniserConfig config;
+  config.max_width = scene_options.width;
+  config.max_height = scene_options.height;
+  SteadyClock clock;
+  auto loaded = load_recogniser(*db_path, lfs, a.backend, config, clock, "lfr eval pose");
+  if (!loaded) {
+    std::cerr << loaded.error() << '\n';
+    return 1;
+  }
+  // The database's class ids are the light fields' order, which is the generator's.
+  const auto budget = std::chrono::duration_cast<Duration>(
+      std::chrono::duration<double, std::milli>(a.deadline_ms));
+  const std::size_t variants = a.no_variants ? 1 : std::size(kVariants);
+  Evaluation eval;
+  ProgressBar bar("eval pose", "frames");
+  for (std::size_t i = 0; i < a.n; ++i) {
+    auto scene = generator->next();
+    if (!scene) {
+      std::cerr << "lfr eval pose: " << scene.error() << '\n';
+      return 1;
+    }
+    recog::RecogniserFrame frame;
+    frame.k = scene->k;
+    frame.rgb = scene->rgb;
+    frame.depth = scene->depth;
+    frame.roi = recog::Roi{scene->roi[0], scene->roi[1], scene->roi[2], scene->roi[3]};
+    const auto& o = generator->objects()[scene->class_id];
+    const double diameter = 2.0 * o.sphere.radius;
+    for (std::size_t v = 0; v < variants; ++v) {
+      static_cast<void>(loaded->recogniser->set_stages(kVariants[v].pnp_init, kVariants[v].view_init,
+                                                       kVariants[v].refine));
+      const recog::Recognition r =
+          loaded->recogniser->recognise(frame, Deadline::after(clock, budget));
+      const bool answered = r.status == recog::RecognitionStatus::converged ||
+                            r.status == recog::RecognitionStatus::deadline;
+      const bool class_ok = answered && r.class_id == scene->class_id;
+      const double err = answered ? pose_error(r.pose, scene->truth, points[scene->class_id],
+                                               symmetric[scene->class_id])
+                                  : INFINITY;
+      eval.summaries[v].add(class_ok, err, diameter,
+                            answered ? rotation_error_deg(r.pose, scene->truth) : 180.0,
+                            answered ? translation_error_m(r.pose, scene->truth) : 1.0, r.ms.total);
+      if (v != 0) {
+        continue;
+      }
+      ++eval.statuses[std::string(recog::name(r.status))];
+      const double init_err = answered ? pose_error(r.initial_pose, scene->truth,
+                                                    points[scene->class_id],
+                                                    symmetric[scene->class_id])
+                                       : INFINITY;
+      eval.no_worse_than_init += answered && err <= init_err * 1.001 + 1e-9 ? 1 : 0;
+      if (a.per_frame) {
+        eval.frames.push_back(
+            {{"object", names[scene->class_id]},
+             {"class", answered ? names[r.class_id] : std::string()},
+             {"status", std::string(recog::name(r.status))},
+             {"init", std::string(recog::name(r.init))},
+             {"add_d", err / diameter},
+             {"init_add_d", init_err / diameter},
+             {"rot_err_deg", answered ? rotation_error_deg(r.pose, scene->truth) : 180.0},
+             {"init_rot_err_deg", answered ? rotation_error_deg(r.initial_pose, scene->truth) : 180.0},
+             {"trans_err_mm", answered ? 1000.0 * translation_error_m(r.pose, scene->truth) : 1000.0},
+             {"pnp_inliers", r.pnp_inliers},
+             {"iterations", r.iterations},
+             {"score", r.score},
+             {"truth_score", loaded->recogniser->score(frame, scene->class_id, scene->truth)},
+             {"ms", r.ms.total}});
+      }
+      SceneOutcome out;
+      out.scene = i;
+      out.add_ratio = class_ok ? err / diameter : INFINITY;
+      if (!a.pictures.empty()) {
+        out.picture = scene->rgb;
+        if (answered) {
+          draw_recognition(out.picture, scene->k, r, *loaded);
+        }
+        char caption[160];
+        std::snprintf(caption, sizeof caption, "#%zu %s as %s: ADD %.3fd, %.1f deg, %s", i,
+                      names[scene->class_id].c_str(),
+                      answered ? names[r.class_id].c_str() : "-", err / diameter,
+                      answered ? rotation_error_deg(r.pose, scene->truth) : 180.0,
+                      std::string(recog::name(r.status)).c_str());
+        out.caption = caption;
+      }
+      eval.outcomes.push_back(std::move(out));
+    }
+    bar.update(i + 1, a.n);
+  }
+  bar.finish();
+  nlohmann::ordered_json j = eval.summaries[0].to_json();
+  nlohmann::ordered_json by_variant = nlohmann::ordered_json::object();
+  for (std::size_t v = 1; v < variants; ++v) {
+    by_variant[kVariants[v].name] = eval.summaries[v].to_json();
+  }
+  j["variants"] = by_variant;
+  j["statuses"] = eval.statuses;
+  j["no_worse_than_init"] =
+      a.n == 0 ? 0.0 : static_cast<double>(eval.no_worse_than_init) / static_cast<double>(a.n);
+  j["objects"] = names;
+  j["backend"] = loaded->backend_name();
+  j["deadline_ms"] = a.deadline_ms;
+  j["options"] = {{"depth", a.depth},     {"clutter", a.clutter}, {"occlusion", a.occlusion},
+                  {"lighting", a.lighting}, {"noise", a.noise},   {"seed", a.seed},
+                  {"cameras", a.cameras}, {"res", a.resolution},  {"views", a.views}};
+  if (a.per_frame) {
+    j["frames"] = eval.frames;
+  }
+  if (!a.pictures.empty()) {
+    std::sort(eval.outcomes.begin(), eval.outcomes.end(),
+              [](const SceneOutcome& x, const SceneOutcome& y) { return x.add_ratio < y.add_ratio; });
+    const std::size_t k = std::min<std::size_t>(6, eval.outcomes.size() / 2 + 1);
+    std::vector<ContactTile> best;
+    std::vector<ContactTile> worst;
+    for (std::size_t i = 0; i < k && i < eval.outcomes.size(); ++i) {
+      const auto& b = eval.outcomes[i];
+      const auto& w = eval.outcomes[eval.outcomes.size() - 1 - i];
+      best.push_back({scene_options.width, scene_options.height, b.picture, b.caption});
+      worst.push_back({scene_options.width, scene_options.height, w.picture, w.caption});
+    }
+    std::error_code ec;
+    fs::create_directories(a.pictures, ec);
+    for (const auto& [file, tiles] : {std::pair{"best.png", &best}, std::pair{"worst.png", &worst}}) {
+      const std::string path = (fs::path(a.pictures) / file).string();
+      if (auto written = write_contact_sheet(path, *tiles, 3); !written) {
+        std::cerr << "lfr eval pose: " << written.error() << '\n';
+        return 1;
+      }
+    }
+    j["pictures"] = a.pictures;
+  }
+  if (a.json) {
+    std::cout << j.dump() << '\n';
+  } else {
+    std::cout << j.dump(2) << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_eval_pose_command(CLI::App& eval) {
+  auto args = std::make_shared<EvalPoseArgs>();
+  CLI::App* app = eval.add_subcommand(
+      "pose", "Class and 6-DoF pose on frames rendered from meshes (ADD-0.1d, errors, time)");
+  app->add_option("--models", args->models, "Meshes, or folders of them (one per sub-folder)")
+      ->required();
+  app->add_option("--n", args->n, "Frames")->check(CLI::Range(1, 100000))->capture_default_str();
+  app->add_option("--seed", args->seed, "Seed of the frames")->capture_default_str();
+  app->add_flag("--depth", args->depth, "Frames with (noisy, with --noise) depth");
+  app->add_flag("--clutter", args->clutter, "Real photographs behind the object");
+  app->add_option("--occlusion", args->occlusion, "Share of the object covered by occluders")
+      ->check(CLI::Range(0.0f, 0.9f))
+      ->capture_default_str();
+  app->add_flag("--lighting", args->lighting, "Gain, gamma and colour cast changed per frame");
+  app->add_flag("--noise", args->noise, "Sensor noise (and ToF-like depth noise)");
+  app->add_option("--deadline-ms", args->deadline_ms, "Each frame's time budget")
+      ->check(CLI::Range(0.0, 600000.0))
+      ->capture_default_str();
+  add_backend_option(*app, args->backend);
+  app->add_option("--cameras", args->cameras, "Light-field cameras (12, 42, 162, 642, 2562)")
+      ->capture_default_str();
+  app->add_option("--res", args->resolution, "Light-field map resolution")
+      ->check(CLI::Range(32u, 512u))
+      ->capture_default_str();
+  app->add_option("--views", args->views, "Database viewpoints per object")
+      ->check(CLI::Range(1u, 65535u))
+      ->capture_default_str();
+  app->add_option("--view-size", args->view_size, "Database view side, pixels")
+      ->check(CLI::Range(32u, 2048u))
+      ->capture_default_str();
+  app->add_option("--cache", args->cache, "Where light fields and databases are kept "
+                                          "(default: $XDG_CACHE_HOME/lfr or ~/.cache/lfr)");
+  app->add_option("--backgrounds", args->backgrounds,
+                  "Photographs, or folders of them, behind cluttered frames");
+  app->add_option("--symmetric", args->symmetric, "Objects scored by ADD-S (symmetric ones)");
+  app->add_flag("--no-variants", args->no_variants, "Only the full recogniser");
+  app->add_option("--pictures", args->pictures, "Folder for best.png and worst.png");
+  app->add_flag("--per-frame", args->per_frame, "Also list every frame's figures (\"frames\")");
+  app->add_flag("--json", args->json, "Print one JSON object on one line");
+  return {app, [args] { return run_eval_pose(*args); }};
+}
+
+}  // namespace lfr::tools
