@@ -133,8 +133,11 @@ TEST(Recogniser, StopsAtTheDeadlineWithAPoseNoWorseThanItsStart) {
   // Valid: a rotation, in front of the camera.
   EXPECT_NEAR(glm::determinant(r.pose.rotation), 1.0f, 1e-4f);
   EXPECT_GT((r.pose.rotation * fx.object.file.info().centre + r.pose.translation).z, 0.0f);
-  // Anytime: never worse than where it started.
-  EXPECT_LE(r.score, 1e9);
+  // Anytime: never further from the truth than where it started.
+  EXPECT_LE(rotation_error_deg(r.pose.rotation, truth.rotation),
+            rotation_error_deg(r.initial_pose.rotation, truth.rotation) + 0.5);
+  EXPECT_LE(glm::distance(r.pose.translation, truth.translation),
+            glm::distance(r.initial_pose.translation, truth.translation) + 0.002f);
 }
 
 TEST(Recogniser, RefusesFramesThatCannotBeRight) {

@@ -93,6 +93,19 @@ lfr_script_test(render_backends SCRIPT render_backends DATA TIMEOUT 300
 lfr_script_test(train_models SCRIPT train_models DATA TIMEOUT 300
   DEFINES "DUCK=${LFR_DATA_DIR}/models/duck/duck.obj" "SPOT=${LFR_DATA_DIR}/models/spot/spot_triangulated.obj"
           "WORK=${CMAKE_CURRENT_BINARY_DIR}/train")
+# Class and pose from camera frames: lfr pose and lfr eval pose.
+lfr_script_test(pose_models SCRIPT pose_models DATA TIMEOUT 600
+  DEFINES "DUCK=${LFR_DATA_DIR}/models/duck/duck.obj" "SPOT=${LFR_DATA_DIR}/models/spot/spot_triangulated.obj"
+          "WORK=${CMAKE_CURRENT_BINARY_DIR}/pose")
+lfr_cli_test(pose_needs_intrinsics ARGS "pose --db /dev/null --lf /dev/null --image /dev/null" RC 2
+  REGEX "--K is required")
+lfr_cli_test(pose_refuses_bad_rois
+  ARGS "pose --db /dev/null --lf /dev/null --image /dev/null --K 1,1,0,0 --roi 1,2,0,4" RC 2
+  REGEX "--roi: must be x,y,w,h")
+lfr_cli_test(eval_pose_refuses_big_occlusion ARGS "eval pose --models x --occlusion 0.95" RC 2
+  REGEX "--occlusion")
+lfr_cli_test(eval_pose_reports_missing_models ARGS "eval pose --models /nonexistent --cache /tmp" RC 1
+  REGEX "neither a mesh")
 lfr_cli_test(train_needs_light_fields ARGS "train --out x.lfm" RC 2 REGEX "--lf is required")
 lfr_cli_test(train_reports_missing_files ARGS "train --lf /nonexistent.lf --out x.lfm" RC 2
   REGEX "File does not exist")

@@ -17,6 +17,7 @@ constexpr std::uint32_t kPrestageSize = 96;    // the ROI's larger side for its 
 constexpr std::uint32_t kSilhouetteSize = 64;  // training views rendered at create()
 constexpr float kSiftMargin = 0.1f;
 constexpr std::size_t kMaxBatch = 16;
+constexpr std::size_t kMaxStarts = 8;
 // Depth differences count up to this share of the object's radius (lf's truncated loss).
 constexpr float kDepthTruncation = 0.1f;
 
@@ -33,7 +34,7 @@ bool valid_config(const RecogniserConfig& c) noexcept {
          c.views_per_class >= 1 && c.views_per_class <= 64 && c.rolls >= 1 && c.rolls <= 72 &&
          c.keypoints >= 1 && c.ratio > 0.0f && c.ratio <= 1.0f && c.min_pnp_inliers >= 4 &&
          levels_ok && c.roi_margin >= 0.0f && c.roi_margin <= 2.0f && c.refine_iterations >= 1 &&
-         (c.pnp_init || c.view_init);
+         (c.pnp_init || c.view_init) && c.starts >= 1 && c.starts <= kMaxStarts;
 }
 
 std::uint32_t largest_level(const RecogniserConfig& c) noexcept {
@@ -93,11 +94,18 @@ struct Recogniser::State {
   std::vector<std::uint8_t> observed_rgb;
   std::vector<float> observed_depth;
   std::vector<std::uint8_t> observed_mask;
+  // The best initial poses, best first: each is refined a little at the coarsest level, and
+  // the best of those to the end (a few starts guard against one poor basin).
+  std::array<ScoredPose, kMaxStarts> starts{};
+  std::size_t start_count = 0;
+  void offer(const ScoredPose& p, std::size_t keep) noexcept;
   std::array<lf::Pose, kMaxBatch> batch_poses{};
   std::array<lf::Dissimilarity, kMaxBatch> batch_scores{};
   PoseRefiner refiner;
 
-  void prestage(const RecogniserFrame& f, const detail::Found& found, Recognition& out) noexcept;
+  // The `keep` best classes into out.candidates.
+  void prestage(const RecogniserFrame& f, const detail::Found& found, std::size_t keep,
+                Recognition& out) noexcept;
   std::optional<ScoredPose> pnp_pose(const RecogniserFrame& f, const detail::Found& found,
                                      const Recognition& out, const RecogniserConfig& c) noexcept;
   // The frame seen through window w; depth differences truncated at a share of class c's
@@ -105,7 +113,7 @@ struct Recogniser::State {
   lf::ObservedImage observe(const RecogniserFrame& f, const detail::Found& found,
                             const CropWindow& w, std::uint16_t c) noexcept;
   bool initialise(const RecogniserFrame& f, const detail::Found& found, const RecogniserConfig& c,
-                  const Deadline& deadline, Recognition& out, ScoredPose& best) noexcept;
+                  const Deadline& deadline, Recognition& out) noexcept;
 };
 
 Recogniser::Recogniser(std::unique_ptr<State> state, const RecogniserConfig& config)
@@ -168,7 +176,7 @@ expected<Recogniser, Error> Recogniser::create(const RecogniserConfig& config,
 }
 
 void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& found,
-                                 Recognition& out) noexcept {
+                                 std::size_t keep, Recognition& out) noexcept {
   // The histogram of the object's pixels (the foreground's, where known; the dark background
   // rule of ColourHistogram drops the masked-out rest).
   const CropWindow w = detail::crop_window(found.roi, 0.0f, kPrestageSize);
@@ -180,7 +188,6 @@ void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& 
   const auto& views = db->views();
   std::array<RecognitionCandidate, kMaxRecogniserCandidates + 1> best{};
   std::size_t count = 0;
-  const std::size_t keep = out.candidate_count;  // the configured count, set by the caller
   for (std::size_t c = 0; c < db->objects().size(); ++c) {
     if (f.class_hint >= 0 && static_cast<std::size_t>(f.class_hint) != c) {
       continue;
@@ -287,13 +294,24 @@ lf::ObservedImage Recogniser::State::observe(const RecogniserFrame& f,
 
 // Every candidate view of every candidate class at every roll, placed by the ROI, compared at
 // the coarsest level; PnP's pose beside them. False when the deadline cut it short.
+void Recogniser::State::offer(const ScoredPose& p, std::size_t keep) noexcept {
+  if (start_count == keep && !(p.score < starts[keep - 1].score)) {
+    return;
+  }
+  std::size_t at = start_count < keep ? start_count++ : keep - 1;
+  while (at > 0 && starts[at - 1].score > p.score) {
+    starts[at] = starts[at - 1];
+    --at;
+  }
+  starts[at] = p;
+}
+
 bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found& found,
                                    const RecogniserConfig& c, const Deadline& deadline,
-                                   Recognition& out, ScoredPose& best) noexcept {
+                                   Recognition& out) noexcept {
   const CropWindow w = detail::crop_window(found.roi, c.roi_margin, c.levels[0]);
   const lf::Intrinsics k = w.intrinsics(f.k);
   const auto& views = db->views();
-  best.score = INFINITY;
   for (std::size_t ci = 0; ci < out.candidate_count; ++ci) {
     RecognitionCandidate& cand = out.candidates[ci];
     cand.score = INFINITY;
@@ -307,7 +325,8 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
     for (std::size_t v = first; v < last; ++v) {
       const detail::ViewSilhouette& sil = silhouettes[v];
       for (std::uint32_t r = 0; sil.valid && r < c.rolls; ++r) {
-        const float d = detail::template_distance(sil.templates[r], observed_template);
+        const float d = detail::template_distance(sil.templates[r], observed_template,
+                                                  db->objects()[cand.class_id].radius);
         if (kept == keep && !(d < pairs[keep - 1].distance)) {
           continue;
         }
@@ -333,12 +352,12 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
       for (std::size_t i = 0; i < filled; ++i) {
         const double s = candidate_score(batch_scores[i], c.weights, observed.depth_truncation_m);
         cand.score = std::min(cand.score, s);
-        if (s < best.score) {
-          best = {batch_poses[i], s, cand.class_id, PoseInit::views};
+        if (std::isfinite(s)) {
+          offer({batch_poses[i], s, cand.class_id, PoseInit::views}, c.starts);
         }
       }
       filled = 0;
-      return !(std::isfinite(best.score) && deadline.expired(*clock));
+      return !(start_count > 0 && deadline.expired(*clock));
     };
     for (std::size_t i = 0; i < kept; ++i) {
       const std::uint32_t v = pairs[i].view;
@@ -413,18 +432,17 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     return out;
   }
   const Timestamp t_found = clock.now();
-  out.candidate_count = config_.candidates;
-  s.prestage(f, found, out);
-  detail::observe_template(f, s.foreground, found.has_mask, found.roi, s.observed_template);
+  s.prestage(f, found, config_.candidates, out);
+  detail::observe_template(f, s.foreground, found.has_mask, found.median_depth, found.roi,
+                           s.observed_template);
   const Timestamp t_prestage = clock.now();
   std::optional<ScoredPose> from_pnp;
   if (config_.pnp_init) {
     from_pnp = s.pnp_pose(f, found, out, config_);
   }
   const Timestamp t_sift = clock.now();
-  ScoredPose best;
-  best.score = INFINITY;
-  bool in_time = !config_.view_init || s.initialise(f, found, config_, deadline, out, best);
+  s.start_count = 0;
+  bool in_time = !config_.view_init || s.initialise(f, found, config_, deadline, out);
   if (from_pnp) {
     out.pnp_inliers = static_cast<std::uint32_t>(from_pnp->score);
     const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[0]);
@@ -433,22 +451,44 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     if (s.synthesisers[from_pnp->class_id]->compare(w.intrinsics(f.k), std::span(&from_pnp->pose, 1),
                                                     observed, d)) {
       from_pnp->score = candidate_score(d[0], config_.weights, observed.depth_truncation_m);
-      if (from_pnp->score < best.score) {
-        best = *from_pnp;
+      if (std::isfinite(from_pnp->score)) {
+        s.offer(*from_pnp, config_.starts);
       }
     }
   }
   const Timestamp t_init = clock.now();
-  if (!std::isfinite(best.score)) {
+  if (s.start_count == 0) {
     out.status = RecognitionStatus::no_match;
     out.ms = {ms_between(t0, t_found), ms_between(t_found, t_prestage),
               ms_between(t_prestage, t_sift), ms_between(t_sift, t_init), 0.0,
               ms_between(t0, t_init)};
     return out;
   }
+  // A few coarse steps from each start; the best goes on to the finer levels.
+  ScoredPose best = s.starts[0];
+  std::size_t chosen = 0;
+  if (config_.refine && s.start_count > 1) {
+    const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[0]);
+    RefineOptions o = level_options(config_, 0);
+    o.max_iterations = config_.start_iterations;
+    for (std::size_t i = 0; i < s.start_count && in_time; ++i) {
+      const ScoredPose& start = s.starts[i];
+      const lf::ObservedImage observed = s.observe(f, found, w, start.class_id);
+      const RefineResult r = s.refiner.refine(*s.synthesisers[start.class_id], w.intrinsics(f.k),
+                                              observed, start.pose,
+                                              s.db->objects()[start.class_id].centre, o, clock,
+                                              deadline, start.score);
+      out.iterations += r.iterations;
+      in_time = r.stop != RefineStop::deadline;
+      if (r.score < best.score || i == 0) {
+        best = {r.pose, r.score, start.class_id, start.init};
+        chosen = i;
+      }
+    }
+  }
   out.class_id = best.class_id;
   out.init = best.init;
-  out.initial_pose = best.pose;
+  out.initial_pose = s.starts[chosen].pose;
   out.pose = best.pose;
   out.score = best.score;
   const glm::vec3 centre = s.db->objects()[best.class_id].centre;

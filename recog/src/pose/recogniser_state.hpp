@@ -67,6 +67,8 @@ inline constexpr std::uint32_t kTemplateCells = kTemplateSide * kTemplateSide;
 inline constexpr std::uint32_t kTemplateWords = (kTemplateCells + 63) / 64;
 struct ViewTemplate {
   std::array<std::uint8_t, kTemplateCells> grey{};
+  // Depth relative to the view's median, in object radii (the shape's relief); 0 uncovered.
+  std::array<float, kTemplateCells> relief{};
   std::array<std::uint64_t, kTemplateWords> mask{};
   float sum = 0.0f;     // of grey over the covered cells
   float sum_sq = 0.0f;  // of grey^2 over the covered cells
@@ -84,17 +86,22 @@ struct ViewSilhouette {
 // The frame's ROI on the same grid: grey levels, and the foreground where it is known.
 struct ObservedTemplate {
   std::array<float, kTemplateCells> grey{};
+  std::array<float, kTemplateCells> relief{};  // metres from the foreground's median depth
+  std::array<std::uint64_t, kTemplateWords> has_depth{};
   std::array<std::uint64_t, kTemplateWords> mask{};
   bool has_mask = false;
   std::uint32_t covered = 0;
   float aspect = 1.0f;
 };
 void observe_template(const RecogniserFrame& f, std::span<const std::uint8_t> foreground,
-                      bool has_mask, const Roi& roi, ObservedTemplate& out) noexcept;
+                      bool has_mask, float median_depth, const Roi& roi,
+                      ObservedTemplate& out) noexcept;
 // How unlike the view's template the observation is: 1 - NCC of the grey levels over the
 // view's covered cells, plus 1 - IoU of the masks where the observation has one, plus the
-// aspect ratios' log difference. Lower is better.
-[[nodiscard]] float template_distance(const ViewTemplate& t, const ObservedTemplate& o) noexcept;
+// aspect ratios' log difference, plus the mean relief difference (in radii, capped at 1)
+// where both have depth. Lower is better.
+[[nodiscard]] float template_distance(const ViewTemplate& t, const ObservedTemplate& o,
+                                      float radius) noexcept;
 
 // Every database view rendered once at `size` pixels through its own synthesiser: its
 // silhouette's box at each of `rolls` in-plane angles (k * 360 / rolls degrees).

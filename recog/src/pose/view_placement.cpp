@@ -58,7 +58,8 @@ namespace {
 // The template of one roll: the grid over the rotated silhouette's box, each cell's centre
 // turned back into the rendered view and sampled there.
 ViewTemplate template_of(const lf::ViewImage& image, const lf::Intrinsics& k, float q,
-                         const std::array<float, 4>& box, float angle) {
+                         const std::array<float, 4>& box, float angle, float median_depth,
+                         float radius) {
   ViewTemplate t;
   const float c = std::cos(angle);
   const float sn = std::sin(angle);
@@ -83,6 +84,7 @@ ViewTemplate template_of(const lf::ViewImage& image, const lf::Intrinsics& k, fl
       const std::uint8_t* rgb = &image.rgb[3 * p];
       const auto grey = static_cast<std::uint8_t>((77U * rgb[0] + 150U * rgb[1] + 29U * rgb[2] + 128U) >> 8);
       t.grey[cell] = grey;
+      t.relief[cell] = image.depth[p] > 0.0f ? (image.depth[p] - median_depth) / radius : 0.0f;
       t.mask[cell / 64] |= std::uint64_t{1} << (cell % 64);
       t.sum += static_cast<float>(grey);
       t.sum_sq += static_cast<float>(grey) * static_cast<float>(grey);
@@ -96,7 +98,7 @@ ViewTemplate template_of(const lf::ViewImage& image, const lf::Intrinsics& k, fl
 // The silhouette of one rendered view: its pixels' offsets from the projected centre, in
 // the view's own pixels, turned by each roll.
 ViewSilhouette silhouette_of(const lf::ViewImage& image, const lf::Intrinsics& k, float q,
-                             float z_centre, std::uint32_t rolls) {
+                             float z_centre, float radius, std::uint32_t rolls) {
   ViewSilhouette s;
   std::vector<float> depths;
   std::vector<glm::vec2> offsets;
@@ -117,7 +119,8 @@ ViewSilhouette silhouette_of(const lf::ViewImage& image, const lf::Intrinsics& k
   }
   std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2),
                    depths.end());
-  s.depth_offset = depths[depths.size() / 2] - z_centre;
+  const float median = depths[depths.size() / 2];
+  s.depth_offset = median - z_centre;
   const float half = 0.5f / q;  // half a rendered pixel, in view pixels
   for (std::uint32_t r = 0; r < rolls; ++r) {
     const float a = 2.0f * std::numbers::pi_v<float> * static_cast<float>(r) /
@@ -132,7 +135,7 @@ ViewSilhouette silhouette_of(const lf::ViewImage& image, const lf::Intrinsics& k
              std::max(box[3], y + half)};
     }
     s.boxes.push_back(box);
-    s.templates.push_back(template_of(image, k, q, box, a));
+    s.templates.push_back(template_of(image, k, q, box, a, median, radius));
   }
   s.valid = true;
   return s;
@@ -163,7 +166,7 @@ expected<void, Error> measure_silhouettes(const ObjectDatabase& db,
     }
     const glm::vec3 centre = db.objects()[v.class_id].centre;
     const float z = (v.pose.rotation * centre + v.pose.translation).z;
-    out.push_back(silhouette_of(image, k, q, z, rolls));
+    out.push_back(silhouette_of(image, k, q, z, db.objects()[v.class_id].radius, rolls));
   }
   return {};
 }
@@ -171,9 +174,17 @@ expected<void, Error> measure_silhouettes(const ObjectDatabase& db,
 }  // namespace lfr::recog::detail
 
 namespace lfr::recog::detail {
+namespace {
+
+// The relief's weight beside the grey levels' and the silhouettes' (each up to 1 or 2): the
+// shape under the silhouette tells views of a plain-coloured object apart.
+constexpr float kReliefWeight = 4.0f;
+
+}  // namespace
 
 void observe_template(const RecogniserFrame& f, std::span<const std::uint8_t> foreground,
-                      bool has_mask, const Roi& roi, ObservedTemplate& out) noexcept {
+                      bool has_mask, float median_depth, const Roi& roi,
+                      ObservedTemplate& out) noexcept {
   out = ObservedTemplate{};
   out.has_mask = has_mask;
   out.aspect = static_cast<float>(roi.width) / static_cast<float>(std::max(roi.height, 1));
@@ -189,12 +200,19 @@ void observe_template(const RecogniserFrame& f, std::span<const std::uint8_t> fo
       std::uint32_t sum = 0;
       std::uint32_t n = 0;
       std::uint32_t set = 0;
+      float depth_sum = 0.0f;
+      std::uint32_t depths = 0;
       for (std::int32_t y = std::max(y0, 0); y < std::min<std::int32_t>(y1, static_cast<std::int32_t>(f.k.height)); ++y) {
         for (std::int32_t x = std::max(x0, 0); x < std::min<std::int32_t>(x1, static_cast<std::int32_t>(w)); ++x) {
           const std::size_t p = static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x);
           const std::uint8_t* rgb = &f.rgb[3 * p];
           sum += (77U * rgb[0] + 150U * rgb[1] + 29U * rgb[2] + 128U) >> 8;
-          set += has_mask && foreground[p] != 0 ? 1U : 0U;
+          const bool fg = has_mask && foreground[p] != 0;
+          set += fg ? 1U : 0U;
+          if (fg && !f.depth.empty() && f.depth[p] > 0.0f) {
+            depth_sum += f.depth[p];
+            ++depths;
+          }
           ++n;
         }
       }
@@ -204,17 +222,24 @@ void observe_template(const RecogniserFrame& f, std::span<const std::uint8_t> fo
         out.mask[cell / 64] |= std::uint64_t{1} << (cell % 64);
         ++out.covered;
       }
+      if (depths > 0 && median_depth > 0.0f) {
+        out.relief[cell] = depth_sum / static_cast<float>(depths) - median_depth;
+        out.has_depth[cell / 64] |= std::uint64_t{1} << (cell % 64);
+      }
     }
   }
 }
 
-float template_distance(const ViewTemplate& t, const ObservedTemplate& o) noexcept {
+float template_distance(const ViewTemplate& t, const ObservedTemplate& o, float radius) noexcept {
   if (t.covered < 3) {
     return INFINITY;
   }
   float so = 0.0f;
   float soo = 0.0f;
   float sot = 0.0f;
+  float relief = 0.0f;
+  std::uint32_t relief_cells = 0;
+  const float per_radius = 1.0f / radius;
   for (std::uint32_t word = 0; word < kTemplateWords; ++word) {
     std::uint64_t bits = t.mask[word];
     while (bits != 0) {
@@ -225,6 +250,10 @@ float template_distance(const ViewTemplate& t, const ObservedTemplate& o) noexce
       so += g;
       soo += g * g;
       sot += g * static_cast<float>(t.grey[cell]);
+      if ((o.has_depth[word] >> bit & 1U) != 0) {
+        relief += std::min(std::fabs(o.relief[cell] * per_radius - t.relief[cell]), 1.0f);
+        ++relief_cells;
+      }
     }
   }
   const auto n = static_cast<float>(t.covered);
@@ -233,6 +262,9 @@ float template_distance(const ViewTemplate& t, const ObservedTemplate& o) noexce
   const float var_o = soo - so * so / n;
   const float ncc = var_t > 1e-3f && var_o > 1e-3f ? cov / std::sqrt(var_t * var_o) : 0.0f;
   float d = 1.0f - ncc + std::fabs(std::log(t.aspect / o.aspect));
+  if (relief_cells > 0) {
+    d += kReliefWeight * relief / static_cast<float>(relief_cells);
+  }
   if (o.has_mask) {
     std::uint32_t both = 0;
     std::uint32_t either = 0;

@@ -52,7 +52,7 @@ struct RecogniserConfig {
   std::uint32_t candidates = 3;       // classes the pre-stage passes on (1 .. 8)
   // (view, roll) pairs per class rendered as initial poses: those whose small templates
   // (grey levels and silhouette over the box) look most like the ROI (1 .. 64).
-  std::uint32_t views_per_class = 12;
+  std::uint32_t views_per_class = 16;
   std::uint32_t rolls = 12;           // in-plane angles tried per view (1 .. 72)
   std::uint32_t sift_size = 256;      // the crop's larger side for SIFT (0: no SIFT stage)
   std::uint32_t keypoints = 400;      // SIFT budget on the crop
@@ -61,6 +61,10 @@ struct RecogniserConfig {
   // Comparison sizes, coarse to fine: the crop's larger side, pixels; 0 ends the list.
   std::array<std::uint32_t, kMaxRecogniserLevels> levels{32, 64, 0, 0};
   std::uint32_t refine_iterations = 30;  // per level
+  // Initial poses refined for start_iterations at the coarsest level before the best of them
+  // goes on (1 .. 8): a guard against starting in a poor basin.
+  std::uint32_t starts = 3;
+  std::uint32_t start_iterations = 6;
   float roi_margin = 0.2f;               // added around the ROI on each side, share of its size
   lf::SimilarityWeights weights{};
   // Which initial poses are tried (at least one) and whether they are refined: the variants
