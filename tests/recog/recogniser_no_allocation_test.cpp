@@ -38,7 +38,8 @@ TEST(RecogniserRealTime, FramesAllocateNothing) {
     return frame;
   };
   const auto deadline = [&] { return lfr::Deadline::after(clock, std::chrono::seconds(100)); };
-  static_cast<void>(recogniser.recognise(frame_of(frames[0], 0), deadline()));  // warm-up
+  const auto warm = recogniser.recognise(frame_of(frames[0], 0), deadline());  // warm-up
+  ASSERT_NE(warm.status, lfr::recog::RecognitionStatus::invalid_input);
   lfr::testing::AllocationGuard guard;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     for (int variant = 0; variant < 3; ++variant) {

@@ -29,15 +29,18 @@ class TimedSynthesiser final : public lfr::recog::ViewSynthesiser {
       : inner_(inner), clock_(clock), step_(step) {}
   const lfr::lf::LightFieldInfo& info() const noexcept override { return inner_.info(); }
   std::size_t max_batch() const noexcept override { return inner_.max_batch(); }
-  lfr::expected<void, lfr::recog::Error> compare(const lfr::lf::Intrinsics& k,
-                                                 std::span<const lfr::lf::Pose> poses,
-                                                 const lfr::lf::ObservedImage& observed,
-                                                 std::span<lfr::lf::Dissimilarity> out) noexcept override {
-    static_cast<void>(clock_.advance(step_));
+  lfr::expected<void, lfr::recog::Error> compare(
+      const lfr::lf::Intrinsics& k, std::span<const lfr::lf::Pose> poses,
+      const lfr::lf::ObservedImage& observed,
+      std::span<lfr::lf::Dissimilarity> out) noexcept override {
+    if (!clock_.advance(step_)) {
+      return lfr::unexpected(lfr::recog::Error::invalid_input);
+    }
     ++batches;
     return inner_.compare(k, poses, observed, out);
   }
-  lfr::expected<void, lfr::recog::Error> render(const lfr::lf::Intrinsics& k, const lfr::lf::Pose& pose,
+  lfr::expected<void, lfr::recog::Error> render(const lfr::lf::Intrinsics& k,
+                                                const lfr::lf::Pose& pose,
                                                 const lfr::lf::ViewBuffers& out) noexcept override {
     return inner_.render(k, pose, out);
   }
@@ -68,8 +71,8 @@ TEST(PoseRefiner, RecoversAKnownPoseFromANearbyStart) {
   const lfr::lf::ObservedImage observed{frame.image.rgb, frame.image.depth, frame.image.mask};
   const glm::vec3 centre = fx.object.file.info().centre;
   const glm::vec3 c = truth.rotation * centre + truth.translation;
-  lfr::lf::Pose start = lfr::recog::rotate_about(truth, glm::normalize(glm::vec3(1, -1, 2)),
-                                                 glm::radians(5.0f), c);
+  lfr::lf::Pose start =
+      lfr::recog::rotate_about(truth, glm::normalize(glm::vec3(1, -1, 2)), glm::radians(5.0f), c);
   start.translation += glm::vec3(0.004f, -0.003f, 0.01f);
   lfr::SteadyClock clock;
   lfr::recog::PoseRefiner refiner;

@@ -108,6 +108,32 @@ struct Evaluation {
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
 };
 
+// Tiles of the contact sheets: the square around the object's box, twice its size, at this
+// many pixels a side (a person looks at the object, not at the empty frame around it).
+constexpr std::uint32_t kTile = 240;
+
+std::vector<std::uint8_t> around_object(const std::vector<std::uint8_t>& rgb,
+                                        const lf::Intrinsics& k, const std::array<int, 4>& roi) {
+  const int side = std::max({roi[2], roi[3], 8}) * 2;
+  const int x0 = roi[0] + roi[2] / 2 - side / 2;
+  const int y0 = roi[1] + roi[3] / 2 - side / 2;
+  std::vector<std::uint8_t> out(std::size_t{kTile} * kTile * 3, 0);
+  for (std::uint32_t y = 0; y < kTile; ++y) {
+    for (std::uint32_t x = 0; x < kTile; ++x) {
+      const int sx = x0 + static_cast<int>(x) * side / static_cast<int>(kTile);
+      const int sy = y0 + static_cast<int>(y) * side / static_cast<int>(kTile);
+      if (sx < 0 || sy < 0 || sx >= static_cast<int>(k.width) || sy >= static_cast<int>(k.height)) {
+        continue;
+      }
+      const std::size_t from = (static_cast<std::size_t>(sy) * k.width + static_cast<std::size_t>(sx)) * 3;
+      const std::size_t to = (std::size_t{y} * kTile + x) * 3;
+      std::copy_n(rgb.begin() + static_cast<std::ptrdiff_t>(from), 3,
+                  out.begin() + static_cast<std::ptrdiff_t>(to));
+    }
+  }
+  return out;
+}
+
 double pose_error(const lf::Pose& estimate, const lf::Pose& truth,
                   std::span<const glm::vec3> points, bool symmetric) {
   return symmetric ? adds_error(estimate, truth, points) : add_error(estimate, truth, points);
@@ -198,8 +224,11 @@ int run_eval_pose(const EvalPoseArgs& a) {
     const auto& o = generator->objects()[scene->class_id];
     const double diameter = 2.0 * o.sphere.radius;
     for (std::size_t v = 0; v < variants; ++v) {
-      static_cast<void>(loaded->recogniser->set_stages(kVariants[v].pnp_init, kVariants[v].view_init,
-                                                       kVariants[v].refine));
+      if (!loaded->recogniser->set_stages(kVariants[v].pnp_init, kVariants[v].view_init,
+                                          kVariants[v].refine)) {
+        std::cerr << "lfr eval pose: variant " << kVariants[v].name << " refused\n";
+        return 1;
+      }
       const recog::Recognition r =
           loaded->recogniser->recognise(frame, Deadline::after(clock, budget));
       const bool answered = r.status == recog::RecognitionStatus::converged ||
@@ -215,10 +244,10 @@ int run_eval_pose(const EvalPoseArgs& a) {
         continue;
       }
       ++eval.statuses[std::string(recog::name(r.status))];
-      const double init_err = answered ? pose_error(r.initial_pose, scene->truth,
-                                                    points[scene->class_id],
-                                                    symmetric[scene->class_id])
-                                       : INFINITY;
+      const double init_err = answered
+                                  ? pose_error(r.initial_pose, scene->truth,
+                                               points[scene->class_id], symmetric[scene->class_id])
+                                  : INFINITY;
       eval.no_worse_than_init += answered && err <= init_err * 1.001 + 1e-9 ? 1 : 0;
       if (a.per_frame) {
         eval.frames.push_back(
@@ -229,8 +258,10 @@ int run_eval_pose(const EvalPoseArgs& a) {
              {"add_d", err / diameter},
              {"init_add_d", init_err / diameter},
              {"rot_err_deg", answered ? rotation_error_deg(r.pose, scene->truth) : 180.0},
-             {"init_rot_err_deg", answered ? rotation_error_deg(r.initial_pose, scene->truth) : 180.0},
-             {"trans_err_mm", answered ? 1000.0 * translation_error_m(r.pose, scene->truth) : 1000.0},
+             {"init_rot_err_deg",
+              answered ? rotation_error_deg(r.initial_pose, scene->truth) : 180.0},
+             {"trans_err_mm",
+              answered ? 1000.0 * translation_error_m(r.pose, scene->truth) : 1000.0},
              {"pnp_inliers", r.pnp_inliers},
              {"iterations", r.iterations},
              {"score", r.score},
@@ -241,16 +272,15 @@ int run_eval_pose(const EvalPoseArgs& a) {
       out.scene = i;
       out.add_ratio = class_ok ? err / diameter : INFINITY;
       if (!a.pictures.empty()) {
-        out.picture = scene->rgb;
+        std::vector<std::uint8_t> frame_picture = scene->rgb;
         if (answered) {
-          draw_recognition(out.picture, scene->k, r, *loaded);
+          draw_recognition(frame_picture, scene->k, r, *loaded);
         }
+        out.picture = around_object(frame_picture, scene->k, scene->roi);
         char caption[160];
-        std::snprintf(caption, sizeof caption, "#%zu %s as %s: ADD %.3fd, %.1f deg, %s", i,
-                      names[scene->class_id].c_str(),
-                      answered ? names[r.class_id].c_str() : "-", err / diameter,
-                      answered ? rotation_error_deg(r.pose, scene->truth) : 180.0,
-                      std::string(recog::name(r.status)).c_str());
+        std::snprintf(caption, sizeof caption, "#%zu %s>%s %.2fd %.0fdeg", i,
+                      names[scene->class_id].c_str(), answered ? names[r.class_id].c_str() : "-",
+                      err / diameter, answered ? rotation_error_deg(r.pose, scene->truth) : 180.0);
         out.caption = caption;
       }
       eval.outcomes.push_back(std::move(out));
@@ -270,29 +300,31 @@ int run_eval_pose(const EvalPoseArgs& a) {
   j["objects"] = names;
   j["backend"] = loaded->backend_name();
   j["deadline_ms"] = a.deadline_ms;
-  j["options"] = {{"depth", a.depth},     {"clutter", a.clutter}, {"occlusion", a.occlusion},
-                  {"lighting", a.lighting}, {"noise", a.noise},   {"seed", a.seed},
-                  {"cameras", a.cameras}, {"res", a.resolution},  {"views", a.views}};
+  j["options"] = {{"depth", a.depth},       {"clutter", a.clutter}, {"occlusion", a.occlusion},
+                  {"lighting", a.lighting}, {"noise", a.noise},     {"seed", a.seed},
+                  {"cameras", a.cameras},   {"res", a.resolution},  {"views", a.views}};
   if (a.per_frame) {
     j["frames"] = eval.frames;
   }
   if (!a.pictures.empty()) {
-    std::sort(eval.outcomes.begin(), eval.outcomes.end(),
-              [](const SceneOutcome& x, const SceneOutcome& y) { return x.add_ratio < y.add_ratio; });
+    std::sort(
+        eval.outcomes.begin(), eval.outcomes.end(),
+        [](const SceneOutcome& x, const SceneOutcome& y) { return x.add_ratio < y.add_ratio; });
     const std::size_t k = std::min<std::size_t>(6, eval.outcomes.size() / 2 + 1);
     std::vector<ContactTile> best;
     std::vector<ContactTile> worst;
     for (std::size_t i = 0; i < k && i < eval.outcomes.size(); ++i) {
       const auto& b = eval.outcomes[i];
       const auto& w = eval.outcomes[eval.outcomes.size() - 1 - i];
-      best.push_back({scene_options.width, scene_options.height, b.picture, b.caption});
-      worst.push_back({scene_options.width, scene_options.height, w.picture, w.caption});
+      best.push_back({kTile, kTile, b.picture, b.caption});
+      worst.push_back({kTile, kTile, w.picture, w.caption});
     }
     std::error_code ec;
     fs::create_directories(a.pictures, ec);
-    for (const auto& [file, tiles] : {std::pair{"best.png", &best}, std::pair{"worst.png", &worst}}) {
+    for (const auto& [file, tiles] :
+         {std::pair{"best.png", &best}, std::pair{"worst.png", &worst}}) {
       const std::string path = (fs::path(a.pictures) / file).string();
-      if (auto written = write_contact_sheet(path, *tiles, 3); !written) {
+      if (auto written = write_contact_sheet(path, *tiles, 3, static_cast<int>(kTile)); !written) {
         std::cerr << "lfr eval pose: " << written.error() << '\n';
         return 1;
       }
@@ -339,8 +371,9 @@ Command add_eval_pose_command(CLI::App& eval) {
   app->add_option("--view-size", args->view_size, "Database view side, pixels")
       ->check(CLI::Range(32u, 2048u))
       ->capture_default_str();
-  app->add_option("--cache", args->cache, "Where light fields and databases are kept "
-                                          "(default: $XDG_CACHE_HOME/lfr or ~/.cache/lfr)");
+  app->add_option("--cache", args->cache,
+                  "Where light fields and databases are kept "
+                  "(default: $XDG_CACHE_HOME/lfr or ~/.cache/lfr)");
   app->add_option("--backgrounds", args->backgrounds,
                   "Photographs, or folders of them, behind cluttered frames");
   app->add_option("--symmetric", args->symmetric, "Objects scored by ADD-S (symmetric ones)");

@@ -24,8 +24,8 @@ int run(int argc, char** argv) {
   // In the order `lfr --help` lists them.
   std::vector<lfr::tools::Command> commands = {
       lfr::tools::add_acquire_command(app), lfr::tools::add_inspect_command(app),
-      lfr::tools::add_render_command(app), lfr::tools::add_lf_quality_command(app),
-      lfr::tools::add_train_command(app), lfr::tools::add_pose_command(app)};
+      lfr::tools::add_render_command(app),  lfr::tools::add_lf_quality_command(app),
+      lfr::tools::add_train_command(app),   lfr::tools::add_pose_command(app)};
   lfr::tools::add_bench_commands(app, commands);
   lfr::tools::add_eval_commands(app, commands);
   commands.push_back(lfr::tools::add_camera_command(app));

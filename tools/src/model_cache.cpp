@@ -99,8 +99,8 @@ std::string model_name(const std::string& path) {
   for (const auto& e : fs::directory_iterator(folder, ec)) {
     models += is_model(e.path()) ? 1U : 0U;
   }
-  std::string name = models == 1 && !folder.filename().empty() ? folder.filename().string()
-                                                               : p.stem().string();
+  std::string name =
+      models == 1 && !folder.filename().empty() ? folder.filename().string() : p.stem().string();
   name.resize(std::min(name.size(), lf::kLightFieldNameCapacity - 1));
   return name;
 }
@@ -113,8 +113,8 @@ expected<std::string, std::string> cached_light_field(const std::string& model,
   if (level < 0) {
     return unexpected("no icosphere has " + std::to_string(cameras) + " cameras");
   }
-  const std::string key = file_key(model) + "|" + std::to_string(cameras) + "|" +
-                          std::to_string(resolution) + "|lf1";
+  const std::string key =
+      file_key(model) + "|" + std::to_string(cameras) + "|" + std::to_string(resolution) + "|lf1";
   const fs::path out = fs::path(cache_dir) / (model_name(model) + "-" + hex_of(key) + ".lf");
   if (fs::exists(out) && lf::LightFieldFile::open(out.string())) {
     return out.string();
@@ -170,9 +170,8 @@ expected<std::string, std::string> cached_database(const std::vector<std::string
   options.view_size = view_size;
   options.threads = std::max(1U, std::thread::hardware_concurrency());
   ProgressBar bar("train", "views");
-  auto db = recog::train_objects(objects, options, [&bar](std::size_t done, std::size_t total) {
-    bar.update(done, total);
-  });
+  auto db = recog::train_objects(
+      objects, options, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
   bar.finish();
   if (!db) {
     return unexpected("training failed: " + std::string(recog::message(db.error())));

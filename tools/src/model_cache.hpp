@@ -14,7 +14,8 @@
 namespace lfr::tools {
 
 // A folder's entries, sorted (none when it cannot be read).
-[[nodiscard]] std::vector<std::filesystem::path> sorted_entries(const std::filesystem::path& folder);
+[[nodiscard]] std::vector<std::filesystem::path> sorted_entries(
+    const std::filesystem::path& folder);
 
 // Every mesh named by `specs`: files as given; a folder's *.obj and *.ply, and the first of
 // those in each of its sub-folders (one object per folder, as ../shared/data/models holds).

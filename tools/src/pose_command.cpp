@@ -118,10 +118,9 @@ int run_pose(const PoseArgs& a) {
   frame.rgb = std::span(rgb.data, rgb.total() * 3);
   frame.depth = depth;
   if (a.roi) {
-    frame.roi = recog::Roi{static_cast<std::int32_t>((*a.roi)[0]),
-                           static_cast<std::int32_t>((*a.roi)[1]),
-                           static_cast<std::int32_t>((*a.roi)[2]),
-                           static_cast<std::int32_t>((*a.roi)[3])};
+    frame.roi =
+        recog::Roi{static_cast<std::int32_t>((*a.roi)[0]), static_cast<std::int32_t>((*a.roi)[1]),
+                   static_cast<std::int32_t>((*a.roi)[2]), static_cast<std::int32_t>((*a.roi)[3])};
   }
   if (!a.class_name.empty()) {
     frame.class_hint = loaded->database->find_object(a.class_name);
@@ -132,8 +131,7 @@ int run_pose(const PoseArgs& a) {
   }
   const auto budget = std::chrono::duration_cast<Duration>(
       std::chrono::duration<double, std::milli>(a.deadline_ms));
-  const recog::Recognition r =
-      loaded->recogniser->recognise(frame, Deadline::after(clock, budget));
+  const recog::Recognition r = loaded->recogniser->recognise(frame, Deadline::after(clock, budget));
   if (r.status == recog::RecognitionStatus::invalid_input) {
     std::cerr << "lfr pose: the frame was refused (" << recog::message(r.status)
               << "): check --K, --roi and the image sizes\n";
@@ -163,11 +161,15 @@ Command add_pose_command(CLI::App& lfr) {
   auto args = std::make_shared<PoseArgs>();
   CLI::App* app = lfr.add_subcommand(
       "pose", "Class and 6-DoF pose of the object in a camera frame (analysis by synthesis)");
-  app->add_option("--db", args->db, "Object database (lfr train)")->required()->check(CLI::ExistingFile);
+  app->add_option("--db", args->db, "Object database (lfr train)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app->add_option("--lf", args->light_fields, "The database's light fields (all of them)")
       ->required()
       ->check(CLI::ExistingFile);
-  app->add_option("--image", args->image, "Colour image (PNG, JPEG)")->required()->check(CLI::ExistingFile);
+  app->add_option("--image", args->image, "Colour image (PNG, JPEG)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app->add_option("--depth", args->depth, "Depth image (16-bit PNG) registered to the colour")
       ->check(CLI::ExistingFile);
   app->add_option("--depth-scale", args->depth_scale, "Depth units per metre")

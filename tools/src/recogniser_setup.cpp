@@ -2,6 +2,7 @@
 
 #include "contact_sheet.hpp"
 #include "lfr/lf/render/view_image.hpp"
+#include "lfr/platform/panic.hpp"
 
 #include <iomanip>
 #include <iostream>
@@ -20,10 +21,9 @@ std::string hex(std::uint32_t v) {
 
 }  // namespace
 
-expected<void, recog::Error> BackendSynthesiser::compare(const lf::Intrinsics& k,
-                                                         std::span<const lf::Pose> poses,
-                                                         const lf::ObservedImage& observed,
-                                                         std::span<lf::Dissimilarity> out) noexcept {
+expected<void, recog::Error> BackendSynthesiser::compare(
+    const lf::Intrinsics& k, std::span<const lf::Pose> poses, const lf::ObservedImage& observed,
+    std::span<lf::Dissimilarity> out) noexcept {
   if (poses.size() > max_batch_) {
     return unexpected(recog::Error::capacity_exceeded);
   }
@@ -47,9 +47,8 @@ std::string LoadedRecogniser::backend_name() const {
 }
 
 expected<LoadedRecogniser, std::string> load_recogniser(
-    const std::string& database_path, const std::vector<std::string>& light_fields,
-    Backend backend, const recog::RecogniserConfig& config, const Clock& clock,
-    std::string_view who) {
+    const std::string& database_path, const std::vector<std::string>& light_fields, Backend backend,
+    const recog::RecogniserConfig& config, const Clock& clock, std::string_view who) {
   auto db = recog::load_object_database(database_path);
   if (!db) {
     return unexpected(std::string(who) + ": " + database_path + ": " +
@@ -59,9 +58,8 @@ expected<LoadedRecogniser, std::string> load_recogniser(
 }
 
 expected<LoadedRecogniser, std::string> load_recogniser(
-    recog::ObjectDatabase database, const std::vector<std::string>& light_fields,
-    Backend backend, const recog::RecogniserConfig& config, const Clock& clock,
-    std::string_view who) {
+    recog::ObjectDatabase database, const std::vector<std::string>& light_fields, Backend backend,
+    const recog::RecogniserConfig& config, const Clock& clock, std::string_view who) {
   LoadedRecogniser out{std::make_unique<recog::ObjectDatabase>(std::move(database)), {}, {}};
   const auto objects = out.database->objects();
   out.synthesisers.resize(objects.size());
@@ -116,7 +114,9 @@ void draw_recognition(std::span<std::uint8_t> rgb, const lf::Intrinsics& k,
     }
   }
   const auto& o = loaded.database->objects()[r.class_id];
-  static_cast<void>(draw_pose_overlay(rgb, k, r.pose, o.radius, {255, 255, 0}, o.centre));
+  // The overlay's only error is a frame of another size, which the caller's k rules out.
+  const auto drawn = draw_pose_overlay(rgb, k, r.pose, o.radius, {255, 255, 0}, o.centre);
+  LFR_ASSERT(drawn.has_value(), "the frame is k's size");
 }
 
 }  // namespace lfr::tools

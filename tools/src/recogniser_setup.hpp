@@ -48,14 +48,12 @@ struct LoadedRecogniser {
 
 // Errors come back as "<who>: ..." lines for std::cerr.
 expected<LoadedRecogniser, std::string> load_recogniser(
-    const std::string& database_path, const std::vector<std::string>& light_fields,
-    Backend backend, const recog::RecogniserConfig& config, const Clock& clock,
-    std::string_view who);
+    const std::string& database_path, const std::vector<std::string>& light_fields, Backend backend,
+    const recog::RecogniserConfig& config, const Clock& clock, std::string_view who);
 // The same over a database already in memory.
 expected<LoadedRecogniser, std::string> load_recogniser(
-    recog::ObjectDatabase database, const std::vector<std::string>& light_fields,
-    Backend backend, const recog::RecogniserConfig& config, const Clock& clock,
-    std::string_view who);
+    recog::ObjectDatabase database, const std::vector<std::string>& light_fields, Backend backend,
+    const recog::RecogniserConfig& config, const Clock& clock, std::string_view who);
 
 // The estimate drawn over its RGB8 frame (k's size), for a person to check: the object
 // rendered at the estimated pose blended in, its axes and bounding sphere's outline on top.

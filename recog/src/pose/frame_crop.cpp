@@ -30,8 +30,8 @@ Span1 under(float origin, float scale, std::uint32_t i, std::uint32_t limit) noe
 }
 
 template <typename Body>
-void for_each_crop_pixel(const CropWindow& w, std::uint32_t frame_width,
-                         std::uint32_t frame_height, Body&& body) noexcept {
+void for_each_crop_pixel(const CropWindow& w, std::uint32_t frame_width, std::uint32_t frame_height,
+                         Body&& body) noexcept {
   for (std::uint32_t j = 0; j < w.height; ++j) {
     const Span1 ys = under(w.y0, w.scale, j, frame_height);
     for (std::uint32_t i = 0; i < w.width; ++i) {
@@ -99,7 +99,8 @@ void crop_rgb(const RecogniserFrame& f, std::span<const std::uint8_t> mask, cons
   });
 }
 
-void crop_grey(const RecogniserFrame& f, const CropWindow& w, std::span<std::uint8_t> out) noexcept {
+void crop_grey(const RecogniserFrame& f, const CropWindow& w,
+               std::span<std::uint8_t> out) noexcept {
   const std::uint32_t fw = f.k.width;
   for_each_crop_pixel(w, fw, f.k.height, [&](std::size_t o, Span1 xs, Span1 ys) {
     std::uint32_t sum = 0;

@@ -97,8 +97,8 @@ Found find_object(const RecogniserFrame& f, float max_radius, std::span<float> s
     if (n == 0) {
       return found;
     }
-    const float far = percentile(scratch, n, kNearPercentile) + 2.0f * max_radius +
-                      kDepthBandMargin;
+    const float far =
+        percentile(scratch, n, kNearPercentile) + 2.0f * max_radius + kDepthBandMargin;
     std::fill(foreground.begin(), foreground.end(), std::uint8_t{0});
     for (std::int32_t y = r.y; y < r.y + r.height; ++y) {
       for (std::int32_t x = r.x; x < r.x + r.width; ++x) {

@@ -26,14 +26,14 @@ double ms_between(Timestamp a, Timestamp b) noexcept {
 }
 
 bool valid_config(const RecogniserConfig& c) noexcept {
-  const bool levels_ok = c.levels[0] >= 8 &&
-                         std::all_of(c.levels.begin(), c.levels.end(),
-                                     [](std::uint32_t l) { return l == 0 || l <= 512; });
-  return c.max_width >= 16 && c.max_height >= 16 && c.max_width <= 8192 &&
-         c.max_height <= 8192 && c.candidates >= 1 && c.candidates <= kMaxRecogniserCandidates &&
-         c.views_per_class >= 1 && c.views_per_class <= 64 && c.rolls >= 1 && c.rolls <= 72 &&
-         c.keypoints >= 1 && c.ratio > 0.0f && c.ratio <= 1.0f && c.min_pnp_inliers >= 4 &&
-         levels_ok && c.roi_margin >= 0.0f && c.roi_margin <= 2.0f && c.refine_iterations >= 1 &&
+  const bool levels_ok =
+      c.levels[0] >= 8 && std::all_of(c.levels.begin(), c.levels.end(),
+                                      [](std::uint32_t l) { return l == 0 || l <= 512; });
+  return c.max_width >= 16 && c.max_height >= 16 && c.max_width <= 8192 && c.max_height <= 8192 &&
+         c.candidates >= 1 && c.candidates <= kMaxRecogniserCandidates && c.views_per_class >= 1 &&
+         c.views_per_class <= 64 && c.rolls >= 1 && c.rolls <= 72 && c.keypoints >= 1 &&
+         c.ratio > 0.0f && c.ratio <= 1.0f && c.min_pnp_inliers >= 4 && levels_ok &&
+         c.roi_margin >= 0.0f && c.roi_margin <= 2.0f && c.refine_iterations >= 1 &&
          (c.pnp_init || c.view_init) && c.starts >= 1 && c.starts <= kMaxStarts;
 }
 
@@ -180,11 +180,12 @@ void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& 
   // The histogram of the object's pixels (the foreground's, where known; the dark background
   // rule of ColourHistogram drops the masked-out rest).
   const CropWindow w = detail::crop_window(found.roi, 0.0f, kPrestageSize);
-  detail::crop_rgb(f, found.has_mask ? std::span<const std::uint8_t>(foreground)
-                                     : std::span<const std::uint8_t>(),
-                   w, true, prestage_rgb);
-  auto histogram = ColourHistogram::compute(prestage_rgb.data(), w.width, w.height,
-                                            std::size_t{w.width} * 3);
+  detail::crop_rgb(
+      f,
+      found.has_mask ? std::span<const std::uint8_t>(foreground) : std::span<const std::uint8_t>(),
+      w, true, prestage_rgb);
+  auto histogram =
+      ColourHistogram::compute(prestage_rgb.data(), w.width, w.height, std::size_t{w.width} * 3);
   const auto& views = db->views();
   std::array<RecognitionCandidate, kMaxRecogniserCandidates + 1> best{};
   std::size_t count = 0;
@@ -233,9 +234,8 @@ std::optional<ScoredPose> Recogniser::State::pnp_pose(const RecogniserFrame& f,
     classes[i] = out.candidates[i].class_id;
   }
   DescriptorDatabase& d = db->descriptors();
-  const std::size_t matched = d.match(sift->descriptors(),
-                                      std::span(classes).first(out.candidate_count), c.ratio,
-                                      matches);
+  const std::size_t matched =
+      d.match(sift->descriptors(), std::span(classes).first(out.candidate_count), c.ratio, matches);
   // The candidate class with the most matches that carry a 3D point.
   std::array<std::uint32_t, kMaxRecogniserCandidates> votes{};
   for (std::size_t i = 0; i < matched; ++i) {
@@ -245,7 +245,8 @@ std::optional<ScoredPose> Recogniser::State::pnp_pose(const RecogniserFrame& f,
     }
   }
   const auto top = static_cast<std::size_t>(
-      std::max_element(votes.begin(), votes.begin() + static_cast<std::ptrdiff_t>(out.candidate_count)) -
+      std::max_element(votes.begin(),
+                       votes.begin() + static_cast<std::ptrdiff_t>(out.candidate_count)) -
       votes.begin());
   if (out.candidate_count == 0 || votes[top] < c.min_pnp_inliers) {
     return std::nullopt;
@@ -273,9 +274,8 @@ std::optional<ScoredPose> Recogniser::State::pnp_pose(const RecogniserFrame& f,
   return p;
 }
 
-lf::ObservedImage Recogniser::State::observe(const RecogniserFrame& f,
-                                             const detail::Found& found, const CropWindow& w,
-                                             std::uint16_t c) noexcept {
+lf::ObservedImage Recogniser::State::observe(const RecogniserFrame& f, const detail::Found& found,
+                                             const CropWindow& w, std::uint16_t c) noexcept {
   const std::size_t n = std::size_t{w.width} * w.height;
   lf::ObservedImage o;
   o.depth_truncation_m = kDepthTruncation * db->objects()[c].radius;
@@ -363,10 +363,9 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
       const std::uint32_t v = pairs[i].view;
       const std::uint32_t r = pairs[i].roll;
       const detail::ViewSilhouette& sil = silhouettes[v];
-      const float depth =
-          found.median_depth > 0.0f ? found.median_depth - sil.depth_offset : 0.0f;
-      const float roll = 2.0f * std::numbers::pi_v<float> * static_cast<float>(r) /
-                         static_cast<float>(c.rolls);
+      const float depth = found.median_depth > 0.0f ? found.median_depth - sil.depth_offset : 0.0f;
+      const float roll =
+          2.0f * std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(c.rolls);
       batch_poses[filled++] =
           detail::place_view(views[v], centre, sil.boxes[r], roll, found.roi, f.k, depth);
       if (filled == batch && !flush()) {
@@ -387,7 +386,8 @@ double Recogniser::score(const RecogniserFrame& f, std::uint16_t class_id,
       f.k.height > config_.max_height || f.rgb.size() != 3 * f.k.pixels()) {
     return INFINITY;
   }
-  const detail::Found found = detail::find_object(f, s.max_radius, s.scratch, s.counts, s.foreground);
+  const detail::Found found =
+      detail::find_object(f, s.max_radius, s.scratch, s.counts, s.foreground);
   std::uint32_t level = config_.levels[0];
   for (const std::uint32_t l : config_.levels) {
     level = l != 0 ? l : level;
@@ -425,7 +425,8 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     out.status = RecognitionStatus::invalid_input;
     return out;
   }
-  const detail::Found found = detail::find_object(f, s.max_radius, s.scratch, s.counts, s.foreground);
+  const detail::Found found =
+      detail::find_object(f, s.max_radius, s.scratch, s.counts, s.foreground);
   out.roi = found.roi;
   if (found.roi.width <= 0 || found.roi.height <= 0) {
     out.status = RecognitionStatus::no_match;
@@ -448,8 +449,8 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[0]);
     const lf::ObservedImage observed = s.observe(f, found, w, from_pnp->class_id);
     std::array<lf::Dissimilarity, 1> d{};
-    if (s.synthesisers[from_pnp->class_id]->compare(w.intrinsics(f.k), std::span(&from_pnp->pose, 1),
-                                                    observed, d)) {
+    if (s.synthesisers[from_pnp->class_id]->compare(w.intrinsics(f.k),
+                                                    std::span(&from_pnp->pose, 1), observed, d)) {
       from_pnp->score = candidate_score(d[0], config_.weights, observed.depth_truncation_m);
       if (std::isfinite(from_pnp->score)) {
         s.offer(*from_pnp, config_.starts);
@@ -459,8 +460,11 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
   const Timestamp t_init = clock.now();
   if (s.start_count == 0) {
     out.status = RecognitionStatus::no_match;
-    out.ms = {ms_between(t0, t_found), ms_between(t_found, t_prestage),
-              ms_between(t_prestage, t_sift), ms_between(t_sift, t_init), 0.0,
+    out.ms = {ms_between(t0, t_found),
+              ms_between(t_found, t_prestage),
+              ms_between(t_prestage, t_sift),
+              ms_between(t_sift, t_init),
+              0.0,
               ms_between(t0, t_init)};
     return out;
   }
@@ -474,10 +478,9 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     for (std::size_t i = 0; i < s.start_count && in_time; ++i) {
       const ScoredPose& start = s.starts[i];
       const lf::ObservedImage observed = s.observe(f, found, w, start.class_id);
-      const RefineResult r = s.refiner.refine(*s.synthesisers[start.class_id], w.intrinsics(f.k),
-                                              observed, start.pose,
-                                              s.db->objects()[start.class_id].centre, o, clock,
-                                              deadline, start.score);
+      const RefineResult r =
+          s.refiner.refine(*s.synthesisers[start.class_id], w.intrinsics(f.k), observed, start.pose,
+                           s.db->objects()[start.class_id].centre, o, clock, deadline, start.score);
       out.iterations += r.iterations;
       in_time = r.stop != RefineStop::deadline;
       if (r.score < best.score || i == 0) {
@@ -497,9 +500,9 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
        config_.refine && l < kMaxRecogniserLevels && config_.levels[l] != 0 && in_time; ++l) {
     const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[l]);
     const lf::ObservedImage observed = s.observe(f, found, w, best.class_id);
-    const RefineResult r = s.refiner.refine(*s.synthesisers[best.class_id], w.intrinsics(f.k),
-                                            observed, out.pose, centre, level_options(config_, l),
-                                            clock, deadline, l == 0 ? score : -1.0);
+    const RefineResult r =
+        s.refiner.refine(*s.synthesisers[best.class_id], w.intrinsics(f.k), observed, out.pose,
+                         centre, level_options(config_, l), clock, deadline, l == 0 ? score : -1.0);
     out.pose = r.pose;
     out.score = r.score;
     score = r.score;
@@ -508,9 +511,9 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
   }
   const Timestamp t_end = clock.now();
   out.status = in_time ? RecognitionStatus::converged : RecognitionStatus::deadline;
-  out.ms = {ms_between(t0, t_found),     ms_between(t_found, t_prestage),
+  out.ms = {ms_between(t0, t_found),        ms_between(t_found, t_prestage),
             ms_between(t_prestage, t_sift), ms_between(t_sift, t_init),
-            ms_between(t_init, t_end),   ms_between(t0, t_end)};
+            ms_between(t_init, t_end),      ms_between(t0, t_end)};
   return out;
 }
 

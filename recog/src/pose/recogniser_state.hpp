@@ -15,7 +15,7 @@ namespace lfr::recog::detail {
 // renderers project (pixel i spans [i, i + 1), its centre at i + 0.5): frame point x0 + u /
 // scale lands on crop point u.
 struct CropWindow {
-  float x0 = 0.0f;     // frame coordinates of the window's top-left corner
+  float x0 = 0.0f;  // frame coordinates of the window's top-left corner
   float y0 = 0.0f;
   float scale = 1.0f;  // crop pixels per frame pixel
   std::uint32_t width = 0;

@@ -26,9 +26,8 @@ glm::mat3 align_axis(const glm::vec3& d) noexcept {
 
 }  // namespace
 
-lf::Pose place_view(const DatabaseView& v, const glm::vec3& centre,
-                    const std::array<float, 4>& box, float roll_rad, const Roi& roi,
-                    const lf::Intrinsics& k, float depth) noexcept {
+lf::Pose place_view(const DatabaseView& v, const glm::vec3& centre, const std::array<float, 4>& box,
+                    float roll_rad, const Roi& roi, const lf::Intrinsics& k, float depth) noexcept {
   const float z_view = (v.pose.rotation * centre + v.pose.translation).z;
   const float box_w = std::max(box[1] - box[0], 1.0f);
   const float box_h = std::max(box[3] - box[2], 1.0f);
@@ -82,7 +81,8 @@ ViewTemplate template_of(const lf::ViewImage& image, const lf::Intrinsics& k, fl
       }
       const std::uint32_t cell = v * kTemplateSide + u;
       const std::uint8_t* rgb = &image.rgb[3 * p];
-      const auto grey = static_cast<std::uint8_t>((77U * rgb[0] + 150U * rgb[1] + 29U * rgb[2] + 128U) >> 8);
+      const auto grey =
+          static_cast<std::uint8_t>((77U * rgb[0] + 150U * rgb[1] + 29U * rgb[2] + 128U) >> 8);
       t.grey[cell] = grey;
       t.relief[cell] = image.depth[p] > 0.0f ? (image.depth[p] - median_depth) / radius : 0.0f;
       t.mask[cell / 64] |= std::uint64_t{1} << (cell % 64);
@@ -123,8 +123,8 @@ ViewSilhouette silhouette_of(const lf::ViewImage& image, const lf::Intrinsics& k
   s.depth_offset = median - z_centre;
   const float half = 0.5f / q;  // half a rendered pixel, in view pixels
   for (std::uint32_t r = 0; r < rolls; ++r) {
-    const float a = 2.0f * std::numbers::pi_v<float> * static_cast<float>(r) /
-                    static_cast<float>(rolls);
+    const float a =
+        2.0f * std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(rolls);
     const float c = std::cos(a);
     const float sn = std::sin(a);
     std::array<float, 4> box{INFINITY, -INFINITY, INFINITY, -INFINITY};
@@ -156,11 +156,13 @@ expected<void, Error> measure_silhouettes(const ObjectDatabase& db,
     k.fy = v.k.fy * q;
     k.cx = v.k.cx * q;
     k.cy = v.k.cy * q;
-    k.width = std::max(1U, static_cast<std::uint32_t>(std::lround(static_cast<float>(v.k.width) * q)));
-    k.height = std::max(1U, static_cast<std::uint32_t>(std::lround(static_cast<float>(v.k.height) * q)));
+    k.width =
+        std::max(1U, static_cast<std::uint32_t>(std::lround(static_cast<float>(v.k.width) * q)));
+    k.height =
+        std::max(1U, static_cast<std::uint32_t>(std::lround(static_cast<float>(v.k.height) * q)));
     const std::size_t n = k.pixels();
-    const lf::ViewBuffers buffers{std::span(image.rgb).first(3 * n), std::span(image.depth).first(n),
-                                  std::span(image.mask).first(n)};
+    const lf::ViewBuffers buffers{std::span(image.rgb).first(3 * n),
+                                  std::span(image.depth).first(n), std::span(image.mask).first(n)};
     if (!synthesisers[v.class_id]->render(k, v.pose, buffers)) {
       return unexpected(Error::invalid_input);
     }
@@ -190,20 +192,24 @@ void observe_template(const RecogniserFrame& f, std::span<const std::uint8_t> fo
   out.aspect = static_cast<float>(roi.width) / static_cast<float>(std::max(roi.height, 1));
   const std::uint32_t w = f.k.width;
   for (std::uint32_t v = 0; v < kTemplateSide; ++v) {
-    const std::int32_t y0 = roi.y + static_cast<std::int32_t>(v) * roi.height / std::int32_t{kTemplateSide};
+    const std::int32_t y0 =
+        roi.y + static_cast<std::int32_t>(v) * roi.height / std::int32_t{kTemplateSide};
     const std::int32_t y1 = std::max(y0 + 1, roi.y + static_cast<std::int32_t>(v + 1) * roi.height /
-                                                       std::int32_t{kTemplateSide});
-    for (std::uint32_t u = 0; u < kTemplateSide; ++u) {
-      const std::int32_t x0 = roi.x + static_cast<std::int32_t>(u) * roi.width / std::int32_t{kTemplateSide};
-      const std::int32_t x1 = std::max(x0 + 1, roi.x + static_cast<std::int32_t>(u + 1) * roi.width /
                                                          std::int32_t{kTemplateSide});
+    for (std::uint32_t u = 0; u < kTemplateSide; ++u) {
+      const std::int32_t x0 =
+          roi.x + static_cast<std::int32_t>(u) * roi.width / std::int32_t{kTemplateSide};
+      const std::int32_t x1 = std::max(x0 + 1, roi.x + static_cast<std::int32_t>(u + 1) *
+                                                           roi.width / std::int32_t{kTemplateSide});
       std::uint32_t sum = 0;
       std::uint32_t n = 0;
       std::uint32_t set = 0;
       float depth_sum = 0.0f;
       std::uint32_t depths = 0;
-      for (std::int32_t y = std::max(y0, 0); y < std::min<std::int32_t>(y1, static_cast<std::int32_t>(f.k.height)); ++y) {
-        for (std::int32_t x = std::max(x0, 0); x < std::min<std::int32_t>(x1, static_cast<std::int32_t>(w)); ++x) {
+      for (std::int32_t y = std::max(y0, 0);
+           y < std::min<std::int32_t>(y1, static_cast<std::int32_t>(f.k.height)); ++y) {
+        for (std::int32_t x = std::max(x0, 0);
+             x < std::min<std::int32_t>(x1, static_cast<std::int32_t>(w)); ++x) {
           const std::size_t p = static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x);
           const std::uint8_t* rgb = &f.rgb[3 * p];
           sum += (77U * rgb[0] + 150U * rgb[1] + 29U * rgb[2] + 128U) >> 8;

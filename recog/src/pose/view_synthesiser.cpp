@@ -7,8 +7,7 @@ CpuSynthesiser::CpuSynthesiser(const lf::CpuRenderer& renderer, std::size_t max_
     : renderer_(&renderer), scratch_(max_pixels), mode_(mode), max_batch_(max_batch) {}
 
 expected<CpuSynthesiser, Error> CpuSynthesiser::create(const lf::CpuRenderer& renderer,
-                                                       std::size_t max_pixels,
-                                                       lf::RenderMode mode,
+                                                       std::size_t max_pixels, lf::RenderMode mode,
                                                        std::size_t max_batch) {
   if (max_pixels == 0 || max_pixels > std::size_t{4096} * 4096 || max_batch == 0) {
     return unexpected(Error::invalid_input);
@@ -16,7 +15,9 @@ expected<CpuSynthesiser, Error> CpuSynthesiser::create(const lf::CpuRenderer& re
   return CpuSynthesiser(renderer, max_pixels, mode, max_batch);
 }
 
-const lf::LightFieldInfo& CpuSynthesiser::info() const noexcept { return renderer_->info(); }
+const lf::LightFieldInfo& CpuSynthesiser::info() const noexcept {
+  return renderer_->info();
+}
 
 expected<void, Error> CpuSynthesiser::compare(const lf::Intrinsics& k,
                                               std::span<const lf::Pose> poses,
@@ -43,7 +44,9 @@ expected<void, Error> CpuSynthesiser::render(const lf::Intrinsics& k, const lf::
   return {};
 }
 
-const lf::LightFieldInfo& GlesSynthesiser::info() const noexcept { return renderer_->info(); }
+const lf::LightFieldInfo& GlesSynthesiser::info() const noexcept {
+  return renderer_->info();
+}
 
 std::size_t GlesSynthesiser::max_batch() const noexcept {
   return renderer_->options().max_batch;

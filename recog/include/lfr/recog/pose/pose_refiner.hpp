@@ -26,19 +26,19 @@
 
 namespace lfr::recog {
 
-#define LFR_RECOG_REFINE_STOPS(X)                                              \
-  X(converged, "the steps shrank below their minimum: a local minimum")        \
-  X(good_enough, "the score reached the level asked for")                      \
-  X(deadline, "the frame's deadline left no time for another batch")           \
-  X(iterations, "the iteration cap was reached")                               \
+#define LFR_RECOG_REFINE_STOPS(X)                                       \
+  X(converged, "the steps shrank below their minimum: a local minimum") \
+  X(good_enough, "the score reached the level asked for")               \
+  X(deadline, "the frame's deadline left no time for another batch")    \
+  X(iterations, "the iteration cap was reached")                        \
   X(failed, "the synthesiser refused a batch; the best pose so far is kept")
 LFR_DECLARE_NAMED_ENUM(RefineStop, std::uint8_t, LFR_RECOG_REFINE_STOPS);
 
 struct RefineOptions {
-  float rotation_step_deg = 6.0f;     // the first step about each axis
-  float lateral_step_px = 3.0f;       // the first step across the image, in k's pixels
-  float depth_step = 0.04f;           // the first step along the optical axis, share of z
-  float min_rotation_step_deg = 0.3f; // below these (all three) it has converged
+  float rotation_step_deg = 6.0f;      // the first step about each axis
+  float lateral_step_px = 3.0f;        // the first step across the image, in k's pixels
+  float depth_step = 0.04f;            // the first step along the optical axis, share of z
+  float min_rotation_step_deg = 0.3f;  // below these (all three) it has converged
   float min_lateral_step_px = 0.25f;
   float min_depth_step = 0.002f;
   std::uint32_t max_iterations = 40;  // batches, the initial evaluation not counted

@@ -49,14 +49,14 @@ inline constexpr std::size_t kMaxRecogniserLevels = 4;
 struct RecogniserConfig {
   std::uint32_t max_width = 1280;  // the largest frame
   std::uint32_t max_height = 1024;
-  std::uint32_t candidates = 3;       // classes the pre-stage passes on (1 .. 8)
+  std::uint32_t candidates = 3;  // classes the pre-stage passes on (1 .. 8)
   // (view, roll) pairs per class rendered as initial poses: those whose small templates
   // (grey levels and silhouette over the box) look most like the ROI (1 .. 64).
   std::uint32_t views_per_class = 16;
-  std::uint32_t rolls = 12;           // in-plane angles tried per view (1 .. 72)
-  std::uint32_t sift_size = 256;      // the crop's larger side for SIFT (0: no SIFT stage)
-  std::uint32_t keypoints = 400;      // SIFT budget on the crop
-  float ratio = 0.8f;                 // Lowe's
+  std::uint32_t rolls = 12;       // in-plane angles tried per view (1 .. 72)
+  std::uint32_t sift_size = 256;  // the crop's larger side for SIFT (0: no SIFT stage)
+  std::uint32_t keypoints = 400;  // SIFT budget on the crop
+  float ratio = 0.8f;             // Lowe's
   std::uint32_t min_pnp_inliers = 8;
   // Comparison sizes, coarse to fine: the crop's larger side, pixels; 0 ends the list.
   std::array<std::uint32_t, kMaxRecogniserLevels> levels{32, 64, 0, 0};
@@ -65,7 +65,7 @@ struct RecogniserConfig {
   // goes on (1 .. 8): a guard against starting in a poor basin.
   std::uint32_t starts = 3;
   std::uint32_t start_iterations = 6;
-  float roi_margin = 0.2f;               // added around the ROI on each side, share of its size
+  float roi_margin = 0.2f;  // added around the ROI on each side, share of its size
   lf::SimilarityWeights weights{};
   // Which initial poses are tried (at least one) and whether they are refined: the variants
   // `lfr eval pose` compares (PnP alone, PnP + refinement, the views alone + refinement).
@@ -90,16 +90,16 @@ struct RecogniserFrame {
   int class_hint = -1;                 // a database class the object is known to be
 };
 
-#define LFR_RECOG_RECOGNITION_STATUSES(X)                                          \
-  X(converged, "the refinement reached a minimum (or its iteration cap)")          \
-  X(deadline, "the deadline came first: the best pose so far")                     \
-  X(no_match, "nothing in the frame looked like any object of the database")       \
+#define LFR_RECOG_RECOGNITION_STATUSES(X)                                    \
+  X(converged, "the refinement reached a minimum (or its iteration cap)")    \
+  X(deadline, "the deadline came first: the best pose so far")               \
+  X(no_match, "nothing in the frame looked like any object of the database") \
   X(invalid_input, "the frame was refused: sizes, intrinsics or ROI out of range")
 LFR_DECLARE_NAMED_ENUM(RecognitionStatus, std::uint8_t, LFR_RECOG_RECOGNITION_STATUSES);
 
-#define LFR_RECOG_POSE_INITS(X)                                                    \
-  X(none, "no initial pose")                                                       \
-  X(views, "a database view, turned in the image plane and placed by the ROI")     \
+#define LFR_RECOG_POSE_INITS(X)                                                \
+  X(none, "no initial pose")                                                   \
+  X(views, "a database view, turned in the image plane and placed by the ROI") \
   X(pnp, "PnP + RANSAC on the SIFT matches' 3D points")
 LFR_DECLARE_NAMED_ENUM(PoseInit, std::uint8_t, LFR_RECOG_POSE_INITS);
 
