@@ -15,6 +15,7 @@ lfr_add_room(recog
     src/match/model_file.cpp
     src/match/model_records.cpp
     src/match/pose_clusters.cpp
+    src/match/two_stage_classifier.cpp
     src/match/vote_fallback.cpp
     src/pose/p3p.cpp
     src/pose/pnp_ransac.cpp

@@ -161,6 +161,75 @@ TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
   }
 }
 
+// What analysis by synthesis asks in turn: views of odd sizes with the principal point off
+// centre (crops of a camera frame), a smaller capacity than the view default, one size after
+// another, with depth and a mask.
+TEST(GlesRenderer, ComparesCropsOfChangingSizesAsTheCpuDoes) {
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  const auto& f = fixture();
+  auto gles = GlesRenderer::create(*gl.context, f.file, {}, {256, 256, 16}).value();
+  const auto cpu = CpuRenderer::create(f.file).value();
+  const auto v = views();
+  for (const Intrinsics& k : {Intrinsics{60.0f, 60.0f, 20.3f, 17.1f, 53, 41},
+                              Intrinsics{120.0f, 120.0f, 40.6f, 34.2f, 106, 82},
+                              Intrinsics{30.0f, 30.0f, 10.15f, 8.55f, 27, 21}}) {
+    SCOPED_TRACE(testing::Message() << k.width << "x" << k.height);
+    Image observed(k.pixels());
+    ASSERT_TRUE(cpu.render(k, v[1], RenderMode::fast, observed.buffers()));
+    std::vector<Pose> candidates(3, v[1]);
+    candidates[1].translation.x += 0.01f;
+    candidates[2].translation.y -= 0.02f;
+    const lfr::lf::ObservedImage o{observed.rgb, observed.depth, observed.mask};
+    std::vector<lfr::lf::Dissimilarity> on_cpu(candidates.size());
+    std::vector<lfr::lf::Dissimilarity> on_gpu(candidates.size());
+    Image scratch(k.pixels());
+    ASSERT_TRUE(
+        cpu.render_and_compare(k, candidates, RenderMode::fast, o, scratch.buffers(), on_cpu));
+    ASSERT_TRUE(gles.render_and_compare(k, candidates, RenderMode::fast, o, on_gpu));
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      SCOPED_TRACE(testing::Message() << "candidate " << i);
+      EXPECT_NEAR(on_gpu[i].robust_score(), on_cpu[i].robust_score(), 0.05);
+      expect_robust_sums_agree(on_gpu[i], on_cpu[i]);
+    }
+  }
+}
+
+// One renderer per object, each on its own context, on one thread (what the recogniser does
+// with several light fields): calls take turns, each in its renderer's context.
+TEST(GlesRenderer, RenderersOnSeveralContextsOfOneThreadTakeTurns) {
+  const auto& f = fixture();
+  lfr::testing::GlFixture first;
+  LFR_NEED_GL(first);
+  auto a = GlesRenderer::create(*first.context, f.file).value();
+  lfr::testing::GlFixture second;  // created last: its context is the current one
+  LFR_NEED_GL(second);
+  // Another object for the second (GL names repeat across contexts: with the same light
+  // field a call in the wrong context would render the right picture by chance).
+  static const lfr::testing::MeshLightField other(
+      lfr::testing::sphere_mesh({0.1f, 0.0f, 0.0f}, 0.03f, 3), 2, 64);
+  auto b = GlesRenderer::create(*second.context, other.file).value();
+  const auto v = views();
+  std::array<Image, 2> expected{Image(kView.pixels()), Image(kView.pixels())};
+  ASSERT_TRUE(CpuRenderer::create(f.file).value().render(kView, v[1], RenderMode::fast,
+                                                         expected[0].buffers()));
+  ASSERT_TRUE(CpuRenderer::create(other.file).value().render(kView, v[1], RenderMode::fast,
+                                                             expected[1].buffers()));
+  for (int round = 0; round < 2; ++round) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      GlesRenderer* r = i == 0 ? &a : &b;
+      const Image& want = expected[i];
+      Image got(kView.pixels());
+      ASSERT_TRUE(r->render(kView, v[1], RenderMode::fast, got.buffers()));
+      EXPECT_GE(lfr::testing::view_parity(want, got).iou, 0.99) << "round " << round << " " << i;
+      std::array<lfr::lf::Dissimilarity, 1> d{};
+      const lfr::lf::ObservedImage o{want.rgb, want.depth, want.mask};
+      ASSERT_TRUE(r->render_and_compare(kView, std::span(&v[1], 1), RenderMode::fast, o, d));
+      EXPECT_LT(d[0].robust_score(), 0.1) << "round " << round;
+    }
+  }
+}
+
 TEST(GlesRenderer, ComparesWhatItRendersExactly) {
   // The GPU's own view compared with itself on the GPU: nothing differs.
   lfr::testing::GlFixture gl;

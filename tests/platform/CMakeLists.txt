@@ -27,6 +27,7 @@ lfr_add_test(lfr_alloc_guard_tests
     no_allocation_test.cpp
     ../lf/render_no_allocation_test.cpp
     ../recog/matching_no_allocation_test.cpp
+    ../recog/two_stage_no_allocation_test.cpp
     ../recog/sift_no_allocation_test.cpp
     ../recog/prestage_no_allocation_test.cpp
     ../recog/pnp_no_allocation_test.cpp

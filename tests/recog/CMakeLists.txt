@@ -10,6 +10,7 @@ lfr_add_test(lfr_recog_tests
     sift_test.cpp
     descriptor_database_test.cpp
     pose_clusters_test.cpp
+    two_stage_classifier_test.cpp
     vote_fallback_test.cpp
     pnp_test.cpp
   LIBS lfr::recog

@@ -13,6 +13,8 @@
 #include "lfr/platform/steady_clock.hpp"
 #include "lfr/testing/named_enum_checks.hpp"
 
+// Named, as the unity build puts other tests' helpers beside these.
+namespace two_stage_classifier_test {
 namespace {
 
 using lfr::recog::ColourHistogram;
@@ -27,6 +29,7 @@ using lfr::recog::TwoStageConfig;
 using lfr::recog::TwoStageDecision;
 
 constexpr std::uint32_t kSize = 128;
+constexpr std::size_t kRowBytes = std::size_t{kSize} * 3;
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kObjectRadius = 50.0f;  // the object: a textured disk on black
 
@@ -95,13 +98,13 @@ std::vector<std::uint8_t> grey_of(const std::vector<std::uint8_t>& rgb) {
   std::vector<std::uint8_t> grey(rgb.size() / 3);
   for (std::size_t i = 0; i < grey.size(); ++i) {
     grey[i] = static_cast<std::uint8_t>(
-        (4899U * rgb[3 * i] + 9617U * rgb[3 * i + 1] + 1868U * rgb[3 * i + 2] + 8192U) >> 14U);
+        (9798U * rgb[3 * i] + 19235U * rgb[3 * i + 1] + 3735U * rgb[3 * i + 2] + 16384U) >> 15U);
   }
   return grey;
 }
 
 RgbView view_of(const std::vector<std::uint8_t>& rgb) {
-  return {rgb.data(), kSize, kSize, std::size_t{kSize} * 3};
+  return {rgb.data(), kSize, kSize, kRowBytes};
 }
 
 GreyView<std::uint8_t> grey_view(const std::vector<std::uint8_t>& grey) {
@@ -120,12 +123,12 @@ Trained train(const std::vector<Texture>& classes) {
   std::vector<lfr::recog::TrainingView> views;
   std::vector<lfr::recog::TrainingFeature> features;
   std::vector<lfr::recog::ViewExtent> extents;
-  for (std::uint16_t c = 0; c < classes.size(); ++c) {
+  for (std::uint16_t c = 0; c < std::uint16_t(classes.size()); ++c) {
     for (std::uint16_t v = 0; v < 2; ++v) {
       const auto yaw = static_cast<std::uint16_t>(90 * v);
       const auto rgb = render(classes[c], float(yaw), 1.0f);
       views.push_back(
-          {ColourHistogram::compute(rgb.data(), kSize, kSize, kSize * 3).value(), c, yaw});
+          {ColourHistogram::compute(rgb.data(), kSize, kSize, kRowBytes).value(), c, yaw});
       const auto grey = grey_of(rgb);
       const auto stats = sift.extract(grey_view(grey)).value();
       extents.push_back({c, v, float(kSize), float(kSize)});
@@ -172,9 +175,8 @@ TEST(TwoStageClassifier, TurnedAndScaledViewsVerifyAsTheirClass) {
   Trained trained = train(classes);
   const lfr::SteadyClock clock;
   auto classifier =
-      TwoStageClassifier::create(small_config(), trained.prestage, trained.database, clock)
-          .value();
-  for (std::uint16_t c = 0; c < classes.size(); ++c) {
+      TwoStageClassifier::create(small_config(), trained.prestage, trained.database, clock).value();
+  for (std::uint16_t c = 0; c < std::uint16_t(classes.size()); ++c) {
     const auto rgb = render(classes[c], 20.0f, 0.85f);
     const auto r = classifier.classify(view_of(rgb));
     ASSERT_TRUE(r) << "class " << c;
@@ -195,8 +197,7 @@ TEST(TwoStageClassifier, TurnedAndScaledViewsVerifyAsTheirClass) {
 
 TEST(TwoStageClassifier, SiftDecidesAmongClassesOfOneColour) {
   // One colour for all: the pre-stage cannot rank them, the verification must.
-  const std::vector<Texture> classes{make_texture(21, kColours[1]),
-                                     make_texture(22, kColours[1]),
+  const std::vector<Texture> classes{make_texture(21, kColours[1]), make_texture(22, kColours[1]),
                                      make_texture(23, kColours[1])};
   Trained trained = train(classes);
   const lfr::SteadyClock clock;
@@ -204,7 +205,7 @@ TEST(TwoStageClassifier, SiftDecidesAmongClassesOfOneColour) {
   config.candidates = 3;
   auto classifier =
       TwoStageClassifier::create(config, trained.prestage, trained.database, clock).value();
-  for (std::uint16_t c = 0; c < classes.size(); ++c) {
+  for (std::uint16_t c = 0; c < std::uint16_t(classes.size()); ++c) {
     const auto rgb = render(classes[c], -25.0f, 1.1f);
     const auto r = classifier.classify(view_of(rgb));
     ASSERT_TRUE(r);
@@ -219,8 +220,7 @@ TEST(TwoStageClassifier, HistogramAndGreyGiveWhatTheRgbImageGives) {
   Trained trained = train(classes);
   const lfr::SteadyClock clock;
   auto classifier =
-      TwoStageClassifier::create(small_config(), trained.prestage, trained.database, clock)
-          .value();
+      TwoStageClassifier::create(small_config(), trained.prestage, trained.database, clock).value();
   const auto rgb = render(classes[1], 10.0f, 0.9f);
   const auto from_rgb = classifier.classify(view_of(rgb)).value();
   const TwoStageDecision decision = from_rgb.decision;
@@ -229,7 +229,7 @@ TEST(TwoStageClassifier, HistogramAndGreyGiveWhatTheRgbImageGives) {
   const std::size_t keypoints = from_rgb.keypoints;
   const std::size_t matches = from_rgb.matches;
   const auto grey = grey_of(rgb);
-  const auto histogram = ColourHistogram::compute(rgb.data(), kSize, kSize, kSize * 3).value();
+  const auto histogram = ColourHistogram::compute(rgb.data(), kSize, kSize, kRowBytes).value();
   const auto given = classifier.classify(histogram, grey_view(grey)).value();
   EXPECT_EQ(given.decision, decision);
   EXPECT_EQ(given.class_id, class_id);
@@ -260,8 +260,7 @@ TEST(TwoStageClassifier, UntexturedViewFallsBackOnThePrestage) {
   Trained trained = train(classes);
   const lfr::SteadyClock clock;
   auto classifier =
-      TwoStageClassifier::create(small_config(), trained.prestage, trained.database, clock)
-          .value();
+      TwoStageClassifier::create(small_config(), trained.prestage, trained.database, clock).value();
   // A plain disk in class 2's colour: no texture for SIFT, but the colour still points.
   const auto rgb = render(make_texture(99, kColours[2], true), 0.0f, 1.0f);
   const auto r = classifier.classify(view_of(rgb)).value();
@@ -285,8 +284,8 @@ TEST(TwoStageClassifier, RefusesConfigurationsOutOfRange) {
   EXPECT_TRUE(refused([](TwoStageConfig& c) { c.max_width = 0; }));
   EXPECT_TRUE(refused([](TwoStageConfig& c) { c.max_height = 0; }));
   EXPECT_TRUE(refused([](TwoStageConfig& c) { c.candidates = 0; }));
-  EXPECT_TRUE(refused(
-      [](TwoStageConfig& c) { c.candidates = lfr::recog::kMaxFallbackCandidates + 1; }));
+  EXPECT_TRUE(
+      refused([](TwoStageConfig& c) { c.candidates = lfr::recog::kMaxFallbackCandidates + 1; }));
   EXPECT_TRUE(refused([](TwoStageConfig& c) { c.ratio = 0.0f; }));
   EXPECT_TRUE(refused([](TwoStageConfig& c) { c.ratio = 1.5f; }));
   EXPECT_TRUE(refused([](TwoStageConfig& c) { c.ratio = std::nanf(""); }));
@@ -302,22 +301,21 @@ TEST(TwoStageClassifier, RefusesImagesOfTheWrongSize) {
   Trained trained = train(classes);
   const lfr::SteadyClock clock;
   auto classifier =
-      TwoStageClassifier::create(small_config(), trained.prestage, trained.database, clock)
-          .value();
+      TwoStageClassifier::create(small_config(), trained.prestage, trained.database, clock).value();
   const auto rgb = render(classes[0], 0.0f, 1.0f);
   const auto grey = grey_of(rgb);
-  const auto histogram = ColourHistogram::compute(rgb.data(), kSize, kSize, kSize * 3).value();
-  const std::vector<std::uint8_t> big((kSize + 1) * (kSize + 1) * 3, 100);
+  const auto histogram = ColourHistogram::compute(rgb.data(), kSize, kSize, kRowBytes).value();
+  const std::vector<std::uint8_t> big(std::size_t{kSize + 1} * (kSize + 1) * 3, 100);
   const std::vector<std::uint8_t> mask(std::size_t{kSize} * kSize, 1);
   const auto refused = [](const auto& r) { return !r && r.error() == Error::invalid_input; };
 
   EXPECT_TRUE(refused(classifier.classify(RgbView{})));
-  EXPECT_TRUE(refused(classifier.classify(RgbView{rgb.data(), 0, kSize, kSize * 3})));
-  EXPECT_TRUE(refused(classifier.classify(RgbView{rgb.data(), kSize, 0, kSize * 3})));
+  EXPECT_TRUE(refused(classifier.classify(RgbView{rgb.data(), 0, kSize, kRowBytes})));
+  EXPECT_TRUE(refused(classifier.classify(RgbView{rgb.data(), kSize, 0, kRowBytes})));
   EXPECT_TRUE(refused(
-      classifier.classify(RgbView{big.data(), kSize + 1, kSize + 1, (kSize + 1) * 3})));
-  EXPECT_TRUE(refused(classifier.classify(RgbView{big.data(), kSize, kSize + 1, kSize * 3})));
-  EXPECT_TRUE(refused(classifier.classify(RgbView{rgb.data(), kSize, kSize, kSize * 3 - 1})));
+      classifier.classify(RgbView{big.data(), kSize + 1, kSize + 1, std::size_t{kSize + 1} * 3})));
+  EXPECT_TRUE(refused(classifier.classify(RgbView{big.data(), kSize, kSize + 1, kRowBytes})));
+  EXPECT_TRUE(refused(classifier.classify(RgbView{rgb.data(), kSize, kSize, kRowBytes - 1})));
   // A mask must have the image's size.
   EXPECT_TRUE(refused(classifier.classify(
       view_of(rgb), GreyView<std::uint8_t>{mask.data(), kSize - 1, kSize, kSize})));
@@ -325,16 +323,15 @@ TEST(TwoStageClassifier, RefusesImagesOfTheWrongSize) {
       view_of(rgb), GreyView<std::uint8_t>{mask.data(), kSize, kSize, kSize - 1})));
 
   EXPECT_TRUE(refused(classifier.classify(histogram, GreyView<std::uint8_t>{})));
-  EXPECT_TRUE(refused(
-      classifier.classify(histogram, GreyView<std::uint8_t>{big.data(), kSize + 1, kSize,
-                                                            kSize + 1})));
+  EXPECT_TRUE(refused(classifier.classify(
+      histogram, GreyView<std::uint8_t>{big.data(), kSize + 1, kSize, kSize + 1})));
   EXPECT_TRUE(refused(
       classifier.classify(histogram, GreyView<std::uint8_t>{grey.data(), kSize, kSize, 1})));
   EXPECT_TRUE(refused(classifier.classify(
       histogram, grey_view(grey), GreyView<std::uint8_t>{mask.data(), kSize, kSize / 2, kSize})));
 
   // Smaller images are accepted, and so is a mask of the image's size.
-  const auto half = classifier.classify(RgbView{rgb.data(), kSize / 2, kSize / 2, kSize * 3});
+  const auto half = classifier.classify(RgbView{rgb.data(), kSize / 2, kSize / 2, kRowBytes});
   EXPECT_TRUE(half);
   const auto masked = classifier.classify(view_of(rgb), grey_view(mask));
   ASSERT_TRUE(masked);
@@ -365,3 +362,4 @@ TEST(TwoStageClassifier, YawMovesTowardsTheNeighbouringViewByItsInliers) {
 }
 
 }  // namespace
+}  // namespace two_stage_classifier_test

@@ -10,10 +10,11 @@
 #include <optional>
 #include <utility>
 
+#include "lfr/platform/steady_clock.hpp"
 #include "lfr/recog/match/descriptor_database.hpp"
 #include "lfr/recog/match/model_file.hpp"
 #include "lfr/recog/match/pose_clusters.hpp"
-#include "lfr/recog/match/vote_fallback.hpp"
+#include "lfr/recog/match/two_stage_classifier.hpp"
 #include "lfr/recog/prestage/histogram_prestage.hpp"
 #include "lfr/recog/sift/sift.hpp"
 #include "median.hpp"
@@ -22,13 +23,6 @@ namespace lfr::tools {
 namespace {
 
 constexpr std::size_t kCapacity = 2000;  // keypoints per image: more than any COIL view has
-constexpr std::size_t kHypotheses = 16;
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 int yaw_error(int a, int b) {
   const int d = std::abs(a - b) % 360;
@@ -70,26 +64,6 @@ struct Tally {
     return j;
   }
 };
-
-// The pose of the best hypothesis: its view's yaw, moved towards the neighbouring training
-// view of the same class in proportion to the inliers that view verified (a test view between
-// two training views shares features with both; the nearer one verifies more).
-int estimated_yaw(std::span<const recog::PoseHypothesis> found, const recog::DescriptorDatabase& db,
-                  std::uint16_t step) {
-  const recog::PoseHypothesis& best = found[0];
-  const int yaw = db.view_yaw(best.view);
-  for (std::size_t i = 1; i < found.size(); ++i) {
-    const recog::PoseHypothesis& h = found[i];
-    const int other = db.view_yaw(h.view);
-    if (h.class_id != best.class_id || yaw_error(yaw, other) != step) {
-      continue;
-    }
-    const double share = double(h.inliers) / double(h.inliers + best.inliers);
-    const int towards = ((other - yaw + 540) % 360) - 180;  // signed, +-step
-    return (yaw + static_cast<int>(std::lround(share * towards)) + 360) % 360;
-  }
-  return yaw;
-}
 
 // Non-zero on the object: grey above the black background, dilated so that keypoints whose
 // window spans the silhouette stay.
@@ -196,186 +170,174 @@ struct Tallies {
   Tally two_stage;
 };
 
-// The pre-stage's answer for one test view: its first `n` candidates (in the tester's buffer)
-// and its time.
-struct PrestageAnswer {
-  std::size_t n = 0;
-  double ms = 0.0;
-};
-
-// The query's SIFT features (views into the query extractor's buffers) and their time.
-struct QueryFeatures {
-  std::span<const recog::Keypoint> keypoints;
-  std::span<const recog::Descriptor> descriptors;
-  double ms = 0.0;
-};
-
-// Tests the held-out views one at a time with the three methods. The extractor, the
-// verifier and the match, candidate and mask buffers are made here, once, not per image.
+// Tests the held-out views one at a time with the three methods: the two-stage classifier
+// (whose pre-stage's candidates are also the pre-stage's answer) and, on the same query
+// features, SIFT matched against every class. The classifier, the second verifier and the
+// match and mask buffers are made here, once, not per image.
 class HeldOutViewTester {
  public:
-  HeldOutViewTester(const CoilDataset& data, const CoilSiftSettings& settings,
-                    recog::DescriptorDatabase& database, recog::HistogramPrestage& prestage)
-      : data_(data),
-        settings_(settings),
-        database_(database),
-        prestage_(prestage),
-        sift_(query_sift(data, settings)),
-        clusters_(pose_clusters()),
-        matches_(kCapacity),
-        top_(std::max<std::size_t>(settings.candidates, 1)),
-        mask_(std::size_t{data.width} * data.height) {}
-
-  void test(const CoilImage& im) {
-    const PrestageAnswer pre = test_prestage(im);
-    // The query's SIFT, shared by both SIFT methods.
-    const QueryFeatures query = extract_query(im);
-    if (settings_.sift_all) {
-      test_sift_all(im, query);
+  static expected<HeldOutViewTester, std::string> create(const CoilDataset& data,
+                                                         const CoilSiftSettings& settings,
+                                                         recog::DescriptorDatabase& database,
+                                                         recog::HistogramPrestage& prestage,
+                                                         const Clock& clock) {
+    auto classifier = recog::TwoStageClassifier::create(classifier_config(data, settings), prestage,
+                                                        database, clock);
+    if (!classifier) {
+      return unexpected("cannot set up the two-stage classifier: " +
+                        std::string(message(classifier.error())));
     }
-    test_two_stage(im, pre, query);
+    recog::PoseClusterCapacity capacity;
+    capacity.max_matches = kCapacity;
+    return HeldOutViewTester(data, settings, database, clock, std::move(*classifier),
+                             recog::PoseClusters::create({}, capacity).value());
+  }
+
+  // The error, for a view the classifier refuses.
+  std::optional<std::string> test(const CoilImage& im) {
+    // The mask is an input, like the image: it is made before the clock starts.
+    if (settings_.mask) {
+      object_mask(im, data_.width, data_.height, mask_);
+    }
+    const auto result = classifier_.classify(
+        im.histogram,
+        recog::GreyView<std::uint8_t>{im.grey.data(), data_.width, data_.height, data_.width},
+        settings_.mask
+            ? recog::GreyView<std::uint8_t>{mask_.data(), data_.width, data_.height, data_.width}
+            : recog::GreyView<std::uint8_t>{});
+    if (!result) {
+      return "cannot classify obj" + std::to_string(im.object) + "__" + std::to_string(im.angle) +
+             ": " + std::string(message(result.error()));
+    }
+    score_prestage(im, *result);
+    if (settings_.sift_all) {
+      test_sift_all(im, *result);
+    }
+    score_two_stage(im, *result);
+    return std::nullopt;
   }
 
   [[nodiscard]] const Tallies& tallies() const { return tallies_; }
 
  private:
-  // The query's extractor: the real-time options, and the strongest `budget` keypoints kept
-  // (0: no budget).
-  static recog::Sift query_sift(const CoilDataset& data, const CoilSiftSettings& settings) {
-    recog::SiftOptions options;
-    options.upsample = settings.upsample_query;
-    options.max_octaves = settings.max_octaves;
-    const std::size_t budget =
-        settings.budget > 0 ? std::min(settings.budget, kCapacity) : kCapacity;
-    return recog::Sift::create(data.width, data.height, budget, options).value();
+  HeldOutViewTester(const CoilDataset& data, const CoilSiftSettings& settings,
+                    recog::DescriptorDatabase& database, const Clock& clock,
+                    recog::TwoStageClassifier classifier, recog::PoseClusters clusters)
+      : data_(data),
+        settings_(settings),
+        database_(database),
+        clock_(clock),
+        classifier_(std::move(classifier)),
+        clusters_(std::move(clusters)),
+        matches_(kCapacity),
+        mask_(std::size_t{data.width} * data.height) {}
+
+  // The query's real-time options, the strongest `budget` keypoints kept (0: no budget).
+  static recog::TwoStageConfig classifier_config(const CoilDataset& data,
+                                                 const CoilSiftSettings& settings) {
+    recog::TwoStageConfig config;
+    config.max_width = data.width;
+    config.max_height = data.height;
+    config.candidates = std::max<std::size_t>(settings.candidates, 1);
+    config.ratio = settings.ratio;
+    config.keypoints = settings.budget > 0 ? std::min(settings.budget, kCapacity) : kCapacity;
+    config.sift.upsample = settings.upsample_query;
+    config.sift.max_octaves = settings.max_octaves;
+    config.vote_margin = settings.vote_margin;
+    config.view_spacing_deg = settings.step;
+    return config;
   }
 
-  static recog::PoseClusters pose_clusters() {
-    recog::PoseClusterCapacity capacity;
-    capacity.max_matches = kCapacity;
-    return recog::PoseClusters::create({}, capacity).value();
+  [[nodiscard]] double ms_since(Timestamp t0) const {
+    return std::chrono::duration<double, std::milli>(clock_.now() - t0).count();
   }
 
   // The pre-stage alone (its histogram was taken at load; its time is the median there).
-  PrestageAnswer test_prestage(const CoilImage& im) {
-    const auto t_pre = Clock::now();
-    const std::size_t n = prestage_.classify(im.histogram, top_);
-    const double pre_ms = ms_since(t_pre) + data_.ms_histogram_median;
+  void score_prestage(const CoilImage& im, const recog::TwoStageResult& r) {
     Tally& pre = tallies_.prestage;
     ++pre.tested;
-    pre.ms.push_back(pre_ms);
-    if (n > 0 && top_[0].class_id == im.object) {
+    pre.ms.push_back(r.ms.prestage + data_.ms_histogram_median);
+    if (!r.candidates.empty() && r.candidates[0].class_id == im.object) {
       ++pre.correct;
-      pre.yaw_error_deg.push_back(yaw_error(top_[0].yaw, im.angle));
+      pre.yaw_error_deg.push_back(yaw_error(r.candidates[0].yaw, im.angle));
     }
-    return {n, pre_ms};
   }
 
-  // The mask is an input, like the image: it is made before the clock starts.
-  QueryFeatures extract_query(const CoilImage& im) {
-    if (settings_.mask) {
-      object_mask(im, data_.width, data_.height, mask_);
-    }
-    const auto t_sift = Clock::now();
-    const auto stats = sift_.extract(
-        recog::GreyView<std::uint8_t>{im.grey.data(), data_.width, data_.height, data_.width},
-        settings_.mask
-            ? recog::GreyView<std::uint8_t>{mask_.data(), data_.width, data_.height, data_.width}
-            : recog::GreyView<std::uint8_t>{});
-    const double sift_ms = ms_since(t_sift);
-    const std::size_t kept = stats ? stats->keypoints : 0;
-    return {sift_.keypoints().first(kept), sift_.descriptors().first(kept), sift_ms};
-  }
-
-  // Ratio-test matches against the searched classes (empty: all), then verification; the
-  // verified hypotheses' count. The matches stay in matches_ (their count in matched_) for
-  // the vote fallback.
-  std::size_t verified(const QueryFeatures& query, std::span<const std::uint16_t> searched,
-                       double& match_ms) {
-    const auto t0 = Clock::now();
-    matched_ = database_.match(query.descriptors, searched, settings_.ratio, matches_);
-    match_ms = ms_since(t0);
-    const auto found = clusters_.verify(query.keypoints, std::span(matches_).first(matched_),
-                                        database_, hypotheses_);
-    return found ? *found : std::size_t{0};
-  }
-
-  // SIFT over every class, with nothing to fall back on.
-  void test_sift_all(const CoilImage& im, const QueryFeatures& query) {
-    const auto t0 = Clock::now();
-    double match_ms = 0.0;
-    const std::size_t found = verified(query, {}, match_ms);
-    score(tallies_.sift_all, im, found, std::nullopt, query.ms + ms_since(t0), match_ms);
-  }
-
-  // SIFT trimmed to the pre-stage's candidates; its time includes the pre-stage's.
-  void test_two_stage(const CoilImage& im, const PrestageAnswer& pre, const QueryFeatures& query) {
-    const auto t0 = Clock::now();
-    classes_.clear();
-    for (std::size_t i = 0; i < pre.n; ++i) {
-      classes_.push_back(top_[i].class_id);
-    }
-    double match_ms = 0.0;
-    const std::size_t found = verified(query, classes_, match_ms);
-    // Nothing verified: the candidate with clearly more ratio-test matches than the
-    // pre-stage's first, else the pre-stage's first.
-    std::optional<recog::Candidate> fallback;
-    if (pre.n > 0) {
-      fallback = top_[recog::choose_by_votes(std::span(top_).first(pre.n),
-                                             std::span(matches_).first(matched_), database_,
-                                             settings_.vote_margin)];
-    }
-    score(tallies_.two_stage, im, found, fallback, pre.ms + query.ms + ms_since(t0), match_ms);
-  }
-
-  // One method's answer for `im`: the best verified hypothesis, else the fallback, else none.
-  void score(Tally& t, const CoilImage& im, std::size_t found,
-             std::optional<recog::Candidate> fallback, double ms, double match_ms) {
+  // The classifier's query features matched against every class and verified, with nothing
+  // to fall back on; its time includes the query's SIFT.
+  void test_sift_all(const CoilImage& im, const recog::TwoStageResult& r) {
+    const Timestamp t0 = clock_.now();
+    const std::size_t matched =
+        database_.match(classifier_.query_descriptors(), {}, settings_.ratio, matches_);
+    const double match_ms = ms_since(t0);
+    const auto found = clusters_.verify(classifier_.query_keypoints(),
+                                        std::span(matches_).first(matched), database_, hypotheses_);
+    const double ms = r.ms.sift + ms_since(t0);
+    Tally& t = tallies_.sift_all;
     ++t.tested;
     t.ms.push_back(ms);
     t.match_ms.push_back(match_ms);
-    if (found > 0) {
-      if (hypotheses_[0].class_id == im.object) {
-        ++t.correct;
-        t.yaw_error_deg.push_back(
-            yaw_error(estimated_yaw(std::span(hypotheses_).first(found), database_, settings_.step),
-                      im.angle));
-      } else {
-        ++t.verified_wrong;
-      }
-    } else if (fallback) {
-      ++t.fallbacks;
-      if (fallback->class_id == im.object) {
-        ++t.correct;
-        t.yaw_error_deg.push_back(yaw_error(fallback->yaw, im.angle));
-      } else {
-        ++t.fallback_wrong;
-      }
-    } else {
+    const std::size_t verified = found ? *found : 0;
+    if (verified == 0) {
       ++t.unanswered;
+    } else if (hypotheses_[0].class_id == im.object) {
+      ++t.correct;
+      t.yaw_error_deg.push_back(yaw_error(
+          recog::estimated_yaw(std::span(hypotheses_).first(verified), database_, settings_.step),
+          im.angle));
+    } else {
+      ++t.verified_wrong;
+    }
+  }
+
+  // The classifier's answer; its time includes the pre-stage's (the histogram's median too).
+  void score_two_stage(const CoilImage& im, const recog::TwoStageResult& r) {
+    Tally& t = tallies_.two_stage;
+    ++t.tested;
+    t.ms.push_back(r.ms.total + data_.ms_histogram_median);
+    t.match_ms.push_back(r.ms.match);
+    const bool right = r.class_id == im.object;
+    switch (r.decision) {
+      case recog::TwoStageDecision::verified:
+        t.correct += right ? 1U : 0U;
+        t.verified_wrong += right ? 0U : 1U;
+        break;
+      case recog::TwoStageDecision::fallback:
+        ++t.fallbacks;
+        t.correct += right ? 1U : 0U;
+        t.fallback_wrong += right ? 0U : 1U;
+        break;
+      case recog::TwoStageDecision::none:
+        ++t.unanswered;
+        return;
+    }
+    if (right) {
+      t.yaw_error_deg.push_back(yaw_error(r.yaw, im.angle));
     }
   }
 
   const CoilDataset& data_;
   const CoilSiftSettings& settings_;
   recog::DescriptorDatabase& database_;
-  recog::HistogramPrestage& prestage_;
-  recog::Sift sift_;
-  recog::PoseClusters clusters_;
+  const Clock& clock_;
+  recog::TwoStageClassifier classifier_;
+  recog::PoseClusters clusters_;  // sift_all's
   std::vector<recog::Match> matches_;
-  std::size_t matched_ = 0;  // of matches_, from the last verified()
-  std::array<recog::PoseHypothesis, kHypotheses> hypotheses_{};
-  std::vector<recog::Candidate> top_;
-  std::vector<std::uint16_t> classes_;
+  std::array<recog::PoseHypothesis, recog::kMaxTwoStageHypotheses> hypotheses_{};
   std::vector<std::uint8_t> mask_;
   Tallies tallies_;
 };
 
 // Every view that is not a training view, through the three methods; `progress` follows them.
-Tallies test_held_out_views(const CoilDataset& data, const CoilSiftSettings& settings,
-                            recog::DescriptorDatabase& database, recog::HistogramPrestage& prestage,
-                            const std::function<void(std::size_t, std::size_t)>& progress) {
-  HeldOutViewTester tester(data, settings, database, prestage);
+expected<Tallies, std::string> test_held_out_views(
+    const CoilDataset& data, const CoilSiftSettings& settings, recog::DescriptorDatabase& database,
+    recog::HistogramPrestage& prestage,
+    const std::function<void(std::size_t, std::size_t)>& progress) {
+  const SteadyClock clock;
+  auto tester = HeldOutViewTester::create(data, settings, database, prestage, clock);
+  if (!tester) {
+    return unexpected(std::move(tester.error()));
+  }
   std::size_t tests = 0;
   for (const CoilImage& im : data.images) {
     tests += is_training_view(im, settings.step) ? 0U : 1U;
@@ -385,12 +347,14 @@ Tallies test_held_out_views(const CoilDataset& data, const CoilSiftSettings& set
     if (is_training_view(im, settings.step)) {
       continue;
     }
-    tester.test(im);
+    if (auto error = tester->test(im)) {
+      return unexpected(std::move(*error));
+    }
     if (progress) {
       progress(++done, tests);
     }
   }
-  return tester.tallies();
+  return tester->tallies();
 }
 
 // The JSON that evaluate_coil_sift() promises: the settings, the database's size, then each
@@ -432,8 +396,11 @@ expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
     }
   }
   auto prestage = recog::HistogramPrestage::train(training.views).value();
-  const Tallies tallies = test_held_out_views(data, settings, database, prestage, progress);
-  return summary(data, settings, training, database, tallies);
+  const auto tallies = test_held_out_views(data, settings, database, prestage, progress);
+  if (!tallies) {
+    return unexpected(tallies.error());
+  }
+  return summary(data, settings, training, database, *tallies);
 }
 
 }  // namespace lfr::tools

@@ -36,7 +36,7 @@ struct CoilSiftSettings {
 // The JSON of `lfr eval coil --stage sift|full`: config, protocol, objects, and per method
 // (prestage, sift_all, two_stage) accuracy and ms per image; the yaw errors of the estimated
 // pose. `progress(done, total)` follows the test images. Needs the images' grey copies.
-// Fails only when the database cannot be written.
+// Fails when the database cannot be written or the classifier refuses a view.
 expected<nlohmann::ordered_json, std::string> evaluate_coil_sift(
     const CoilDataset& data, const CoilSiftSettings& settings,
     const std::function<void(std::size_t, std::size_t)>& progress = {});

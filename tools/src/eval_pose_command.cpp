@@ -49,6 +49,11 @@ struct EvalPoseArgs {
   std::string pictures;
   bool per_frame = false;
   bool json = false;
+  // The recogniser's knobs, for measuring what each costs and buys.
+  std::vector<std::uint32_t> levels{32, 64};
+  std::uint32_t starts = 3;
+  std::uint32_t init_candidates = 16;
+  std::uint32_t refine_iterations = 30;
 };
 
 struct Variant {
@@ -198,6 +203,11 @@ int run_eval_pose(const EvalPoseArgs& a) {
   recog::RecogniserConfig config;
   config.max_width = scene_options.width;
   config.max_height = scene_options.height;
+  config.levels = {};
+  std::copy(a.levels.begin(), a.levels.end(), config.levels.begin());
+  config.starts = a.starts;
+  config.views_per_class = a.init_candidates;
+  config.refine_iterations = a.refine_iterations;
   SteadyClock clock;
   auto loaded = load_recogniser(*db_path, lfs, a.backend, config, clock, "lfr eval pose");
   if (!loaded) {
@@ -300,6 +310,10 @@ int run_eval_pose(const EvalPoseArgs& a) {
   j["objects"] = names;
   j["backend"] = loaded->backend_name();
   j["deadline_ms"] = a.deadline_ms;
+  j["recogniser"] = {{"levels", a.levels},
+                     {"starts", a.starts},
+                     {"init_candidates", a.init_candidates},
+                     {"refine_iterations", a.refine_iterations}};
   j["options"] = {{"depth", a.depth},       {"clutter", a.clutter}, {"occlusion", a.occlusion},
                   {"lighting", a.lighting}, {"noise", a.noise},     {"seed", a.seed},
                   {"cameras", a.cameras},   {"res", a.resolution},  {"views", a.views}};
@@ -380,6 +394,22 @@ Command add_eval_pose_command(CLI::App& eval) {
   app->add_flag("--no-variants", args->no_variants, "Only the full recogniser");
   app->add_option("--pictures", args->pictures, "Folder for best.png and worst.png");
   app->add_flag("--per-frame", args->per_frame, "Also list every frame's figures (\"frames\")");
+  app->add_option("--levels", args->levels,
+                  "Refinement's comparison sizes, coarse to fine (pixels across the crop)")
+      ->delimiter(',')
+      ->expected(1, static_cast<int>(recog::kMaxRecogniserLevels))
+      ->check(CLI::Range(8u, 512u))
+      ->capture_default_str();
+  app->add_option("--starts", args->starts, "Initial poses refined briefly before the best goes on")
+      ->check(CLI::Range(1u, 8u))
+      ->capture_default_str();
+  app->add_option("--init-candidates", args->init_candidates,
+                  "(view, roll) pairs per class rendered as initial poses")
+      ->check(CLI::Range(1u, 64u))
+      ->capture_default_str();
+  app->add_option("--refine-iterations", args->refine_iterations, "Refinement steps per level")
+      ->check(CLI::Range(1u, 1000u))
+      ->capture_default_str();
   app->add_flag("--json", args->json, "Print one JSON object on one line");
   return {app, [args] { return run_eval_pose(*args); }};
 }

@@ -229,6 +229,11 @@ expected<void, Error> EglContext::check_thread() const noexcept {
   if (handles_ == nullptr || std::this_thread::get_id() != owner_) {
     return unexpected(Error::wrong_thread);
   }
+  const Handles& h = *handles_;
+  if (eglGetCurrentContext() != h.context &&
+      eglMakeCurrent(h.display, h.surface, h.surface, h.context) == EGL_FALSE) {
+    return unexpected(Error::gl_unavailable);
+  }
   return {};
 }
 

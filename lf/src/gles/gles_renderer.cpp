@@ -168,6 +168,11 @@ struct GlesRenderer::State {
   State(const State&) = delete;
   State& operator=(const State&) = delete;
   ~State() {
+    // In this renderer's own context (another may be current: one renderer per object),
+    // and only on its thread: a name deleted elsewhere would be another context's.
+    if (context == nullptr || !context->check_thread()) {
+      return;
+    }
     const std::array<GLuint, 14> textures{colour,      depth,        pyramid,        cameras,
                                           normals,     triangles,    table,          atlas_colour,
                                           atlas_depth, observed_rgb, observed_depth, observed_mask,

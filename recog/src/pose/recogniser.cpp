@@ -90,6 +90,7 @@ struct Recogniser::State {
   std::vector<glm::vec3> pnp_object;
   std::vector<glm::vec2> pnp_image;
   std::optional<PnpRansac> pnp;
+  Duration sift_cost = Duration::zero();  // what the last frame's SIFT, matching and PnP took
   // Comparison at one level.
   std::vector<std::uint8_t> observed_rgb;
   std::vector<float> observed_depth;
@@ -368,7 +369,9 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
           2.0f * std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(c.rolls);
       batch_poses[filled++] =
           detail::place_view(views[v], centre, sil.boxes[r], roll, found.roi, f.k, depth);
-      if (filled == batch && !flush()) {
+      // Past the deadline with nothing scored yet: score what there is, at once (anytime).
+      const bool late = start_count == 0 && deadline.expired(*clock);
+      if ((filled == batch || late) && !flush()) {
         return false;
       }
     }
@@ -438,8 +441,11 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
                            s.observed_template);
   const Timestamp t_prestage = clock.now();
   std::optional<ScoredPose> from_pnp;
-  if (config_.pnp_init) {
+  // SIFT and PnP only when the last frame's took still fits before the deadline (unless the
+  // views cannot stand in for them).
+  if (config_.pnp_init && (!config_.view_init || deadline.allows(clock, s.sift_cost))) {
     from_pnp = s.pnp_pose(f, found, out, config_);
+    s.sift_cost = clock.now() - t_prestage;
   }
   const Timestamp t_sift = clock.now();
   s.start_count = 0;
@@ -452,7 +458,12 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     if (s.synthesisers[from_pnp->class_id]->compare(w.intrinsics(f.k),
                                                     std::span(&from_pnp->pose, 1), observed, d)) {
       from_pnp->score = candidate_score(d[0], config_.weights, observed.depth_truncation_m);
-      if (std::isfinite(from_pnp->score)) {
+      if (std::isfinite(from_pnp->score) && out.pnp_inliers >= config_.trusted_pnp_inliers) {
+        // Many 2D-3D matches agreeing on one pose outweigh any rendered comparison (which
+        // without depth or a silhouette tells views apart poorly): refine that pose alone.
+        s.starts[0] = *from_pnp;
+        s.start_count = 1;
+      } else if (std::isfinite(from_pnp->score)) {
         s.offer(*from_pnp, config_.starts);
       }
     }

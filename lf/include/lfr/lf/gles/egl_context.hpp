@@ -68,7 +68,10 @@ class EglContext {
   EglContext& operator=(const EglContext&) = delete;
 
   [[nodiscard]] const EglContextInfo& info() const noexcept { return info_; }
-  // wrong_thread unless called on the thread that created the context.
+  // wrong_thread unless called on the thread that created the context; there, the context is
+  // made current if another one is (several contexts on one thread, e.g. one renderer per
+  // object, take turns: without this a renderer's GL names would be read in another's
+  // context). Every renderer call starts with it.
   [[nodiscard]] expected<void, Error> check_thread() const noexcept;
   // One line for people: "llvmpipe (LLVM 15.0.6, 256 bits), OpenGL ES 3.2 Mesa 22.3.6,
   // surfaceless".

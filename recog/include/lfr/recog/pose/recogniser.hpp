@@ -58,6 +58,8 @@ struct RecogniserConfig {
   std::uint32_t keypoints = 400;  // SIFT budget on the crop
   float ratio = 0.8f;             // Lowe's
   std::uint32_t min_pnp_inliers = 8;
+  // A PnP pose with this many inliers is refined alone, the views' poses set aside.
+  std::uint32_t trusted_pnp_inliers = 15;
   // Comparison sizes, coarse to fine: the crop's larger side, pixels; 0 ends the list.
   std::array<std::uint32_t, kMaxRecogniserLevels> levels{32, 64, 0, 0};
   std::uint32_t refine_iterations = 30;  // per level
