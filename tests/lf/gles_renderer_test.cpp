@@ -213,8 +213,9 @@ TEST(GlesRenderer, RenderersOnSeveralContextsOfOneThreadTakeTurns) {
   std::array<Image, 2> expected{Image(kView.pixels()), Image(kView.pixels())};
   ASSERT_TRUE(CpuRenderer::create(f.file).value().render(kView, v[1], RenderMode::fast,
                                                          expected[0].buffers()));
-  ASSERT_TRUE(CpuRenderer::create(other.file).value().render(kView, v[1], RenderMode::fast,
-                                                             expected[1].buffers()));
+  ASSERT_TRUE(CpuRenderer::create(other.file)
+                  .value()
+                  .render(kView, v[1], RenderMode::fast, expected[1].buffers()));
   for (int round = 0; round < 2; ++round) {
     for (std::size_t i = 0; i < 2; ++i) {
       GlesRenderer* r = i == 0 ? &a : &b;

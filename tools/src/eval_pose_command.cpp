@@ -130,7 +130,8 @@ std::vector<std::uint8_t> around_object(const std::vector<std::uint8_t>& rgb,
       if (sx < 0 || sy < 0 || sx >= static_cast<int>(k.width) || sy >= static_cast<int>(k.height)) {
         continue;
       }
-      const std::size_t from = (static_cast<std::size_t>(sy) * k.width + static_cast<std::size_t>(sx)) * 3;
+      const std::size_t from =
+          (static_cast<std::size_t>(sy) * k.width + static_cast<std::size_t>(sx)) * 3;
       const std::size_t to = (std::size_t{y} * kTile + x) * 3;
       std::copy_n(rgb.begin() + static_cast<std::ptrdiff_t>(from), 3,
                   out.begin() + static_cast<std::ptrdiff_t>(to));
@@ -148,66 +149,164 @@ double pose_error(const lf::Pose& estimate, const lf::Pose& truth,
 
 namespace {
 
-int run_eval_pose(const EvalPoseArgs& a) {
-  auto models = find_models(a.models);
-  if (!models) {
-    std::cerr << "lfr eval pose: " << models.error() << '\n';
-    return 1;
+// best.png and worst.png: the six frames with the smallest and the largest errors.
+expected<void, std::string> write_pictures(const std::string& folder,
+                                           std::vector<SceneOutcome>& outcomes) {
+  std::sort(outcomes.begin(), outcomes.end(),
+            [](const SceneOutcome& x, const SceneOutcome& y) { return x.add_ratio < y.add_ratio; });
+  const std::size_t k = std::min<std::size_t>(6, outcomes.size() / 2 + 1);
+  std::vector<ContactTile> best;
+  std::vector<ContactTile> worst;
+  for (std::size_t i = 0; i < k && i < outcomes.size(); ++i) {
+    const auto& b = outcomes[i];
+    const auto& w = outcomes[outcomes.size() - 1 - i];
+    best.push_back({kTile, kTile, b.picture, b.caption});
+    worst.push_back({kTile, kTile, w.picture, w.caption});
   }
-  const std::string cache = a.cache.empty() ? default_cache() : a.cache;
-  std::vector<std::string> lfs;
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  for (const auto& [file, tiles] : {std::pair{"best.png", &best}, std::pair{"worst.png", &worst}}) {
+    const std::string path = (fs::path(folder) / file).string();
+    if (auto written = write_contact_sheet(path, *tiles, 3, static_cast<int>(kTile)); !written) {
+      return written;
+    }
+  }
+  return {};
+}
+
+// The models' light fields (cached), meshes, surface points and names, in class order.
+struct EvalObjects {
+  std::vector<std::string> light_fields;
   std::vector<SceneObject> objects;
   std::vector<std::vector<glm::vec3>> points;
   std::vector<bool> symmetric;
+  std::vector<std::string> names;
+};
+
+expected<EvalObjects, std::string> load_objects(const EvalPoseArgs& a, const std::string& cache) {
+  auto models = find_models(a.models);
+  if (!models) {
+    return unexpected(models.error());
+  }
+  EvalObjects out;
   for (const std::string& m : *models) {
     auto lf = cached_light_field(m, a.cameras, a.resolution, cache);
     if (!lf) {
-      std::cerr << "lfr eval pose: " << lf.error() << '\n';
-      return 1;
+      return unexpected(lf.error());
     }
-    lfs.push_back(*lf);
+    out.light_fields.push_back(*lf);
     auto mesh = load_mesh(m, 1.0f);
     if (!mesh) {
-      std::cerr << "lfr eval pose: " << m << ": " << mesh.error() << '\n';
-      return 1;
+      return unexpected(m + ": " + mesh.error());
     }
     const std::string name = model_name(m);
-    points.push_back(sample_model_points(*mesh, 1000, 7));
-    symmetric.push_back(std::find(a.symmetric.begin(), a.symmetric.end(), name) !=
-                        a.symmetric.end());
+    out.points.push_back(sample_model_points(*mesh, 1000, 7));
+    out.symmetric.push_back(std::find(a.symmetric.begin(), a.symmetric.end(), name) !=
+                            a.symmetric.end());
+    out.names.push_back(name);
     const lf::BoundingSphere sphere = mesh->bounding_sphere();
-    objects.push_back({std::move(*mesh), name, sphere});
+    out.objects.push_back({std::move(*mesh), name, sphere});
   }
-  auto db_path = cached_database(lfs, a.views, a.view_size, cache);
-  if (!db_path) {
-    std::cerr << "lfr eval pose: " << db_path.error() << '\n';
-    return 1;
-  }
-  SceneOptions scene_options;
-  scene_options.clutter = a.clutter;
-  scene_options.occlusion = a.occlusion;
-  scene_options.lighting = a.lighting;
-  scene_options.noise = a.noise;
-  scene_options.depth = a.depth;
-  scene_options.seed = a.seed;
-  std::vector<std::string> names;
-  for (const auto& o : objects) {
-    names.push_back(o.name);
-  }
-  auto generator =
-      PoseSceneGenerator::create(std::move(objects), photographs(a.backgrounds), scene_options);
-  if (!generator) {
-    std::cerr << "lfr eval pose: " << generator.error() << '\n';
-    return 1;
-  }
+  return out;
+}
+
+SceneOptions scene_options_of(const EvalPoseArgs& a) {
+  SceneOptions o;
+  o.clutter = a.clutter;
+  o.occlusion = a.occlusion;
+  o.lighting = a.lighting;
+  o.noise = a.noise;
+  o.depth = a.depth;
+  o.seed = a.seed;
+  return o;
+}
+
+recog::RecogniserConfig recogniser_config(const EvalPoseArgs& a, const SceneOptions& scenes) {
   recog::RecogniserConfig config;
-  config.max_width = scene_options.width;
-  config.max_height = scene_options.height;
+  config.max_width = scenes.width;
+  config.max_height = scenes.height;
   config.levels = {};
   std::copy(a.levels.begin(), a.levels.end(), config.levels.begin());
   config.starts = a.starts;
   config.views_per_class = a.init_candidates;
   config.refine_iterations = a.refine_iterations;
+  return config;
+}
+
+// The full recogniser's figures of one frame beyond the summary: its status, whether it
+// ended no worse than it started, the per-frame record and the picture.
+void record_frame(const EvalPoseArgs& a, const PoseScene& scene,
+                  const recog::RecogniserFrame& frame, const recog::Recognition& r, double err,
+                  double diameter, const EvalObjects& objects, LoadedRecogniser& loaded,
+                  std::size_t i, Evaluation& eval) {
+  const bool answered = r.status == recog::RecognitionStatus::converged ||
+                        r.status == recog::RecognitionStatus::deadline;
+  const bool class_ok = answered && r.class_id == scene.class_id;
+  ++eval.statuses[std::string(recog::name(r.status))];
+  const double init_err =
+      answered ? pose_error(r.initial_pose, scene.truth, objects.points[scene.class_id],
+                            objects.symmetric[scene.class_id])
+               : INFINITY;
+  eval.no_worse_than_init += answered && err <= init_err * 1.001 + 1e-9 ? 1 : 0;
+  if (a.per_frame) {
+    eval.frames.push_back(
+        {{"object", objects.names[scene.class_id]},
+         {"class", answered ? objects.names[r.class_id] : std::string()},
+         {"status", std::string(recog::name(r.status))},
+         {"init", std::string(recog::name(r.init))},
+         {"add_d", err / diameter},
+         {"init_add_d", init_err / diameter},
+         {"rot_err_deg", answered ? rotation_error_deg(r.pose, scene.truth) : 180.0},
+         {"init_rot_err_deg", answered ? rotation_error_deg(r.initial_pose, scene.truth) : 180.0},
+         {"trans_err_mm", answered ? 1000.0 * translation_error_m(r.pose, scene.truth) : 1000.0},
+         {"pnp_inliers", r.pnp_inliers},
+         {"iterations", r.iterations},
+         {"score", r.score},
+         {"truth_score", loaded.recogniser->score(frame, scene.class_id, scene.truth)},
+         {"ms", r.ms.total}});
+  }
+  SceneOutcome out;
+  out.scene = i;
+  out.add_ratio = class_ok ? err / diameter : INFINITY;
+  if (!a.pictures.empty()) {
+    std::vector<std::uint8_t> frame_picture = scene.rgb;
+    if (answered) {
+      draw_recognition(frame_picture, scene.k, r, loaded);
+    }
+    out.picture = around_object(frame_picture, scene.k, scene.roi);
+    char caption[160];
+    std::snprintf(caption, sizeof caption, "#%zu %s>%s %.2fd %.0fdeg", i,
+                  objects.names[scene.class_id].c_str(),
+                  answered ? objects.names[r.class_id].c_str() : "-", err / diameter,
+                  answered ? rotation_error_deg(r.pose, scene.truth) : 180.0);
+    out.caption = caption;
+  }
+  eval.outcomes.push_back(std::move(out));
+}
+
+int run_eval_pose(const EvalPoseArgs& a) {
+  const std::string cache = a.cache.empty() ? default_cache() : a.cache;
+  auto loaded_objects = load_objects(a, cache);
+  if (!loaded_objects) {
+    std::cerr << "lfr eval pose: " << loaded_objects.error() << '\n';
+    return 1;
+  }
+  const std::vector<std::string>& lfs = loaded_objects->light_fields;
+  const auto& points = loaded_objects->points;
+  const auto& symmetric = loaded_objects->symmetric;
+  auto db_path = cached_database(lfs, a.views, a.view_size, cache);
+  if (!db_path) {
+    std::cerr << "lfr eval pose: " << db_path.error() << '\n';
+    return 1;
+  }
+  const SceneOptions scene_options = scene_options_of(a);
+  auto generator = PoseSceneGenerator::create(std::move(loaded_objects->objects),
+                                              photographs(a.backgrounds), scene_options);
+  if (!generator) {
+    std::cerr << "lfr eval pose: " << generator.error() << '\n';
+    return 1;
+  }
+  const recog::RecogniserConfig config = recogniser_config(a, scene_options);
   SteadyClock clock;
   auto loaded = load_recogniser(*db_path, lfs, a.backend, config, clock, "lfr eval pose");
   if (!loaded) {
@@ -253,47 +352,7 @@ int run_eval_pose(const EvalPoseArgs& a) {
       if (v != 0) {
         continue;
       }
-      ++eval.statuses[std::string(recog::name(r.status))];
-      const double init_err = answered
-                                  ? pose_error(r.initial_pose, scene->truth,
-                                               points[scene->class_id], symmetric[scene->class_id])
-                                  : INFINITY;
-      eval.no_worse_than_init += answered && err <= init_err * 1.001 + 1e-9 ? 1 : 0;
-      if (a.per_frame) {
-        eval.frames.push_back(
-            {{"object", names[scene->class_id]},
-             {"class", answered ? names[r.class_id] : std::string()},
-             {"status", std::string(recog::name(r.status))},
-             {"init", std::string(recog::name(r.init))},
-             {"add_d", err / diameter},
-             {"init_add_d", init_err / diameter},
-             {"rot_err_deg", answered ? rotation_error_deg(r.pose, scene->truth) : 180.0},
-             {"init_rot_err_deg",
-              answered ? rotation_error_deg(r.initial_pose, scene->truth) : 180.0},
-             {"trans_err_mm",
-              answered ? 1000.0 * translation_error_m(r.pose, scene->truth) : 1000.0},
-             {"pnp_inliers", r.pnp_inliers},
-             {"iterations", r.iterations},
-             {"score", r.score},
-             {"truth_score", loaded->recogniser->score(frame, scene->class_id, scene->truth)},
-             {"ms", r.ms.total}});
-      }
-      SceneOutcome out;
-      out.scene = i;
-      out.add_ratio = class_ok ? err / diameter : INFINITY;
-      if (!a.pictures.empty()) {
-        std::vector<std::uint8_t> frame_picture = scene->rgb;
-        if (answered) {
-          draw_recognition(frame_picture, scene->k, r, *loaded);
-        }
-        out.picture = around_object(frame_picture, scene->k, scene->roi);
-        char caption[160];
-        std::snprintf(caption, sizeof caption, "#%zu %s>%s %.2fd %.0fdeg", i,
-                      names[scene->class_id].c_str(), answered ? names[r.class_id].c_str() : "-",
-                      err / diameter, answered ? rotation_error_deg(r.pose, scene->truth) : 180.0);
-        out.caption = caption;
-      }
-      eval.outcomes.push_back(std::move(out));
+      record_frame(a, *scene, frame, r, err, diameter, *loaded_objects, *loaded, i, eval);
     }
     bar.update(i + 1, a.n);
   }
@@ -307,7 +366,7 @@ int run_eval_pose(const EvalPoseArgs& a) {
   j["statuses"] = eval.statuses;
   j["no_worse_than_init"] =
       a.n == 0 ? 0.0 : static_cast<double>(eval.no_worse_than_init) / static_cast<double>(a.n);
-  j["objects"] = names;
+  j["objects"] = loaded_objects->names;
   j["backend"] = loaded->backend_name();
   j["deadline_ms"] = a.deadline_ms;
   j["recogniser"] = {{"levels", a.levels},
@@ -321,27 +380,9 @@ int run_eval_pose(const EvalPoseArgs& a) {
     j["frames"] = eval.frames;
   }
   if (!a.pictures.empty()) {
-    std::sort(
-        eval.outcomes.begin(), eval.outcomes.end(),
-        [](const SceneOutcome& x, const SceneOutcome& y) { return x.add_ratio < y.add_ratio; });
-    const std::size_t k = std::min<std::size_t>(6, eval.outcomes.size() / 2 + 1);
-    std::vector<ContactTile> best;
-    std::vector<ContactTile> worst;
-    for (std::size_t i = 0; i < k && i < eval.outcomes.size(); ++i) {
-      const auto& b = eval.outcomes[i];
-      const auto& w = eval.outcomes[eval.outcomes.size() - 1 - i];
-      best.push_back({kTile, kTile, b.picture, b.caption});
-      worst.push_back({kTile, kTile, w.picture, w.caption});
-    }
-    std::error_code ec;
-    fs::create_directories(a.pictures, ec);
-    for (const auto& [file, tiles] :
-         {std::pair{"best.png", &best}, std::pair{"worst.png", &worst}}) {
-      const std::string path = (fs::path(a.pictures) / file).string();
-      if (auto written = write_contact_sheet(path, *tiles, 3, static_cast<int>(kTile)); !written) {
-        std::cerr << "lfr eval pose: " << written.error() << '\n';
-        return 1;
-      }
+    if (auto written = write_pictures(a.pictures, eval.outcomes); !written) {
+      std::cerr << "lfr eval pose: " << written.error() << '\n';
+      return 1;
     }
     j["pictures"] = a.pictures;
   }

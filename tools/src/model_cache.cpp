@@ -162,6 +162,7 @@ expected<std::string, std::string> cached_database(const std::vector<std::string
     return out.string();
   }
   std::vector<recog::TrainingObject> objects;
+  objects.reserve(files.size());
   for (const auto& f : files) {
     objects.push_back({&f, ""});
   }

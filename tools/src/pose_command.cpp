@@ -67,7 +67,7 @@ nlohmann::ordered_json pose_json(const recog::Recognition& r, const recog::Objec
             {"refine", r.ms.refine}}}};
 }
 
-bool write_overlay(const std::string& path, cv::Mat rgb, const lf::Intrinsics& k,
+bool write_overlay(const std::string& path, const cv::Mat& rgb, const lf::Intrinsics& k,
                    const recog::Recognition& r, LoadedRecogniser& loaded) {
   draw_recognition(std::span(rgb.data, rgb.total() * 3), k, r, loaded);
   cv::Mat bgr;

@@ -42,6 +42,12 @@ struct ViewResult {
   bool ok = false;
 };
 
+// Row-major index of (row, column) in an image n wide; both in range.
+std::size_t index(int row, int column, int n) noexcept {
+  return static_cast<std::size_t>(row) * static_cast<std::size_t>(n) +
+         static_cast<std::size_t>(column);
+}
+
 bool valid_options(const TrainOptions& o) noexcept {
   return o.views >= 1 && o.views <= 0xFFFF && o.view_size >= 32 && o.view_size <= 2048 &&
          o.features_per_view >= 1 && o.threads >= 1 && o.threads <= 64;
@@ -82,11 +88,10 @@ void erode(const std::vector<std::uint8_t>& mask, std::uint32_t size,
         for (int dx = -kEdgeMargin; dx <= kEdgeMargin && all; ++dx) {
           const int u = x + dx;
           const int w = y + dy;
-          all =
-              u >= 0 && w >= 0 && u < n && w < n && mask[static_cast<std::size_t>(w * n + u)] != 0;
+          all = u >= 0 && w >= 0 && u < n && w < n && mask[index(w, u, n)] != 0;
         }
       }
-      inner[static_cast<std::size_t>(y * n + x)] = all ? 255 : 0;
+      inner[index(y, x, n)] = all ? 255 : 0;
     }
   }
 }
@@ -104,7 +109,7 @@ bool point_under(const lf::ViewImage& image, const DatabaseView& v, float x, flo
   float hi = 0.0f;
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
-      const float d = image.depth[static_cast<std::size_t>((py + dy) * n + px + dx)];
+      const float d = image.depth[index(py + dy, px + dx, n)];
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
@@ -117,7 +122,7 @@ bool point_under(const lf::ViewImage& image, const DatabaseView& v, float x, flo
   const int y0 = std::clamp(static_cast<int>(std::floor(y)), 0, n - 2);
   const float fx = std::clamp(x - static_cast<float>(x0), 0.0f, 1.0f);
   const float fy = std::clamp(y - static_cast<float>(y0), 0.0f, 1.0f);
-  const auto at = [&](int u, int w) { return image.depth[static_cast<std::size_t>(w * n + u)]; };
+  const auto at = [&](int u, int w) { return image.depth[index(w, u, n)]; };
   const float z = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
                   fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
   if (!(z > 0.0f)) {

@@ -26,9 +26,8 @@ double ms_between(Timestamp a, Timestamp b) noexcept {
 }
 
 bool valid_config(const RecogniserConfig& c) noexcept {
-  const bool levels_ok =
-      c.levels[0] >= 8 && std::all_of(c.levels.begin(), c.levels.end(),
-                                      [](std::uint32_t l) { return l == 0 || l <= 512; });
+  const bool levels_ok = c.levels[0] >= 8 && std::all_of(c.levels.begin(), c.levels.end(),
+                                                         [](std::uint32_t l) { return l <= 512; });
   return c.max_width >= 16 && c.max_height >= 16 && c.max_width <= 8192 && c.max_height <= 8192 &&
          c.candidates >= 1 && c.candidates <= kMaxRecogniserCandidates && c.views_per_class >= 1 &&
          c.views_per_class <= 64 && c.rolls >= 1 && c.rolls <= 72 && c.keypoints >= 1 &&
@@ -107,6 +106,7 @@ struct Recogniser::State {
   // The `keep` best classes into out.candidates.
   void prestage(const RecogniserFrame& f, const detail::Found& found, std::size_t keep,
                 Recognition& out) noexcept;
+  // NOLINTNEXTLINE(bugprone-exception-escape): see the definition.
   std::optional<ScoredPose> pnp_pose(const RecogniserFrame& f, const detail::Found& found,
                                      const Recognition& out, const RecogniserConfig& c) noexcept;
   // The frame seen through window w; depth differences truncated at a share of class c's
@@ -213,6 +213,9 @@ void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& 
   std::copy_n(best.begin(), count, out.candidates.begin());
 }
 
+// expected's accessors are reached only after checking that a value is held; clang-tidy
+// cannot see that their std::get never throws.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 std::optional<ScoredPose> Recogniser::State::pnp_pose(const RecogniserFrame& f,
                                                       const detail::Found& found,
                                                       const Recognition& out,
