@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "median.hpp"
+#include "split_mix.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -22,21 +23,6 @@ constexpr double kP99 = 0.99;
 glm::dvec3 apply(const lf::Pose& pose, const glm::vec3& x) {
   return glm::dmat3(pose.rotation) * glm::dvec3(x) + glm::dvec3(pose.translation);
 }
-
-// splitmix64: a stream that is the same on every platform.
-class SplitMix {
- public:
-  explicit SplitMix(std::uint64_t seed) : state_(seed) {}
-  double uniform() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30U)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27U)) * 0x94d049bb133111ebULL;
-    return static_cast<double>((z ^ (z >> 31U)) >> 11U) * 0x1.0p-53;
-  }
-
- private:
-  std::uint64_t state_;
-};
 
 }  // namespace
 

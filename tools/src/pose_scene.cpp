@@ -11,6 +11,8 @@
 #include <opencv2/imgproc.hpp>
 #include <utility>
 
+#include "split_mix.hpp"
+
 namespace lfr::tools {
 
 // A photograph, RGB, at least as large as the frame in both directions (so any crop of the
@@ -59,44 +61,15 @@ constexpr int kMaxPlacementAttempts = 10000;
 constexpr float kMaxOcclusion = 0.9f;
 // Where placement falls back to (create() checks the sphere fits there).
 constexpr glm::vec3 kOpticalAxis{0.0f, 0.0f, 1.0f};
-// splitmix64's increment: scene i's seed is the i-th output of the stream of the seed.
-constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
 // Occluder shapes are cleared over their box grown by this much (drawing may round past it).
 constexpr int kBoxPadding = 2;
 
-// A random stream that is the same on every platform (the standard library's
-// distributions are not): splitmix64, uniform doubles from its top 53 bits, Box-Muller.
-class SplitMix {
- public:
-  explicit SplitMix(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t bits() {
-    std::uint64_t z = (state_ += kGolden);
-    z = (z ^ (z >> 30U)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27U)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31U);
-  }
-  double uniform() { return static_cast<double>(bits() >> 11U) * 0x1.0p-53; }
-  float uniform(float lo, float hi) { return lo + static_cast<float>(uniform()) * (hi - lo); }
-  std::size_t index(std::size_t n) {
-    return std::min(n - 1, static_cast<std::size_t>(uniform() * static_cast<double>(n)));
-  }
-  bool coin() { return (bits() >> 63U) != 0; }
-  // A position in 0 .. span (a patch's offset in a picture span pixels larger).
-  int offset(int span) {
-    return static_cast<int>(index(static_cast<std::size_t>(std::max(span, 0)) + 1));
-  }
-  float gaussian() {
-    const double u1 = 1.0 - uniform();  // (0, 1]: log is finite
-    const double u2 = uniform();
-    return static_cast<float>(std::sqrt(-2.0 * std::log(u1)) *
-                              std::cos(2.0 * std::numbers::pi * u2));
-  }
-  // A seed for OpenCV's generator (fast fills of noise images; also platform-independent).
-  cv::RNG cv_rng() { return cv::RNG(bits() | 1U); }
-
- private:
-  std::uint64_t state_;
-};
+// Random streams are SplitMix (split_mix.hpp): the same on every platform, which the
+// standard library's distributions are not. A seed for OpenCV's generator (fast fills of noise
+// images; also platform-independent).
+cv::RNG cv_rng(SplitMix& s) {
+  return cv::RNG(s.bits() | 1U);
+}
 
 // Each ingredient of a scene draws from its own stream, so one can be switched off without
 // changing the others.
@@ -332,7 +305,7 @@ void add_rgb_noise(SplitMix& s, cv::Mat& rgb) {
   cv::Mat noisy;
   rgb.convertTo(noisy, CV_32FC3);
   cv::Mat noise(rgb.size(), CV_32FC3);
-  cv::RNG rng = s.cv_rng();
+  cv::RNG rng = cv_rng(s);
   rng.fill(noise, cv::RNG::NORMAL, 0.0, kRgbSigma);
   noisy += noise;
   noisy.convertTo(rgb, CV_8UC3);  // rounds and saturates
@@ -457,7 +430,7 @@ expected<PoseSceneGenerator, std::string> PoseSceneGenerator::create(
 }
 
 expected<PoseScene, std::string> PoseSceneGenerator::next() {
-  const std::uint64_t seed = SplitMix(options_.seed + index_ * kGolden).bits();
+  const std::uint64_t seed = SplitMix(options_.seed + index_ * kSplitMixGolden).bits();
   ++index_;
   const lf::Intrinsics& k = options_.k;
   PoseScene scene;
