@@ -94,7 +94,7 @@ void crop_rgb(const RecogniserFrame& f, std::span<const std::uint8_t> mask, cons
       }
     }
     for (std::size_t c = 0; c < 3; ++c) {
-      out[3 * o + c] = n == 0 ? 0 : static_cast<std::uint8_t>((sum[c] + n / 2) / n);
+      out[3 * o + c] = n == 0 ? std::uint8_t{0} : static_cast<std::uint8_t>((sum[c] + n / 2) / n);
     }
   });
 }
@@ -111,7 +111,7 @@ void crop_grey(const RecogniserFrame& f, const CropWindow& w,
         ++n;
       }
     }
-    out[o] = n == 0 ? 0 : static_cast<std::uint8_t>((sum + n / 2) / n);
+    out[o] = n == 0 ? std::uint8_t{0} : static_cast<std::uint8_t>((sum + n / 2) / n);
   });
 }
 
