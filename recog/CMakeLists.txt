@@ -17,6 +17,8 @@ lfr_add_room(recog
     src/match/pose_clusters.cpp
     src/match/two_stage_classifier.cpp
     src/match/vote_fallback.cpp
+    src/pose/depth_alignment.cpp
+    src/pose/observed_points.cpp
     src/pose/p3p.cpp
     src/pose/pnp_ransac.cpp
     src/pose/pose_refine.cpp
@@ -24,6 +26,7 @@ lfr_add_room(recog
     src/pose/object_finder.cpp
     src/pose/pose_refiner.cpp
     src/pose/recogniser.cpp
+    src/pose/surface_model.cpp
     src/pose/view_placement.cpp
     src/pose/view_synthesiser.cpp
     src/database/object_database.cpp

@@ -13,8 +13,7 @@ using lfr::testing::rotation_error_deg;
 using lfr::testing::rotation_of;
 
 lfr::testing::RecognitionFixture& fixture() {
-  static lfr::testing::RecognitionFixture f;
-  return f;
+  return lfr::testing::shared_recognition_fixture();
 }
 
 lfr::Deadline far_deadline(const lfr::Clock& clock) {

@@ -93,6 +93,12 @@ struct RecognitionFixture {
   }
 };
 
+// One fixture per test program: training its database takes seconds.
+inline RecognitionFixture& shared_recognition_fixture() {
+  static RecognitionFixture f;
+  return f;
+}
+
 inline glm::mat3 rotation_of(float deg, glm::vec3 axis) {
   return glm::mat3(glm::rotate(glm::mat4(1.0f), glm::radians(deg), glm::normalize(axis)));
 }

@@ -1,7 +1,7 @@
 // lfr eval pose: the recogniser on synthetic camera frames rendered from meshes with the
 // ground-truth rasteriser (never from the light fields it recognises with): class accuracy,
 // ADD-0.1d, rotation and translation errors, time per frame; for the full recogniser and
-// its variants (PnP alone, PnP + refinement, the views alone + refinement).
+// its variants (PnP alone, PnP + refinement, the views alone + refinement, no refinement).
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -54,6 +54,8 @@ struct EvalPoseArgs {
   std::uint32_t starts = 3;
   std::uint32_t init_candidates = 16;
   std::uint32_t refine_iterations = 30;
+  std::uint32_t align_iterations = 8;
+  std::uint32_t aligned_rendered = 8;
 };
 
 struct Variant {
@@ -66,7 +68,8 @@ struct Variant {
 constexpr Variant kVariants[] = {{"full", true, true, true},
                                  {"pnp_only", true, false, false},
                                  {"pnp_refine", true, false, true},
-                                 {"views_refine", false, true, true}};
+                                 {"views_refine", false, true, true},
+                                 {"no_refine", true, true, false}};
 
 std::string default_cache() {
   if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') {
@@ -110,6 +113,7 @@ struct Evaluation {
   std::map<std::string, std::size_t> statuses;  // of the full recogniser
   std::size_t no_worse_than_init = 0;
   std::vector<SceneOutcome> outcomes;
+  std::vector<recog::RecognitionTimes> stage_ms;  // of the full recogniser, per frame
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
 };
 
@@ -230,6 +234,8 @@ recog::RecogniserConfig recogniser_config(const EvalPoseArgs& a, const SceneOpti
   config.starts = a.starts;
   config.views_per_class = a.init_candidates;
   config.refine_iterations = a.refine_iterations;
+  config.align_iterations = a.align_iterations;
+  config.aligned_per_class = a.aligned_rendered;
   return config;
 }
 
@@ -263,8 +269,10 @@ void record_frame(const EvalPoseArgs& a, const PoseScene& scene,
          {"iterations", r.iterations},
          {"score", r.score},
          {"truth_score", loaded.recogniser->score(frame, scene.class_id, scene.truth)},
-         {"ms", r.ms.total}});
+         {"ms", r.ms.total},
+         {"stages", stages_json(r.ms)}});
   }
+  eval.stage_ms.push_back(r.ms);
   SceneOutcome out;
   out.scene = i;
   out.add_ratio = class_ok ? err / diameter : INFINITY;
@@ -282,6 +290,30 @@ void record_frame(const EvalPoseArgs& a, const PoseScene& scene,
     out.caption = caption;
   }
   eval.outcomes.push_back(std::move(out));
+}
+
+// Each stage's median over the frames, stage by stage (not one frame's).
+recog::RecognitionTimes stage_medians(const std::vector<recog::RecognitionTimes>& all) {
+  const auto median = [&](double recog::RecognitionTimes::*field) {
+    std::vector<double> v;
+    v.reserve(all.size());
+    for (const recog::RecognitionTimes& t : all) {
+      v.push_back(t.*field);
+    }
+    if (v.empty()) {
+      return 0.0;
+    }
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  recog::RecognitionTimes m;
+  m.find = median(&recog::RecognitionTimes::find);
+  m.prestage = median(&recog::RecognitionTimes::prestage);
+  m.sift = median(&recog::RecognitionTimes::sift);
+  m.initialise = median(&recog::RecognitionTimes::initialise);
+  m.refine = median(&recog::RecognitionTimes::refine);
+  m.total = median(&recog::RecognitionTimes::total);
+  return m;
 }
 
 int run_eval_pose(const EvalPoseArgs& a) {
@@ -363,6 +395,7 @@ int run_eval_pose(const EvalPoseArgs& a) {
     by_variant[kVariants[v].name] = eval.summaries[v].to_json();
   }
   j["variants"] = by_variant;
+  j["stage_ms_p50"] = stages_json(stage_medians(eval.stage_ms));
   j["statuses"] = eval.statuses;
   j["no_worse_than_init"] =
       a.n == 0 ? 0.0 : static_cast<double>(eval.no_worse_than_init) / static_cast<double>(a.n);
@@ -372,7 +405,9 @@ int run_eval_pose(const EvalPoseArgs& a) {
   j["recogniser"] = {{"levels", a.levels},
                      {"starts", a.starts},
                      {"init_candidates", a.init_candidates},
-                     {"refine_iterations", a.refine_iterations}};
+                     {"refine_iterations", a.refine_iterations},
+                     {"align_iterations", a.align_iterations},
+                     {"aligned_rendered", a.aligned_rendered}};
   j["options"] = {{"depth", a.depth},       {"clutter", a.clutter}, {"occlusion", a.occlusion},
                   {"lighting", a.lighting}, {"noise", a.noise},     {"seed", a.seed},
                   {"cameras", a.cameras},   {"res", a.resolution},  {"views", a.views}};
@@ -450,6 +485,15 @@ Command add_eval_pose_command(CLI::App& eval) {
       ->capture_default_str();
   app->add_option("--refine-iterations", args->refine_iterations, "Refinement steps per level")
       ->check(CLI::Range(1u, 1000u))
+      ->capture_default_str();
+  app->add_option(
+         "--align-iterations", args->align_iterations,
+         "With depth: ICP steps aligning each initial pose to the frame's points (0: none)")
+      ->check(CLI::Range(0u, 200u))
+      ->capture_default_str();
+  app->add_option("--aligned-rendered", args->aligned_rendered,
+                  "With depth: aligned pairs per class rendered, those fitting best")
+      ->check(CLI::Range(1u, 64u))
       ->capture_default_str();
   app->add_flag("--json", args->json, "Print one JSON object on one line");
   return {app, [args] { return run_eval_pose(*args); }};

@@ -59,12 +59,7 @@ nlohmann::ordered_json pose_json(const recog::Recognition& r, const recog::Objec
           {"pnp_inliers", r.pnp_inliers},
           {"roi", {r.roi.x, r.roi.y, r.roi.width, r.roi.height}},
           {"candidates", candidates},
-          {"stages",
-           {{"find", r.ms.find},
-            {"prestage", r.ms.prestage},
-            {"sift", r.ms.sift},
-            {"initialise", r.ms.initialise},
-            {"refine", r.ms.refine}}}};
+          {"stages", stages_json(r.ms)}};
 }
 
 bool write_overlay(const std::string& path, const cv::Mat& rgb, const lf::Intrinsics& k,

@@ -103,6 +103,14 @@ expected<LoadedRecogniser, std::string> load_recogniser(
   return out;
 }
 
+nlohmann::ordered_json stages_json(const recog::RecognitionTimes& ms) {
+  return {{"find", ms.find},
+          {"prestage", ms.prestage},
+          {"sift", ms.sift},
+          {"initialise", ms.initialise},
+          {"refine", ms.refine}};
+}
+
 void draw_recognition(std::span<std::uint8_t> rgb, const lf::Intrinsics& k,
                       const recog::Recognition& r, LoadedRecogniser& loaded) {
   lf::ViewImage view(k.pixels());

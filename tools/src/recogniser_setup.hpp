@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "lfr/platform/clock.hpp"
 #include "lfr/platform/expected.hpp"
 #include "lfr/recog/database/object_database.hpp"
@@ -57,6 +59,9 @@ expected<LoadedRecogniser, std::string> load_recogniser(
 
 // The estimate drawn over its RGB8 frame (k's size), for a person to check: the object
 // rendered at the estimated pose blended in, its axes and bounding sphere's outline on top.
+// A recognition's milliseconds per stage, by name (as `lfr pose` prints them).
+nlohmann::ordered_json stages_json(const recog::RecognitionTimes& ms);
+
 void draw_recognition(std::span<std::uint8_t> rgb, const lf::Intrinsics& k,
                       const recog::Recognition& r, LoadedRecogniser& loaded);
 

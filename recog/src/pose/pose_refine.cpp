@@ -15,13 +15,11 @@
 #include <glm/vec3.hpp>
 
 #include "lfr/recog/pose/pnp.hpp"
+#include "pose/six_dof.hpp"
 
 namespace lfr::recog {
 
 namespace {
-
-using Vector6 = std::array<double, 6>;
-using Matrix6 = std::array<Vector6, 6>;
 
 // Points nearer than this in z (metres) project to nonsense and are left out of a step.
 constexpr double kRefineMinDepth = 1e-6;
@@ -31,43 +29,14 @@ constexpr double kMaxDamping = 1e10;
 // A step that lowers the cost by less than this fraction is the last one.
 constexpr double kConverged = 1e-12;
 
-struct DoublePose {
-  glm::dmat3 r{1.0};
-  glm::dvec3 t{0.0};
-};
-
-// The normal equations J^T J, J^T r and the cost sum r^2 at one pose.
-struct Normal {
-  Matrix6 h{};
-  Vector6 g{};
-  double cost = 0.0;
-  std::size_t used = 0;  // correspondences in front of the camera
-};
-
-glm::dmat3 skew(const glm::dvec3& w) noexcept {
-  // glm is column-major: these are the columns of [w]x.
-  return {glm::dvec3(0.0, w.z, -w.y), glm::dvec3(-w.z, 0.0, w.x), glm::dvec3(w.y, -w.x, 0.0)};
-}
-
-// Rodrigues' formula; its series near zero, where sin(a) / a loses precision.
-glm::dmat3 exp_so3(const glm::dvec3& w) noexcept {
-  const double a2 = glm::dot(w, w);
-  const double a = std::sqrt(a2);
-  const double s = a2 < 1e-8 ? 1.0 - a2 / 6.0 : std::sin(a) / a;
-  const double c = a2 < 1e-8 ? 0.5 - a2 / 24.0 : (1.0 - std::cos(a)) / a2;
-  const glm::dmat3 k = skew(w);
-  return glm::dmat3(1.0) + s * k + c * (k * k);
-}
-
-void accumulate(Normal& n, const Vector6& j, double r) noexcept {
-  for (std::size_t row = 0; row < 6; ++row) {
-    for (std::size_t col = 0; col <= row; ++col) {
-      n.h[row][col] += j[row] * j[col];
-    }
-    n.g[row] += j[row] * r;
-  }
-  n.cost += r * r;
-}
+using detail::accumulate;
+using detail::DoublePose;
+using detail::Matrix6;
+using detail::moved_by;
+using detail::Normal;
+using detail::solve_ldlt;
+using detail::symmetrise;
+using detail::Vector6;
 
 Normal linearise(const DoublePose& pose, std::span<const glm::vec3> object,
                  std::span<const glm::vec2> image, const lf::Intrinsics& k) noexcept {
@@ -90,48 +59,8 @@ Normal linearise(const DoublePose& pose, std::span<const glm::vec3> object,
                k.fy * x.y * iz + k.cy - static_cast<double>(image[i].y));
     ++n.used;
   }
-  for (std::size_t row = 0; row < 6; ++row) {
-    for (std::size_t col = row + 1; col < 6; ++col) {
-      n.h[row][col] = n.h[col][row];
-    }
-  }
+  symmetrise(n.h);
   return n;
-}
-
-// a x = b by LDL^T (a symmetric); false where a is not positive definite.
-bool solve_ldlt(Matrix6 a, Vector6 b, Vector6& x) noexcept {
-  for (std::size_t j = 0; j < 6; ++j) {
-    for (std::size_t p = 0; p < j; ++p) {
-      a[j][j] -= a[j][p] * a[j][p] * a[p][p];
-    }
-    if (!(a[j][j] > 0.0)) {
-      return false;
-    }
-    for (std::size_t i = j + 1; i < 6; ++i) {
-      for (std::size_t p = 0; p < j; ++p) {
-        a[i][j] -= a[i][p] * a[j][p] * a[p][p];
-      }
-      a[i][j] /= a[j][j];
-    }
-  }
-  for (std::size_t i = 0; i < 6; ++i) {
-    for (std::size_t p = 0; p < i; ++p) {
-      b[i] -= a[i][p] * b[p];
-    }
-  }
-  for (std::size_t i = 6; i-- > 0;) {
-    b[i] /= a[i][i];
-    for (std::size_t p = i + 1; p < 6; ++p) {
-      b[i] -= a[p][i] * b[p];
-    }
-  }
-  x = b;
-  return true;
-}
-
-DoublePose moved_by(const DoublePose& pose, const Vector6& step) noexcept {
-  const glm::dmat3 r = exp_so3({step[0], step[1], step[2]});
-  return {r * pose.r, pose.t + glm::dvec3(step[3], step[4], step[5])};
 }
 
 // One damped step from `n`; Marquardt's scaling by the diagonal keeps the damping

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "pose/depth_alignment.hpp"
 #include "pose/recogniser_state.hpp"
 
 namespace lfr::recog {
@@ -18,6 +19,9 @@ constexpr std::uint32_t kSilhouetteSize = 64;  // training views rendered at cre
 constexpr float kSiftMargin = 0.1f;
 constexpr std::size_t kMaxBatch = 16;
 constexpr std::size_t kMaxStarts = 8;
+// The foreground's points aligned to a surface: enough to pin six parameters many times
+// over; more only costs time.
+constexpr std::size_t kMaxAlignPoints = 400;
 // Depth differences count up to this share of the object's radius (lf's truncated loss).
 constexpr float kDepthTruncation = 0.1f;
 
@@ -33,11 +37,21 @@ bool valid_config(const RecogniserConfig& c) noexcept {
          c.views_per_class <= 64 && c.rolls >= 1 && c.rolls <= 72 && c.keypoints >= 1 &&
          c.ratio > 0.0f && c.ratio <= 1.0f && c.min_pnp_inliers >= 4 && levels_ok &&
          c.roi_margin >= 0.0f && c.roi_margin <= 2.0f && c.refine_iterations >= 1 &&
+         c.align_iterations <= 200 && c.aligned_per_class >= 1 && c.aligned_per_class <= 64 &&
          (c.pnp_init || c.view_init) && c.starts >= 1 && c.starts <= kMaxStarts;
 }
 
 std::uint32_t largest_level(const RecogniserConfig& c) noexcept {
   return *std::max_element(c.levels.begin(), c.levels.end());
+}
+
+// The last level of the coarse-to-fine ladder.
+std::uint32_t finest_level(const RecogniserConfig& c) noexcept {
+  std::uint32_t level = c.levels[0];
+  for (const std::uint32_t l : c.levels) {
+    level = l != 0 ? l : level;
+  }
+  return level;
 }
 
 // The refinement's first steps at level `l` of the coarse-to-fine ladder: wide at the
@@ -66,6 +80,7 @@ struct Recogniser::State {
   std::vector<ViewSynthesiser*> synthesisers;
   const Clock* clock = nullptr;
   std::vector<detail::ViewSilhouette> silhouettes;  // per database view
+  std::vector<detail::SurfaceModel> surfaces;       // per database object
   float max_radius = 0.0f;
   // Finding the object.
   std::vector<float> scratch;
@@ -81,6 +96,27 @@ struct Recogniser::State {
     std::uint32_t roll;
   };
   std::array<Pair, 64> pairs{};
+  // The foreground's depth as points (camera frame), when the frame has depth.
+  std::vector<glm::vec3> cloud;
+  std::size_t cloud_count = 0;
+  // `p` aligned to the frame's points when there are some and the configuration asks for it.
+  [[nodiscard]] lf::Pose aligned(const lf::Pose& p, std::uint16_t class_id,
+                                 const RecogniserConfig& c) const noexcept;
+  // The first `kept` pairs placed and aligned, the best c.aligned_per_class of them by their
+  // fit into `fits`, best first; how many.
+  template <typename Placed>
+  std::size_t rank_aligned(const RecogniserFrame& f, std::size_t kept, std::uint16_t class_id,
+                           const RecogniserConfig& c, const Placed& placed) noexcept;
+  struct Fit {
+    float misfit;
+    lf::Pose pose;
+  };
+  std::array<Fit, 64> fits{};
+  // The refined pose aligned to the frame's points once more, and scored at the finest level:
+  // the rendered comparison's minimum sits a little off the truth where the light field's
+  // colours and depth differ from the object's (a degree or so), the depth's does not.
+  void polish(const RecogniserFrame& f, const detail::Found& found, std::uint16_t class_id,
+              const RecogniserConfig& c, Recognition& out) noexcept;
   // Main stage.
   std::optional<Sift> sift;
   std::vector<std::uint8_t> sift_grey;
@@ -145,6 +181,7 @@ expected<Recogniser, Error> Recogniser::create(const RecogniserConfig& config,
   s->foreground.resize(frame);
   s->prestage_rgb.resize(std::size_t{kPrestageSize} * kPrestageSize * 3);
   s->view_similarity.resize(database.views().size());
+  s->cloud.resize(kMaxAlignPoints);
   if (config.sift_size > 0 && database.has_descriptors()) {
     auto sift = Sift::create(config.sift_size, config.sift_size, config.keypoints);
     if (!sift) {
@@ -169,7 +206,7 @@ expected<Recogniser, Error> Recogniser::create(const RecogniserConfig& config,
   s->observed_depth.resize(std::size_t{level} * level);
   s->observed_mask.resize(std::size_t{level} * level);
   auto measured = detail::measure_silhouettes(database, s->synthesisers, config.rolls,
-                                              kSilhouetteSize, s->silhouettes);
+                                              kSilhouetteSize, s->silhouettes, s->surfaces);
   if (!measured) {
     return unexpected(measured.error());
   }
@@ -296,6 +333,66 @@ lf::ObservedImage Recogniser::State::observe(const RecogniserFrame& f, const det
   return o;
 }
 
+lf::Pose Recogniser::State::aligned(const lf::Pose& p, std::uint16_t class_id,
+                                    const RecogniserConfig& c) const noexcept {
+  if (c.align_iterations == 0 || cloud_count == 0) {
+    return p;
+  }
+  detail::AlignOptions o;
+  o.iterations = c.align_iterations;
+  return detail::align_to_surface(surfaces[class_id], std::span(cloud).first(cloud_count), p, o)
+      .pose;
+}
+
+template <typename Placed>
+std::size_t Recogniser::State::rank_aligned(const RecogniserFrame& f, std::size_t kept,
+                                            std::uint16_t class_id, const RecogniserConfig& c,
+                                            const Placed& placed) noexcept {
+  detail::AlignOptions o;
+  o.iterations = c.align_iterations;
+  const detail::SurfaceModel& surface = surfaces[class_id];
+  const std::size_t keep = std::min<std::size_t>(c.aligned_per_class, fits.size());
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < kept; ++i) {
+    const detail::Alignment a =
+        detail::align_to_surface(surface, std::span(cloud).first(cloud_count), placed(i), o);
+    const float misfit = 1.0f - a.inlier_share +
+                         detail::silhouette_overflow(surface, a.pose, f.k,
+                                                     std::span(foreground).first(f.k.pixels()));
+    if (n == keep && !(misfit < fits[keep - 1].misfit)) {
+      continue;
+    }
+    std::size_t at = n < keep ? n++ : keep - 1;
+    while (at > 0 && fits[at - 1].misfit > misfit) {
+      fits[at] = fits[at - 1];
+      --at;
+    }
+    fits[at] = {misfit, a.pose};
+  }
+  return n;
+}
+
+void Recogniser::State::polish(const RecogniserFrame& f, const detail::Found& found,
+                               std::uint16_t class_id, const RecogniserConfig& c,
+                               Recognition& out) noexcept {
+  // From near the truth: a short reach, and the directions the points leave open kept as
+  // the refinement (which sees the texture) found them.
+  detail::AlignOptions o;
+  o.iterations = 2 * c.align_iterations;
+  o.start_reach = 0.1f;
+  o.damping = 0.1;
+  const lf::Pose pose =
+      detail::align_to_surface(surfaces[class_id], std::span(cloud).first(cloud_count), out.pose, o)
+          .pose;
+  const CropWindow w = detail::crop_window(found.roi, c.roi_margin, finest_level(c));
+  const lf::ObservedImage observed = observe(f, found, w, class_id);
+  std::array<lf::Dissimilarity, 1> d{};
+  if (synthesisers[class_id]->compare(w.intrinsics(f.k), std::span(&pose, 1), observed, d)) {
+    out.pose = pose;
+    out.score = candidate_score(d[0], c.weights, observed.depth_truncation_m);
+  }
+}
+
 // Every candidate view of every candidate class at every roll, placed by the ROI, compared at
 // the coarsest level; PnP's pose beside them. False when the deadline cut it short.
 void Recogniser::State::offer(const ScoredPose& p, std::size_t keep) noexcept {
@@ -363,15 +460,22 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
       filled = 0;
       return !(start_count > 0 && deadline.expired(*clock));
     };
-    for (std::size_t i = 0; i < kept; ++i) {
+    const auto placed = [&](std::size_t i) noexcept {
       const std::uint32_t v = pairs[i].view;
       const std::uint32_t r = pairs[i].roll;
       const detail::ViewSilhouette& sil = silhouettes[v];
       const float depth = found.median_depth > 0.0f ? found.median_depth - sil.depth_offset : 0.0f;
       const float roll =
           2.0f * std::numbers::pi_v<float> * static_cast<float>(r) / static_cast<float>(c.rolls);
-      batch_poses[filled++] =
-          detail::place_view(views[v], centre, sil.boxes[r], roll, found.roi, f.k, depth);
+      return detail::place_view(views[v], centre, sil.boxes[r], roll, found.roi, f.k, depth);
+    };
+    // With depth, every pair is aligned to the frame's points and only the best fits (points
+    // on the surface, silhouette inside the foreground) are rendered: the alignment costs
+    // a tenth of a render.
+    const bool aligning = c.align_iterations > 0 && cloud_count > 0;
+    const std::size_t rendered = aligning ? rank_aligned(f, kept, cand.class_id, c, placed) : kept;
+    for (std::size_t i = 0; i < rendered; ++i) {
+      batch_poses[filled++] = aligning ? fits[i].pose : placed(i);
       // Past the deadline with nothing scored yet: score what there is, at once (anytime).
       const bool late = start_count == 0 && deadline.expired(*clock);
       if ((filled == batch || late) && !flush()) {
@@ -394,11 +498,7 @@ double Recogniser::score(const RecogniserFrame& f, std::uint16_t class_id,
   }
   const detail::Found found =
       detail::find_object(f, s.max_radius, s.scratch, s.counts, s.foreground);
-  std::uint32_t level = config_.levels[0];
-  for (const std::uint32_t l : config_.levels) {
-    level = l != 0 ? l : level;
-  }
-  const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, level);
+  const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, finest_level(config_));
   const lf::ObservedImage observed = s.observe(f, found, w, class_id);
   std::array<lf::Dissimilarity, 1> d{};
   if (!s.synthesisers[class_id]->compare(w.intrinsics(f.k), std::span(&pose, 1), observed, d)) {
@@ -442,6 +542,7 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
   s.prestage(f, found, config_.candidates, out);
   detail::observe_template(f, s.foreground, found.has_mask, found.median_depth, found.roi,
                            s.observed_template);
+  s.cloud_count = found.has_mask ? detail::observed_points(f, s.foreground, found.roi, s.cloud) : 0;
   const Timestamp t_prestage = clock.now();
   std::optional<ScoredPose> from_pnp;
   // SIFT and PnP only when the last frame's took still fits before the deadline (unless the
@@ -455,6 +556,7 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
   bool in_time = !config_.view_init || s.initialise(f, found, config_, deadline, out);
   if (from_pnp) {
     out.pnp_inliers = static_cast<std::uint32_t>(from_pnp->score);
+    from_pnp->pose = s.aligned(from_pnp->pose, from_pnp->class_id, config_);
     const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[0]);
     const lf::ObservedImage observed = s.observe(f, found, w, from_pnp->class_id);
     std::array<lf::Dissimilarity, 1> d{};
@@ -522,6 +624,9 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     score = r.score;
     out.iterations += r.iterations;
     in_time = r.stop != RefineStop::deadline;
+  }
+  if (config_.refine && in_time && s.cloud_count > 0 && config_.align_iterations > 0) {
+    s.polish(f, found, best.class_id, config_, out);
   }
   const Timestamp t_end = clock.now();
   out.status = in_time ? RecognitionStatus::converged : RecognitionStatus::deadline;

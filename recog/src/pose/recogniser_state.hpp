@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include "lfr/recog/pose/recogniser.hpp"
+#include "pose/surface_model.hpp"
 
 namespace lfr::recog::detail {
 
@@ -104,11 +105,18 @@ void observe_template(const RecogniserFrame& f, std::span<const std::uint8_t> fo
                                       float radius) noexcept;
 
 // Every database view rendered once at `size` pixels through its own synthesiser: its
-// silhouette's box at each of `rolls` in-plane angles (k * 360 / rolls degrees).
+// silhouette's box at each of `rolls` in-plane angles (k * 360 / rolls degrees), and the
+// surface it shows added to its object's model (`surfaces`, one per object, finished here).
 expected<void, Error> measure_silhouettes(const ObjectDatabase& db,
                                           std::span<ViewSynthesiser* const> synthesisers,
                                           std::uint32_t rolls, std::uint32_t size,
-                                          std::vector<ViewSilhouette>& out);
+                                          std::vector<ViewSilhouette>& out,
+                                          std::vector<SurfaceModel>& surfaces);
+
+// The foreground's depth inside the ROI as camera-frame points, every `stride`-th pixel in
+// both directions with the stride that keeps them within out's size; how many were written.
+std::size_t observed_points(const RecogniserFrame& f, std::span<const std::uint8_t> foreground,
+                            const Roi& roi, std::span<glm::vec3> out) noexcept;
 
 // The candidate's pose: view `v` turned by roll angle `roll_rad` in the image plane, its
 // silhouette's box `box` fitted to `roi` in a camera `k`, at depth `z` when z > 0 (else from

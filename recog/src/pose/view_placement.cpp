@@ -146,8 +146,13 @@ ViewSilhouette silhouette_of(const lf::ViewImage& image, const lf::Intrinsics& k
 expected<void, Error> measure_silhouettes(const ObjectDatabase& db,
                                           std::span<ViewSynthesiser* const> synthesisers,
                                           std::uint32_t rolls, std::uint32_t size,
-                                          std::vector<ViewSilhouette>& out) {
+                                          std::vector<ViewSilhouette>& out,
+                                          std::vector<SurfaceModel>& surfaces) {
   out.clear();
+  surfaces.clear();
+  for (const DatabaseObject& o : db.objects()) {
+    surfaces.emplace_back(o.centre, o.radius);
+  }
   lf::ViewImage image(std::size_t{size} * size);
   for (const DatabaseView& v : db.views()) {
     const float q = static_cast<float>(size) / static_cast<float>(std::max(v.k.width, v.k.height));
@@ -169,6 +174,10 @@ expected<void, Error> measure_silhouettes(const ObjectDatabase& db,
     const glm::vec3 centre = db.objects()[v.class_id].centre;
     const float z = (v.pose.rotation * centre + v.pose.translation).z;
     out.push_back(silhouette_of(image, k, q, z, db.objects()[v.class_id].radius, rolls));
+    surfaces[v.class_id].add_view(image, k, v.pose);
+  }
+  for (SurfaceModel& s : surfaces) {
+    s.finish();
   }
   return {};
 }

@@ -12,8 +12,9 @@
 //   4. initial poses: every view of the candidate classes at `rolls` in-plane angles, ranked
 //      by a 20x20 template of each (grey levels, silhouette) against the ROI; the best
 //      placed where the ROI says (the silhouette's box fitted to it, the depth from the
-//      frame's where there is some), plus PnP's pose; rendered small and compared, the best
-//      kept.
+//      frame's where there is some), plus PnP's pose; with depth, each aligned to the
+//      foreground's points (ICP on the object's surface); rendered small and compared, the
+//      best kept.
 //   5. refinement by synthesis (PoseRefiner), coarse to fine over `levels` (the crop's larger
 //      side in pixels), until the score stops improving or the deadline comes.
 //
@@ -67,6 +68,13 @@ struct RecogniserConfig {
   // goes on (1 .. 8): a guard against starting in a poor basin.
   std::uint32_t starts = 3;
   std::uint32_t start_iterations = 6;
+  // With depth: each initial pose is first aligned to the foreground's points (point-to-plane
+  // ICP against the object's surface, gathered at create() from the views the light field
+  // renders) for this many steps; 0: not aligned.
+  std::uint32_t align_iterations = 8;
+  // Of the views_per_class aligned pairs, this many fitting best (observed points on the
+  // surface, the surface's silhouette inside the foreground) are rendered (1 .. 64).
+  std::uint32_t aligned_per_class = 8;
   float roi_margin = 0.2f;  // added around the ROI on each side, share of its size
   lf::SimilarityWeights weights{};
   // Which initial poses are tried (at least one) and whether they are refined: the variants
