@@ -56,6 +56,7 @@ struct EvalPoseArgs {
   std::uint32_t refine_iterations = 30;
   std::uint32_t align_iterations = 8;
   std::uint32_t aligned_rendered = 8;
+  bool no_colour_mask = false;
 };
 
 struct Variant {
@@ -236,6 +237,7 @@ recog::RecogniserConfig recogniser_config(const EvalPoseArgs& a, const SceneOpti
   config.refine_iterations = a.refine_iterations;
   config.align_iterations = a.align_iterations;
   config.aligned_per_class = a.aligned_rendered;
+  config.colour_mask = !a.no_colour_mask;
   return config;
 }
 
@@ -407,7 +409,8 @@ int run_eval_pose(const EvalPoseArgs& a) {
                      {"init_candidates", a.init_candidates},
                      {"refine_iterations", a.refine_iterations},
                      {"align_iterations", a.align_iterations},
-                     {"aligned_rendered", a.aligned_rendered}};
+                     {"aligned_rendered", a.aligned_rendered},
+                     {"colour_mask", !a.no_colour_mask}};
   j["options"] = {{"depth", a.depth},       {"clutter", a.clutter}, {"occlusion", a.occlusion},
                   {"lighting", a.lighting}, {"noise", a.noise},     {"seed", a.seed},
                   {"cameras", a.cameras},   {"res", a.resolution},  {"views", a.views}};
@@ -495,6 +498,8 @@ Command add_eval_pose_command(CLI::App& eval) {
                   "With depth: aligned pairs per class rendered, those fitting best")
       ->check(CLI::Range(1u, 64u))
       ->capture_default_str();
+  app->add_flag("--no-colour-mask", args->no_colour_mask,
+                "Without depth: no silhouette from the colours the ROI's surroundings lack");
   app->add_flag("--json", args->json, "Print one JSON object on one line");
   return {app, [args] { return run_eval_pose(*args); }};
 }

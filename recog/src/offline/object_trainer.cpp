@@ -13,6 +13,7 @@
 #include "lfr/lf/render/prepared_light_field.hpp"
 #include "lfr/lf/render/view_image.hpp"
 #include "lfr/platform/worker_pool.hpp"
+#include "lfr/recog/luma.hpp"
 #include "lfr/recog/sift/sift.hpp"
 
 namespace lfr::recog {
@@ -69,11 +70,8 @@ DatabaseView view_pose(const lf::LightFieldInfo& info, const glm::vec3& directio
 }
 
 void to_grey(const std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>& grey) noexcept {
-  for (std::size_t i = 0; i < grey.size(); ++i) {  // Rec. 601 luma, in integers
-    const unsigned r = rgb[3 * i];
-    const unsigned g = rgb[3 * i + 1];
-    const unsigned b = rgb[3 * i + 2];
-    grey[i] = static_cast<std::uint8_t>((77 * r + 150 * g + 29 * b + 128) >> 8);
+  for (std::size_t i = 0; i < grey.size(); ++i) {
+    grey[i] = luma(&rgb[3 * i]);
   }
 }
 

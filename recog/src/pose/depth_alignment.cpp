@@ -19,8 +19,6 @@ constexpr double kMinRotationStep = 1e-5;
 constexpr double kMinTranslationStep = 1e-5;
 // Too few pairs, and a step would be fitted to noise.
 constexpr std::size_t kMinPairs = 12;
-// Of the normal equations' mean diagonal, added to each (see align_to_surface).
-constexpr double kDamping = 0.1;
 // Directions of the pose whose curvature is below this share of the largest are left where
 // they are (solve_determined): after scaling the rotation by the radius, a shape that pins
 // all six down has its curvatures within a factor of a hundred or so of each other.

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lfr/recog/luma.hpp"
 #include "pose/recogniser_state.hpp"
 
 namespace lfr::recog::detail {
@@ -39,10 +40,6 @@ void for_each_crop_pixel(const CropWindow& w, std::uint32_t frame_width, std::ui
       body(std::size_t{j} * w.width + i, xs, ys);
     }
   }
-}
-
-std::uint8_t luma(const std::uint8_t* p) noexcept {
-  return static_cast<std::uint8_t>((77U * p[0] + 150U * p[1] + 29U * p[2] + 128U) >> 8);
 }
 
 }  // namespace

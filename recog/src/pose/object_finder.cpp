@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "pose/recogniser_state.hpp"
@@ -12,6 +13,68 @@ constexpr float kDepthBandMargin = 0.02f;  // metres
 constexpr float kNearPercentile = 0.02f;
 // The foreground's box spans these percentiles of its rows and columns (stray pixels).
 constexpr float kBoxPercentile = 0.01f;
+// Colour without depth: the ring around the ROI, this share of its larger side wide (at
+// least kMinRing pixels), is the background's sample; colours (8 levels per channel) that
+// make up at least kBackgroundBin of it are background inside the ROI too.
+constexpr float kRingShare = 0.1f;
+constexpr std::int32_t kMinRing = 2;
+constexpr float kBackgroundBin = 0.005f;
+constexpr std::size_t kMinRingPixels = 64;
+// A mask that keeps less or more of the ROI than this explains nothing (the ring's colours
+// are the object's, or none of them is): no mask.
+constexpr float kMinForeground = 0.1f;
+constexpr float kMaxForeground = 0.95f;
+
+std::uint32_t colour_bin(const std::uint8_t* rgb) noexcept {
+  return (std::uint32_t{rgb[0]} >> 5U) << 6U | (std::uint32_t{rgb[1]} >> 5U) << 3U |
+         std::uint32_t{rgb[2]} >> 5U;
+}
+
+// The ROI's pixels whose colour is rare in the ring around it, into `foreground`; false (and
+// `foreground` undefined) where that says nothing.
+bool colour_foreground(const RecogniserFrame& f, const Roi& r,
+                       std::span<std::uint8_t> foreground) noexcept {
+  const auto w = static_cast<std::int32_t>(f.k.width);
+  const auto h = static_cast<std::int32_t>(f.k.height);
+  const std::int32_t band = std::max(
+      kMinRing,
+      static_cast<std::int32_t>(kRingShare * static_cast<float>(std::max(r.width, r.height))));
+  const std::int32_t x0 = std::max(r.x - band, 0);
+  const std::int32_t y0 = std::max(r.y - band, 0);
+  const std::int32_t x1 = std::min(r.x + r.width + band, w);
+  const std::int32_t y1 = std::min(r.y + r.height + band, h);
+  std::array<std::uint32_t, 512> bins{};
+  std::size_t ring = 0;
+  for (std::int32_t y = y0; y < y1; ++y) {
+    const bool row_inside = y >= r.y && y < r.y + r.height;
+    for (std::int32_t x = x0; x < x1; ++x) {
+      if (row_inside && x >= r.x && x < r.x + r.width) {
+        x = r.x + r.width - 1;  // skip the ROI itself
+        continue;
+      }
+      ++bins[colour_bin(
+          &f.rgb[3 * (static_cast<std::size_t>(y) * f.k.width + static_cast<std::size_t>(x))])];
+      ++ring;
+    }
+  }
+  if (ring < kMinRingPixels) {
+    return false;
+  }
+  const auto common = static_cast<std::uint32_t>(kBackgroundBin * static_cast<float>(ring));
+  std::fill(foreground.begin(), foreground.end(), std::uint8_t{0});
+  std::size_t kept = 0;
+  for (std::int32_t y = r.y; y < r.y + r.height; ++y) {
+    for (std::int32_t x = r.x; x < r.x + r.width; ++x) {
+      const std::size_t p = static_cast<std::size_t>(y) * f.k.width + static_cast<std::size_t>(x);
+      const bool object = bins[colour_bin(&f.rgb[3 * p])] <= common;
+      foreground[p] = object ? 255 : 0;
+      kept += object ? 1U : 0U;
+    }
+  }
+  const auto share =
+      static_cast<float>(kept) / static_cast<float>(std::int64_t{r.width} * r.height);
+  return share >= kMinForeground && share <= kMaxForeground;
+}
 
 Roi clip(const Roi& r, std::uint32_t width, std::uint32_t height) noexcept {
   const std::int32_t x0 = std::clamp(r.x, 0, static_cast<std::int32_t>(width));
@@ -72,8 +135,9 @@ Roi foreground_box(std::span<const std::uint8_t> fg, std::uint32_t width, std::u
 
 }  // namespace
 
-Found find_object(const RecogniserFrame& f, float max_radius, std::span<float> scratch,
-                  std::span<std::uint32_t> counts, std::span<std::uint8_t> foreground) noexcept {
+Found find_object(const RecogniserFrame& f, float max_radius, bool colour_mask,
+                  std::span<float> scratch, std::span<std::uint32_t> counts,
+                  std::span<std::uint8_t> foreground) noexcept {
   const std::uint32_t w = f.k.width;
   const std::uint32_t h = f.k.height;
   const Roi whole{0, 0, static_cast<std::int32_t>(w), static_cast<std::int32_t>(h)};
@@ -107,6 +171,8 @@ Found find_object(const RecogniserFrame& f, float max_radius, std::span<float> s
       }
     }
     found.has_mask = true;
+  } else if (f.roi && colour_mask && r.width > 0 && r.height > 0) {
+    found.has_mask = colour_foreground(f, r, foreground);
   }
   if (!found.has_mask) {
     return found;

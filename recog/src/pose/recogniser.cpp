@@ -497,7 +497,7 @@ double Recogniser::score(const RecogniserFrame& f, std::uint16_t class_id,
     return INFINITY;
   }
   const detail::Found found =
-      detail::find_object(f, s.max_radius, s.scratch, s.counts, s.foreground);
+      detail::find_object(f, s.max_radius, config_.colour_mask, s.scratch, s.counts, s.foreground);
   const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, finest_level(config_));
   const lf::ObservedImage observed = s.observe(f, found, w, class_id);
   std::array<lf::Dissimilarity, 1> d{};
@@ -532,7 +532,7 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     return out;
   }
   const detail::Found found =
-      detail::find_object(f, s.max_radius, s.scratch, s.counts, s.foreground);
+      detail::find_object(f, s.max_radius, config_.colour_mask, s.scratch, s.counts, s.foreground);
   out.roi = found.roi;
   if (found.roi.width <= 0 || found.roi.height <= 0) {
     out.status = RecognitionStatus::no_match;

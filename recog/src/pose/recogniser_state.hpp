@@ -46,15 +46,18 @@ void crop_mask(std::span<const std::uint8_t> mask, std::uint32_t frame_width,
                std::span<std::uint8_t> out) noexcept;
 
 // Where the object is: the ROI (as given, clipped; or from the depth foreground; or the whole
-// frame) and, with depth, the foreground mask (frame-sized, 255 near, 0 elsewhere).
+// frame) and the foreground mask (frame-sized, 255 object, 0 elsewhere): the frame's own, or
+// with depth the near pixels, or (`colour_mask`, a ROI and neither) the ROI's pixels whose
+// colours are rare in a ring around it.
 struct Found {
   Roi roi;
   bool has_mask = false;
   float median_depth = 0.0f;  // of the foreground inside the ROI (0 without depth)
 };
 // `scratch` holds at least a quarter of the frame's pixels, `counts` its width + height.
-Found find_object(const RecogniserFrame& f, float max_radius, std::span<float> scratch,
-                  std::span<std::uint32_t> counts, std::span<std::uint8_t> foreground) noexcept;
+Found find_object(const RecogniserFrame& f, float max_radius, bool colour_mask,
+                  std::span<float> scratch, std::span<std::uint32_t> counts,
+                  std::span<std::uint8_t> foreground) noexcept;
 
 // A training view's silhouette, for placing it: per roll, its box relative to the projected
 // centre (pixels of the view's own intrinsics), and how far in front of the centre its

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "lfr/recog/luma.hpp"
 #include "pose/recogniser_state.hpp"
 
 namespace lfr::recog::detail {
@@ -81,8 +82,7 @@ ViewTemplate template_of(const lf::ViewImage& image, const lf::Intrinsics& k, fl
       }
       const std::uint32_t cell = v * kTemplateSide + u;
       const std::uint8_t* rgb = &image.rgb[3 * p];
-      const auto grey =
-          static_cast<std::uint8_t>((77U * rgb[0] + 150U * rgb[1] + 29U * rgb[2] + 128U) >> 8);
+      const std::uint8_t grey = luma(rgb);
       t.grey[cell] = grey;
       t.relief[cell] = image.depth[p] > 0.0f ? (image.depth[p] - median_depth) / radius : 0.0f;
       t.mask[cell / 64] |= std::uint64_t{1} << (cell % 64);
@@ -221,7 +221,7 @@ void observe_template(const RecogniserFrame& f, std::span<const std::uint8_t> fo
              x < std::min<std::int32_t>(x1, static_cast<std::int32_t>(w)); ++x) {
           const std::size_t p = static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x);
           const std::uint8_t* rgb = &f.rgb[3 * p];
-          sum += (77U * rgb[0] + 150U * rgb[1] + 29U * rgb[2] + 128U) >> 8;
+          sum += luma(rgb);
           const bool fg = has_mask && foreground[p] != 0;
           set += fg ? 1U : 0U;
           if (fg && !f.depth.empty() && f.depth[p] > 0.0f) {

@@ -4,7 +4,8 @@
 //
 //   1. find the object: the ROI when the caller gives one (a detector's box); else, with
 //      depth, the near foreground (depths within the largest object's diameter of the
-//      nearest); else the whole frame. With depth, the foreground also masks what follows.
+//      nearest); else the whole frame. With depth, the foreground also masks what follows;
+//      without, a ROI's pixels whose colours its surroundings lack do (`colour_mask`).
 //   2. pre-stage: the colour histogram of the object's pixels against every training view
 //      (Bhattacharyya): the best `candidates` classes, and per class its best views.
 //   3. main stage: SIFT on the crop, matched against the candidate classes only (Lowe's ratio
@@ -75,6 +76,9 @@ struct RecogniserConfig {
   // Of the views_per_class aligned pairs, this many fitting best (observed points on the
   // surface, the surface's silhouette inside the foreground) are rendered (1 .. 64).
   std::uint32_t aligned_per_class = 8;
+  // Neither depth nor a mask, but a ROI: the ROI's pixels whose colours are rare in a ring
+  // around it are the object (its silhouette, for the pre-stage, SIFT and the comparisons).
+  bool colour_mask = true;
   float roi_margin = 0.2f;  // added around the ROI on each side, share of its size
   lf::SimilarityWeights weights{};
   // Which initial poses are tried (at least one) and whether they are refined: the variants
