@@ -12,9 +12,7 @@ TEST(RecogniserRealTime, FramesAllocateNothing) {
   lfr::testing::RecognitionFixture fx;
   lfr::SteadyClock clock;
   lfr::recog::ViewSynthesiser* synth[] = {fx.synthesiser.get()};
-  lfr::recog::RecogniserConfig config;
-  config.max_width = lfr::testing::kFrameWidth;
-  config.max_height = lfr::testing::kFrameHeight;
+  lfr::recog::RecogniserConfig config = lfr::testing::fixture_config();
   config.views_per_class = 2;  // small, for speed: the code paths are the same
   config.rolls = 4;
   config.levels = {16, 24, 0, 0};

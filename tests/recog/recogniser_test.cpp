@@ -89,9 +89,7 @@ TEST(Recogniser, FindsClassAndPoseWithDepth) {
   auto& fx = fixture();
   lfr::SteadyClock clock;
   lfr::recog::ViewSynthesiser* synth[] = {fx.synthesiser.get()};
-  lfr::recog::RecogniserConfig config;
-  config.max_width = lfr::testing::kFrameWidth;
-  config.max_height = lfr::testing::kFrameHeight;
+  lfr::recog::RecogniserConfig config = lfr::testing::fixture_config();
   auto recogniser = lfr::recog::Recogniser::create(config, fx.database, synth, clock);
   ASSERT_TRUE(recogniser);
   int good = 0;
@@ -121,9 +119,7 @@ TEST(Recogniser, StopsAtTheDeadlineWithAPoseNoWorseThanItsStart) {
   lfr::SimulatedClock clock;
   TimedSynthesiser timed(*fx.synthesiser, clock, std::chrono::milliseconds(1));
   lfr::recog::ViewSynthesiser* synth[] = {&timed};
-  lfr::recog::RecogniserConfig config;
-  config.max_width = lfr::testing::kFrameWidth;
-  config.max_height = lfr::testing::kFrameHeight;
+  lfr::recog::RecogniserConfig config = lfr::testing::fixture_config();
   auto recogniser = lfr::recog::Recogniser::create(config, fx.database, synth, clock).value();
   const lfr::lf::Pose truth = fx.pose_at(rotation_of(60.0f, {0, 1, 0.2f}), 170.0f, 110.0f, 0.5f);
   auto frame = fx.frame(truth);
@@ -146,9 +142,7 @@ TEST(Recogniser, RefusesFramesThatCannotBeRight) {
   auto& fx = fixture();
   lfr::SteadyClock clock;
   lfr::recog::ViewSynthesiser* synth[] = {fx.synthesiser.get()};
-  lfr::recog::RecogniserConfig config;
-  config.max_width = lfr::testing::kFrameWidth;
-  config.max_height = lfr::testing::kFrameHeight;
+  lfr::recog::RecogniserConfig config = lfr::testing::fixture_config();
   auto recogniser = lfr::recog::Recogniser::create(config, fx.database, synth, clock).value();
   auto frame = fx.frame(fx.pose_at(glm::mat3(1.0f), 160.0f, 120.0f, 0.5f));
   auto f = frame_of(frame, fx.k, true);

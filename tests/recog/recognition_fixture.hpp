@@ -93,6 +93,14 @@ struct RecognitionFixture {
   }
 };
 
+// The recogniser's defaults, sized for the fixture's frames.
+inline recog::RecogniserConfig fixture_config() {
+  recog::RecogniserConfig config;
+  config.max_width = kFrameWidth;
+  config.max_height = kFrameHeight;
+  return config;
+}
+
 // One fixture per test program: training its database takes seconds.
 inline RecognitionFixture& shared_recognition_fixture() {
   static RecognitionFixture f;
