@@ -132,3 +132,108 @@ TEST(PaperTree, TrainingIsDeterministicAndBalanced) {
 }
 
 }  // namespace
+
+namespace {
+
+// The other readings of "halving the class set": each builds a valid, complete tree (the
+// stored-node checks accept it), classifies its training points, and is deterministic.
+TEST(PaperTree, EverySplitBuildsACompleteValidTree) {
+  const Corners data;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::vector<glm::vec3> spread;
+  std::vector<std::uint16_t> spread_classes;
+  for (std::uint16_t c = 0; c < 23; ++c) {  // an odd count, scattered centres
+    const glm::vec3 centre(unit(rng), unit(rng), unit(rng));
+    for (int i = 0; i < 3; ++i) {
+      spread.push_back(centre + 0.001f * glm::vec3(float(i), -float(i), 0.0f));
+      spread_classes.push_back(c);
+    }
+  }
+  for (const auto split : lfr::all_values<lfr::recog::TreeSplit>()) {
+    SCOPED_TRACE(std::string(lfr::recog::name(split)));
+    const auto tree = PaperTree::train(data.features, data.classes, split).value();
+    EXPECT_EQ(tree.classes(), 8u);
+    EXPECT_EQ(tree.depth(), 3);  // eight classes pair up (or halve) three times
+    for (std::size_t i = 0; i < data.features.size(); ++i) {
+      EXPECT_EQ(tree.classify(data.features[i]).class_id, data.classes[i]);
+    }
+    const auto odd = PaperTree::train(spread, spread_classes, split).value();
+    EXPECT_EQ(odd.classes(), 23u);
+    EXPECT_TRUE(PaperTree::from_nodes({odd.nodes().begin(), odd.nodes().end()}));
+    const auto again = PaperTree::train(spread, spread_classes, split).value();
+    ASSERT_EQ(again.nodes().size(), odd.nodes().size());
+    for (std::size_t n = 0; n < odd.nodes().size(); ++n) {
+      EXPECT_EQ(again.nodes()[n].left, odd.nodes()[n].left);
+      EXPECT_EQ(again.nodes()[n].class_id, odd.nodes()[n].class_id);
+    }
+    // Every inner node's centre is the centre of gravity of the class centres below it.
+    for (const auto& n : odd.nodes()) {
+      if (n.left >= 0) {
+        const auto& l = odd.nodes()[std::size_t(n.left)];
+        const auto& r = odd.nodes()[std::size_t(n.right)];
+        const auto leaves = [&](auto&& self, const PaperTree::Node& m) -> int {
+          return m.left < 0 ? 1
+                            : self(self, odd.nodes()[std::size_t(m.left)]) +
+                                  self(self, odd.nodes()[std::size_t(m.right)]);
+        };
+        const float nl = float(leaves(leaves, l));
+        const float nr = float(leaves(leaves, r));
+        const glm::vec3 expect = (nl * l.centre + nr * r.centre) / (nl + nr);
+        EXPECT_LT(glm::distance(n.centre, expect), 1e-5f);
+      }
+    }
+  }
+}
+
+// Balanced 2-means' fixed point: at every inner node, no class of one half leans further
+// towards the other half's centre than any class of the other half does (else swapping the
+// two would have lowered the split's cost, and the iteration would have done it).
+TEST(PaperTree, TwoMeansHalvesAreAFixedPoint) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::vector<glm::vec3> f;
+  std::vector<std::uint16_t> c;
+  for (std::uint16_t i = 0; i < 32; ++i) {
+    f.push_back({unit(rng), 0.3f * unit(rng), unit(rng) * unit(rng)});
+    c.push_back(i);
+  }
+  const auto tree = PaperTree::train(f, c, lfr::recog::TreeSplit::two_means).value();
+  const auto& nodes = tree.nodes();
+  const auto leaves_of = [&](auto&& self, std::size_t n, std::vector<glm::vec3>& out) -> void {
+    if (nodes[n].left < 0) {
+      out.push_back(nodes[n].centre);
+      return;
+    }
+    self(self, std::size_t(nodes[n].left), out);
+    self(self, std::size_t(nodes[n].right), out);
+  };
+  int checked = 0;
+  for (const auto& n : nodes) {
+    if (n.left < 0) {
+      continue;
+    }
+    const glm::vec3 cl = nodes[std::size_t(n.left)].centre;
+    const glm::vec3 cr = nodes[std::size_t(n.right)].centre;
+    const auto lean = [&](const glm::vec3& x) {
+      return glm::dot(x - cl, x - cl) - glm::dot(x - cr, x - cr);
+    };
+    std::vector<glm::vec3> left;
+    std::vector<glm::vec3> right;
+    leaves_of(leaves_of, std::size_t(n.left), left);
+    leaves_of(leaves_of, std::size_t(n.right), right);
+    float left_max = -INFINITY;
+    float right_min = INFINITY;
+    for (const auto& x : left) {
+      left_max = std::max(left_max, lean(x));
+    }
+    for (const auto& x : right) {
+      right_min = std::min(right_min, lean(x));
+    }
+    EXPECT_LE(left_max, right_min + 1e-5f);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 31);
+}
+
+}  // namespace

@@ -123,7 +123,7 @@ expected<CoilDataset, std::string> load_coil(
     }
     const recog::PyramidLevel reduced = pyramid->level(pyramid->levels() - 1);
     const glm::vec3 f = recog::mean_rgb(reduced);
-    const glm::vec3 object_f = recog::object_mean_rgb(reduced);
+    const glm::vec3 object_f = recog::object_mean_rgb(reduced, options.object_threshold);
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     const auto t1 = std::chrono::steady_clock::now();

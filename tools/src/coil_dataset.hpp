@@ -44,6 +44,8 @@ struct CoilDataset {
 struct CoilLoadOptions {
   bool grey = false;            // keep each image in grey too
   std::size_t max_objects = 0;  // 0: all; else the first (lowest numbered) N objects
+  // The object's mean colour: pixels whose brightest channel exceeds this (0..255).
+  float object_threshold = recog::kObjectMinChannel;
 };
 
 // `progress(done, total)` is called while loading.

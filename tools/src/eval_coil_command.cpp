@@ -33,6 +33,9 @@ struct EvalArgs {
   std::string config = "table1";
   std::string protocol = "paper";
   recog::PrestageFeature feature = recog::PrestageFeature::object_mean;  // the paper method's
+  // The paper method's readings that reproduce Table 1 best (bench/RESULTS.md).
+  recog::TreeSplit split = recog::TreeSplit::two_means;
+  float object_threshold = 80.0f;
   std::size_t candidates = 10;
   std::size_t objects = 0;
   float ratio = 0.9f;
@@ -62,7 +65,7 @@ double since_ms(std::chrono::steady_clock::time_point t0) {
 }
 
 RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bool heldout,
-                         recog::PrestageFeature feature) {
+                         recog::PrestageFeature feature, recog::TreeSplit split) {
   std::vector<recog::PaperTree> trees;
   std::set<std::uint16_t> trained_angles;
   for (const auto& angles : config.trees) {
@@ -76,7 +79,7 @@ RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bo
         classes.push_back(im.object);
       }
     }
-    trees.push_back(recog::PaperTree::train(features, classes).value());
+    trees.push_back(recog::PaperTree::train(features, classes, split).value());
   }
   const auto forest = recog::PaperForest::create(std::move(trees)).value();
   RowResult r;
@@ -368,6 +371,8 @@ nlohmann::json prestage_summary(const EvalArgs& a, const CoilDataset& data, cons
   }
   if (!improved) {
     out["feature"] = recog::name(a.feature);
+    out["tree_split"] = recog::name(a.split);
+    out["object_threshold"] = a.object_threshold;
   }
   // How far the rows are from Table 1's (the paper method's target): the mean absolute
   // difference, in accuracy (0..1), over the rows that have both figures.
@@ -445,7 +450,7 @@ int run_eval_prestage(const EvalArgs& a, const CoilDataset& data) {
   RowTotals totals;
   for (const auto& c : row_configs(a)) {
     const RowResult r = improved ? evaluate_improved(data, c, heldout)
-                                 : evaluate_paper(data, c, heldout, a.feature);
+                                 : evaluate_paper(data, c, heldout, a.feature, a.split);
     add_row(totals, c, r, improved);
     if (!a.json) {
       print_row(c, r, improved);
@@ -471,6 +476,7 @@ int run_eval(const EvalArgs& a) {
   CoilLoadOptions load;
   load.grey = sift_stage;  // only SIFT needs the grey copies
   load.max_objects = a.objects;
+  load.object_threshold = a.object_threshold;
   const auto data = load_coil(
       a.dir, [&](std::size_t done, std::size_t total) { bar.update(done, total); }, load);
   bar.finish();
@@ -496,6 +502,14 @@ Command add_eval_coil_command(CLI::App& eval) {
   add_enum_option(*coil, "--feature", args->feature,
                   "--method paper: the mean colour over the whole reduced image or over its "
                   "object's pixels");
+  add_enum_option(*coil, "--tree-split", args->split,
+                  "--method paper: how a tree halves its class sets, top-down along their "
+                  "principal axis or bottom-up by pairing the nearest");
+  coil->add_option("--object-threshold", args->object_threshold,
+                   "--feature object_mean: a reduced image's pixel is the object's where its "
+                   "brightest channel exceeds this (0..255; COIL-100's background is black)")
+      ->check(CLI::Range(0.0f, 254.0f))
+      ->capture_default_str();
   coil->add_option("--candidates", args->candidates,
                    "--stage full: the pre-stage's candidate classes that SIFT searches")
       ->check(CLI::Range(std::size_t{1}, recog::kMaxFallbackCandidates))

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <tuple>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -40,8 +41,11 @@ glm::vec3 principal_axis(std::span<const std::uint32_t> members,
 
 }  // namespace
 
+LFR_DEFINE_NAMED_ENUM(TreeSplit, LFR_RECOG_TREE_SPLITS)
+
 expected<PaperTree, Error> PaperTree::train(std::span<const glm::vec3> features,
-                                            std::span<const std::uint16_t> classes) {
+                                            std::span<const std::uint16_t> classes,
+                                            TreeSplit split) {
   if (features.empty() || features.size() != classes.size()) {
     return unexpected(Error::invalid_input);
   }
@@ -67,14 +71,90 @@ expected<PaperTree, Error> PaperTree::train(std::span<const glm::vec3> features,
   }
   PaperTree t;
   t.nodes_.reserve(2 * centres.size() - 1);
-  t.build(members, centres, ids, 0);
+  if (split == TreeSplit::agglomerative) {
+    t.build_bottom_up(centres, ids);
+  } else {
+    t.build(members, centres, ids, 0, split);
+  }
   return t;
+}
+
+void PaperTree::build_bottom_up(const std::vector<glm::vec3>& centres,
+                                const std::vector<std::uint16_t>& ids) {
+  struct Cluster {
+    glm::vec3 sum;  // of the class centres below
+    std::uint32_t count;
+    std::int32_t left;
+    std::int32_t right;
+    std::uint16_t class_id;
+  };
+  std::vector<Cluster> all;
+  std::vector<std::uint32_t> level;
+  for (std::uint32_t i = 0; i < centres.size(); ++i) {
+    all.push_back({centres[i], 1, -1, -1, ids[i]});
+    level.push_back(i);
+  }
+  const auto centre = [&](std::uint32_t c) {
+    return all[c].sum / static_cast<float>(all[c].count);
+  };
+  while (level.size() > 1) {
+    // Closest pairs first (ties by position: deterministic); an odd one out goes up alone.
+    std::vector<std::tuple<float, std::uint32_t, std::uint32_t>> pairs;
+    for (std::uint32_t a = 0; a < level.size(); ++a) {
+      for (std::uint32_t b = a + 1; b < level.size(); ++b) {
+        pairs.emplace_back(glm::distance(centre(level[a]), centre(level[b])), a, b);
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    std::vector<bool> used(level.size(), false);
+    std::vector<std::uint32_t> next;
+    for (const auto& [d, a, b] : pairs) {
+      if (used[a] || used[b]) {
+        continue;
+      }
+      used[a] = used[b] = true;
+      const Cluster& l = all[level[a]];
+      const Cluster& r = all[level[b]];
+      all.push_back({l.sum + r.sum, l.count + r.count, static_cast<std::int32_t>(level[a]),
+                     static_cast<std::int32_t>(level[b]), 0});
+      next.push_back(static_cast<std::uint32_t>(all.size() - 1));
+    }
+    for (std::uint32_t i = 0; i < level.size(); ++i) {
+      if (!used[i]) {
+        next.push_back(level[i]);
+      }
+    }
+    level = std::move(next);
+  }
+  // Breadth first from the root: every child after its parent, as from_nodes() requires.
+  std::vector<std::uint32_t> order{level[0]};
+  std::vector<std::int32_t> index_of(all.size(), -1);
+  std::vector<int> depth_of(all.size(), 0);
+  index_of[level[0]] = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const Cluster& c = all[order[i]];
+    for (const std::int32_t child : {c.left, c.right}) {
+      if (child >= 0) {
+        index_of[static_cast<std::size_t>(child)] = static_cast<std::int32_t>(order.size());
+        depth_of[static_cast<std::size_t>(child)] = depth_of[order[i]] + 1;
+        order.push_back(static_cast<std::uint32_t>(child));
+      }
+    }
+  }
+  for (const std::uint32_t c : order) {
+    const Cluster& k = all[c];
+    const bool leaf = k.left < 0;
+    nodes_.push_back({centre(c), leaf ? -1 : index_of[static_cast<std::size_t>(k.left)],
+                      leaf ? -1 : index_of[static_cast<std::size_t>(k.right)],
+                      leaf ? k.class_id : std::uint16_t{0}});
+    depth_ = std::max(depth_, depth_of[c]);
+  }
 }
 
 // NOLINTNEXTLINE(misc-no-recursion): offline training; depth is log2 of the class count.
 std::int32_t PaperTree::build(std::span<std::uint32_t> members,
                               const std::vector<glm::vec3>& centres,
-                              const std::vector<std::uint16_t>& ids, int depth) {
+                              const std::vector<std::uint16_t>& ids, int depth, TreeSplit split) {
   const auto index = static_cast<std::int32_t>(nodes_.size());
   const glm::vec3 mean = mean_of(members, centres);
   nodes_.push_back({mean, -1, -1, 0});
@@ -91,8 +171,32 @@ std::int32_t PaperTree::build(std::span<std::uint32_t> members,
     return pa < pb || (pa == pb && a < b);
   });
   const std::size_t half = members.size() / 2;
-  const std::int32_t left = build(members.first(half), centres, ids, depth + 1);
-  const std::int32_t right = build(members.subspan(half), centres, ids, depth + 1);
+  // Balanced 2-means: the halves re-sorted by how much nearer each class is to the one
+  // half's centre than to the other's, until nothing moves.
+  for (int round = 0; split == TreeSplit::two_means && round < 16; ++round) {
+    const glm::vec3 cl = mean_of(members.first(half), centres);
+    const glm::vec3 cr = mean_of(members.subspan(half), centres);
+    const auto lean = [&](std::uint32_t m) {
+      const glm::vec3 dl = centres[m] - cl;
+      const glm::vec3 dr = centres[m] - cr;
+      return glm::dot(dl, dl) - glm::dot(dr, dr);
+    };
+    std::vector<std::uint32_t> before(members.begin(), members.end());
+    std::sort(members.begin(), members.end(), [&](std::uint32_t a, std::uint32_t b) {
+      const float la = lean(a);
+      const float lb = lean(b);
+      return la < lb || (la == lb && a < b);
+    });
+    std::sort(members.begin(), members.begin() + static_cast<std::ptrdiff_t>(half));
+    std::sort(members.begin() + static_cast<std::ptrdiff_t>(half), members.end());
+    std::sort(before.begin(), before.begin() + static_cast<std::ptrdiff_t>(half));
+    std::sort(before.begin() + static_cast<std::ptrdiff_t>(half), before.end());
+    if (std::equal(before.begin(), before.end(), members.begin())) {
+      break;
+    }
+  }
+  const std::int32_t left = build(members.first(half), centres, ids, depth + 1, split);
+  const std::int32_t right = build(members.subspan(half), centres, ids, depth + 1, split);
   nodes_[static_cast<std::size_t>(index)].left = left;
   nodes_[static_cast<std::size_t>(index)].right = right;
   return index;

@@ -9,7 +9,12 @@
 // Readings where the paper is vague (also in the README):
 //   - how a node halves its class set: along the principal axis of its class centres (the
 //     direction of their largest spread), the lower half of the projections to one side;
-//     halves differ by at most one class;
+//     halves differ by at most one class (TreeSplit::principal_axis, top-down; two_means then
+//     moves classes between the halves until each is nearer its own half's centre); or bottom-up,
+//     as "recursively computing new centres of gravity using the previously gained points"
+//     also reads: the class centres paired with their nearest, the pairs' centres of gravity
+//     paired again, and so on to the root (TreeSplit::agglomerative; similar classes then
+//     part only near the leaves, where the descent's last decisions are);
 //   - leaves hold one class each (the tree is built completely);
 //   - the distance the forest's quorum compares is the Euclidean distance from the feature
 //     to the leaf's class centre, in RGB units of 0..1.
@@ -22,9 +27,16 @@
 #include <glm/vec3.hpp>
 
 #include "lfr/platform/expected.hpp"
+#include "lfr/platform/named_enum.hpp"
 #include "lfr/recog/error.hpp"
 
 namespace lfr::recog {
+
+#define LFR_RECOG_TREE_SPLITS(X)                                                         \
+  X(principal_axis, "top-down: each class set halved along its centres' principal axis") \
+  X(two_means, "top-down: halved as balanced 2-means (from the principal axis' halves)") \
+  X(agglomerative, "bottom-up: nearest class centres paired, level by level, to the root")
+LFR_DECLARE_NAMED_ENUM(TreeSplit, std::uint8_t, LFR_RECOG_TREE_SPLITS);
 
 struct TreeResult {
   std::uint16_t class_id = 0;
@@ -42,7 +54,8 @@ class PaperTree {
 
   // One feature and its class per training image; class ids are any values below 65535.
   static expected<PaperTree, Error> train(std::span<const glm::vec3> features,
-                                          std::span<const std::uint16_t> classes);
+                                          std::span<const std::uint16_t> classes,
+                                          TreeSplit split = TreeSplit::principal_axis);
 
   // A tree from stored nodes (model files), checked: node 0 is the root, every other node
   // has exactly one parent with a smaller index (so the descent always ends), a node is a
@@ -61,7 +74,9 @@ class PaperTree {
 
  private:
   std::int32_t build(std::span<std::uint32_t> members, const std::vector<glm::vec3>& centres,
-                     const std::vector<std::uint16_t>& ids, int depth);
+                     const std::vector<std::uint16_t>& ids, int depth, TreeSplit split);
+  void build_bottom_up(const std::vector<glm::vec3>& centres,
+                       const std::vector<std::uint16_t>& ids);
 
   std::vector<Node> nodes_;  // nodes_[0] is the root
   int depth_ = 0;
