@@ -17,6 +17,7 @@ lfr_add_room(recog
     src/match/pose_clusters.cpp
     src/match/two_stage_classifier.cpp
     src/match/vote_fallback.cpp
+    src/pose/contour_alignment.cpp
     src/pose/depth_alignment.cpp
     src/pose/observed_points.cpp
     src/pose/p3p.cpp

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <random>
 
+#include "pose/contour_alignment.hpp"
 #include "pose/depth_alignment.hpp"
 #include "pose/recogniser_state.hpp"
 #include "pose/six_dof.hpp"
@@ -247,6 +248,85 @@ TEST(SixDof, SolvesWhatIsDeterminedAndLeavesTheRest) {
     EXPECT_NEAR(x[i], u[i] * ub / (uu * uu), 1e-9);  // the minimum-norm solution
   }
   EXPECT_FALSE(lfr::recog::detail::solve_determined(Matrix6{}, rhs, 1e-3, x));
+}
+
+}  // namespace
+
+namespace {
+
+using lfr::recog::detail::ContourField;
+
+// The silhouette's boundary field: every pixel's nearest boundary pixel, against brute force.
+TEST(ContourField, NearestBoundaryPixelAgainstBruteForce) {
+  auto& fx = lfr::testing::shared_recognition_fixture();
+  const lfr::lf::Pose truth = fx.pose_at(rotation_of(35.0f, {1, 0, 1}), 150.0f, 120.0f, 0.35f);
+  const auto frame = fx.frame(truth);
+  const auto& mask = frame.image.mask;
+  const std::uint32_t w = fx.k.width;
+  const std::uint32_t h = fx.k.height;
+  ContourField field(std::size_t{w} * h);
+  const lfr::recog::Roi window{frame.roi.x - 10, frame.roi.y - 10, frame.roi.width + 20,
+                               frame.roi.height + 20};
+  ASSERT_TRUE(field.build(mask, w, h, window));
+  std::vector<glm::vec2> boundary;
+  for (int y = window.y; y < window.y + window.height; ++y) {
+    for (int x = window.x; x < window.x + window.width; ++x) {
+      const auto at = [&](int xx, int yy) {
+        return xx >= window.x && yy >= window.y && xx < window.x + window.width &&
+               yy < window.y + window.height && mask[std::size_t(yy) * w + std::size_t(xx)] != 0;
+      };
+      if (at(x, y) && (!at(x - 1, y) || !at(x + 1, y) || !at(x, y - 1) || !at(x, y + 1))) {
+        boundary.emplace_back(float(x) + 0.5f, float(y) + 0.5f);
+      }
+    }
+  }
+  ASSERT_GT(boundary.size(), 50U);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> ux(float(window.x), float(window.x + window.width));
+  std::uniform_real_distribution<float> uy(float(window.y), float(window.y + window.height));
+  for (int i = 0; i < 300; ++i) {
+    const glm::vec2 q(ux(rng), uy(rng));
+    glm::vec2 got;
+    ASSERT_TRUE(field.nearest(q.x, q.y, got));
+    float best = INFINITY;
+    for (const auto& b : boundary) {
+      best = std::min(best, glm::distance(b, glm::floor(q) + 0.5f));
+    }
+    // Two 8-connected sweeps: exact or within a pixel or two of it.
+    EXPECT_LE(glm::distance(got, glm::floor(q) + 0.5f), best + 1.5f);
+  }
+  glm::vec2 out;
+  EXPECT_FALSE(field.nearest(float(window.x) - 2.0f, float(window.y), out));
+  // A window without a boundary.
+  std::vector<std::uint8_t> empty(mask.size(), 0);
+  EXPECT_FALSE(field.build(empty, w, h, window));
+}
+
+// The outline's alignment pulls a start that is too near or too far, and turned, back onto
+// the silhouette: the distance is what it pins best.
+TEST(ContourAlignment, RecoversDistanceAndPlacementFromTheOutline) {
+  auto& fx = lfr::testing::shared_recognition_fixture();
+  const glm::vec3 centre = fx.database.objects()[0].centre;
+  for (const float scale : {0.85f, 1.15f}) {
+    const lfr::lf::Pose truth = fx.pose_at(rotation_of(60.0f, {0, 1, 0.4f}), 170.0f, 115.0f, 0.4f);
+    const auto frame = fx.frame(truth);
+    ContourField field(std::size_t{fx.k.width} * fx.k.height);
+    const lfr::recog::Roi window{frame.roi.x - 15, frame.roi.y - 15, frame.roi.width + 30,
+                                 frame.roi.height + 30};
+    ASSERT_TRUE(field.build(frame.image.mask, fx.k.width, fx.k.height, window));
+    const glm::vec3 c = truth.rotation * centre + truth.translation;
+    lfr::lf::Pose start =
+        lfr::recog::rotate_about(truth, glm::normalize(glm::vec3(1, 1, 0)), glm::radians(6.0f), c);
+    start.translation += (scale - 1.0f) * c + glm::vec3(0.004f, -0.003f, 0.0f);
+    lfr::recog::detail::ContourScratch scratch(300);
+    const lfr::lf::Pose got = lfr::recog::detail::align_to_contour(
+        surface(), field, fx.k, start, float(std::max(frame.roi.width, frame.roi.height)), scratch,
+        6);
+    const float before = glm::distance(start.translation, truth.translation);
+    const float after = glm::distance(got.translation, truth.translation);
+    EXPECT_LT(after, 0.25f * before) << scale;
+    EXPECT_LT(after, 0.012f) << scale;  // 3 % of the distance
+  }
 }
 
 }  // namespace

@@ -57,6 +57,7 @@ struct EvalPoseArgs {
   std::uint32_t align_iterations = 8;
   std::uint32_t aligned_rendered = 8;
   bool no_colour_mask = false;
+  bool no_contour = false;
 };
 
 struct Variant {
@@ -238,6 +239,7 @@ recog::RecogniserConfig recogniser_config(const EvalPoseArgs& a, const SceneOpti
   config.align_iterations = a.align_iterations;
   config.aligned_per_class = a.aligned_rendered;
   config.colour_mask = !a.no_colour_mask;
+  config.contour_align = !a.no_contour;
   return config;
 }
 
@@ -410,7 +412,8 @@ int run_eval_pose(const EvalPoseArgs& a) {
                      {"refine_iterations", a.refine_iterations},
                      {"align_iterations", a.align_iterations},
                      {"aligned_rendered", a.aligned_rendered},
-                     {"colour_mask", !a.no_colour_mask}};
+                     {"colour_mask", !a.no_colour_mask},
+                     {"contour_align", !a.no_contour}};
   j["options"] = {{"depth", a.depth},       {"clutter", a.clutter}, {"occlusion", a.occlusion},
                   {"lighting", a.lighting}, {"noise", a.noise},     {"seed", a.seed},
                   {"cameras", a.cameras},   {"res", a.resolution},  {"views", a.views}};
@@ -500,6 +503,8 @@ Command add_eval_pose_command(CLI::App& eval) {
       ->capture_default_str();
   app->add_flag("--no-colour-mask", args->no_colour_mask,
                 "Without depth: no silhouette from the colours the ROI's surroundings lack");
+  app->add_flag("--no-contour", args->no_contour,
+                "Without depth: initial poses not aligned to the silhouette's outline");
   app->add_flag("--json", args->json, "Print one JSON object on one line");
   return {app, [args] { return run_eval_pose(*args); }};
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "pose/contour_alignment.hpp"
 #include "pose/depth_alignment.hpp"
 #include "pose/recogniser_state.hpp"
 
@@ -22,6 +23,11 @@ constexpr std::size_t kMaxStarts = 8;
 // The foreground's points aligned to a surface: enough to pin six parameters many times
 // over; more only costs time.
 constexpr std::size_t kMaxAlignPoints = 400;
+// Outline points per contour alignment step, and steps.
+constexpr std::size_t kMaxContourPoints = 300;
+constexpr std::uint32_t kContourIterations = 6;
+// The contour's window: the ROI grown by this share of its size on each side.
+constexpr float kContourMargin = 0.25f;
 // Depth differences count up to this share of the object's radius (lf's truncated loss).
 constexpr float kDepthTruncation = 0.1f;
 
@@ -99,14 +105,27 @@ struct Recogniser::State {
   // The foreground's depth as points (camera frame), when the frame has depth.
   std::vector<glm::vec3> cloud;
   std::size_t cloud_count = 0;
+  // Without depth, with a silhouette: its boundary, for aligning outlines to it.
+  std::optional<detail::ContourField> contour;
+  detail::ContourScratch contour_scratch{kMaxContourPoints};
+  bool contour_ready = false;
+  float contour_size = 0.0f;  // the ROI's larger side, pixels
+  [[nodiscard]] lf::Pose outlined(const lf::Pose& p, std::uint16_t class_id,
+                                  const lf::Intrinsics& k) noexcept;
+  // The frame's points (with depth) or its silhouette's boundary (without), for the
+  // alignments.
+  void prepare_alignment(const RecogniserFrame& f, const detail::Found& found,
+                         const RecogniserConfig& c) noexcept;
   // `p` aligned to the frame's points when there are some and the configuration asks for it.
   [[nodiscard]] lf::Pose aligned(const lf::Pose& p, std::uint16_t class_id,
                                  const RecogniserConfig& c) const noexcept;
   // The first `kept` pairs placed and aligned, the best c.aligned_per_class of them by their
   // fit into `fits`, best first; how many.
+  // Past the deadline it stops at the first aligned pair (anytime).
   template <typename Placed>
   std::size_t rank_aligned(const RecogniserFrame& f, std::size_t kept, std::uint16_t class_id,
-                           const RecogniserConfig& c, const Placed& placed) noexcept;
+                           const RecogniserConfig& c, const Deadline& deadline,
+                           const Placed& placed) noexcept;
   struct Fit {
     float misfit;
     lf::Pose pose;
@@ -182,6 +201,7 @@ expected<Recogniser, Error> Recogniser::create(const RecogniserConfig& config,
   s->prestage_rgb.resize(std::size_t{kPrestageSize} * kPrestageSize * 3);
   s->view_similarity.resize(database.views().size());
   s->cloud.resize(kMaxAlignPoints);
+  s->contour.emplace(frame);
   if (config.sift_size > 0 && database.has_descriptors()) {
     auto sift = Sift::create(config.sift_size, config.sift_size, config.keypoints);
     if (!sift) {
@@ -347,13 +367,14 @@ lf::Pose Recogniser::State::aligned(const lf::Pose& p, std::uint16_t class_id,
 template <typename Placed>
 std::size_t Recogniser::State::rank_aligned(const RecogniserFrame& f, std::size_t kept,
                                             std::uint16_t class_id, const RecogniserConfig& c,
+                                            const Deadline& deadline,
                                             const Placed& placed) noexcept {
   detail::AlignOptions o;
   o.iterations = c.align_iterations;
   const detail::SurfaceModel& surface = surfaces[class_id];
   const std::size_t keep = std::min<std::size_t>(c.aligned_per_class, fits.size());
   std::size_t n = 0;
-  for (std::size_t i = 0; i < kept; ++i) {
+  for (std::size_t i = 0; i < kept && !(n > 0 && deadline.expired(*clock)); ++i) {
     const detail::Alignment a =
         detail::align_to_surface(surface, std::span(cloud).first(cloud_count), placed(i), o);
     const float misfit = 1.0f - a.inlier_share +
@@ -372,6 +393,31 @@ std::size_t Recogniser::State::rank_aligned(const RecogniserFrame& f, std::size_
   return n;
 }
 
+void Recogniser::State::prepare_alignment(const RecogniserFrame& f, const detail::Found& found,
+                                          const RecogniserConfig& c) noexcept {
+  cloud_count = found.has_mask ? detail::observed_points(f, foreground, found.roi, cloud) : 0;
+  contour_ready = false;
+  if (found.has_mask && f.depth.empty() && c.contour_align) {
+    const auto grow = [&](std::int32_t side) noexcept {
+      return static_cast<std::int32_t>(kContourMargin * static_cast<float>(side));
+    };
+    const Roi window{found.roi.x - grow(found.roi.width), found.roi.y - grow(found.roi.height),
+                     found.roi.width + 2 * grow(found.roi.width),
+                     found.roi.height + 2 * grow(found.roi.height)};
+    contour_ready = contour->build(foreground, f.k.width, f.k.height, window);
+    contour_size = static_cast<float>(std::max(found.roi.width, found.roi.height));
+  }
+}
+
+lf::Pose Recogniser::State::outlined(const lf::Pose& p, std::uint16_t class_id,
+                                     const lf::Intrinsics& k) noexcept {
+  if (!contour_ready) {
+    return p;
+  }
+  return detail::align_to_contour(surfaces[class_id], *contour, k, p, contour_size, contour_scratch,
+                                  kContourIterations);
+}
+
 void Recogniser::State::polish(const RecogniserFrame& f, const detail::Found& found,
                                std::uint16_t class_id, const RecogniserConfig& c,
                                Recognition& out) noexcept {
@@ -382,8 +428,10 @@ void Recogniser::State::polish(const RecogniserFrame& f, const detail::Found& fo
   o.start_reach = 0.1f;
   o.damping = 0.1;
   const lf::Pose pose =
-      detail::align_to_surface(surfaces[class_id], std::span(cloud).first(cloud_count), out.pose, o)
-          .pose;
+      cloud_count > 0 ? detail::align_to_surface(surfaces[class_id],
+                                                 std::span(cloud).first(cloud_count), out.pose, o)
+                            .pose
+                      : outlined(out.pose, class_id, f.k);
   const CropWindow w = detail::crop_window(found.roi, c.roi_margin, finest_level(c));
   const lf::ObservedImage observed = observe(f, found, w, class_id);
   std::array<lf::Dissimilarity, 1> d{};
@@ -473,9 +521,10 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
     // on the surface, silhouette inside the foreground) are rendered: the alignment costs
     // a tenth of a render.
     const bool aligning = c.align_iterations > 0 && cloud_count > 0;
-    const std::size_t rendered = aligning ? rank_aligned(f, kept, cand.class_id, c, placed) : kept;
+    const std::size_t rendered =
+        aligning ? rank_aligned(f, kept, cand.class_id, c, deadline, placed) : kept;
     for (std::size_t i = 0; i < rendered; ++i) {
-      batch_poses[filled++] = aligning ? fits[i].pose : placed(i);
+      batch_poses[filled++] = aligning ? fits[i].pose : outlined(placed(i), cand.class_id, f.k);
       // Past the deadline with nothing scored yet: score what there is, at once (anytime).
       const bool late = start_count == 0 && deadline.expired(*clock);
       if ((filled == batch || late) && !flush()) {
@@ -542,7 +591,7 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
   s.prestage(f, found, config_.candidates, out);
   detail::observe_template(f, s.foreground, found.has_mask, found.median_depth, found.roi,
                            s.observed_template);
-  s.cloud_count = found.has_mask ? detail::observed_points(f, s.foreground, found.roi, s.cloud) : 0;
+  s.prepare_alignment(f, found, config_);
   const Timestamp t_prestage = clock.now();
   std::optional<ScoredPose> from_pnp;
   // SIFT and PnP only when the last frame's took still fits before the deadline (unless the
@@ -625,7 +674,8 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     out.iterations += r.iterations;
     in_time = r.stop != RefineStop::deadline;
   }
-  if (config_.refine && in_time && s.cloud_count > 0 && config_.align_iterations > 0) {
+  if (config_.refine && in_time &&
+      ((s.cloud_count > 0 && config_.align_iterations > 0) || s.contour_ready)) {
     s.polish(f, found, best.class_id, config_, out);
   }
   const Timestamp t_end = clock.now();

@@ -14,10 +14,12 @@
 //      by a 20x20 template of each (grey levels, silhouette) against the ROI; the best
 //      placed where the ROI says (the silhouette's box fitted to it, the depth from the
 //      frame's where there is some), plus PnP's pose; with depth, each aligned to the
-//      foreground's points (ICP on the object's surface); rendered small and compared, the
-//      best kept.
+//      foreground's points (ICP on the object's surface), without depth but with a
+//      silhouette, its outline aligned to the silhouette's boundary; rendered small and
+//      compared, the best kept.
 //   5. refinement by synthesis (PoseRefiner), coarse to fine over `levels` (the crop's larger
-//      side in pixels), until the score stops improving or the deadline comes.
+//      side in pixels), until the score stops improving or the deadline comes; then, in
+//      time, aligned once more (to the points, or to the outline) and scored.
 //
 // Everything is sized at create(); recognise() allocates nothing. One caller at a time.
 // The database and the synthesisers (one per database object, in its order) must outlive it.
@@ -79,6 +81,8 @@ struct RecogniserConfig {
   // Neither depth nor a mask, but a ROI: the ROI's pixels whose colours are rare in a ring
   // around it are the object (its silhouette, for the pre-stage, SIFT and the comparisons).
   bool colour_mask = true;
+  // With a silhouette and no depth: each initial pose's outline aligned to it first.
+  bool contour_align = true;
   float roi_margin = 0.2f;  // added around the ROI on each side, share of its size
   lf::SimilarityWeights weights{};
   // Which initial poses are tried (at least one) and whether they are refined: the variants
