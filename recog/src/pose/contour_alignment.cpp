@@ -38,6 +38,10 @@ bool ContourField::build(std::span<const std::uint8_t> mask, std::uint32_t frame
     window_ = {};
     return false;
   }
+  // Window index of (x, y), in size_t before any product.
+  const auto cell = [w](std::int32_t x, std::int32_t y) noexcept {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+  };
   const auto at = [&](std::int32_t x, std::int32_t y) noexcept {
     return mask[static_cast<std::size_t>(y0 + y) * frame_width +
                 static_cast<std::size_t>(x0 + x)] != 0;
@@ -47,7 +51,7 @@ bool ContourField::build(std::span<const std::uint8_t> mask, std::uint32_t frame
     for (std::int32_t x = 0; x < w; ++x) {
       const bool edge = at(x, y) && ((x > 0 && !at(x - 1, y)) || (x + 1 < w && !at(x + 1, y)) ||
                                      (y > 0 && !at(x, y - 1)) || (y + 1 < h && !at(x, y + 1)));
-      nearest_[static_cast<std::size_t>(y * w + x)] = edge ? y * w + x : -1;
+      nearest_[cell(x, y)] = edge ? y * w + x : -1;
       any = any || edge;
     }
   }
@@ -66,7 +70,7 @@ bool ContourField::build(std::span<const std::uint8_t> mask, std::uint32_t frame
       const std::int32_t y = forward ? j : h - 1 - j;
       for (std::int32_t i = 0; i < w; ++i) {
         const std::int32_t x = forward ? i : w - 1 - i;
-        std::int32_t& best = nearest_[static_cast<std::size_t>(y * w + x)];
+        std::int32_t& best = nearest_[cell(x, y)];
         const std::int32_t s = forward ? -1 : 1;
         const std::int32_t around[4][2] = {{s, 0}, {-1, s}, {0, s}, {1, s}};
         for (const auto& o : around) {
@@ -75,7 +79,7 @@ bool ContourField::build(std::span<const std::uint8_t> mask, std::uint32_t frame
           if (nx < 0 || ny < 0 || nx >= w || ny >= h) {
             continue;
           }
-          const std::int32_t n = nearest_[static_cast<std::size_t>(ny * w + nx)];
+          const std::int32_t n = nearest_[cell(nx, ny)];
           if (n >= 0 && (best < 0 || d2(x, y, n) < d2(x, y, best))) {
             best = n;
           }
@@ -92,12 +96,15 @@ bool ContourField::nearest(float u, float v, glm::vec2& out) const noexcept {
   if (!(u == u) || !(v == v) || x < 0 || y < 0 || x >= window_.width || y >= window_.height) {
     return false;
   }
-  const std::int32_t n = nearest_[static_cast<std::size_t>(y * window_.width + x)];
+  const std::int32_t n =
+      nearest_[static_cast<std::size_t>(y) * static_cast<std::size_t>(window_.width) +
+               static_cast<std::size_t>(x)];
   if (n < 0) {
     return false;
   }
-  out = {static_cast<float>(window_.x + n % window_.width) + 0.5f,
-         static_cast<float>(window_.y + n / window_.width) + 0.5f};
+  const std::int32_t row = n / window_.width;  // the window's row and column of it
+  const std::int32_t column = n % window_.width;
+  out = {static_cast<float>(window_.x + column) + 0.5f, static_cast<float>(window_.y + row) + 0.5f};
   return true;
 }
 
