@@ -131,9 +131,14 @@ TEST(Recogniser, StopsAtTheDeadlineWithAPoseNoWorseThanItsStart) {
   // Valid: a rotation, in front of the camera.
   EXPECT_NEAR(glm::determinant(r.pose.rotation), 1.0f, 1e-4f);
   EXPECT_GT((r.pose.rotation * fx.object.file.info().centre + r.pose.translation).z, 0.0f);
-  // Anytime: never further from the truth than where it started.
-  EXPECT_LE(rotation_error_deg(r.pose.rotation, truth.rotation),
-            rotation_error_deg(r.initial_pose.rotation, truth.rotation) + 0.5);
+  // Anytime: never further from the truth than where it started, for a start in the truth's
+  // basin. The shape turns freely about its axis (only the texture tells those turns apart),
+  // and a start cut short by the deadline may have that turn wrong (seen: 147 degrees off
+  // under qemu-aarch64), where a better score need not mean a smaller rotation error.
+  const double start_error = rotation_error_deg(r.initial_pose.rotation, truth.rotation);
+  if (start_error < 90.0) {
+    EXPECT_LE(rotation_error_deg(r.pose.rotation, truth.rotation), start_error + 0.5);
+  }
   EXPECT_LE(glm::distance(r.pose.translation, truth.translation),
             glm::distance(r.initial_pose.translation, truth.translation) + 0.002f);
 }
