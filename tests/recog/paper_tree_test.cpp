@@ -236,4 +236,69 @@ TEST(PaperTree, TwoMeansHalvesAreAFixedPoint) {
   EXPECT_EQ(checked, 31);
 }
 
+// A leaf that holds a class set: the descent stops at the first node with at most k classes
+// below it and answers the nearest of their centres; checked against the same rule written
+// out recursively, on every split (bottom-up trees are stored breadth first, top-down ones
+// depth first) and on the tree read back from its nodes.
+TEST(PaperTree, LeafClassSetsAnswerTheNearestOfTheirClasses) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::vector<glm::vec3> f;
+  std::vector<std::uint16_t> c;
+  for (std::uint16_t i = 0; i < 23; ++i) {
+    f.push_back({unit(rng), unit(rng), unit(rng)});
+    c.push_back(std::uint16_t(7 * i + 3));
+  }
+  for (const auto split : lfr::all_values<lfr::recog::TreeSplit>()) {
+    SCOPED_TRACE(std::string(lfr::recog::name(split)));
+    const auto trained = PaperTree::train(f, c, split).value();
+    const auto stored = PaperTree::from_nodes({trained.nodes().begin(), trained.nodes().end()});
+    ASSERT_TRUE(stored);
+    const auto& nodes = trained.nodes();
+    const auto leaves_of = [&](auto&& self, std::size_t n,
+                               std::vector<std::size_t>& out) -> void {
+      if (nodes[n].left < 0) {
+        out.push_back(n);
+        return;
+      }
+      self(self, std::size_t(nodes[n].left), out);
+      self(self, std::size_t(nodes[n].right), out);
+    };
+    int narrowed = 0;
+    for (int q = 0; q < 200; ++q) {
+      const glm::vec3 x(unit(rng), unit(rng), unit(rng));
+      for (const std::size_t k : {1, 2, 3, 5, 8, 23, 100}) {
+        std::size_t n = 0;
+        std::vector<std::size_t> below;
+        for (;;) {
+          below.clear();
+          leaves_of(leaves_of, n, below);
+          if (nodes[n].left < 0 || below.size() <= k) {
+            break;
+          }
+          const auto& l = nodes[std::size_t(nodes[n].left)];
+          const auto& r = nodes[std::size_t(nodes[n].right)];
+          n = std::size_t(glm::distance(x, l.centre) <= glm::distance(x, r.centre)
+                              ? nodes[n].left
+                              : nodes[n].right);
+        }
+        std::size_t best = below[0];
+        for (const std::size_t b : below) {
+          if (glm::distance(x, nodes[b].centre) < glm::distance(x, nodes[best].centre)) {
+            best = b;
+          }
+        }
+        const auto got = trained.classify(x, k);
+        EXPECT_EQ(got.class_id, nodes[best].class_id) << "k " << k;
+        EXPECT_NEAR(got.distance, glm::distance(x, nodes[best].centre), 1e-6f);
+        EXPECT_EQ(stored->classify(x, k).class_id, got.class_id);
+        narrowed += (k == 5 && got.class_id != trained.classify(x, 1).class_id) ? 1 : 0;
+      }
+      EXPECT_EQ(trained.classify(x, 23).class_id, trained.nearest_centre(x).class_id);
+      EXPECT_EQ(trained.classify(x, 0).class_id, trained.classify(x, 1).class_id);
+    }
+    EXPECT_GT(narrowed, 0) << "the leaf sets never changed an answer: the test tests nothing";
+  }
+}
+
 }  // namespace

@@ -43,6 +43,17 @@ if(NOT object_difference LESS whole_difference)
   message(FATAL_ERROR "object_mean (${object_difference}) must be closer to Table 1 than "
                       "image_mean (${whole_difference})")
 endif()
+# Leaves holding class sets (the default, 10) against the complete tree: closer to Table 1.
+lfr_run(complete eval coil --dir "${DIR}" --method paper --config table1 --protocol paper
+        --leaf-classes 1 --json)
+string(JSON complete_difference GET "${complete}" paper_mean_abs_difference)
+string(JSON leaf_classes GET "${object}" leaf_classes)
+message(STATUS "against Table 1: complete trees ${complete_difference}, leaves of "
+               "${leaf_classes} classes ${object_difference}")
+if(NOT leaf_classes EQUAL 10 OR NOT object_difference LESS complete_difference)
+  message(FATAL_ERROR "leaves of ${leaf_classes} classes (${object_difference}) must be closer "
+                      "to Table 1 than complete trees (${complete_difference})")
+endif()
 # heldout: the row trained on every view has nothing left to test.
 string(JSON first TYPE "${out}" rows 0 accuracy)
 if(NOT first STREQUAL "NULL")

@@ -36,6 +36,7 @@ struct EvalArgs {
   // The paper method's readings that reproduce Table 1 best (bench/RESULTS.md).
   recog::TreeSplit split = recog::TreeSplit::two_means;
   float object_threshold = 80.0f;
+  std::size_t leaf_classes = 10;  // the paper's incomplete trees (bench/RESULTS.md)
   std::size_t candidates = 10;
   std::size_t objects = 0;
   float ratio = 0.9f;
@@ -65,7 +66,8 @@ double since_ms(std::chrono::steady_clock::time_point t0) {
 }
 
 RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bool heldout,
-                         recog::PrestageFeature feature, recog::TreeSplit split) {
+                         const EvalArgs& a) {
+  const recog::PrestageFeature feature = a.feature;
   std::vector<recog::PaperTree> trees;
   std::set<std::uint16_t> trained_angles;
   for (const auto& angles : config.trees) {
@@ -79,7 +81,7 @@ RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bo
         classes.push_back(im.object);
       }
     }
-    trees.push_back(recog::PaperTree::train(features, classes, split).value());
+    trees.push_back(recog::PaperTree::train(features, classes, a.split).value());
   }
   const auto forest = recog::PaperForest::create(std::move(trees)).value();
   RowResult r;
@@ -90,7 +92,7 @@ RowResult evaluate_paper(const CoilDataset& data, const ForestConfig& config, bo
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const auto result = forest.classify(feature_of(im, feature));
+    const auto result = forest.classify(feature_of(im, feature), a.leaf_classes);
     r.classify_ms.push_back(since_ms(t0));
     correct += result.class_id == im.object ? 1 : 0;
     correct_exhaustive +=
@@ -312,7 +314,8 @@ void add_row(RowTotals& totals, const ForestConfig& c, const RowResult& r, bool 
 void print_prestage_header(const EvalArgs& a, const CoilDataset& data, bool improved) {
   std::cout << "pre-stage, method " << a.method;
   if (!improved) {
-    std::cout << " (feature " << recog::name(a.feature) << ")";
+    std::cout << " (feature " << recog::name(a.feature) << ", split " << recog::name(a.split)
+              << ", leaves of at most " << a.leaf_classes << " classes)";
   }
   std::cout << ", protocol " << a.protocol << ", " << data.objects.size() << " objects, "
             << data.images.size() << " images\n"
@@ -373,6 +376,7 @@ nlohmann::json prestage_summary(const EvalArgs& a, const CoilDataset& data, cons
     out["feature"] = recog::name(a.feature);
     out["tree_split"] = recog::name(a.split);
     out["object_threshold"] = a.object_threshold;
+    out["leaf_classes"] = a.leaf_classes;
   }
   // How far the rows are from Table 1's (the paper method's target): the mean absolute
   // difference, in accuracy (0..1), over the rows that have both figures.
@@ -450,7 +454,7 @@ int run_eval_prestage(const EvalArgs& a, const CoilDataset& data) {
   RowTotals totals;
   for (const auto& c : row_configs(a)) {
     const RowResult r = improved ? evaluate_improved(data, c, heldout)
-                                 : evaluate_paper(data, c, heldout, a.feature, a.split);
+                                 : evaluate_paper(data, c, heldout, a);
     add_row(totals, c, r, improved);
     if (!a.json) {
       print_row(c, r, improved);
@@ -509,6 +513,12 @@ Command add_eval_coil_command(CLI::App& eval) {
                    "--feature object_mean: a reduced image's pixel is the object's where its "
                    "brightest channel exceeds this (0..255; COIL-100's background is black)")
       ->check(CLI::Range(0.0f, 254.0f))
+      ->capture_default_str();
+  coil->add_option("--leaf-classes", args->leaf_classes,
+                   "--method paper: how many classes a tree's leaf may hold (the descent stops "
+                   "at the first node with at most this many below it and takes the nearest "
+                   "of their centres; 1: a complete tree)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100}))
       ->capture_default_str();
   coil->add_option("--candidates", args->candidates,
                    "--stage full: the pre-stage's candidate classes that SIFT searches")

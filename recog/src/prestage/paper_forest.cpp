@@ -27,8 +27,9 @@ ForestResult quorum(std::span<const PaperTree> trees, F&& per_tree) noexcept {
 
 }  // namespace
 
-ForestResult PaperForest::classify(const glm::vec3& feature) const noexcept {
-  return quorum(trees_, [&](const PaperTree& t) { return t.classify(feature); });
+ForestResult PaperForest::classify(const glm::vec3& feature,
+                                   std::size_t leaf_classes) const noexcept {
+  return quorum(trees_, [&](const PaperTree& t) { return t.classify(feature, leaf_classes); });
 }
 
 ForestResult PaperForest::nearest_centre(const glm::vec3& feature) const noexcept {

@@ -1,7 +1,6 @@
 #include "lfr/recog/prestage/paper_tree.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <map>
 #include <tuple>
 
@@ -76,6 +75,7 @@ expected<PaperTree, Error> PaperTree::train(std::span<const glm::vec3> features,
   } else {
     t.build(members, centres, ids, 0, split);
   }
+  t.index_leaves();
   return t;
 }
 
@@ -202,9 +202,35 @@ std::int32_t PaperTree::build(std::span<std::uint32_t> members,
   return index;
 }
 
-TreeResult PaperTree::classify(const glm::vec3& feature) const noexcept {
+void PaperTree::index_leaves() {
+  leaves_.clear();
+  below_.assign(nodes_.size(), {});
+  // Depth first with an explicit stack (a stored tree may be as deep as it is wide); a
+  // node's run closes once all of its children's have.
+  std::vector<std::pair<std::uint32_t, bool>> stack{{0, false}};
+  while (!stack.empty()) {
+    const auto [n, closing] = stack.back();
+    stack.pop_back();
+    const Node& node = nodes_[n];
+    if (closing) {
+      below_[n].count = static_cast<std::uint32_t>(leaves_.size()) - below_[n].first;
+      continue;
+    }
+    below_[n].first = static_cast<std::uint32_t>(leaves_.size());
+    if (node.left < 0) {
+      leaves_.push_back(n);
+      below_[n].count = 1;
+      continue;
+    }
+    stack.emplace_back(n, true);
+    stack.emplace_back(static_cast<std::uint32_t>(node.right), false);
+    stack.emplace_back(static_cast<std::uint32_t>(node.left), false);
+  }
+}
+
+TreeResult PaperTree::classify(const glm::vec3& feature, std::size_t leaf_classes) const noexcept {
   std::size_t n = 0;
-  while (nodes_[n].left >= 0) {
+  while (nodes_[n].left >= 0 && below_[n].count > leaf_classes) {
     const Node& l = nodes_[static_cast<std::size_t>(nodes_[n].left)];
     const Node& r = nodes_[static_cast<std::size_t>(nodes_[n].right)];
     const glm::vec3 dl = feature - l.centre;
@@ -212,7 +238,19 @@ TreeResult PaperTree::classify(const glm::vec3& feature) const noexcept {
     n = static_cast<std::size_t>(glm::dot(dl, dl) <= glm::dot(dr, dr) ? nodes_[n].left
                                                                       : nodes_[n].right);
   }
-  return {nodes_[n].class_id, glm::length(feature - nodes_[n].centre)};
+  // The leaf's class set: its nearest class centre (the first one's whatever the distance,
+  // so that a feature of NaNs still gets a class).
+  const Run run = below_[n];
+  const Node& first = nodes_[leaves_[run.first]];
+  TreeResult best{first.class_id, glm::length(feature - first.centre)};
+  for (std::uint32_t i = run.first + 1; i < run.first + run.count; ++i) {
+    const Node& leaf = nodes_[leaves_[i]];
+    const float d = glm::length(feature - leaf.centre);
+    if (d < best.distance) {
+      best = {leaf.class_id, d};
+    }
+  }
+  return best;
 }
 
 }  // namespace lfr::recog
@@ -254,20 +292,12 @@ expected<PaperTree, Error> PaperTree::from_nodes(std::vector<Node> nodes) {
     }
   }
   t.nodes_ = std::move(nodes);
+  t.index_leaves();
   return t;
 }
 
 TreeResult PaperTree::nearest_centre(const glm::vec3& feature) const noexcept {
-  TreeResult best{0, std::numeric_limits<float>::infinity()};
-  for (const Node& n : nodes_) {
-    if (n.left < 0) {
-      const float d = glm::length(feature - n.centre);
-      if (d < best.distance) {
-        best = {n.class_id, d};
-      }
-    }
-  }
-  return best;
+  return classify(feature, leaves_.size());
 }
 
 }  // namespace lfr::recog

@@ -28,7 +28,9 @@ class PaperForest {
  public:
   static expected<PaperForest, Error> create(std::vector<PaperTree> trees);
 
-  [[nodiscard]] ForestResult classify(const glm::vec3& feature) const noexcept;
+  // leaf_classes: as PaperTree::classify's, for every tree.
+  [[nodiscard]] ForestResult classify(const glm::vec3& feature,
+                                      std::size_t leaf_classes = 1) const noexcept;
   // The same quorum over every tree's exhaustive nearest_centre() (reference).
   [[nodiscard]] ForestResult nearest_centre(const glm::vec3& feature) const noexcept;
   [[nodiscard]] std::span<const PaperTree> trees() const noexcept { return trees_; }

@@ -15,7 +15,11 @@
 //     also reads: the class centres paired with their nearest, the pairs' centres of gravity
 //     paired again, and so on to the root (TreeSplit::agglomerative; similar classes then
 //     part only near the leaves, where the descent's last decisions are);
-//   - leaves hold one class each (the tree is built completely);
+//   - "the trees need not necessarily be built up completely, whole class sets can be held by
+//     leaf nodes": the tree is built completely, and classify() takes how many classes a
+//     leaf may hold; the descent stops at the first node with at most that many classes
+//     below it, and the leaf's class is the one of those whose centre is nearest (1: every
+//     leaf one class; the class count: the exhaustive nearest centre);
 //   - the distance the forest's quorum compares is the Euclidean distance from the feature
 //     to the leaf's class centre, in RGB units of 0..1.
 // Training allocates (offline); classify() does not.
@@ -62,7 +66,9 @@ class PaperTree {
   // leaf exactly when it has no children, and no class appears in two leaves.
   static expected<PaperTree, Error> from_nodes(std::vector<Node> nodes);
 
-  [[nodiscard]] TreeResult classify(const glm::vec3& feature) const noexcept;
+  // O(log N + leaf_classes); leaf_classes 0 reads as 1.
+  [[nodiscard]] TreeResult classify(const glm::vec3& feature,
+                                    std::size_t leaf_classes = 1) const noexcept;
   // The nearest class centre over all leaves, O(N): what the descent approximates (a
   // reference for tests and the evaluation, not for the real-time path).
   [[nodiscard]] TreeResult nearest_centre(const glm::vec3& feature) const noexcept;
@@ -78,7 +84,17 @@ class PaperTree {
   void build_bottom_up(const std::vector<glm::vec3>& centres,
                        const std::vector<std::uint16_t>& ids);
 
+  // Where every node's classes are: leaves_ lists the leaf nodes depth first, so a node's
+  // leaves are the run below_[n] of it (derived from nodes_ at construction).
+  struct Run {
+    std::uint32_t first = 0;
+    std::uint32_t count = 0;
+  };
+  void index_leaves();
+
   std::vector<Node> nodes_;  // nodes_[0] is the root
+  std::vector<std::uint32_t> leaves_;
+  std::vector<Run> below_;
   int depth_ = 0;
 };
 
