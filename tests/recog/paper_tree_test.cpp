@@ -255,8 +255,7 @@ TEST(PaperTree, LeafClassSetsAnswerTheNearestOfTheirClasses) {
     const auto stored = PaperTree::from_nodes({trained.nodes().begin(), trained.nodes().end()});
     ASSERT_TRUE(stored);
     const auto& nodes = trained.nodes();
-    const auto leaves_of = [&](auto&& self, std::size_t n,
-                               std::vector<std::size_t>& out) -> void {
+    const auto leaves_of = [&](auto&& self, std::size_t n, std::vector<std::size_t>& out) -> void {
       if (nodes[n].left < 0) {
         out.push_back(n);
         return;

@@ -453,8 +453,8 @@ int run_eval_prestage(const EvalArgs& a, const CoilDataset& data) {
   }
   RowTotals totals;
   for (const auto& c : row_configs(a)) {
-    const RowResult r = improved ? evaluate_improved(data, c, heldout)
-                                 : evaluate_paper(data, c, heldout, a);
+    const RowResult r =
+        improved ? evaluate_improved(data, c, heldout) : evaluate_paper(data, c, heldout, a);
     add_row(totals, c, r, improved);
     if (!a.json) {
       print_row(c, r, improved);
