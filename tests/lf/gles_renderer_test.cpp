@@ -91,6 +91,7 @@ void expect_robust_sums_agree(const lfr::lf::Dissimilarity& g, const lfr::lf::Di
   const double n = static_cast<double>(std::max<std::uint64_t>(c.covered, 1));
   const auto count = [](std::uint64_t v) { return static_cast<double>(v); };
   EXPECT_NEAR(count(g.covered), count(c.covered), 0.01 * n);
+  EXPECT_NEAR(count(g.correlated), count(c.correlated), 0.01 * n);
   EXPECT_NEAR(count(g.only_rendered), count(c.only_rendered), 0.01 * n);
   EXPECT_NEAR(count(g.only_observed), count(c.only_observed), 0.01 * n);
   EXPECT_NEAR(g.sum_r / n, c.sum_r / n, 0.01);
@@ -306,6 +307,7 @@ TEST(GlesRenderer, ComputesTheRobustSumsAsCompareViewDoesOnTheSameViews) {
         const auto& g = on_gpu[i];
         EXPECT_GT(c.covered, 300u);
         EXPECT_EQ(g.covered, c.covered);
+        EXPECT_EQ(g.correlated, c.correlated);
         EXPECT_EQ(g.only_rendered, c.only_rendered);
         EXPECT_EQ(g.only_observed, c.only_observed);
         EXPECT_EQ(g.depth_pixels, c.depth_pixels);

@@ -114,6 +114,10 @@ constexpr double kTau = 0.02;  // ObservedImage's default truncation
 // 0.8. n = 6: var_r = 2.2/6 - 0.5^2 = 7/60, var_o = 2/6 - (2.8/6)^2 = 26/225,
 // cov = 2/6 - 0.5 * 2.8/6 = 1/10.
 const double kNcc = 0.1 / std::sqrt(7.0 / 60.0 * 26.0 / 225.0);
+// With the observed mask, only the covered pixels it marks (2..5) are correlated: rendered
+// 0.4 .. 1, observed 0.4, 0.4, 1, 0.8. n = 4: var_r = 2.16/4 - 0.7^2 = 0.05,
+// var_o = 1.96/4 - 0.65^2 = 0.0675, cov = 2/4 - 0.7 * 0.65 = 0.045.
+const double kMaskedNcc = 0.045 / std::sqrt(0.05 * 0.0675);
 
 std::vector<std::uint8_t> grey(const std::vector<int>& levels) {
   std::vector<std::uint8_t> rgb;
@@ -156,10 +160,11 @@ TEST(RobustScore, EverySumIsTheOneWorkedOutByHand) {
   HandMade h;
   const Dissimilarity d = compare_view(kFourByFour, h.rendered(), h.observed(true, true)).value();
   EXPECT_EQ(d.covered, 6u);
-  EXPECT_NEAR(d.sum_r, 3.0, 1e-12);
-  EXPECT_NEAR(d.sum_o, 2.8, 1e-12);
-  EXPECT_NEAR(d.sum_rr, 2.2, 1e-12);
-  EXPECT_NEAR(d.sum_oo, 2.0, 1e-12);
+  EXPECT_EQ(d.correlated, 4u);
+  EXPECT_NEAR(d.sum_r, 2.8, 1e-12);
+  EXPECT_NEAR(d.sum_o, 2.6, 1e-12);
+  EXPECT_NEAR(d.sum_rr, 2.16, 1e-12);
+  EXPECT_NEAR(d.sum_oo, 1.96, 1e-12);
   EXPECT_NEAR(d.sum_ro, 2.0, 1e-12);
   EXPECT_EQ(d.only_rendered, 2u);
   EXPECT_EQ(d.only_observed, 2u);
@@ -171,13 +176,13 @@ TEST(RobustScore, EverySumIsTheOneWorkedOutByHand) {
   EXPECT_EQ(d.pixels, 8u);
   EXPECT_NEAR(d.intensity_ssd, 5 * 0.04 + 2.0, 1e-12);
 
-  EXPECT_NEAR(d.ncc(), kNcc, 1e-12);
-  EXPECT_NEAR(d.appearance_term(), 1.0 - kNcc, 1e-12);
+  EXPECT_NEAR(d.ncc(), kMaskedNcc, 1e-12);
+  EXPECT_NEAR(d.appearance_term(), 1.0 - kMaskedNcc, 1e-12);
   EXPECT_NEAR(d.silhouette_term(), 4.0 / 8.0, 1e-12);  // 1 - IoU: 4 disagree of 8 in the union
   // (1e-3 + 2 tau^2) / (7 tau^2)
   EXPECT_NEAR(d.depth_term(), 9.0 / 14.0, 1e-6);
-  EXPECT_NEAR(d.robust_score(), 1.0 - kNcc + 0.5 + 9.0 / 14.0, 1e-6);
-  EXPECT_NEAR(d.robust_score({2.0, 0.0, 0.5}), 2.0 * (1.0 - kNcc) + 0.5 * 9.0 / 14.0, 1e-6);
+  EXPECT_NEAR(d.robust_score(), 1.0 - kMaskedNcc + 0.5 + 9.0 / 14.0, 1e-6);
+  EXPECT_NEAR(d.robust_score({2.0, 0.0, 0.5}), 2.0 * (1.0 - kMaskedNcc) + 0.5 * 9.0 / 14.0, 1e-6);
 }
 
 TEST(RobustScore, ATruncationBeyondEveryErrorLeavesTheSquaredErrors) {
@@ -197,15 +202,16 @@ TEST(RobustScore, WithoutAMaskOrDepthTheirTermsAreZero) {
   EXPECT_EQ(no_mask.only_observed, 0u);
   EXPECT_EQ(no_mask.silhouette_term(), 0.0);
   EXPECT_EQ(no_mask.covered, 6u);
-  EXPECT_NEAR(no_mask.ncc(), kNcc, 1e-12);  // the moments do not depend on the mask
-  EXPECT_EQ(no_mask.depth_missing, 1u);     // pixel 6 is no longer compared
+  EXPECT_EQ(no_mask.correlated, 6u);  // without a mask every covered pixel is
+  EXPECT_NEAR(no_mask.ncc(), kNcc, 1e-12);
+  EXPECT_EQ(no_mask.depth_missing, 1u);  // pixel 6 is no longer compared
   EXPECT_NEAR(no_mask.depth_term(), (1e-3 + kTau * kTau) / (6.0 * kTau * kTau), 1e-6);
 
   const Dissimilarity no_depth =
       compare_view(kFourByFour, h.rendered(), h.observed(false, true)).value();
   EXPECT_EQ(no_depth.depth_robust, 0.0);
   EXPECT_EQ(no_depth.depth_term(), 0.0);
-  EXPECT_NEAR(no_depth.robust_score(), 1.0 - kNcc + 0.5, 1e-12);
+  EXPECT_NEAR(no_depth.robust_score(), 1.0 - kMaskedNcc + 0.5, 1e-12);
 
   const Dissimilarity neither =
       compare_view(kFourByFour, h.rendered(), h.observed(false, false)).value();
@@ -232,6 +238,7 @@ TEST(RobustScore, PartialSumsAddUpToTheWhole) {
   sum += part(1, 3);
   EXPECT_EQ(sum.pixels, whole.pixels);
   EXPECT_EQ(sum.covered, whole.covered);
+  EXPECT_EQ(sum.correlated, whole.correlated);
   EXPECT_EQ(sum.only_rendered, whole.only_rendered);
   EXPECT_EQ(sum.only_observed, whole.only_observed);
   EXPECT_EQ(sum.depth_pixels, whole.depth_pixels);
@@ -262,6 +269,25 @@ TEST(RobustScore, AFlatOrTinyViewHasNoCorrelationAndNothingCoveredIsInfinitelyFa
   EXPECT_GT(none.pixels, 0u);                    // the observed object is still compared ...
   EXPECT_TRUE(std::isinf(none.robust_score()));  // ... but a candidate that shows nothing loses
   EXPECT_TRUE(std::isinf(Dissimilarity{}.robust_score()));
+}
+
+// Where the candidate strays off the observed object, only the silhouette pays: what the
+// frame shows there (background, clutter) leaves the appearance alone, so that a candidate a
+// little too large costs about what one a little too small does.
+TEST(RobustScore, TheAppearanceIgnoresWhatACandidateCoversOffTheObject) {
+  HandMade h;
+  const Dissimilarity before =
+      compare_view(kFourByFour, h.rendered(), h.observed(false, true)).value();
+  h.observed_rgb[0] = h.observed_rgb[1] = h.observed_rgb[2] = 250;  // pixel 0: rendered only
+  h.observed_rgb[3] = h.observed_rgb[4] = h.observed_rgb[5] = 7;    // pixel 1: rendered only
+  const Dissimilarity after =
+      compare_view(kFourByFour, h.rendered(), h.observed(false, true)).value();
+  EXPECT_EQ(after.ncc(), before.ncc());
+  EXPECT_EQ(after.silhouette_term(), before.silhouette_term());
+  EXPECT_NE(after.intensity_ssd, before.intensity_ssd);             // the plain SSD still sees them
+  h.observed_rgb[6] = h.observed_rgb[7] = h.observed_rgb[8] = 250;  // pixel 2: on the object
+  const Dissimilarity on = compare_view(kFourByFour, h.rendered(), h.observed(false, true)).value();
+  EXPECT_NE(on.ncc(), before.ncc());
 }
 
 TEST(RobustScore, RefusesATruncationThatIsNotPositiveWhereThereIsDepth) {
@@ -383,6 +409,7 @@ INSTANTIATE_TEST_SUITE_P(GainOffset, RobustScoreLighting,
 void expect_same_sums(const Dissimilarity& a, const Dissimilarity& b) {
   EXPECT_EQ(a.pixels, b.pixels);
   EXPECT_EQ(a.covered, b.covered);
+  EXPECT_EQ(a.correlated, b.correlated);
   EXPECT_EQ(a.only_rendered, b.only_rendered);
   EXPECT_EQ(a.only_observed, b.only_observed);
   EXPECT_EQ(a.depth_pixels, b.depth_pixels);

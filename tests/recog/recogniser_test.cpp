@@ -85,6 +85,41 @@ TEST(PoseRefiner, RecoversAKnownPoseFromANearbyStart) {
   EXPECT_NE(r.stop, lfr::recog::RefineStop::failed);
 }
 
+// Without depth the distance rests on the object's size alone: a turned start that also stands
+// 10 % too far off comes back to both. (On this fixture's full-size frames one direction at a
+// time gets there too; on the sample models at the recogniser's 32-64 pixel crops it stalled
+// at 4 to 6 % of the distance, which the joint move fixed: bench/RESULTS.md.)
+TEST(PoseRefiner, RecoversTurnAndDistanceWithoutDepth) {
+  auto& fx = fixture();
+  int recovered = 0;
+  const float axes[][3] = {{1, -1, 2}, {-0.5f, 1, 1}};
+  for (const auto& a : axes) {
+    const lfr::lf::Pose truth =
+        fx.pose_at(rotation_of(70.0f, {0.2f, 1, 0.4f}), 200.0f, 90.0f, 0.5f);
+    auto frame = fx.frame(truth);
+    const lfr::lf::ObservedImage observed{frame.image.rgb, {}, frame.image.mask};
+    const glm::vec3 centre = fx.object.file.info().centre;
+    const glm::vec3 c = truth.rotation * centre + truth.translation;
+    lfr::lf::Pose start = lfr::recog::rotate_about(
+        truth, glm::normalize(glm::vec3(a[0], a[1], a[2])), glm::radians(6.0f), c);
+    start.translation += 0.1f * c;  // 10 % too far along the line of sight
+    lfr::SteadyClock clock;
+    lfr::recog::PoseRefiner refiner;
+    lfr::recog::RefineOptions options;
+    options.max_iterations = 80;
+    const auto r = refiner.refine(*fx.synthesiser, fx.k, observed, start, centre, options, clock,
+                                  far_deadline(clock));
+    const glm::vec3 got = r.pose.rotation * centre + r.pose.translation;
+    const double distance_error = std::abs(glm::length(got) / glm::length(c) - 1.0);
+    std::printf("turned and far start: rotation error %.2f deg, distance error %.2f %%\n",
+                rotation_error_deg(r.pose.rotation, truth.rotation), 100.0 * distance_error);
+    EXPECT_LE(r.score, r.initial_score);
+    recovered +=
+        rotation_error_deg(r.pose.rotation, truth.rotation) < 2.0 && distance_error < 0.015 ? 1 : 0;
+  }
+  EXPECT_EQ(recovered, 2);
+}
+
 TEST(Recogniser, FindsClassAndPoseWithDepth) {
   auto& fx = fixture();
   lfr::SteadyClock clock;

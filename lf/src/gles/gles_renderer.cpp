@@ -789,6 +789,7 @@ Dissimilarity unpack_sums(const std::uint32_t* v) noexcept {
   d.sum_oo = bits_float(v[11]);
   d.sum_ro = bits_float(v[12]);
   d.depth_robust = bits_float(v[13]);
+  d.correlated = bits_count(v[14]);
   return d;
 }
 

@@ -21,7 +21,7 @@ double count(std::uint64_t n) noexcept {
 }
 
 void add_moments(Dissimilarity& d, double r, double o) noexcept {
-  ++d.covered;
+  ++d.correlated;
   d.sum_r += r;
   d.sum_o += o;
   d.sum_rr += r * r;
@@ -67,11 +67,11 @@ double Dissimilarity::score(double depth_weight, double missing_m) const noexcep
 }
 
 double Dissimilarity::ncc() const noexcept {
-  if (covered < 2) {
+  if (correlated < 2) {
     return 0.0;
   }
   // Population moments from the sums (the sums are what partial results can add).
-  const double n = count(covered);
+  const double n = count(correlated);
   const double mean_r = sum_r / n;
   const double mean_o = sum_o / n;
   const double var_r = sum_rr / n - mean_r * mean_r;
@@ -118,6 +118,7 @@ Dissimilarity& Dissimilarity::operator+=(const Dissimilarity& o) noexcept {
   depth_pixels += o.depth_pixels;
   depth_missing += o.depth_missing;
   covered += o.covered;
+  correlated += o.correlated;
   sum_r += o.sum_r;
   sum_o += o.sum_o;
   sum_rr += o.sum_rr;
@@ -151,7 +152,10 @@ expected<Dissimilarity, Error> compare_view(const Intrinsics& k, const ViewBuffe
     double e = -o;  // an uncovered rendered pixel is background, luma 0
     if (covered) {
       const double r = luma(&rendered.rgb[3 * i]);
-      add_moments(d, r, o);
+      ++d.covered;
+      if (marked || !has_mask) {
+        add_moments(d, r, o);
+      }
       d.only_rendered += has_mask && !marked ? 1 : 0;
       e = r - o;
     } else {

@@ -72,26 +72,29 @@ CropWindow crop_window(const Roi& roi, float margin, std::uint32_t size) noexcep
 }
 
 void crop_rgb(const RecogniserFrame& f, std::span<const std::uint8_t> mask, const CropWindow& w,
-              bool mask_colour, std::span<std::uint8_t> out) noexcept {
+              MaskedColour masked, std::span<std::uint8_t> out) noexcept {
   const std::uint32_t fw = f.k.width;
   for_each_crop_pixel(w, fw, f.k.height, [&](std::size_t o, Span1 xs, Span1 ys) {
-    std::array<std::uint32_t, 3> sum{};
-    std::uint32_t n = 0;
+    // [0]: every pixel (black where masked out, for black_outside); [1]: the masked ones.
+    std::array<std::array<std::uint32_t, 3>, 2> sum{};
+    std::array<std::uint32_t, 2> n{};
     for (std::int32_t y = ys.first; y < ys.last; ++y) {
       for (std::int32_t x = xs.first; x < xs.last; ++x) {
         const std::size_t p = static_cast<std::size_t>(y) * fw + static_cast<std::size_t>(x);
-        if (mask_colour && !mask.empty() && mask[p] == 0) {
-          ++n;  // counted as black
-          continue;
+        const bool in = mask.empty() || mask[p] != 0;
+        ++n[0];
+        n[1] += in ? 1U : 0U;
+        for (std::size_t c = 0; c < 3; ++c) {
+          const std::uint32_t v = f.rgb[3 * p + c];
+          sum[0][c] += in || masked != MaskedColour::black_outside ? v : 0U;
+          sum[1][c] += in ? v : 0U;
         }
-        for (int c = 0; c < 3; ++c) {
-          sum[static_cast<std::size_t>(c)] += f.rgb[3 * p + static_cast<std::size_t>(c)];
-        }
-        ++n;
       }
     }
+    const std::size_t use = masked == MaskedColour::object_first && n[1] > 0 ? 1 : 0;
     for (std::size_t c = 0; c < 3; ++c) {
-      out[3 * o + c] = n == 0 ? std::uint8_t{0} : static_cast<std::uint8_t>((sum[c] + n / 2) / n);
+      out[3 * o + c] = n[use] == 0 ? std::uint8_t{0}
+                                   : static_cast<std::uint8_t>((sum[use][c] + n[use] / 2) / n[use]);
     }
   });
 }

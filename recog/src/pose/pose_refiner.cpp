@@ -22,27 +22,77 @@ struct Steps {
   float depth;     // share of z
 };
 
-// The twelve neighbours of `pose` at `steps`: +-rotation about the camera's x, y, z through
-// the object's centre, then +-translation along x, y (lateral pixels at the centre's depth)
-// and z.
-void neighbours(const lf::Pose& pose, const glm::vec3& centre, const lf::Intrinsics& k,
-                const Steps& s, std::array<lf::Pose, 12>& out) noexcept {
+// `pose` moved by t[j] steps along each of the six directions: turns about the camera's x, y
+// and z through the object's centre, then translations across the image along x and y
+// (lateral pixels at the centre's depth) and along the centre's line of sight (a share of its
+// distance). The last is what a depth step must be: along the camera's z, an object off the
+// optical axis would also slide across the image (by the step's share of its offset from the
+// principal point, tens of pixels at a frame's edge), so a step that fixes its size would
+// spoil its place and be refused; along the line of sight only its size changes.
+lf::Pose moved(const lf::Pose& pose, const glm::vec3& centre, const lf::Intrinsics& k,
+               const Steps& s, const std::array<float, 6>& t) noexcept {
   const glm::vec3 c = pose.rotation * centre + pose.translation;
   const float z = std::max(c.z, 1e-3f);
-  const glm::vec3 move(s.lateral * z / k.fx, s.lateral * z / k.fy, s.depth * z);
+  lf::Pose out = pose;
   for (std::size_t a = 0; a < 3; ++a) {
-    const auto axis = static_cast<glm::length_t>(a);
-    glm::vec3 unit(0.0f);
-    unit[axis] = 1.0f;
-    out[2 * a] = rotate_about(pose, unit, s.rotation, c);
-    out[2 * a + 1] = rotate_about(pose, unit, -s.rotation, c);
-    lf::Pose plus = pose;
-    lf::Pose minus = pose;
-    plus.translation[axis] += move[axis];
-    minus.translation[axis] -= move[axis];
-    out[6 + 2 * a] = plus;
-    out[7 + 2 * a] = minus;
+    if (t[a] != 0.0f) {
+      glm::vec3 unit(0.0f);
+      unit[static_cast<glm::length_t>(a)] = 1.0f;
+      out = rotate_about(out, unit, t[a] * s.rotation, c);  // c stays where it is
+    }
   }
+  out.translation += glm::vec3(t[3] * s.lateral * z / k.fx, t[4] * s.lateral * z / k.fy, 0.0f) +
+                     t[5] * s.depth * c;
+  return out;
+}
+
+// The twelve neighbours of `pose` at `steps`: one step either way along each direction,
+// + then - (moved()'s order).
+void neighbours(const lf::Pose& pose, const glm::vec3& centre, const lf::Intrinsics& k,
+                const Steps& s, std::span<lf::Pose, 12> out) noexcept {
+  for (std::size_t j = 0; j < 6; ++j) {
+    std::array<float, 6> t{};
+    t[j] = 1.0f;
+    out[2 * j] = moved(pose, centre, k, s, t);
+    t[j] = -1.0f;
+    out[2 * j + 1] = moved(pose, centre, k, s, t);
+  }
+}
+
+// The move that the neighbours' scores point to, in steps per direction: where a direction's
+// three scores (minus, here, plus) bend upwards, to the vertex of their parabola (at most two
+// steps); else a step towards the lower neighbour if that is lower than here. Together these
+// move along every direction at once, down a valley that runs oblique to all of them (a
+// slightly turned object that also stands a little too far off: each step alone makes
+// either worse, both together make it better), where steps one direction at a time stall.
+std::array<float, 6> downhill(std::span<const double, 12> scores, double here) noexcept {
+  std::array<float, 6> t{};
+  for (std::size_t j = 0; j < 6; ++j) {
+    const double plus = scores[2 * j];
+    const double minus = scores[2 * j + 1];
+    const double bend = plus + minus - 2.0 * here;
+    if (std::isfinite(bend) && bend > 0.0) {
+      t[j] = static_cast<float>(std::clamp((minus - plus) / (2.0 * bend), -2.0, 2.0));
+    } else if (plus < here && !(minus < plus)) {
+      t[j] = 1.0f;
+    } else if (minus < here) {
+      t[j] = -1.0f;
+    }
+  }
+  return t;
+}
+
+// Every pose compared, `batch` at a time.
+bool compare_all(ViewSynthesiser& synthesiser, const lf::Intrinsics& k,
+                 const lf::ObservedImage& observed, std::span<const lf::Pose> poses,
+                 std::span<lf::Dissimilarity> out, std::size_t batch) noexcept {
+  for (std::size_t first = 0; first < poses.size(); first += batch) {
+    const std::size_t n = std::min(batch, poses.size() - first);
+    if (!synthesiser.compare(k, poses.subspan(first, n), observed, out.subspan(first, n))) {
+      return false;
+    }
+  }
+  return true;
 }
 
 bool converged(const Steps& s, const RefineOptions& o) noexcept {
@@ -109,24 +159,39 @@ RefineResult PoseRefiner::refine(ViewSynthesiser& synthesiser, const lf::Intrins
       return r;
     }
     const Timestamp t0 = clock.now();
-    neighbours(r.pose, centre, k, steps, poses_);
-    for (std::size_t first = 0; first < kCandidates; first += batch) {
-      const std::size_t n = std::min(batch, kCandidates - first);
-      if (!synthesiser.compare(k, std::span(poses_).subspan(first, n), observed,
-                               std::span(scores_).subspan(first, n))) {
+    neighbours(r.pose, centre, k, steps, std::span(poses_).first<kNeighbours>());
+    if (!compare_all(synthesiser, k, observed, std::span(poses_).first(kNeighbours),
+                     std::span(scores_).first(kNeighbours), batch)) {
+      r.stop = RefineStop::failed;
+      return r;
+    }
+    std::array<double, kNeighbours> s{};
+    for (std::size_t i = 0; i < kNeighbours; ++i) {
+      s[i] = candidate_score(scores_[i], options.weights, observed.depth_truncation_m);
+    }
+    // The joint move as the last candidate (none when no direction goes down).
+    const std::array<float, 6> t = downhill(s, r.score);
+    std::size_t candidates = kNeighbours;
+    if (std::any_of(t.begin(), t.end(), [](float x) { return x != 0.0f; })) {
+      poses_[kNeighbours] = moved(r.pose, centre, k, steps, t);
+      if (!compare_all(synthesiser, k, observed, std::span(poses_).subspan(kNeighbours, 1),
+                       std::span(scores_).subspan(kNeighbours, 1), batch)) {
         r.stop = RefineStop::failed;
         return r;
       }
+      candidates = kCandidates;
     }
     batch_cost = clock.now() - t0;
     ++r.iterations;
-    r.evaluations += static_cast<std::uint32_t>(kCandidates);
+    r.evaluations += static_cast<std::uint32_t>(candidates);
     std::size_t best = kCandidates;
     double best_score = r.score;
-    for (std::size_t i = 0; i < kCandidates; ++i) {
-      const double s = candidate_score(scores_[i], options.weights, observed.depth_truncation_m);
-      if (s < best_score) {
-        best_score = s;
+    for (std::size_t i = 0; i < candidates; ++i) {
+      const double score = i < kNeighbours ? s[i]
+                                           : candidate_score(scores_[i], options.weights,
+                                                             observed.depth_truncation_m);
+      if (score < best_score) {
+        best_score = score;
         best = i;
       }
     }

@@ -241,7 +241,7 @@ void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& 
   detail::crop_rgb(
       f,
       found.has_mask ? std::span<const std::uint8_t>(foreground) : std::span<const std::uint8_t>(),
-      w, true, prestage_rgb);
+      w, detail::MaskedColour::black_outside, prestage_rgb);
   auto histogram =
       ColourHistogram::compute(prestage_rgb.data(), w.width, w.height, std::size_t{w.width} * 3);
   const auto& views = db->views();
@@ -340,7 +340,10 @@ lf::ObservedImage Recogniser::State::observe(const RecogniserFrame& f, const det
   const std::size_t n = std::size_t{w.width} * w.height;
   lf::ObservedImage o;
   o.depth_truncation_m = kDepthTruncation * db->objects()[c].radius;
-  detail::crop_rgb(f, {}, w, false, std::span(observed_rgb).first(3 * n));
+  detail::crop_rgb(
+      f,
+      found.has_mask ? std::span<const std::uint8_t>(foreground) : std::span<const std::uint8_t>(),
+      w, detail::MaskedColour::object_first, std::span(observed_rgb).first(3 * n));
   o.rgb = std::span(observed_rgb).first(3 * n);
   if (!f.depth.empty()) {
     detail::crop_depth(f, {}, w, std::span(observed_depth).first(n));
@@ -436,8 +439,15 @@ void Recogniser::State::polish(const RecogniserFrame& f, const detail::Found& fo
   const lf::ObservedImage observed = observe(f, found, w, class_id);
   std::array<lf::Dissimilarity, 1> d{};
   if (synthesisers[class_id]->compare(w.intrinsics(f.k), std::span(&pose, 1), observed, d)) {
-    out.pose = pose;
-    out.score = candidate_score(d[0], c.weights, observed.depth_truncation_m);
+    // The depth alignment is kept whatever the score says (measured points pin the pose
+    // better than a comparison at 64 pixels can); the outline is kept only where it compares
+    // no worse: a silhouette's boundary is pixel-coarse, and on 70 RGB frames taking it
+    // unconditionally left the objects a few per cent too far away (bench/RESULTS.md).
+    const double score = candidate_score(d[0], c.weights, observed.depth_truncation_m);
+    if (cloud_count > 0 || score <= out.score) {
+      out.pose = pose;
+      out.score = score;
+    }
   }
 }
 

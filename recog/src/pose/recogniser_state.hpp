@@ -32,10 +32,21 @@ struct CropWindow {
 // The window around `roi` (grown by margin on each side) whose larger side becomes `size`.
 [[nodiscard]] CropWindow crop_window(const Roi& roi, float margin, std::uint32_t size) noexcept;
 
-// Area-averaged (box-filtered) crops; pixels outside the frame are 0 / invalid. `mask`
-// (frame-sized, may be empty) zeroes the crop's colour where it is 0 when `mask_colour`.
+// What crop_rgb does with its mask (frame-sized; an empty one is never looked at).
+enum class MaskedColour : std::uint8_t {
+  // The frame's pixels zeroed where the mask is 0 (the pre-stage's histogram: the object's
+  // colours alone, the rest dropped as dark background).
+  black_outside,
+  // A crop pixel with any masked frame pixel under it averages those alone: the object's own
+  // colour out to its outline, as a renderer paints a covered pixel (a plain box filter
+  // darkens or tints the outline with the background, and on an object of little texture
+  // that blend is most of what a correlation sees).
+  object_first,
+};
+
+// Area-averaged (box-filtered) crops; pixels outside the frame are 0 / invalid.
 void crop_rgb(const RecogniserFrame& f, std::span<const std::uint8_t> mask, const CropWindow& w,
-              bool mask_colour, std::span<std::uint8_t> out) noexcept;
+              MaskedColour masked, std::span<std::uint8_t> out) noexcept;
 void crop_grey(const RecogniserFrame& f, const CropWindow& w, std::span<std::uint8_t> out) noexcept;
 // Mean of the valid depths under each crop pixel whose mask (if any) is set; 0 where none.
 void crop_depth(const RecogniserFrame& f, std::span<const std::uint8_t> mask, const CropWindow& w,

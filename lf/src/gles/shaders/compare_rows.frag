@@ -26,7 +26,7 @@ uniform ivec2 u_tile_size;
 layout(location = 0) out uvec4 o_sums;     // intensity_ssd, depth_ssd, pixels, depth_pixels
 layout(location = 1) out uvec4 o_counts;   // depth_missing, covered, only_rendered, only_observed
 layout(location = 2) out uvec4 o_moments;  // sum_r, sum_o, sum_rr, sum_oo
-layout(location = 3) out uvec4 o_cross;    // sum_ro, depth_robust
+layout(location = 3) out uvec4 o_cross;    // sum_ro, depth_robust, correlated
 
 float luma(vec3 c) { return 0.299 * c.r + 0.587 * c.g + 0.114 * c.b; }
 
@@ -47,6 +47,7 @@ void main() {
   vec4 counts = vec4(0.0);   // (unused), covered, only_rendered, only_observed
   vec4 moments = vec4(0.0);
   float sum_ro = 0.0;
+  float correlated = 0.0;
   float depth_robust = 0.0;
   float tau2 = u_depth_truncation * u_depth_truncation;
   for (int x = 0; x < u_width; ++x) {
@@ -64,8 +65,11 @@ void main() {
     if (covered) {
       counts.y += 1.0;
       counts.z += (u_has_mask && !marked) ? 1.0 : 0.0;
-      moments += vec4(lr, lo, lr * lr, lo * lo);
-      sum_ro += lr * lo;
+      if (marked || !u_has_mask) {
+        moments += vec4(lr, lo, lr * lr, lo * lo);
+        sum_ro += lr * lo;
+        correlated += 1.0;
+      }
     } else {
       counts.w += 1.0;
     }
@@ -85,5 +89,5 @@ void main() {
   counts.x = missing;
   o_counts = floatBitsToUint(counts);
   o_moments = floatBitsToUint(moments);
-  o_cross = floatBitsToUint(vec4(sum_ro, depth_robust, 0.0, 0.0));
+  o_cross = floatBitsToUint(vec4(sum_ro, depth_robust, correlated, 0.0));
 }

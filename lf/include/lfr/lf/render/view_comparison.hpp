@@ -11,8 +11,9 @@
 // occluder in front of the object costs its squared depth offset per pixel, clutter beside the
 // object costs wherever a candidate strays onto it. robust_score() ranks by terms built to
 // survive those (each bounded to a fixed range, so no one effect can swamp the others):
-//   appearance  1 - NCC of the luma over the pixels the candidate covers: unchanged by a gain
-//               and an offset of the observed intensities (lighting, exposure, white level);
+//   appearance  1 - NCC of the luma over the pixels the candidate covers (and the observed
+//               mask marks, where there is one): unchanged by a gain and an offset of the
+//               observed intensities (lighting, exposure, white level);
 //   silhouette  1 - IoU of the rendered and the observed masks: an occluder or a wrong pose
 //               costs the fraction of the union that disagrees, never more than 1;
 //   depth       the truncated squared depth difference, min(dz^2, tau^2) / tau^2 per pixel,
@@ -56,7 +57,13 @@ struct Dissimilarity {
   std::uint64_t depth_missing = 0;  // of those, with depth in one image only
   // For robust_score(); luma moments over the covered pixels only (where a rendered luma
   // exists: NCC of background zeros against the observed image would measure the mask).
-  std::uint64_t covered = 0;        // pixels the rendered object covers
+  std::uint64_t covered = 0;  // pixels the rendered object covers
+  // Of those, the ones in the luma moments: all of them without an observed mask, else those
+  // the mask marks too (where the candidate strays off the object, the silhouette term has
+  // already paid, and correlating the object's colours with the background besides would
+  // charge a candidate larger than the object far more than one smaller by as much: every
+  // pose off by a little would then rather shrink, and without depth go too far away).
+  std::uint64_t correlated = 0;
   double sum_r = 0.0;               // rendered luma
   double sum_o = 0.0;               // observed luma
   double sum_rr = 0.0;              // rendered luma squared
@@ -76,8 +83,8 @@ struct Dissimilarity {
   // sums were taken with (ObservedImage::depth_truncation_m).
   [[nodiscard]] double robust_score(const SimilarityWeights& w = {},
                                     double depth_truncation_m = 0.02) const noexcept;
-  // Normalised cross-correlation of rendered and observed luma over the covered pixels, in
-  // [-1, 1]; 0 when fewer than 2 pixels are covered or either side is flat (variance below
+  // Normalised cross-correlation of rendered and observed luma over the correlated pixels, in
+  // [-1, 1]; 0 when fewer than 2 pixels are correlated or either side is flat (variance below
   // 1e-8: a correlation with a constant means nothing).
   [[nodiscard]] double ncc() const noexcept;
   // 1 - ncc(), in [0, 2].

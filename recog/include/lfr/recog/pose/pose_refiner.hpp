@@ -3,8 +3,11 @@
 // poses around it are rendered and compared with the observed image, and the search moves
 // to the best, until the comparison is good enough, stops improving or the frame's deadline
 // comes. A compass (pattern) search over the six parameters: each step tries +-s along every
-// axis (rotations about the camera's axes through the object's centre, translations along
-// the camera's axes), all twelve in one batch of render_and_compare, moves to the best
+// direction (rotations about the camera's axes through the object's centre, translations
+// across the image and along the centre's line of sight), all twelve in one batch of
+// render_and_compare, then the joint move those twelve scores point to (per direction the
+// vertex of the parabola through its three scores: a diagonal Newton step, which follows a
+// valley oblique to every axis, where one axis at a time stalls); it moves to the best
 // candidate that improves the score and otherwise halves the step sizes. It needs no
 // gradients (a rendered light field's score is piecewise constant at pixel level) and its
 // batches are what a GPU renders fastest; it converges to the local minimum it starts in,
@@ -16,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "lfr/lf/geometry/view.hpp"
 #include "lfr/lf/render/view_comparison.hpp"
@@ -76,7 +80,9 @@ class PoseRefiner {
                       const Deadline& deadline, double initial_score = -1.0) noexcept;
 
  private:
-  static constexpr std::size_t kCandidates = 12;
+  // The twelve neighbours, then the joint move they point to.
+  static constexpr std::size_t kNeighbours = 12;
+  static constexpr std::size_t kCandidates = kNeighbours + 1;
   std::array<lf::Pose, kCandidates> poses_{};
   std::array<lf::Dissimilarity, kCandidates> scores_{};
 };
