@@ -58,6 +58,7 @@ struct EvalPoseArgs {
   std::uint32_t aligned_rendered = 8;
   bool no_colour_mask = false;
   bool no_contour = false;
+  bool no_twins = false;
 };
 
 struct Variant {
@@ -240,6 +241,7 @@ recog::RecogniserConfig recogniser_config(const EvalPoseArgs& a, const SceneOpti
   config.aligned_per_class = a.aligned_rendered;
   config.colour_mask = !a.no_colour_mask;
   config.contour_align = !a.no_contour;
+  config.flip_twins = !a.no_twins;
   return config;
 }
 
@@ -416,7 +418,8 @@ int run_eval_pose(const EvalPoseArgs& a) {
                      {"align_iterations", a.align_iterations},
                      {"aligned_rendered", a.aligned_rendered},
                      {"colour_mask", !a.no_colour_mask},
-                     {"contour_align", !a.no_contour}};
+                     {"contour_align", !a.no_contour},
+                     {"flip_twins", !a.no_twins}};
   j["options"] = {{"depth", a.depth},       {"clutter", a.clutter}, {"occlusion", a.occlusion},
                   {"lighting", a.lighting}, {"noise", a.noise},     {"seed", a.seed},
                   {"cameras", a.cameras},   {"res", a.resolution},  {"views", a.views}};
@@ -508,6 +511,9 @@ Command add_eval_pose_command(CLI::App& eval) {
                 "Without depth: no silhouette from the colours the ROI's surroundings lack");
   app->add_flag("--no-contour", args->no_contour,
                 "Without depth: initial poses not aligned to the silhouette's outline");
+  app->add_flag("--no-twins", args->no_twins,
+                "The best start's half-turned twins (about the silhouette's axes and the line "
+                "of sight) not tried");
   app->add_flag("--json", args->json, "Print one JSON object on one line");
   return {app, [args] { return run_eval_pose(*args); }};
 }

@@ -140,7 +140,13 @@ RefineResult PoseRefiner::refine(ViewSynthesiser& synthesiser, const lf::Intrins
   r.initial_score = initial_score;
   Steps steps{options.rotation_step_deg * kDegree, options.lateral_step_px, options.depth_step};
   const std::size_t batch = std::min(kCandidates, synthesiser.max_batch());
-  Duration batch_cost = Duration::zero();
+  // The first batch's cost from the last call's (scaled by the view's pixels: the levels
+  // differ four-fold), so that a call begun just before the deadline does not start one.
+  const std::size_t pixels = k.pixels();
+  Duration batch_cost =
+      last_pixels_ > 0 ? last_batch_cost_ * static_cast<std::int64_t>(pixels) /
+                             static_cast<std::int64_t>(last_pixels_)
+                       : Duration::zero();
   for (;;) {
     if (options.good_enough > 0.0 && r.score <= options.good_enough) {
       r.stop = RefineStop::good_enough;
@@ -182,6 +188,8 @@ RefineResult PoseRefiner::refine(ViewSynthesiser& synthesiser, const lf::Intrins
       candidates = kCandidates;
     }
     batch_cost = clock.now() - t0;
+    last_batch_cost_ = batch_cost;
+    last_pixels_ = pixels;
     ++r.iterations;
     r.evaluations += static_cast<std::uint32_t>(candidates);
     std::size_t best = kCandidates;

@@ -5,8 +5,12 @@
 #include <cmath>
 #include <numbers>
 
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+
 #include "pose/contour_alignment.hpp"
 #include "pose/depth_alignment.hpp"
+#include "pose/keep_best.hpp"
 #include "pose/recogniser_state.hpp"
 
 namespace lfr::recog {
@@ -112,6 +116,10 @@ struct Recogniser::State {
   float contour_size = 0.0f;  // the ROI's larger side, pixels
   [[nodiscard]] lf::Pose outlined(const lf::Pose& p, std::uint16_t class_id,
                                   const lf::Intrinsics& k) noexcept;
+  // `best`'s twins (RecogniserConfig::flip_twins) refined like the starts; `best` becomes the
+  // best of them all. False when the deadline cut it short.
+  bool try_twins(const RecogniserFrame& f, const detail::Found& found, const RecogniserConfig& c,
+                 const Deadline& deadline, ScoredPose& best, Recognition& out) noexcept;
   // The frame's points (with depth) or its silhouette's boundary (without), for the
   // alignments.
   void prepare_alignment(const RecogniserFrame& f, const detail::Found& found,
@@ -145,6 +153,7 @@ struct Recogniser::State {
   std::vector<glm::vec2> pnp_image;
   std::optional<PnpRansac> pnp;
   Duration sift_cost = Duration::zero();  // what the last frame's SIFT, matching and PnP took
+  Duration start_batch_cost = Duration::zero();  // the last batch of initial poses compared
   // Comparison at one level.
   std::vector<std::uint8_t> observed_rgb;
   std::vector<float> observed_depth;
@@ -245,7 +254,7 @@ void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& 
   auto histogram =
       ColourHistogram::compute(prestage_rgb.data(), w.width, w.height, std::size_t{w.width} * 3);
   const auto& views = db->views();
-  std::array<RecognitionCandidate, kMaxRecogniserCandidates + 1> best{};
+  std::array<RecognitionCandidate, kMaxRecogniserCandidates> best{};
   std::size_t count = 0;
   for (std::size_t c = 0; c < db->objects().size(); ++c) {
     if (f.class_hint >= 0 && static_cast<std::size_t>(f.class_hint) != c) {
@@ -257,14 +266,9 @@ void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& 
       view_similarity[v] = histogram ? histogram->similarity(views[v].histogram) : 0.0f;
       top = std::max(top, view_similarity[v]);
     }
-    // Insert by similarity (a short list).
-    std::size_t at = std::min(count, keep);
-    best[at] = {static_cast<std::uint16_t>(c), top, 0.0};
-    while (at > 0 && best[at - 1].prestage < best[at].prestage) {
-      std::swap(best[at - 1], best[at]);
-      --at;
-    }
-    count = std::min(count + 1, keep);
+    count = detail::keep_best(std::span(best), count, keep,
+                              RecognitionCandidate{static_cast<std::uint16_t>(c), top, 0.0},
+                              [](const RecognitionCandidate& x) { return -x.prestage; });
   }
   out.candidate_count = count;
   std::copy_n(best.begin(), count, out.candidates.begin());
@@ -383,15 +387,8 @@ std::size_t Recogniser::State::rank_aligned(const RecogniserFrame& f, std::size_
     const float misfit = 1.0f - a.inlier_share +
                          detail::silhouette_overflow(surface, a.pose, f.k,
                                                      std::span(foreground).first(f.k.pixels()));
-    if (n == keep && !(misfit < fits[keep - 1].misfit)) {
-      continue;
-    }
-    std::size_t at = n < keep ? n++ : keep - 1;
-    while (at > 0 && fits[at - 1].misfit > misfit) {
-      fits[at] = fits[at - 1];
-      --at;
-    }
-    fits[at] = {misfit, a.pose};
+    n = detail::keep_best(std::span(fits), n, keep, Fit{misfit, a.pose},
+                          [](const Fit& x) { return x.misfit; });
   }
   return n;
 }
@@ -451,18 +448,90 @@ void Recogniser::State::polish(const RecogniserFrame& f, const detail::Found& fo
   }
 }
 
+namespace {
+
+// The direction (frame pixels, unit) of the silhouette's longer axis inside the ROI, from its
+// second moments; the frame's x axis without a silhouette.
+glm::vec2 silhouette_axis(std::span<const std::uint8_t> mask, std::uint32_t width,
+                          const Roi& roi) noexcept {
+  double n = 0.0;
+  double sx = 0.0;
+  double sy = 0.0;
+  double sxx = 0.0;
+  double syy = 0.0;
+  double sxy = 0.0;
+  for (std::int32_t y = roi.y; !mask.empty() && y < roi.y + roi.height; ++y) {
+    for (std::int32_t x = roi.x; x < roi.x + roi.width; ++x) {
+      if (mask[static_cast<std::size_t>(y) * width + static_cast<std::size_t>(x)] != 0) {
+        const double u = x;
+        const double v = y;
+        n += 1.0;
+        sx += u;
+        sy += v;
+        sxx += u * u;
+        syy += v * v;
+        sxy += u * v;
+      }
+    }
+  }
+  if (n < 3.0) {
+    return {1.0f, 0.0f};
+  }
+  const double mx = sx / n;
+  const double my = sy / n;
+  const double angle =
+      0.5 * std::atan2(2.0 * (sxy / n - mx * my), (sxx / n - mx * mx) - (syy / n - my * my));
+  return {static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle))};
+}
+
+}  // namespace
+
+bool Recogniser::State::try_twins(const RecogniserFrame& f, const detail::Found& found,
+                                  const RecogniserConfig& c, const Deadline& deadline,
+                                  ScoredPose& best, Recognition& out) noexcept {
+  const glm::vec3 centre = db->objects()[best.class_id].centre;
+  const glm::vec3 at = best.pose.rotation * centre + best.pose.translation;
+  const glm::vec3 sight = glm::normalize(at);
+  // The turns are about lines through the object's centre: along the silhouette's axes and
+  // the line of sight. (Through the silhouette's centroid instead, which maps a symmetric
+  // silhouette onto itself more exactly, fixed fewer of the 70 frames: bench/RESULTS.md.)
+  const glm::vec2 axis = silhouette_axis(
+      found.has_mask ? std::span<const std::uint8_t>(foreground).first(f.k.pixels())
+                     : std::span<const std::uint8_t>(),
+      f.k.width, found.roi);
+  glm::vec3 along(axis.x, axis.y, 0.0f);
+  along = glm::normalize(along - glm::dot(along, sight) * sight);
+  const std::array<glm::vec3, 3> turns{along, glm::cross(sight, along), sight};
+  const CropWindow w = detail::crop_window(found.roi, c.roi_margin, c.levels[0]);
+  const lf::ObservedImage observed = observe(f, found, w, best.class_id);
+  RefineOptions o = level_options(c, 0);
+  o.max_iterations = c.start_iterations;
+  const ScoredPose from = best;
+  for (const glm::vec3& turn : turns) {
+    lf::Pose twin = rotate_about(from.pose, turn, std::numbers::pi_v<float>, at);
+    if (contour_ready && cloud_count == 0) {
+      twin = outlined(twin, from.class_id, f.k);
+    } else {
+      twin = aligned(twin, from.class_id, c);
+    }
+    const RefineResult r = refiner.refine(*synthesisers[from.class_id], w.intrinsics(f.k),
+                                          observed, twin, centre, o, *clock, deadline);
+    out.iterations += r.iterations;
+    if (r.score < best.score) {
+      best = {r.pose, r.score, from.class_id, from.init};
+    }
+    if (r.stop == RefineStop::deadline) {
+      return false;
+    }
+  }
+  return true;
+}
+
 // Every candidate view of every candidate class at every roll, placed by the ROI, compared at
 // the coarsest level; PnP's pose beside them. False when the deadline cut it short.
 void Recogniser::State::offer(const ScoredPose& p, std::size_t keep) noexcept {
-  if (start_count == keep && !(p.score < starts[keep - 1].score)) {
-    return;
-  }
-  std::size_t at = start_count < keep ? start_count++ : keep - 1;
-  while (at > 0 && starts[at - 1].score > p.score) {
-    starts[at] = starts[at - 1];
-    --at;
-  }
-  starts[at] = p;
+  start_count = detail::keep_best(std::span(starts), start_count, std::min(keep, starts.size()), p,
+                                  [](const ScoredPose& x) { return x.score; });
 }
 
 bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found& found,
@@ -486,15 +555,9 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
       for (std::uint32_t r = 0; sil.valid && r < c.rolls; ++r) {
         const float d = detail::template_distance(sil.templates[r], observed_template,
                                                   db->objects()[cand.class_id].radius);
-        if (kept == keep && !(d < pairs[keep - 1].distance)) {
-          continue;
-        }
-        std::size_t at = kept < keep ? kept++ : keep - 1;
-        while (at > 0 && pairs[at - 1].distance > d) {
-          pairs[at] = pairs[at - 1];
-          --at;
-        }
-        pairs[at] = {d, static_cast<std::uint32_t>(v), r};
+        kept = detail::keep_best(std::span(pairs), kept, keep,
+                                 Pair{d, static_cast<std::uint32_t>(v), r},
+                                 [](const Pair& x) { return x.distance; });
       }
     }
     const std::size_t batch = std::min(kMaxBatch, synth.max_batch());
@@ -503,8 +566,17 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
       if (filled == 0) {
         return true;
       }
-      if (!synth.compare(k, std::span(batch_poses).first(filled), observed,
-                         std::span(batch_scores).first(filled))) {
+      // Once there is a start, a batch that would end past the deadline is not begun.
+      if (start_count > 0 && !deadline.allows(*clock, start_batch_cost)) {
+        filled = 0;
+        return false;
+      }
+      const Timestamp t0 = clock->now();
+      const bool compared = synth.compare(k, std::span(batch_poses).first(filled), observed,
+                                          std::span(batch_scores).first(filled))
+                                .has_value();
+      start_batch_cost = clock->now() - t0;
+      if (!compared) {
         filled = 0;
         return true;
       }
@@ -663,6 +735,9 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
         chosen = i;
       }
     }
+  }
+  if (config_.refine && config_.flip_twins && in_time) {
+    in_time = s.try_twins(f, found, config_, deadline, best, out);
   }
   out.class_id = best.class_id;
   out.init = best.init;

@@ -172,8 +172,12 @@ std::int32_t PaperTree::build(std::span<std::uint32_t> members,
   });
   const std::size_t half = members.size() / 2;
   // Balanced 2-means: the halves re-sorted by how much nearer each class is to the one
-  // half's centre than to the other's, until nothing moves.
+  // half's centre than to the other's, until no class changes half.
+  std::vector<bool> in_left(split == TreeSplit::two_means ? centres.size() : 0, false);
   for (int round = 0; split == TreeSplit::two_means && round < 16; ++round) {
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      in_left[members[i]] = i < half;
+    }
     const glm::vec3 cl = mean_of(members.first(half), centres);
     const glm::vec3 cr = mean_of(members.subspan(half), centres);
     const auto lean = [&](std::uint32_t m) {
@@ -181,17 +185,16 @@ std::int32_t PaperTree::build(std::span<std::uint32_t> members,
       const glm::vec3 dr = centres[m] - cr;
       return glm::dot(dl, dl) - glm::dot(dr, dr);
     };
-    std::vector<std::uint32_t> before(members.begin(), members.end());
     std::sort(members.begin(), members.end(), [&](std::uint32_t a, std::uint32_t b) {
       const float la = lean(a);
       const float lb = lean(b);
       return la < lb || (la == lb && a < b);
     });
+    // Each half in class order, so that its centre's sum is the same whatever the sort did.
     std::sort(members.begin(), members.begin() + static_cast<std::ptrdiff_t>(half));
     std::sort(members.begin() + static_cast<std::ptrdiff_t>(half), members.end());
-    std::sort(before.begin(), before.begin() + static_cast<std::ptrdiff_t>(half));
-    std::sort(before.begin() + static_cast<std::ptrdiff_t>(half), before.end());
-    if (std::equal(before.begin(), before.end(), members.begin())) {
+    const auto first = members.first(half);
+    if (std::all_of(first.begin(), first.end(), [&](std::uint32_t m) { return in_left[m]; })) {
       break;
     }
   }

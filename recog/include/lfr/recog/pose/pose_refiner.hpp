@@ -14,7 +14,8 @@
 // which is why the recogniser starts it from the best of many coarse candidates.
 //
 // Anytime: before each batch it asks the deadline whether one more batch (timed as the last
-// one took) still fits, and it always returns the best pose seen, never a worse one than the
+// one took: in this call, or for its first batch the previous call's, scaled by the view's
+// pixels) still fits, and it always returns the best pose seen, never a worse one than the
 // initial. Allocates nothing.
 
 #include <array>
@@ -84,6 +85,8 @@ class PoseRefiner {
   static constexpr std::size_t kNeighbours = 12;
   static constexpr std::size_t kCandidates = kNeighbours + 1;
   std::array<lf::Pose, kCandidates> poses_{};
+  Duration last_batch_cost_ = Duration::zero();  // the last batch's, whichever call ran it
+  std::size_t last_pixels_ = 0;                  // of the view it was rendered at
   std::array<lf::Dissimilarity, kCandidates> scores_{};
 };
 

@@ -17,9 +17,11 @@
 //      foreground's points (ICP on the object's surface), without depth but with a
 //      silhouette, its outline aligned to the silhouette's boundary; rendered small and
 //      compared, the best kept.
-//   5. refinement by synthesis (PoseRefiner), coarse to fine over `levels` (the crop's larger
-//      side in pixels), until the score stops improving or the deadline comes; then, in
-//      time, aligned once more (to the points, or to the outline) and scored.
+//   5. refinement by synthesis (PoseRefiner): the best `starts` refined briefly at the
+//      coarsest level, the best of them and its half-turned twins (`flip_twins`) likewise;
+//      the winner coarse to fine over `levels` (the crop's larger side in pixels), until the
+//      score stops improving or the deadline comes; then, in time, aligned once more (to the
+//      points; or to the outline, kept where it compares no worse) and scored.
 //
 // Everything is sized at create(); recognise() allocates nothing. One caller at a time.
 // The database and the synthesisers (one per database object, in its order) must outlive it.
@@ -83,6 +85,10 @@ struct RecogniserConfig {
   bool colour_mask = true;
   // With a silhouette and no depth: each initial pose's outline aligned to it first.
   bool contour_align = true;
+  // The best start's twins, turned half round about the silhouette's two axes and about the
+  // line of sight (what the silhouette cannot tell from it: the duck's, the banana's other
+  // side), refined as the starts were; the best of them all goes on.
+  bool flip_twins = true;
   float roi_margin = 0.2f;  // added around the ROI on each side, share of its size
   lf::SimilarityWeights weights{};
   // Which initial poses are tried (at least one) and whether they are refined: the variants
