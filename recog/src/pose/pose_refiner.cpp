@@ -143,10 +143,9 @@ RefineResult PoseRefiner::refine(ViewSynthesiser& synthesiser, const lf::Intrins
   // The first batch's cost from the last call's (scaled by the view's pixels: the levels
   // differ four-fold), so that a call begun just before the deadline does not start one.
   const std::size_t pixels = k.pixels();
-  Duration batch_cost =
-      last_pixels_ > 0 ? last_batch_cost_ * static_cast<std::int64_t>(pixels) /
-                             static_cast<std::int64_t>(last_pixels_)
-                       : Duration::zero();
+  Duration batch_cost = last_pixels_ > 0 ? last_batch_cost_ * static_cast<std::int64_t>(pixels) /
+                                               static_cast<std::int64_t>(last_pixels_)
+                                         : Duration::zero();
   for (;;) {
     if (options.good_enough > 0.0 && r.score <= options.good_enough) {
       r.stop = RefineStop::good_enough;

@@ -116,6 +116,11 @@ struct Recogniser::State {
   float contour_size = 0.0f;  // the ROI's larger side, pixels
   [[nodiscard]] lf::Pose outlined(const lf::Pose& p, std::uint16_t class_id,
                                   const lf::Intrinsics& k) noexcept;
+  // The starts refined briefly at the coarsest level, then `best`'s twins: `best` and
+  // `chosen` (its start) become the best of them all. False when the deadline cut it short.
+  bool refine_starts(const RecogniserFrame& f, const detail::Found& found,
+                     const RecogniserConfig& c, const Deadline& deadline, ScoredPose& best,
+                     std::size_t& chosen, Recognition& out) noexcept;
   // `best`'s twins (RecogniserConfig::flip_twins) refined like the starts; `best` becomes the
   // best of them all. False when the deadline cut it short.
   bool try_twins(const RecogniserFrame& f, const detail::Found& found, const RecogniserConfig& c,
@@ -486,6 +491,35 @@ glm::vec2 silhouette_axis(std::span<const std::uint8_t> mask, std::uint32_t widt
 
 }  // namespace
 
+bool Recogniser::State::refine_starts(const RecogniserFrame& f, const detail::Found& found,
+                                      const RecogniserConfig& c, const Deadline& deadline,
+                                      ScoredPose& best, std::size_t& chosen,
+                                      Recognition& out) noexcept {
+  bool in_time = true;
+  if (start_count > 1) {
+    const CropWindow w = detail::crop_window(found.roi, c.roi_margin, c.levels[0]);
+    RefineOptions o = level_options(c, 0);
+    o.max_iterations = c.start_iterations;
+    for (std::size_t i = 0; i < start_count && in_time; ++i) {
+      const ScoredPose& start = starts[i];
+      const lf::ObservedImage observed = observe(f, found, w, start.class_id);
+      const RefineResult r =
+          refiner.refine(*synthesisers[start.class_id], w.intrinsics(f.k), observed, start.pose,
+                         db->objects()[start.class_id].centre, o, *clock, deadline, start.score);
+      out.iterations += r.iterations;
+      in_time = r.stop != RefineStop::deadline;
+      if (r.score < best.score || i == 0) {
+        best = {r.pose, r.score, start.class_id, start.init};
+        chosen = i;
+      }
+    }
+  }
+  if (c.flip_twins && in_time) {
+    in_time = try_twins(f, found, c, deadline, best, out);
+  }
+  return in_time;
+}
+
 bool Recogniser::State::try_twins(const RecogniserFrame& f, const detail::Found& found,
                                   const RecogniserConfig& c, const Deadline& deadline,
                                   ScoredPose& best, Recognition& out) noexcept {
@@ -495,10 +529,10 @@ bool Recogniser::State::try_twins(const RecogniserFrame& f, const detail::Found&
   // The turns are about lines through the object's centre: along the silhouette's axes and
   // the line of sight. (Through the silhouette's centroid instead, which maps a symmetric
   // silhouette onto itself more exactly, fixed fewer of the 70 frames: bench/RESULTS.md.)
-  const glm::vec2 axis = silhouette_axis(
-      found.has_mask ? std::span<const std::uint8_t>(foreground).first(f.k.pixels())
-                     : std::span<const std::uint8_t>(),
-      f.k.width, found.roi);
+  const glm::vec2 axis =
+      silhouette_axis(found.has_mask ? std::span<const std::uint8_t>(foreground).first(f.k.pixels())
+                                     : std::span<const std::uint8_t>(),
+                      f.k.width, found.roi);
   glm::vec3 along(axis.x, axis.y, 0.0f);
   along = glm::normalize(along - glm::dot(along, sight) * sight);
   const std::array<glm::vec3, 3> turns{along, glm::cross(sight, along), sight};
@@ -514,8 +548,8 @@ bool Recogniser::State::try_twins(const RecogniserFrame& f, const detail::Found&
     } else {
       twin = aligned(twin, from.class_id, c);
     }
-    const RefineResult r = refiner.refine(*synthesisers[from.class_id], w.intrinsics(f.k),
-                                          observed, twin, centre, o, *clock, deadline);
+    const RefineResult r = refiner.refine(*synthesisers[from.class_id], w.intrinsics(f.k), observed,
+                                          twin, centre, o, *clock, deadline);
     out.iterations += r.iterations;
     if (r.score < best.score) {
       best = {r.pose, r.score, from.class_id, from.init};
@@ -572,8 +606,9 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
         return false;
       }
       const Timestamp t0 = clock->now();
-      const bool compared = synth.compare(k, std::span(batch_poses).first(filled), observed,
-                                          std::span(batch_scores).first(filled))
+      const bool compared = synth
+                                .compare(k, std::span(batch_poses).first(filled), observed,
+                                         std::span(batch_scores).first(filled))
                                 .has_value();
       start_batch_cost = clock->now() - t0;
       if (!compared) {
@@ -715,29 +750,11 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
               ms_between(t0, t_init)};
     return out;
   }
-  // A few coarse steps from each start; the best goes on to the finer levels.
+  // A few coarse steps from each start (and the best's twins); the best goes on.
   ScoredPose best = s.starts[0];
   std::size_t chosen = 0;
-  if (config_.refine && s.start_count > 1) {
-    const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[0]);
-    RefineOptions o = level_options(config_, 0);
-    o.max_iterations = config_.start_iterations;
-    for (std::size_t i = 0; i < s.start_count && in_time; ++i) {
-      const ScoredPose& start = s.starts[i];
-      const lf::ObservedImage observed = s.observe(f, found, w, start.class_id);
-      const RefineResult r =
-          s.refiner.refine(*s.synthesisers[start.class_id], w.intrinsics(f.k), observed, start.pose,
-                           s.db->objects()[start.class_id].centre, o, clock, deadline, start.score);
-      out.iterations += r.iterations;
-      in_time = r.stop != RefineStop::deadline;
-      if (r.score < best.score || i == 0) {
-        best = {r.pose, r.score, start.class_id, start.init};
-        chosen = i;
-      }
-    }
-  }
-  if (config_.refine && config_.flip_twins && in_time) {
-    in_time = s.try_twins(f, found, config_, deadline, best, out);
+  if (config_.refine && in_time) {
+    in_time = s.refine_starts(f, found, config_, deadline, best, chosen, out);
   }
   out.class_id = best.class_id;
   out.init = best.init;
