@@ -55,8 +55,9 @@ struct Dissimilarity {
   std::uint64_t pixels = 0;         // pixels compared
   std::uint64_t depth_pixels = 0;   // of those, with depth in both images
   std::uint64_t depth_missing = 0;  // of those, with depth in one image only
-  // For robust_score(); luma moments over the covered pixels only (where a rendered luma
-  // exists: NCC of background zeros against the observed image would measure the mask).
+  // For robust_score(); luma moments over covered pixels only (where a rendered luma exists:
+  // NCC of background zeros against the observed image would measure the mask), and of
+  // those only the `correlated` ones.
   std::uint64_t covered = 0;  // pixels the rendered object covers
   // Of those, the ones in the luma moments: all of them without an observed mask, else those
   // the mask marks too (where the candidate strays off the object, the silhouette term has
