@@ -4,6 +4,7 @@
 
 #include <random>
 #include <set>
+#include <span>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -32,6 +33,23 @@ struct Corners {
     }
   }
 };
+
+// The leaf nodes below node n of a tree, depth first (a reference walk for the checks).
+void leaves_below(std::span<const PaperTree::Node> nodes, std::size_t n,
+                  std::vector<std::size_t>& out) {
+  if (nodes[n].left < 0) {
+    out.push_back(n);
+    return;
+  }
+  leaves_below(nodes, std::size_t(nodes[n].left), out);
+  leaves_below(nodes, std::size_t(nodes[n].right), out);
+}
+
+std::vector<std::size_t> leaves_below(std::span<const PaperTree::Node> nodes, std::size_t n) {
+  std::vector<std::size_t> out;
+  leaves_below(nodes, n, out);
+  return out;
+}
 
 TEST(PaperTree, HalvesTheClassesAndKeepsCentresOfGravity) {
   const Corners data;
@@ -172,13 +190,8 @@ TEST(PaperTree, EverySplitBuildsACompleteValidTree) {
       if (n.left >= 0) {
         const auto& l = odd.nodes()[std::size_t(n.left)];
         const auto& r = odd.nodes()[std::size_t(n.right)];
-        const auto leaves = [&](auto&& self, const PaperTree::Node& m) -> int {
-          return m.left < 0 ? 1
-                            : self(self, odd.nodes()[std::size_t(m.left)]) +
-                                  self(self, odd.nodes()[std::size_t(m.right)]);
-        };
-        const float nl = float(leaves(leaves, l));
-        const float nr = float(leaves(leaves, r));
+        const float nl = float(leaves_below(odd.nodes(), std::size_t(n.left)).size());
+        const float nr = float(leaves_below(odd.nodes(), std::size_t(n.right)).size());
         const glm::vec3 expect = (nl * l.centre + nr * r.centre) / (nl + nr);
         EXPECT_LT(glm::distance(n.centre, expect), 1e-5f);
       }
@@ -200,14 +213,6 @@ TEST(PaperTree, TwoMeansHalvesAreAFixedPoint) {
   }
   const auto tree = PaperTree::train(f, c, lfr::recog::TreeSplit::two_means).value();
   const auto& nodes = tree.nodes();
-  const auto leaves_of = [&](auto&& self, std::size_t n, std::vector<glm::vec3>& out) -> void {
-    if (nodes[n].left < 0) {
-      out.push_back(nodes[n].centre);
-      return;
-    }
-    self(self, std::size_t(nodes[n].left), out);
-    self(self, std::size_t(nodes[n].right), out);
-  };
   int checked = 0;
   for (const auto& n : nodes) {
     if (n.left < 0) {
@@ -218,17 +223,13 @@ TEST(PaperTree, TwoMeansHalvesAreAFixedPoint) {
     const auto lean = [&](const glm::vec3& x) {
       return glm::dot(x - cl, x - cl) - glm::dot(x - cr, x - cr);
     };
-    std::vector<glm::vec3> left;
-    std::vector<glm::vec3> right;
-    leaves_of(leaves_of, std::size_t(n.left), left);
-    leaves_of(leaves_of, std::size_t(n.right), right);
     float left_max = -INFINITY;
     float right_min = INFINITY;
-    for (const auto& x : left) {
-      left_max = std::max(left_max, lean(x));
+    for (const std::size_t l : leaves_below(nodes, std::size_t(n.left))) {
+      left_max = std::max(left_max, lean(nodes[l].centre));
     }
-    for (const auto& x : right) {
-      right_min = std::min(right_min, lean(x));
+    for (const std::size_t r : leaves_below(nodes, std::size_t(n.right))) {
+      right_min = std::min(right_min, lean(nodes[r].centre));
     }
     EXPECT_LE(left_max, right_min + 1e-5f);
     ++checked;
@@ -255,14 +256,6 @@ TEST(PaperTree, LeafClassSetsAnswerTheNearestOfTheirClasses) {
     const auto stored = PaperTree::from_nodes({trained.nodes().begin(), trained.nodes().end()});
     ASSERT_TRUE(stored);
     const auto& nodes = trained.nodes();
-    const auto leaves_of = [&](auto&& self, std::size_t n, std::vector<std::size_t>& out) -> void {
-      if (nodes[n].left < 0) {
-        out.push_back(n);
-        return;
-      }
-      self(self, std::size_t(nodes[n].left), out);
-      self(self, std::size_t(nodes[n].right), out);
-    };
     int narrowed = 0;
     for (int q = 0; q < 200; ++q) {
       const glm::vec3 x(unit(rng), unit(rng), unit(rng));
@@ -270,8 +263,7 @@ TEST(PaperTree, LeafClassSetsAnswerTheNearestOfTheirClasses) {
         std::size_t n = 0;
         std::vector<std::size_t> below;
         for (;;) {
-          below.clear();
-          leaves_of(leaves_of, n, below);
+          below = leaves_below(nodes, n);
           if (nodes[n].left < 0 || below.size() <= k) {
             break;
           }

@@ -63,6 +63,18 @@ lfr::recog::RecogniserFrame frame_of(const lfr::testing::RecognitionFixture::Fra
   return frame;
 }
 
+// The refiner from `start` towards the frame rendered at the fixture, with room to converge.
+lfr::recog::RefineResult refine_from(const lfr::lf::ObservedImage& observed,
+                                     const lfr::lf::Pose& start) {
+  auto& fx = fixture();
+  lfr::SteadyClock clock;
+  lfr::recog::PoseRefiner refiner;
+  lfr::recog::RefineOptions options;
+  options.max_iterations = 80;
+  return refiner.refine(*fx.synthesiser, fx.k, observed, start, fx.object.file.info().centre,
+                        options, clock, far_deadline(clock));
+}
+
 TEST(PoseRefiner, RecoversAKnownPoseFromANearbyStart) {
   auto& fx = fixture();
   const lfr::lf::Pose truth = fx.pose_at(rotation_of(40.0f, {1, 2, 0.5f}), 160.0f, 120.0f, 0.5f);
@@ -73,12 +85,7 @@ TEST(PoseRefiner, RecoversAKnownPoseFromANearbyStart) {
   lfr::lf::Pose start =
       lfr::recog::rotate_about(truth, glm::normalize(glm::vec3(1, -1, 2)), glm::radians(5.0f), c);
   start.translation += glm::vec3(0.004f, -0.003f, 0.01f);
-  lfr::SteadyClock clock;
-  lfr::recog::PoseRefiner refiner;
-  lfr::recog::RefineOptions options;
-  options.max_iterations = 80;
-  const auto r = refiner.refine(*fx.synthesiser, fx.k, observed, start, centre, options, clock,
-                                far_deadline(clock));
+  const auto r = refine_from(observed, start);
   EXPECT_LT(r.score, r.initial_score);
   EXPECT_LT(rotation_error_deg(r.pose.rotation, truth.rotation), 1.5);
   EXPECT_LT(glm::distance(r.pose.translation, truth.translation), 0.003f);
@@ -103,12 +110,7 @@ TEST(PoseRefiner, RecoversTurnAndDistanceWithoutDepth) {
     lfr::lf::Pose start = lfr::recog::rotate_about(
         truth, glm::normalize(glm::vec3(a[0], a[1], a[2])), glm::radians(6.0f), c);
     start.translation += 0.1f * c;  // 10 % too far along the line of sight
-    lfr::SteadyClock clock;
-    lfr::recog::PoseRefiner refiner;
-    lfr::recog::RefineOptions options;
-    options.max_iterations = 80;
-    const auto r = refiner.refine(*fx.synthesiser, fx.k, observed, start, centre, options, clock,
-                                  far_deadline(clock));
+    const auto r = refine_from(observed, start);
     const glm::vec3 got = r.pose.rotation * centre + r.pose.translation;
     const double distance_error = std::abs(glm::length(got) / glm::length(c) - 1.0);
     std::printf("turned and far start: rotation error %.2f deg, distance error %.2f %%\n",
