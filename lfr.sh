@@ -11,9 +11,9 @@ set -euo pipefail
 cd "$(dirname "$(readlink -f "$0")")"
 
 # Build: compiler, CMake, Ninja, GoogleTest sources, Google Benchmark, pkg-config, git
-# (revision), file (archive checks).
+# (revision), file (archive checks), toml++ (the onboard configuration, header-only).
 packages_build=(build-essential cmake ninja-build pkg-config git file googletest libbenchmark-dev libglm-dev
-  ccache mold)
+  libtomlplusplus-dev ccache mold)
 # Optional parts (each also has a CMake option; see README).
 packages_parts=(libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libaravis-dev libusb-1.0-0-dev libgpiod-dev)

@@ -32,6 +32,11 @@ lfr_add_room(recog
     src/pose/view_synthesiser.cpp
     src/database/object_database.cpp
     src/database/object_database_file.cpp
+    src/onboard/onboard.cpp
+    src/onboard/onboard_config.cpp
+    src/pipeline/frame_processor.cpp
+    src/pipeline/pipeline.cpp
+    src/pipeline/stage_budgets.cpp
   PUBLIC_DEPS lfr::platform lfr::lf lfr::hal glm::glm)
 
 # Offline: training the recogniser's database from light fields (lfr train). The lfr program
@@ -39,3 +44,8 @@ lfr_add_room(recog
 lfr_add_room(recog_offline KIND offline
   SOURCES src/offline/object_trainer.cpp
   PUBLIC_DEPS lfr::recog lfr::lf)
+
+# The onboard configuration's parser: toml++, header-only (Debian's libtomlplusplus-dev), kept
+# out of the public headers, so the package's users need none of it.
+find_path(LFR_TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
+target_include_directories(lfr_recog SYSTEM PRIVATE ${LFR_TOMLPP_INCLUDE_DIR})

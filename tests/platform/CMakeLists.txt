@@ -32,6 +32,7 @@ lfr_add_test(lfr_alloc_guard_tests
     ../recog/prestage_no_allocation_test.cpp
     ../recog/pnp_no_allocation_test.cpp
     ../recog/recogniser_no_allocation_test.cpp
+    ../recog/pipeline_no_allocation_test.cpp
     ../hal/camera_no_allocation_test.cpp
     ../hal/tof_no_allocation_test.cpp
   LIBS lfr::platform lfr::hal_sim lfr::lf_offline lfr::recog lfr::recog_offline lfr::alloc_guard

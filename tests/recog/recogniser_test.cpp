@@ -205,3 +205,47 @@ TEST(Recogniser, RefusesFramesThatCannotBeRight) {
 }
 
 }  // namespace
+
+namespace {
+
+// What a pipeline asks of a degraded frame: each limit takes its stage away, and nothing else.
+TEST(Recogniser, LimitsTakeAwayTheRefinementOrThePose) {
+  auto& fx = fixture();
+  lfr::SteadyClock clock;
+  lfr::recog::ViewSynthesiser* synth[] = {fx.synthesiser.get()};
+  lfr::recog::RecogniserConfig config = lfr::testing::fixture_config();
+  auto recogniser = lfr::recog::Recogniser::create(config, fx.database, synth, clock).value();
+  const lfr::lf::Pose truth = fx.pose_at(rotation_of(40.0f, {1, 0, 0.3f}), 150.0f, 125.0f, 0.45f);
+  auto frame = fx.frame(truth);
+  const auto f = frame_of(frame, fx.k, true);
+  const auto full = recogniser.recognise(f, far_deadline(clock));
+  ASSERT_EQ(full.status, lfr::recog::RecognitionStatus::converged);
+
+  lfr::recog::RecognitionLimits few;
+  few.refine_iterations = 1;
+  const auto fewer = recogniser.recognise(f, far_deadline(clock), few);
+  EXPECT_EQ(fewer.status, lfr::recog::RecognitionStatus::converged);
+  EXPECT_LT(fewer.iterations, full.iterations);
+
+  lfr::recog::RecognitionLimits none;
+  none.refine = false;
+  const auto unrefined = recogniser.recognise(f, far_deadline(clock), none);
+  EXPECT_EQ(unrefined.status, lfr::recog::RecognitionStatus::converged);
+  EXPECT_EQ(unrefined.iterations, 0u);
+  EXPECT_LT(unrefined.ms.refine, 0.5);  // the clock read twice, nothing between
+  EXPECT_EQ(unrefined.pose.translation, unrefined.initial_pose.translation);
+  EXPECT_LE(full.score, unrefined.score);
+
+  lfr::recog::RecognitionLimits classes;
+  classes.pose = false;
+  const auto classified = recogniser.recognise(f, far_deadline(clock), classes);
+  EXPECT_EQ(classified.status, lfr::recog::RecognitionStatus::classified);
+  EXPECT_EQ(classified.class_id, 0);
+  EXPECT_GE(classified.candidate_count, 1u);
+  EXPECT_EQ(classified.ms.sift + classified.ms.initialise + classified.ms.refine, 0.0);
+  EXPECT_LT(classified.ms.total, unrefined.ms.total);
+  // The limits hold for that frame only.
+  EXPECT_EQ(recogniser.recognise(f, far_deadline(clock)).iterations, full.iterations);
+}
+
+}  // namespace

@@ -683,13 +683,21 @@ expected<void, Error> Recogniser::set_stages(bool pnp_init, bool view_init, bool
   return {};
 }
 
-Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& deadline) noexcept {
+Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& deadline,
+                                  const RecognitionLimits& limits) noexcept {
   State& s = *state_;
+  // This frame's configuration: the limits only ever take away (a copy, on the stack).
+  RecogniserConfig c = config_;
+  c.refine = c.refine && limits.refine;
+  if (limits.refine_iterations > 0) {
+    c.refine_iterations = std::min(c.refine_iterations, limits.refine_iterations);
+    c.start_iterations = std::min(c.start_iterations, limits.refine_iterations);
+  }
   const Clock& clock = *s.clock;
   const Timestamp t0 = clock.now();
   Recognition out;
   const std::size_t n = f.k.pixels();
-  if (!f.k.valid() || f.k.width > config_.max_width || f.k.height > config_.max_height ||
+  if (!f.k.valid() || f.k.width > c.max_width || f.k.height > c.max_height ||
       f.rgb.size() != 3 * n || (!f.depth.empty() && f.depth.size() != n) ||
       (!f.mask.empty() && f.mask.size() != n) ||
       (f.class_hint >= 0 && static_cast<std::size_t>(f.class_hint) >= s.db->objects().size()) ||
@@ -698,44 +706,53 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     return out;
   }
   const detail::Found found =
-      detail::find_object(f, s.max_radius, config_.colour_mask, s.scratch, s.counts, s.foreground);
+      detail::find_object(f, s.max_radius, c.colour_mask, s.scratch, s.counts, s.foreground);
   out.roi = found.roi;
   if (found.roi.width <= 0 || found.roi.height <= 0) {
     out.status = RecognitionStatus::no_match;
     return out;
   }
   const Timestamp t_found = clock.now();
-  s.prestage(f, found, config_.candidates, out);
+  s.prestage(f, found, c.candidates, out);
+  if (!limits.pose) {
+    const Timestamp t_end = clock.now();
+    out.status =
+        out.candidate_count > 0 ? RecognitionStatus::classified : RecognitionStatus::no_match;
+    out.class_id = out.candidates[0].class_id;
+    out.ms = {ms_between(t0, t_found), ms_between(t_found, t_end), 0.0, 0.0, 0.0,
+              ms_between(t0, t_end)};
+    return out;
+  }
   detail::observe_template(f, s.foreground, found.has_mask, found.median_depth, found.roi,
                            s.observed_template);
-  s.prepare_alignment(f, found, config_);
+  s.prepare_alignment(f, found, c);
   const Timestamp t_prestage = clock.now();
   std::optional<ScoredPose> from_pnp;
   // SIFT and PnP only when the last frame's took still fits before the deadline (unless the
   // views cannot stand in for them).
-  if (config_.pnp_init && (!config_.view_init || deadline.allows(clock, s.sift_cost))) {
-    from_pnp = s.pnp_pose(f, found, out, config_);
+  if (c.pnp_init && (!c.view_init || deadline.allows(clock, s.sift_cost))) {
+    from_pnp = s.pnp_pose(f, found, out, c);
     s.sift_cost = clock.now() - t_prestage;
   }
   const Timestamp t_sift = clock.now();
   s.start_count = 0;
-  bool in_time = !config_.view_init || s.initialise(f, found, config_, deadline, out);
+  bool in_time = !c.view_init || s.initialise(f, found, c, deadline, out);
   if (from_pnp) {
     out.pnp_inliers = static_cast<std::uint32_t>(from_pnp->score);
-    from_pnp->pose = s.aligned(from_pnp->pose, from_pnp->class_id, config_);
-    const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[0]);
+    from_pnp->pose = s.aligned(from_pnp->pose, from_pnp->class_id, c);
+    const CropWindow w = detail::crop_window(found.roi, c.roi_margin, c.levels[0]);
     const lf::ObservedImage observed = s.observe(f, found, w, from_pnp->class_id);
     std::array<lf::Dissimilarity, 1> d{};
     if (s.synthesisers[from_pnp->class_id]->compare(w.intrinsics(f.k),
                                                     std::span(&from_pnp->pose, 1), observed, d)) {
-      from_pnp->score = candidate_score(d[0], config_.weights, observed.depth_truncation_m);
-      if (std::isfinite(from_pnp->score) && out.pnp_inliers >= config_.trusted_pnp_inliers) {
+      from_pnp->score = candidate_score(d[0], c.weights, observed.depth_truncation_m);
+      if (std::isfinite(from_pnp->score) && out.pnp_inliers >= c.trusted_pnp_inliers) {
         // Many 2D-3D matches agreeing on one pose outweigh any rendered comparison (which
         // without depth or a silhouette tells views apart poorly): refine that pose alone.
         s.starts[0] = *from_pnp;
         s.start_count = 1;
       } else if (std::isfinite(from_pnp->score)) {
-        s.offer(*from_pnp, config_.starts);
+        s.offer(*from_pnp, c.starts);
       }
     }
   }
@@ -753,8 +770,8 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
   // A few coarse steps from each start (and the best's twins); the best goes on.
   ScoredPose best = s.starts[0];
   std::size_t chosen = 0;
-  if (config_.refine && in_time) {
-    in_time = s.refine_starts(f, found, config_, deadline, best, chosen, out);
+  if (c.refine && in_time) {
+    in_time = s.refine_starts(f, found, c, deadline, best, chosen, out);
   }
   out.class_id = best.class_id;
   out.init = best.init;
@@ -763,22 +780,21 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
   out.score = best.score;
   const glm::vec3 centre = s.db->objects()[best.class_id].centre;
   double score = best.score;
-  for (std::size_t l = 0;
-       config_.refine && l < kMaxRecogniserLevels && config_.levels[l] != 0 && in_time; ++l) {
-    const CropWindow w = detail::crop_window(found.roi, config_.roi_margin, config_.levels[l]);
+  for (std::size_t l = 0; c.refine && l < kMaxRecogniserLevels && c.levels[l] != 0 && in_time;
+       ++l) {
+    const CropWindow w = detail::crop_window(found.roi, c.roi_margin, c.levels[l]);
     const lf::ObservedImage observed = s.observe(f, found, w, best.class_id);
     const RefineResult r =
         s.refiner.refine(*s.synthesisers[best.class_id], w.intrinsics(f.k), observed, out.pose,
-                         centre, level_options(config_, l), clock, deadline, l == 0 ? score : -1.0);
+                         centre, level_options(c, l), clock, deadline, l == 0 ? score : -1.0);
     out.pose = r.pose;
     out.score = r.score;
     score = r.score;
     out.iterations += r.iterations;
     in_time = r.stop != RefineStop::deadline;
   }
-  if (config_.refine && in_time &&
-      ((s.cloud_count > 0 && config_.align_iterations > 0) || s.contour_ready)) {
-    s.polish(f, found, best.class_id, config_, out);
+  if (c.refine && in_time && ((s.cloud_count > 0 && c.align_iterations > 0) || s.contour_ready)) {
+    s.polish(f, found, best.class_id, c, out);
   }
   const Timestamp t_end = clock.now();
   out.status = in_time ? RecognitionStatus::converged : RecognitionStatus::deadline;

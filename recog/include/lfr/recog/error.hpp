@@ -13,7 +13,8 @@ namespace lfr::recog {
   X(no_match, "no pose cluster passed geometric verification")                   \
   X(bad_model_file, "model or database file is malformed or fails its checksum") \
   X(model_mismatch, "model was trained for another configuration")               \
-  X(threads_unavailable, "the worker threads could not be started")
+  X(threads_unavailable, "the worker threads could not be started")              \
+  X(wrong_state, "not allowed in this state (e.g. a frame submitted before start)")
 
 LFR_DECLARE_ERROR_ENUM(Error, LFR_RECOG_ERRORS);
 

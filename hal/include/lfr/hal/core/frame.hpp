@@ -55,7 +55,8 @@ struct FrameInfo {
   X(wrong_geometry, "a size or format other than configured")                   \
   X(pool_exhausted, "no free buffer (the consumer holds them all)")             \
   X(unpaired, "synchronisation found no partner for it in time")                \
-  X(stopped, "the stream stopped before the consumer took it")
+  X(stopped, "the stream stopped before the consumer took it")                  \
+  X(deadline_missed, "its deadline came before its processing could start")
 LFR_DECLARE_ERROR_ENUM(DropReason, LFR_HAL_DROP_REASONS);
 inline constexpr std::size_t kDropReasons = kAllDropReasons.size();
 

@@ -114,11 +114,12 @@ struct RecogniserFrame {
   int class_hint = -1;                 // a database class the object is known to be
 };
 
-#define LFR_RECOG_RECOGNITION_STATUSES(X)                                    \
-  X(converged, "the refinement reached a minimum (or its iteration cap)")    \
-  X(deadline, "the deadline came first: the best pose so far")               \
-  X(no_match, "nothing in the frame looked like any object of the database") \
-  X(invalid_input, "the frame was refused: sizes, intrinsics or ROI out of range")
+#define LFR_RECOG_RECOGNITION_STATUSES(X)                                          \
+  X(converged, "the refinement reached a minimum (or its iteration cap)")          \
+  X(deadline, "the deadline came first: the best pose so far")                     \
+  X(no_match, "nothing in the frame looked like any object of the database")       \
+  X(invalid_input, "the frame was refused: sizes, intrinsics or ROI out of range") \
+  X(classified, "the pre-stage's classes only: no pose was asked for")
 LFR_DECLARE_NAMED_ENUM(RecognitionStatus, std::uint8_t, LFR_RECOG_RECOGNITION_STATUSES);
 
 #define LFR_RECOG_POSE_INITS(X)                                                \
@@ -126,6 +127,14 @@ LFR_DECLARE_NAMED_ENUM(RecognitionStatus, std::uint8_t, LFR_RECOG_RECOGNITION_ST
   X(views, "a database view, turned in the image plane and placed by the ROI") \
   X(pnp, "PnP + RANSAC on the SIFT matches' 3D points")
 LFR_DECLARE_NAMED_ENUM(PoseInit, std::uint8_t, LFR_RECOG_POSE_INITS);
+
+// What one frame may spend, beyond the configuration: how a scheduler degrades a frame that
+// cannot have the whole recognition in time (recog::Pipeline, in this order).
+struct RecognitionLimits {
+  std::uint32_t refine_iterations = 0;  // per level, at most the configuration's; 0: those
+  bool refine = true;                   // false: the best initial pose, unrefined
+  bool pose = true;                     // false: the pre-stage's classes only (`classified`)
+};
 
 struct RecognitionCandidate {
   std::uint16_t class_id = 0;
@@ -167,7 +176,8 @@ class Recogniser {
                                             std::span<ViewSynthesiser* const> synthesisers,
                                             const Clock& clock);
 
-  Recognition recognise(const RecogniserFrame& frame, const Deadline& deadline) noexcept;
+  Recognition recognise(const RecogniserFrame& frame, const Deadline& deadline,
+                        const RecognitionLimits& limits = {}) noexcept;
 
   // The dissimilarity recognise() would give `pose` of `class_id` on this frame at its finest
   // level (for evaluation: the score at the true pose); +infinity for a frame it refuses.

@@ -1,0 +1,333 @@
+#include "lfr/recog/onboard/onboard_config.hpp"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+
+// toml++ header-only, without exceptions: a parse error is a value.
+#define TOML_EXCEPTIONS 0
+#define TOML_HEADER_ONLY 1
+#include <toml++/toml.h>
+
+namespace lfr::recog {
+namespace {
+
+constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;
+
+// One table of the file: reads its keys into a configuration, type- and range-checked, and
+// remembers which it read so that finish() can name one it does not know (a typo would
+// otherwise be a silently ignored setting). The first error wins and stops the rest.
+class Section {
+ public:
+  Section(const toml::table* table, std::string path, std::string_view source, std::string& error)
+      : table_(table), path_(std::move(path)), source_(source), error_(&error) {}
+
+  [[nodiscard]] bool present() const noexcept { return table_ != nullptr; }
+
+  template <typename T>
+  void integer(std::string_view key, std::int64_t lo, std::int64_t hi, T& out) {
+    const toml::node* n = find(key);
+    if (n == nullptr) {
+      return;
+    }
+    const auto v = n->value_exact<std::int64_t>();
+    if (!v || *v < lo || *v > hi) {
+      fail(*n, key, "an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+      return;
+    }
+    out = static_cast<T>(*v);
+  }
+  void number(std::string_view key, double lo, double hi, double& out) {
+    const toml::node* n = find(key);
+    if (n == nullptr) {
+      return;
+    }
+    const auto v = n->value<double>();  // integers too
+    if (!v || !std::isfinite(*v) || *v < lo || *v > hi) {
+      std::ostringstream range;
+      range << "a number in " << lo << ".." << hi;
+      fail(*n, key, range.str());
+      return;
+    }
+    out = *v;
+  }
+  void number(std::string_view key, double lo, double hi, float& out) {
+    double d = out;
+    number(key, lo, hi, d);
+    out = static_cast<float>(d);
+  }
+  void millis(std::string_view key, double lo, double hi, Duration& out) {
+    double ms = std::chrono::duration<double, std::milli>(out).count();
+    number(key, lo, hi, ms);
+    out = std::chrono::duration_cast<Duration>(std::chrono::duration<double, std::milli>(ms));
+  }
+  void boolean(std::string_view key, bool& out) {
+    const toml::node* n = find(key);
+    if (n == nullptr) {
+      return;
+    }
+    const auto v = n->value_exact<bool>();
+    if (!v) {
+      fail(*n, key, "true or false");
+      return;
+    }
+    out = *v;
+  }
+  void text(std::string_view key, std::string& out) {
+    const toml::node* n = find(key);
+    if (n == nullptr) {
+      return;
+    }
+    const auto v = n->value_exact<std::string>();
+    if (!v || v->empty()) {
+      fail(*n, key, "a non-empty string");
+      return;
+    }
+    out = *v;
+  }
+  // An array of 1..max_count elements, each read by `each(node) -> bool` (false: wrong).
+  template <typename Each>
+  void array(std::string_view key, std::size_t max_count, std::string_view what, Each each) {
+    const toml::node* n = find(key);
+    if (n == nullptr) {
+      return;
+    }
+    const toml::array* a = n->as_array();
+    const std::string expected =
+        "an array of 1.." + std::to_string(max_count) + " " + std::string(what);
+    if (a == nullptr || a->empty() || a->size() > max_count) {
+      fail(*n, key, expected);
+      return;
+    }
+    for (const toml::node& e : *a) {
+      if (!each(e)) {
+        fail(e, key, expected);
+        return;
+      }
+    }
+  }
+  // A string out of `names`; `index` is its place.
+  void choice(std::string_view key, std::initializer_list<std::string_view> names,
+              std::size_t& index) {
+    const toml::node* n = find(key);
+    if (n == nullptr) {
+      return;
+    }
+    const auto v = n->value_exact<std::string>();
+    std::string expected = "one of";
+    std::size_t i = 0;
+    for (const std::string_view name : names) {
+      if (v && *v == name) {
+        index = i;
+        return;
+      }
+      expected += (i++ == 0 ? " " : ", ") + std::string(name);
+    }
+    fail(*n, key, expected);
+  }
+  void require(std::string_view key) {
+    if (ok() && (table_ == nullptr || !table_->contains(key))) {
+      *error_ = std::string(source_) + ": " + name(key) + ": missing";
+    }
+  }
+  [[nodiscard]] Section sub(std::string_view key) {
+    const toml::node* n = find(key);
+    const toml::table* t = n != nullptr ? n->as_table() : nullptr;
+    if (n != nullptr && t == nullptr) {
+      fail(*n, key, "a table");
+    }
+    return {t, name(key), source_, *error_};
+  }
+  void finish() {
+    if (table_ == nullptr) {
+      return;
+    }
+    for (const auto& [k, node] : *table_) {
+      if (ok() && read_.count(std::string(k.str())) == 0) {
+        fail(node, k.str(), "not a key lfr knows here");
+      }
+    }
+  }
+  [[nodiscard]] bool ok() const noexcept { return error_->empty(); }
+
+ private:
+  const toml::node* find(std::string_view key) {
+    read_.insert(std::string(key));
+    return ok() && table_ != nullptr ? table_->get(key) : nullptr;
+  }
+  [[nodiscard]] std::string name(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+  void fail(const toml::node& n, std::string_view key, const std::string& expected) {
+    if (!ok()) {
+      return;
+    }
+    std::ostringstream s;
+    s << source_ << ":" << n.source().begin.line << ": " << name(key) << ": " << expected;
+    *error_ = s.str();
+  }
+
+  const toml::table* table_;
+  std::string path_;
+  std::string_view source_;
+  std::string* error_;
+  std::set<std::string> read_;
+};
+
+std::string resolved(std::string_view base_dir, const std::string& path) {
+  if (path.empty() || path.front() == '/' || base_dir.empty()) {
+    return path;
+  }
+  std::string out(base_dir);
+  if (out.back() != '/') {
+    out += '/';
+  }
+  return out + path;
+}
+
+void read_objects(Section& s, OnboardConfig& c) {
+  s.require("database");
+  s.require("light_fields");
+  s.text("database", c.database);
+  s.array("light_fields", 64, "non-empty strings", [&](const toml::node& e) {
+    const auto v = e.value_exact<std::string>();
+    if (v && !v->empty()) {
+      c.light_fields.push_back(*v);
+    }
+    return v && !v->empty();
+  });
+  s.finish();
+}
+
+void read_camera(Section& s, lf::Intrinsics& k) {
+  for (const std::string_view key : {"width", "height", "fx", "fy", "cx", "cy"}) {
+    s.require(key);
+  }
+  s.integer("width", 16, 8192, k.width);
+  s.integer("height", 16, 8192, k.height);
+  s.number("fx", 1.0, 1e6, k.fx);
+  s.number("fy", 1.0, 1e6, k.fy);
+  s.number("cx", -1e5, 1e5, k.cx);
+  s.number("cy", -1e5, 1e5, k.cy);
+  s.finish();
+}
+
+void read_pipeline(Section& s, PipelineConfig& p) {
+  s.number("frame_rate_hz", 0.1, 1000.0, p.frame_rate_hz);
+  s.millis("latency_budget_ms", 0.0, 60000.0, p.latency_budget);
+  s.millis("margin_ms", 0.0, 1000.0, p.margin);
+  s.integer("workers", 1, kMaxPipelineWorkers, p.workers);
+  s.integer("queue", 1, kMaxPipelineQueue, p.queue);
+  s.integer("reduced_iterations", 1, 1000, p.reduced_iterations);
+  s.boolean("adapt", p.adapt);
+  s.array("cpus", kMaxPipelineWorkers, "CPU numbers 0..1023", [&](const toml::node& e) {
+    const auto v = e.value_exact<std::int64_t>();
+    if (v && *v >= 0 && *v < 1024) {
+      p.cpus[p.cpu_count++] = static_cast<int>(*v);
+    }
+    return v && *v >= 0 && *v < 1024;
+  });
+  constexpr std::array<SchedPolicy, 3> policies{SchedPolicy::normal, SchedPolicy::fifo,
+                                                SchedPolicy::round_robin};
+  std::size_t policy = 0;
+  s.choice("policy", {"normal", "fifo", "round_robin"}, policy);
+  p.policy = policies[policy];
+  s.integer("priority", 0, 99, p.priority);
+  s.boolean("lock_memory", p.lock_memory);
+  Section b = s.sub("budgets");
+  b.millis("front_ms", 0.0, 60000.0, p.budgets.front);
+  b.millis("match_ms", 0.0, 60000.0, p.budgets.match);
+  b.millis("refine_ms", 0.0, 60000.0, p.budgets.refine);
+  b.millis("reduced_refine_ms", 0.0, 60000.0, p.budgets.reduced_refine);
+  b.finish();
+  s.finish();
+}
+
+void read_recogniser(Section& s, RecogniserConfig& r) {
+  s.integer("candidates", 1, kMaxRecogniserCandidates, r.candidates);
+  s.integer("views_per_class", 1, 64, r.views_per_class);
+  s.integer("rolls", 1, 72, r.rolls);
+  s.integer("sift_size", 0, 1024, r.sift_size);
+  s.integer("keypoints", 1, 4096, r.keypoints);
+  std::size_t level = 0;
+  s.array("levels", kMaxRecogniserLevels, "comparison sizes 8..512", [&](const toml::node& e) {
+    const auto v = e.value_exact<std::int64_t>();
+    const bool good = v && *v >= 8 && *v <= 512;
+    if (good) {
+      r.levels[level++] = static_cast<std::uint32_t>(*v);
+    }
+    return good;
+  });
+  if (level > 0) {
+    std::fill(r.levels.begin() + static_cast<std::ptrdiff_t>(level), r.levels.end(), 0u);
+  }
+  s.integer("refine_iterations", 1, 1000, r.refine_iterations);
+  s.integer("starts", 1, 8, r.starts);
+  s.integer("start_iterations", 1, 1000, r.start_iterations);
+  s.integer("align_iterations", 0, 200, r.align_iterations);
+  s.boolean("flip_twins", r.flip_twins);
+  s.finish();
+}
+
+}  // namespace
+
+expected<OnboardConfig, std::string> parse_onboard_config(std::string_view text,
+                                                          std::string_view source,
+                                                          std::string_view base_dir) {
+  toml::parse_result parsed = toml::parse(text, source);
+  if (!parsed) {
+    std::ostringstream s;
+    s << source << ":" << parsed.error().source().begin.line << ": "
+      << parsed.error().description();
+    return unexpected(s.str());
+  }
+  OnboardConfig c;
+  std::string error;
+  Section root(&parsed.table(), "", source, error);
+  root.require("objects");
+  root.require("camera");
+  Section objects = root.sub("objects");
+  read_objects(objects, c);
+  Section camera = root.sub("camera");
+  read_camera(camera, c.camera);
+  Section pipeline = root.sub("pipeline");
+  read_pipeline(pipeline, c.pipeline);
+  Section recogniser = root.sub("recogniser");
+  read_recogniser(recogniser, c.recogniser);
+  root.finish();
+  if (!error.empty()) {
+    return unexpected(error);
+  }
+  c.pipeline.max_width = c.camera.width;
+  c.pipeline.max_height = c.camera.height;
+  c.recogniser.max_width = c.camera.width;
+  c.recogniser.max_height = c.camera.height;
+  c.database = resolved(base_dir, c.database);
+  for (std::string& lf : c.light_fields) {
+    lf = resolved(base_dir, lf);
+  }
+  return c;
+}
+
+expected<OnboardConfig, std::string> load_onboard_config(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return unexpected(path + ": cannot be read");
+  }
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes) {
+    return unexpected(path + ": larger than 1 MiB, not a configuration");
+  }
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash);
+  return parse_onboard_config(text, path, dir);
+}
+
+}  // namespace lfr::recog
