@@ -6,6 +6,7 @@ foreach(mode cmake pkgconfig)
       -DLFR_BUILD_DIR=${PROJECT_BINARY_DIR}
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${mode}
       -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/project
+      -DEXAMPLE_SOURCE=${PROJECT_SOURCE_DIR}/examples/onboard
       -DGENERATOR=${CMAKE_GENERATOR}
       -DMODE=${mode}
       "-DTOOLCHAIN=${CMAKE_TOOLCHAIN_FILE}"

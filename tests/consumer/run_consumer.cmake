@@ -51,3 +51,27 @@ message(STATUS "${last_output}")
 if(NOT last_output MATCHES "lfr consumer \\(sim, offline\\) ok")
   message(FATAL_ERROR "consumer (sim, offline) printed: ${last_output}")
 endif()
+
+# The onboard example (examples/onboard), built against the same installed package: it must
+# build, link the runtime alone, and answer a configuration it cannot read with the reason.
+if(EXAMPLE_SOURCE AND MODE STREQUAL "cmake")
+  set(example_build "${WORK_DIR}/example")
+  set(example_args -S "${EXAMPLE_SOURCE}" -B "${example_build}" -G "${GENERATOR}"
+                   "-DCMAKE_PREFIX_PATH=${prefix}")
+  if(TOOLCHAIN)
+    list(APPEND example_args "-DCMAKE_TOOLCHAIN_FILE=${TOOLCHAIN}")
+  endif()
+  if(SANITIZE)
+    list(APPEND example_args "-DCMAKE_CXX_FLAGS=-fsanitize=${SANITIZE}"
+                             "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=${SANITIZE}")
+  endif()
+  run_checked("configure the onboard example" ${CMAKE_COMMAND} ${example_args})
+  run_checked("build the onboard example" ${CMAKE_COMMAND} --build "${example_build}")
+  execute_process(COMMAND ${emulator} "${example_build}/lfr_onboard_example"
+                          "${WORK_DIR}/no-such.toml"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 1 OR NOT err MATCHES "no-such.toml: cannot be read")
+    message(FATAL_ERROR "the onboard example answered a missing file with ${rc}:\n${out}\n${err}")
+  endif()
+  message(STATUS "onboard example: ${err}")
+endif()

@@ -35,14 +35,17 @@ TEST(PipelineRealTime, ThousandsOfFramesAllocateNothing) {
   for (std::uint32_t i = 0; i < 5000; ++i) {
     f.sequence = i;
     f.captured = clock.now();
-    (void)pipeline->submit(f);  // a full queue is a counted drop, not a failure here
+    const auto submitted = pipeline->submit(f);  // a full queue is a counted drop here
+    if (!submitted) {
+      EXPECT_EQ(submitted.error(), lfr::recog::Error::capacity_exceeded);
+    }
     if (i % 3 == 2) {
       pipeline->wait_idle();
     }
     while (pipeline->poll(r)) {
       ++results;
     }
-    (void)clock.advance(milliseconds(33));
+    ASSERT_TRUE(clock.advance(milliseconds(33)));
   }
   ASSERT_TRUE(pipeline->stop());
   while (pipeline->poll(r)) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <mutex>
 
+#include "lfr/platform/panic.hpp"
 #include "lfr/platform/simulated_clock.hpp"
 #include "lfr/recog/pipeline/pipeline.hpp"
 
@@ -85,7 +86,8 @@ class FakeProcessor final : public recog::FrameProcessor {
   // Advances the clock by `cost`, or to the deadline if that comes first; milliseconds spent.
   double spend(Duration cost, const Deadline& deadline) noexcept {
     const Duration d = std::min(cost, deadline.remaining(*clock_));
-    (void)clock_->advance(d);
+    const auto moved = clock_->advance(d);
+    LFR_ASSERT(moved.has_value(), "a step of zero or more is always taken");
     return std::chrono::duration<double, std::milli>(d).count();
   }
 
