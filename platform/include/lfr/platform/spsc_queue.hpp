@@ -25,7 +25,8 @@ class SpscQueue {
   static_assert(N >= 2 && (N & (N - 1)) == 0, "SpscQueue capacity must be a power of two >= 2");
 
  public:
-  SpscQueue() = default;
+  // The slots are raw storage, constructed one by one as values are pushed.
+  SpscQueue() = default;  // NOLINT(cppcoreguidelines-pro-type-member-init)
   SpscQueue(const SpscQueue&) = delete;
   SpscQueue& operator=(const SpscQueue&) = delete;
   ~SpscQueue() {
