@@ -104,6 +104,14 @@ int main(int argc, char** argv) {
   }
   std::ofstream(dir + "/objects.lfm", std::ios::binary)
       << lfr::recog::serialise_object_database(*object_database);
+  // An onboard configuration with every section.
+  std::ofstream(dir + "/onboard.toml") << "[objects]\ndatabase = \"objects.lfm\"\n"
+                                          "light_fields = [\"duck.lf\", \"spot.lf\"]\n"
+                                          "[camera]\nwidth = 640\nheight = 480\nfx = 525.0\n"
+                                          "fy = 525.0\ncx = 319.5\ncy = 239.5\n"
+                                          "[pipeline]\nworkers = 2\ncpus = [0, 1]\n"
+                                          "policy = \"fifo\"\n[pipeline.budgets]\n"
+                                          "front_ms = 4.0\n[recogniser]\nlevels = [32, 64]\n";
   // A ToF frame from the simulator: a slanted plane.
   auto tof = lfr::hal::TofSimulator::create({}, 16, 12);
   if (!tof) {

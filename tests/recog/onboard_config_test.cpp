@@ -148,9 +148,17 @@ TEST(OnboardConfig, AnythingWrongNamesTheFileTheLineAndTheKey) {
             "onboard.toml: camera.height: missing");
   EXPECT_EQ(error_of("[objects]\ndatabase = \"a\"\nlight_fields = []\n[camera]\n"),
             "onboard.toml:3: objects.light_fields: an array of 1..64 non-empty strings");
+  // Outside ASCII, anywhere (toml++ 3.3.0 mishandles some code points: see the parser).
+  EXPECT_EQ(error_of(with("# 30 \xc2\xb0"
+                          "C\n")),
+            "onboard.toml:12: a byte outside ASCII (the configuration is ASCII)");
   // Not TOML at all: the parser's own words, with the line.
   const std::string syntax = error_of(with("[pipeline\n"));
   EXPECT_EQ(syntax.rfind("onboard.toml:12: ", 0), 0u) << syntax;
+  // What the parser quotes stays on the line (found by the fuzz target).
+  const std::string quoted = error_of(with("[pipeline]\nadapt = f\n"));
+  EXPECT_EQ(quoted.find('\n'), std::string::npos) << quoted;
+  EXPECT_NE(quoted.find("\\x0a"), std::string::npos) << quoted;
 }
 
 TEST(OnboardConfig, AFileThatCannotBeReadSaysSo) {

@@ -22,6 +22,7 @@ struct StageCosts {
   Duration match = milliseconds(12);
   Duration refine = milliseconds(24);  // at the configuration's iterations
   std::uint32_t iterations = 30;       // those iterations: fewer cost proportionally less
+  bool empty_scene = false;            // nothing to find: no_match after the pre-stage
 };
 
 class FakeProcessor final : public recog::FrameProcessor {
@@ -42,6 +43,10 @@ class FakeProcessor final : public recog::FrameProcessor {
     r.status = recog::RecognitionStatus::converged;
     r.ms.find = spend(costs_.front / 2, deadline);
     r.ms.prestage = spend(costs_.front - costs_.front / 2, deadline);
+    if (costs_.empty_scene) {
+      r.status = recog::RecognitionStatus::no_match;
+      return r;
+    }
     if (!limits.pose) {
       r.status = recog::RecognitionStatus::classified;
       return r;

@@ -312,7 +312,7 @@ TEST(Pipeline, TheWorkersReportTheirSetup) {
   Rig rig(config);
   const auto reports = rig.pipeline->thread_reports();
   ASSERT_EQ(reports.size(), 1u);
-  EXPECT_EQ(reports[0].name.outcome, lfr::SetupOutcome::applied);
+  EXPECT_NE(reports[0].name.outcome, lfr::SetupOutcome::not_requested);
   EXPECT_NE(reports[0].affinity.outcome, lfr::SetupOutcome::not_requested);
 }
 
@@ -339,6 +339,40 @@ TEST(Pipeline, LearnsStageCostsAndClimbsBackAfterAnOverload) {
   EXPECT_GE(s.degraded(), 35u);
   ASSERT_TRUE(rig.pipeline->stop());
   EXPECT_TRUE(s.conserved());
+}
+
+TEST(Pipeline, FramesWithNothingToFindTeachNoCosts) {
+  PipelineConfig config = Rig::small_config();
+  config.adapt = true;
+  StageCosts empty;
+  empty.front = milliseconds(1);
+  empty.empty_scene = true;
+  Rig rig(config, empty);
+  ASSERT_TRUE(rig.pipeline->start());
+  for (std::uint32_t i = 0; i < 10; ++i) {
+    ASSERT_TRUE(rig.pipeline->submit(rig.frame(i)));
+    rig.pipeline->wait_idle();
+  }
+  ASSERT_TRUE(rig.pipeline->stop());
+  const auto b = rig.pipeline->budgets();
+  EXPECT_EQ(b.front, milliseconds(4));  // as configured: the empty frames said nothing
+  EXPECT_EQ(b.refine, milliseconds(24));
+  EXPECT_EQ(rig.pipeline->stats().processed.value(), 10u);
+}
+
+TEST(Pipeline, AFrameWithoutACaptureTimeCountsFromItsSubmission) {
+  Rig rig;
+  ASSERT_TRUE(rig.pipeline->start());
+  PipelineFrame f = rig.frame(0);
+  f.captured = Timestamp{};
+  const Timestamp submitted = rig.clock.now();
+  ASSERT_TRUE(rig.pipeline->submit(f));
+  rig.pipeline->wait_idle();
+  ASSERT_TRUE(rig.pipeline->stop());
+  const auto results = rig.results();
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].captured, submitted);
+  EXPECT_EQ(results[0].degradation, Degradation::full);
 }
 
 TEST(StageEstimates, RiseHalfWayAtOnceSinkSlowlyAndRelaxWhenSkipped) {

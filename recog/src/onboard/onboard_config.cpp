@@ -279,11 +279,30 @@ void read_recogniser(Section& s, RecogniserConfig& r) {
 expected<OnboardConfig, std::string> parse_onboard_config(std::string_view text,
                                                           std::string_view source,
                                                           std::string_view base_dir) {
+  // ASCII only: toml++ 3.3.0 (Debian 12's) reaches __builtin_unreachable() on some non-ASCII
+  // code points it asks "whitespace?" of (U+FEFB, found by the fuzz target), which is
+  // undefined behaviour on untrusted input; a vehicle's configuration needs none.
+  std::size_t line = 1;
+  for (const char ch : text) {
+    line += ch == '\n' ? 1 : 0;
+    if (static_cast<unsigned char>(ch) >= 0x80) {
+      return unexpected(std::string(source) + ":" + std::to_string(line) +
+                        ": a byte outside ASCII (the configuration is ASCII)");
+    }
+  }
   toml::parse_result parsed = toml::parse(text, source);
   if (!parsed) {
     std::ostringstream s;
-    s << source << ":" << parsed.error().source().begin.line << ": "
-      << parsed.error().description();
+    s << source << ":" << parsed.error().source().begin.line << ": ";
+    // The parser quotes what it saw, control characters and all: one line, escaped.
+    for (const char ch : parsed.error().description()) {
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+        s << "\\x"
+          << "0123456789abcdef"[(ch >> 4) & 0xf] << "0123456789abcdef"[ch & 0xf];
+      } else {
+        s << ch;
+      }
+    }
     return unexpected(s.str());
   }
   OnboardConfig c;

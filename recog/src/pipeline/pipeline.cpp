@@ -160,8 +160,9 @@ expected<void, Error> Pipeline::submit(const PipelineFrame& f) noexcept {
   s.roi = f.roi;
   s.sequence = f.sequence;
   s.trigger_id = f.trigger_id;
-  s.captured = f.captured;
-  s.deadline = f.captured + budget_;
+  // A frame without a capture time counts from now (its deadline must not be the epoch's).
+  s.captured = f.captured != Timestamp{} ? f.captured : clock_->now();
+  s.deadline = s.captured + budget_;
   {
     const std::lock_guard lock(mutex_);
     if (!running_) {  // stopped from another thread meanwhile
@@ -279,7 +280,11 @@ void Pipeline::run_job(std::size_t worker, std::size_t slot, Degradation level,
   r.finished = clock_->now();
   r.cut_short = r.recognition.status == RecognitionStatus::deadline;
   r.late = r.finished > s.deadline;
-  if (config_.adapt) {
+  // Only frames that ran their stages teach their costs: one with nothing to find (an empty
+  // scene) ends early and would make the stages it never reached look free.
+  const RecognitionStatus st = r.recognition.status;
+  if (config_.adapt && (st == RecognitionStatus::converged || st == RecognitionStatus::deadline ||
+                        st == RecognitionStatus::classified)) {
     const std::lock_guard lock(mutex_);
     estimates_.learn(level, r.recognition.ms, r.cut_short);
   }

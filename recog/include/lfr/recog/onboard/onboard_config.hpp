@@ -3,8 +3,9 @@
 // and the light fields it was trained from), the camera's intrinsics, the pipeline's timing
 // and threads, and the recogniser's effort. The file is untrusted input: every key is known
 // and type- and range-checked, and the first thing wrong comes back as one line naming the
-// file, the line and the key ("onboard.toml:12: pipeline.workers: an integer in 1..8, not
-// 12"). Paths are taken relative to the file's folder. Parsing is init work: it allocates.
+// file, the line and the key ("onboard.toml:12: pipeline.workers: an integer in 1..8"). The
+// text is ASCII (comments too). Paths are taken relative to the file's folder. Parsing is init
+// work: it allocates.
 //
 //   [objects]
 //   database = "objects.lfm"

@@ -91,7 +91,8 @@ struct PipelineFrame {
   std::optional<Roi> roi;             // a detector's box, if there is one
   std::uint32_t sequence = 0;
   std::uint32_t trigger_id = 0;
-  Timestamp captured{};  // when the exposure was triggered (the deadline counts from it)
+  // When the exposure was triggered (the deadline counts from it); zero: when submitted.
+  Timestamp captured{};
 };
 
 struct PipelineResult {
