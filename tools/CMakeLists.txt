@@ -6,6 +6,9 @@ add_library(lfr_tools STATIC
   src/coil_dataset.cpp
   src/coil_sift_eval.cpp
   src/contact_sheet.cpp
+  src/eval_objects.cpp
+  src/hil_run.cpp
+  src/hil_scenario.cpp
   src/median.cpp
   src/mesh_loader.cpp
   src/model_cache.cpp
@@ -17,6 +20,9 @@ add_library(lfr_tools STATIC
   src/render_backend.cpp
   src/sift_runs.cpp)
 target_include_directories(lfr_tools PUBLIC src)
+# The HIL scenarios are read with recog's TOML reader (recog/src/onboard/toml_section.hpp).
+target_include_directories(lfr_tools PRIVATE ${PROJECT_SOURCE_DIR}/recog/src)
+target_include_directories(lfr_tools SYSTEM PRIVATE ${LFR_TOMLPP_INCLUDE_DIR})
 target_link_libraries(lfr_tools PUBLIC
   lfr::platform lfr::lf lfr::lf_offline lfr::recog lfr::recog_offline
   assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d CLI11::CLI11
@@ -40,6 +46,7 @@ add_executable(lfr
   src/eval_coil_command.cpp
   src/eval_pose_command.cpp
   src/eval_sift_command.cpp
+  src/hil_command.cpp
   src/inspect_command.cpp
   src/main.cpp
   src/lf_quality_command.cpp

@@ -56,6 +56,7 @@ TEST(OnboardConfig, EveryKeyReachesItsSetting) {
 frame_rate_hz = 25
 latency_budget_ms = 80.5
 margin_ms = 2
+work_budget_ms = 30
 workers = 2
 queue = 6
 reduced_iterations = 5
@@ -88,6 +89,7 @@ flip_twins = false
   EXPECT_DOUBLE_EQ(p.frame_rate_hz, 25.0);
   EXPECT_EQ(p.latency_budget, std::chrono::microseconds(80500));
   EXPECT_EQ(p.margin, milliseconds(2));
+  EXPECT_EQ(p.work_budget, milliseconds(30));
   EXPECT_EQ(p.workers, 2u);
   EXPECT_EQ(p.queue, 6u);
   EXPECT_EQ(p.reduced_iterations, 5u);
@@ -151,7 +153,7 @@ TEST(OnboardConfig, AnythingWrongNamesTheFileTheLineAndTheKey) {
   // Outside ASCII, anywhere (toml++ 3.3.0 mishandles some code points: see the parser).
   EXPECT_EQ(error_of(with("# 30 \xc2\xb0"
                           "C\n")),
-            "onboard.toml:12: a byte outside ASCII (the configuration is ASCII)");
+            "onboard.toml:12: a byte outside ASCII (lfr reads ASCII TOML only)");
   // Not TOML at all: the parser's own words, with the line.
   const std::string syntax = error_of(with("[pipeline\n"));
   EXPECT_EQ(syntax.rfind("onboard.toml:12: ", 0), 0u) << syntax;

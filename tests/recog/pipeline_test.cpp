@@ -68,6 +68,16 @@ struct Rig {
   }
 };
 
+template <typename Change>
+bool bad_config_is_refused(Change change) {
+  SimulatedClock clock;
+  FakeProcessor processor(clock, {});
+  lfr::recog::FrameProcessor* one[] = {&processor};
+  PipelineConfig c = Rig::small_config();
+  change(c);
+  return !Pipeline::create(c, one, clock).has_value();
+}
+
 TEST(Pipeline, EveryFrameIsProcessedAtFullWhenTimeAllows) {
   Rig rig;
   ASSERT_TRUE(rig.pipeline->start());
@@ -169,6 +179,25 @@ TEST(Pipeline, AFrameTheDeadlineCatchesIsCutShortNotLate) {
   EXPECT_EQ(rig.pipeline->stats().cut_short.value(), 1u);
 }
 
+TEST(Pipeline, TheWorkBudgetEndsAFrameBeforeItsDeadline) {
+  PipelineConfig config = Rig::small_config();
+  config.work_budget = milliseconds(30);  // less than the 40 ms full costs: fewer iterations
+  StageCosts slow;
+  slow.refine = milliseconds(500);
+  Rig rig(config, slow);
+  ASSERT_TRUE(rig.pipeline->start());
+  ASSERT_TRUE(rig.pipeline->submit(rig.frame(0)));
+  rig.pipeline->wait_idle();
+  ASSERT_TRUE(rig.pipeline->stop());
+  const auto results = rig.results();
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].degradation, Degradation::fewer_iterations);
+  EXPECT_TRUE(results[0].cut_short);
+  EXPECT_EQ(results[0].finished - results[0].started, milliseconds(30));
+  EXPECT_FALSE(results[0].late);
+  EXPECT_TRUE(bad_config_is_refused([](PipelineConfig& c) { c.work_budget = -milliseconds(1); }));
+}
+
 TEST(Pipeline, FramesThatExpireWhileQueuedAreDroppedAsMissed) {
   Rig rig;
   ASSERT_TRUE(rig.pipeline->start());
@@ -258,12 +287,7 @@ TEST(Pipeline, RefusesFramesAndConfigurationsOutOfRange) {
   EXPECT_EQ(rig.pipeline->stats().dropped_for(DropReason::wrong_geometry), 2u);
   EXPECT_TRUE(rig.pipeline->stats().conserved());
 
-  lfr::recog::FrameProcessor* one[] = {&rig.processor};
-  const auto bad = [&](auto change) {
-    PipelineConfig c = Rig::small_config();
-    change(c);
-    return !Pipeline::create(c, one, rig.clock).has_value();
-  };
+  const auto bad = [](auto change) { return bad_config_is_refused(change); };
   EXPECT_TRUE(bad([](PipelineConfig& c) { c.workers = 2; }));  // one processor given
   EXPECT_TRUE(bad([](PipelineConfig& c) { c.queue = 0; }));
   EXPECT_TRUE(bad([](PipelineConfig& c) { c.frame_rate_hz = 0.0; }));
@@ -375,7 +399,7 @@ TEST(Pipeline, AFrameWithoutACaptureTimeCountsFromItsSubmission) {
   EXPECT_EQ(results[0].degradation, Degradation::full);
 }
 
-TEST(StageEstimates, RiseHalfWayAtOnceSinkSlowlyAndRelaxWhenSkipped) {
+TEST(StageEstimates, RiseHalfWayAtOnceSinkSlowlyIgnoreTheCutStageAndRelaxWhenSkipped) {
   lfr::recog::StageBudgets start;
   lfr::recog::StageEstimates e(start);
   lfr::recog::RecognitionTimes ms;

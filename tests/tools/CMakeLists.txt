@@ -97,6 +97,10 @@ lfr_script_test(train_models SCRIPT train_models DATA TIMEOUT 300
 lfr_script_test(pose_models SCRIPT pose_models DATA TIMEOUT 600
   DEFINES "DUCK=${LFR_DATA_DIR}/models/duck/duck.obj" "SPOT=${LFR_DATA_DIR}/models/spot/spot_triangulated.obj"
           "WORK=${CMAKE_CURRENT_BINARY_DIR}/pose")
+# The HIL runner: the repository's scenarios read, a faulted run accounted for.
+lfr_script_test(hil_scenarios SCRIPT hil_scenarios DATA TIMEOUT 600
+  DEFINES "MODELS=${LFR_DATA_DIR}/models" "SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
+          "WORK=${CMAKE_CURRENT_BINARY_DIR}/hil")
 lfr_cli_test(pose_needs_intrinsics ARGS "pose --db /dev/null --lf /dev/null --image /dev/null" RC 2
   REGEX "--K is required")
 lfr_cli_test(pose_refuses_bad_rois

@@ -42,5 +42,6 @@ Command add_eval_coil_command(CLI::App& eval);
 Command add_eval_sift_command(CLI::App& eval);
 Command add_eval_pose_command(CLI::App& eval);
 Command add_camera_command(CLI::App& lfr);
+Command add_hil_command(CLI::App& lfr);
 
 }  // namespace lfr::tools

@@ -14,6 +14,7 @@
 #include "cli_options.hpp"
 #include "command.hpp"
 #include "contact_sheet.hpp"
+#include "eval_objects.hpp"
 #include "lfr/platform/steady_clock.hpp"
 #include "mesh_loader.hpp"
 #include "model_cache.hpp"
@@ -73,16 +74,6 @@ constexpr Variant kVariants[] = {{"full", true, true, true},
                                  {"pnp_refine", true, false, true},
                                  {"views_refine", false, true, true},
                                  {"no_refine", true, true, false}};
-
-std::string default_cache() {
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') {
-    return std::string(xdg) + "/lfr";
-  }
-  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
-    return std::string(home) + "/.cache/lfr";
-  }
-  return ".lfr-cache";
-}
 
 // The photographs behind cluttered scenes: the given files, or every image in the given
 // folders.
@@ -147,11 +138,6 @@ std::vector<std::uint8_t> around_object(const std::vector<std::uint8_t>& rgb,
   return out;
 }
 
-double pose_error(const lf::Pose& estimate, const lf::Pose& truth,
-                  std::span<const glm::vec3> points, bool symmetric) {
-  return symmetric ? adds_error(estimate, truth, points) : add_error(estimate, truth, points);
-}
-
 }  // namespace
 
 namespace {
@@ -179,42 +165,6 @@ expected<void, std::string> write_pictures(const std::string& folder,
     }
   }
   return {};
-}
-
-// The models' light fields (cached), meshes, surface points and names, in class order.
-struct EvalObjects {
-  std::vector<std::string> light_fields;
-  std::vector<SceneObject> objects;
-  std::vector<std::vector<glm::vec3>> points;
-  std::vector<bool> symmetric;
-  std::vector<std::string> names;
-};
-
-expected<EvalObjects, std::string> load_objects(const EvalPoseArgs& a, const std::string& cache) {
-  auto models = find_models(a.models);
-  if (!models) {
-    return unexpected(models.error());
-  }
-  EvalObjects out;
-  for (const std::string& m : *models) {
-    auto lf = cached_light_field(m, a.cameras, a.resolution, cache);
-    if (!lf) {
-      return unexpected(lf.error());
-    }
-    out.light_fields.push_back(*lf);
-    auto mesh = load_mesh(m, 1.0f);
-    if (!mesh) {
-      return unexpected(m + ": " + mesh.error());
-    }
-    const std::string name = model_name(m);
-    out.points.push_back(sample_model_points(*mesh, 1000, 7));
-    out.symmetric.push_back(std::find(a.symmetric.begin(), a.symmetric.end(), name) !=
-                            a.symmetric.end());
-    out.names.push_back(name);
-    const lf::BoundingSphere sphere = mesh->bounding_sphere();
-    out.objects.push_back({std::move(*mesh), name, sphere});
-  }
-  return out;
 }
 
 SceneOptions scene_options_of(const EvalPoseArgs& a) {
@@ -327,7 +277,7 @@ recog::RecognitionTimes stage_medians(const std::vector<recog::RecognitionTimes>
 
 int run_eval_pose(const EvalPoseArgs& a) {
   const std::string cache = a.cache.empty() ? default_cache() : a.cache;
-  auto loaded_objects = load_objects(a, cache);
+  auto loaded_objects = load_eval_objects(a.models, a.cameras, a.resolution, a.symmetric, cache);
   if (!loaded_objects) {
     std::cerr << "lfr eval pose: " << loaded_objects.error() << '\n';
     return 1;

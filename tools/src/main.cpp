@@ -29,6 +29,7 @@ int run(int argc, char** argv) {
   lfr::tools::add_bench_commands(app, commands);
   lfr::tools::add_eval_commands(app, commands);
   commands.push_back(lfr::tools::add_camera_command(app));
+  commands.push_back(lfr::tools::add_hil_command(app));
 
   try {
     app.parse(argc, argv);

@@ -9,175 +9,14 @@
 #include <set>
 #include <sstream>
 
-// toml++ header-only, without exceptions: a parse error is a value.
-#define TOML_EXCEPTIONS 0
-#define TOML_HEADER_ONLY 1
-#include <toml++/toml.h>
+#include "toml_section.hpp"
 
 namespace lfr::recog {
 namespace {
 
+using detail::Section;
+
 constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;
-
-// One table of the file: reads its keys into a configuration, type- and range-checked, and
-// remembers which it read so that finish() can name one it does not know (a typo would
-// otherwise be a silently ignored setting). The first error wins and stops the rest.
-class Section {
- public:
-  Section(const toml::table* table, std::string path, std::string_view source, std::string& error)
-      : table_(table), path_(std::move(path)), source_(source), error_(&error) {}
-
-  [[nodiscard]] bool present() const noexcept { return table_ != nullptr; }
-
-  template <typename T>
-  void integer(std::string_view key, std::int64_t lo, std::int64_t hi, T& out) {
-    const toml::node* n = find(key);
-    if (n == nullptr) {
-      return;
-    }
-    const auto v = n->value_exact<std::int64_t>();
-    if (!v || *v < lo || *v > hi) {
-      fail(*n, key, "an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
-      return;
-    }
-    out = static_cast<T>(*v);
-  }
-  void number(std::string_view key, double lo, double hi, double& out) {
-    const toml::node* n = find(key);
-    if (n == nullptr) {
-      return;
-    }
-    const auto v = n->value<double>();  // integers too
-    if (!v || !std::isfinite(*v) || *v < lo || *v > hi) {
-      std::ostringstream range;
-      range << "a number in " << lo << ".." << hi;
-      fail(*n, key, range.str());
-      return;
-    }
-    out = *v;
-  }
-  void number(std::string_view key, double lo, double hi, float& out) {
-    double d = out;
-    number(key, lo, hi, d);
-    out = static_cast<float>(d);
-  }
-  void millis(std::string_view key, double lo, double hi, Duration& out) {
-    double ms = std::chrono::duration<double, std::milli>(out).count();
-    number(key, lo, hi, ms);
-    out = std::chrono::duration_cast<Duration>(std::chrono::duration<double, std::milli>(ms));
-  }
-  void boolean(std::string_view key, bool& out) {
-    const toml::node* n = find(key);
-    if (n == nullptr) {
-      return;
-    }
-    const auto v = n->value_exact<bool>();
-    if (!v) {
-      fail(*n, key, "true or false");
-      return;
-    }
-    out = *v;
-  }
-  void text(std::string_view key, std::string& out) {
-    const toml::node* n = find(key);
-    if (n == nullptr) {
-      return;
-    }
-    const auto v = n->value_exact<std::string>();
-    if (!v || v->empty()) {
-      fail(*n, key, "a non-empty string");
-      return;
-    }
-    out = *v;
-  }
-  // An array of 1..max_count elements, each read by `each(node) -> bool` (false: wrong).
-  template <typename Each>
-  void array(std::string_view key, std::size_t max_count, std::string_view what, Each each) {
-    const toml::node* n = find(key);
-    if (n == nullptr) {
-      return;
-    }
-    const toml::array* a = n->as_array();
-    const std::string expected =
-        "an array of 1.." + std::to_string(max_count) + " " + std::string(what);
-    if (a == nullptr || a->empty() || a->size() > max_count) {
-      fail(*n, key, expected);
-      return;
-    }
-    for (const toml::node& e : *a) {
-      if (!each(e)) {
-        fail(e, key, expected);
-        return;
-      }
-    }
-  }
-  // A string out of `names`; `index` is its place.
-  void choice(std::string_view key, std::initializer_list<std::string_view> names,
-              std::size_t& index) {
-    const toml::node* n = find(key);
-    if (n == nullptr) {
-      return;
-    }
-    const auto v = n->value_exact<std::string>();
-    std::string expected = "one of";
-    std::size_t i = 0;
-    for (const std::string_view name : names) {
-      if (v && *v == name) {
-        index = i;
-        return;
-      }
-      expected += (i++ == 0 ? " " : ", ") + std::string(name);
-    }
-    fail(*n, key, expected);
-  }
-  void require(std::string_view key) {
-    if (ok() && (table_ == nullptr || !table_->contains(key))) {
-      *error_ = std::string(source_) + ": " + name(key) + ": missing";
-    }
-  }
-  [[nodiscard]] Section sub(std::string_view key) {
-    const toml::node* n = find(key);
-    const toml::table* t = n != nullptr ? n->as_table() : nullptr;
-    if (n != nullptr && t == nullptr) {
-      fail(*n, key, "a table");
-    }
-    return {t, name(key), source_, *error_};
-  }
-  void finish() {
-    if (table_ == nullptr) {
-      return;
-    }
-    for (const auto& [k, node] : *table_) {
-      if (ok() && read_.count(std::string(k.str())) == 0) {
-        fail(node, k.str(), "not a key lfr knows here");
-      }
-    }
-  }
-  [[nodiscard]] bool ok() const noexcept { return error_->empty(); }
-
- private:
-  const toml::node* find(std::string_view key) {
-    read_.insert(std::string(key));
-    return ok() && table_ != nullptr ? table_->get(key) : nullptr;
-  }
-  [[nodiscard]] std::string name(std::string_view key) const {
-    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
-  }
-  void fail(const toml::node& n, std::string_view key, const std::string& expected) {
-    if (!ok()) {
-      return;
-    }
-    std::ostringstream s;
-    s << source_ << ":" << n.source().begin.line << ": " << name(key) << ": " << expected;
-    *error_ = s.str();
-  }
-
-  const toml::table* table_;
-  std::string path_;
-  std::string_view source_;
-  std::string* error_;
-  std::set<std::string> read_;
-};
 
 std::string resolved(std::string_view base_dir, const std::string& path) {
   if (path.empty() || path.front() == '/' || base_dir.empty()) {
@@ -204,6 +43,54 @@ void read_objects(Section& s, OnboardConfig& c) {
   s.finish();
 }
 
+}  // namespace
+
+namespace detail {
+
+expected<std::string, std::string> read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return unexpected(path + ": cannot be read");
+  }
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes) {
+    return unexpected(path + ": larger than 1 MiB, not one of lfr's TOML files");
+  }
+  return text;
+}
+
+expected<toml::table, std::string> parse_toml(std::string_view text, std::string_view source) {
+  // ASCII only: toml++ 3.3.0 (Debian 12's) reaches __builtin_unreachable() on some non-ASCII
+  // code points it asks "whitespace?" of (U+FEFB, found by the fuzz target), which is
+  // undefined behaviour on untrusted input; a vehicle's configuration needs none.
+  std::size_t line = 1;
+  for (const char ch : text) {
+    line += ch == '\n' ? 1 : 0;
+    if (static_cast<unsigned char>(ch) >= 0x80) {
+      return unexpected(std::string(source) + ":" + std::to_string(line) +
+                        ": a byte outside ASCII (lfr reads ASCII TOML only)");
+    }
+  }
+  toml::parse_result parsed = toml::parse(text, source);
+  if (!parsed) {
+    std::ostringstream s;
+    s << source << ":" << parsed.error().source().begin.line << ": ";
+    // The parser quotes what it saw, control characters and all: one line, escaped.
+    for (const char ch : parsed.error().description()) {
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+        s << "\\x"
+          << "0123456789abcdef"[(ch >> 4) & 0xf] << "0123456789abcdef"[ch & 0xf];
+      } else {
+        s << ch;
+      }
+    }
+    return unexpected(s.str());
+  }
+  return std::move(parsed).table();
+}
+
 void read_camera(Section& s, lf::Intrinsics& k) {
   for (const std::string_view key : {"width", "height", "fx", "fy", "cx", "cy"}) {
     s.require(key);
@@ -221,6 +108,7 @@ void read_pipeline(Section& s, PipelineConfig& p) {
   s.number("frame_rate_hz", 0.1, 1000.0, p.frame_rate_hz);
   s.millis("latency_budget_ms", 0.0, 60000.0, p.latency_budget);
   s.millis("margin_ms", 0.0, 1000.0, p.margin);
+  s.millis("work_budget_ms", 0.0, 60000.0, p.work_budget);
   s.integer("workers", 1, kMaxPipelineWorkers, p.workers);
   s.integer("queue", 1, kMaxPipelineQueue, p.queue);
   s.integer("reduced_iterations", 1, 1000, p.reduced_iterations);
@@ -274,50 +162,28 @@ void read_recogniser(Section& s, RecogniserConfig& r) {
   s.finish();
 }
 
-}  // namespace
+}  // namespace detail
 
 expected<OnboardConfig, std::string> parse_onboard_config(std::string_view text,
                                                           std::string_view source,
                                                           std::string_view base_dir) {
-  // ASCII only: toml++ 3.3.0 (Debian 12's) reaches __builtin_unreachable() on some non-ASCII
-  // code points it asks "whitespace?" of (U+FEFB, found by the fuzz target), which is
-  // undefined behaviour on untrusted input; a vehicle's configuration needs none.
-  std::size_t line = 1;
-  for (const char ch : text) {
-    line += ch == '\n' ? 1 : 0;
-    if (static_cast<unsigned char>(ch) >= 0x80) {
-      return unexpected(std::string(source) + ":" + std::to_string(line) +
-                        ": a byte outside ASCII (the configuration is ASCII)");
-    }
-  }
-  toml::parse_result parsed = toml::parse(text, source);
+  auto parsed = detail::parse_toml(text, source);
   if (!parsed) {
-    std::ostringstream s;
-    s << source << ":" << parsed.error().source().begin.line << ": ";
-    // The parser quotes what it saw, control characters and all: one line, escaped.
-    for (const char ch : parsed.error().description()) {
-      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
-        s << "\\x"
-          << "0123456789abcdef"[(ch >> 4) & 0xf] << "0123456789abcdef"[ch & 0xf];
-      } else {
-        s << ch;
-      }
-    }
-    return unexpected(s.str());
+    return unexpected(parsed.error());
   }
   OnboardConfig c;
   std::string error;
-  Section root(&parsed.table(), "", source, error);
+  Section root(&*parsed, "", source, error);
   root.require("objects");
   root.require("camera");
   Section objects = root.sub("objects");
   read_objects(objects, c);
   Section camera = root.sub("camera");
-  read_camera(camera, c.camera);
+  detail::read_camera(camera, c.camera);
   Section pipeline = root.sub("pipeline");
-  read_pipeline(pipeline, c.pipeline);
+  detail::read_pipeline(pipeline, c.pipeline);
   Section recogniser = root.sub("recogniser");
-  read_recogniser(recogniser, c.recogniser);
+  detail::read_recogniser(recogniser, c.recogniser);
   root.finish();
   if (!error.empty()) {
     return unexpected(error);
@@ -334,19 +200,13 @@ expected<OnboardConfig, std::string> parse_onboard_config(std::string_view text,
 }
 
 expected<OnboardConfig, std::string> load_onboard_config(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return unexpected(path + ": cannot be read");
-  }
-  std::string text(kMaxConfigBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > kMaxConfigBytes) {
-    return unexpected(path + ": larger than 1 MiB, not a configuration");
+  auto text = detail::read_text(path);
+  if (!text) {
+    return unexpected(text.error());
   }
   const std::size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash);
-  return parse_onboard_config(text, path, dir);
+  return parse_onboard_config(*text, path, dir);
 }
 
 }  // namespace lfr::recog

@@ -18,11 +18,11 @@ bool valid_config(const PipelineConfig& c) noexcept {
   return c.max_width >= 16 && c.max_height >= 16 && c.max_width <= 8192 && c.max_height <= 8192 &&
          std::isfinite(c.frame_rate_hz) && c.frame_rate_hz > 0.0 && c.frame_rate_hz <= 1000.0 &&
          c.latency_budget >= Duration::zero() && c.latency_budget <= std::chrono::seconds(60) &&
-         c.margin >= Duration::zero() && c.workers >= 1 && c.workers <= kMaxPipelineWorkers &&
-         c.queue >= 1 && c.queue <= kMaxPipelineQueue && c.reduced_iterations >= 1 && cpus_ok &&
-         c.priority >= 0 && c.priority <= 99 && c.budgets.front >= Duration::zero() &&
-         c.budgets.match >= Duration::zero() && c.budgets.refine >= Duration::zero() &&
-         c.budgets.reduced_refine >= Duration::zero();
+         c.margin >= Duration::zero() && c.work_budget >= Duration::zero() && c.workers >= 1 &&
+         c.workers <= kMaxPipelineWorkers && c.queue >= 1 && c.queue <= kMaxPipelineQueue &&
+         c.reduced_iterations >= 1 && cpus_ok && c.priority >= 0 && c.priority <= 99 &&
+         c.budgets.front >= Duration::zero() && c.budgets.match >= Duration::zero() &&
+         c.budgets.refine >= Duration::zero() && c.budgets.reduced_refine >= Duration::zero();
 }
 
 Duration from_ms(double ms) noexcept {
@@ -238,7 +238,7 @@ void Pipeline::work(std::size_t worker) noexcept {
       continue;
     }
     const std::size_t slot = take_earliest();
-    const Duration left = slots_[slot].deadline - now - config_.margin;
+    const Duration left = work_end(slots_[slot].deadline, now) - now;
     Degradation level = Degradation::full;
     if (!estimates_.choose(left, level)) {
       // Not even the pre-stage fits: nothing useful can come of it in time.
@@ -255,6 +255,12 @@ void Pipeline::work(std::size_t worker) noexcept {
     --in_flight_;
     idle_cv_.notify_all();
   }
+}
+
+Timestamp Pipeline::work_end(Timestamp deadline, Timestamp started) const noexcept {
+  const Timestamp end = deadline - config_.margin;
+  return config_.work_budget > Duration::zero() ? std::min(end, started + config_.work_budget)
+                                                : end;
 }
 
 void Pipeline::run_job(std::size_t worker, std::size_t slot, Degradation level,
@@ -275,7 +281,7 @@ void Pipeline::run_job(std::size_t worker, std::size_t slot, Degradation level,
   r.started = started;
   r.degradation = level;
   r.worker = static_cast<std::uint16_t>(worker);
-  r.recognition = processors_[worker]->process(frame, Deadline(s.deadline - config_.margin),
+  r.recognition = processors_[worker]->process(frame, Deadline(work_end(s.deadline, started)),
                                                limits_for(level, config_.reduced_iterations));
   r.finished = clock_->now();
   r.cut_short = r.recognition.status == RecognitionStatus::deadline;

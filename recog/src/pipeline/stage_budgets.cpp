@@ -9,11 +9,14 @@ Duration from_ms(double ms) noexcept {
   return std::chrono::duration_cast<Duration>(std::chrono::duration<double, std::milli>(ms));
 }
 
-// Half-way up at once, a sixteenth of the way down; only up for a lower bound.
-void follow(Duration& estimate, Duration sample, bool lower_bound) noexcept {
+// Half-way up at once, a sixteenth of the way down; nothing from a stage that was cut.
+void follow(Duration& estimate, Duration sample, bool cut) noexcept {
+  if (cut) {
+    return;
+  }
   if (sample > estimate) {
     estimate += (sample - estimate) / 2;
-  } else if (!lower_bound) {
+  } else {
     estimate -= (estimate - sample) / 16;
   }
 }
@@ -53,20 +56,25 @@ bool StageEstimates::choose(Duration available, Degradation& level) const noexce
 }
 
 void StageEstimates::learn(Degradation level, const RecognitionTimes& ms, bool cut_short) noexcept {
-  follow(b_.front, from_ms(ms.find + ms.prestage), cut_short);
+  // The deadline cuts the stage that was running, the last one with time; those before it
+  // ran whole. A refinement with no time at all was never begun: the stage before it was cut.
+  const bool refined = level <= Degradation::fewer_iterations && ms.refine > 0.0;
+  const bool match_cut = cut_short && !refined;
+  follow(b_.front, from_ms(ms.find + ms.prestage),
+         cut_short && level == Degradation::prestage_only);
   if (level == Degradation::prestage_only) {
     relax(b_.match, initial_.match);
   } else {
-    follow(b_.match, from_ms(ms.sift + ms.initialise), cut_short);
+    follow(b_.match, from_ms(ms.sift + ms.initialise), match_cut);
   }
-  if (level == Degradation::full) {
+  if (level == Degradation::full && refined) {
     follow(b_.refine, from_ms(ms.refine), cut_short);
-  } else {
+  } else if (level != Degradation::full) {
     relax(b_.refine, initial_.refine);
   }
-  if (level == Degradation::fewer_iterations) {
+  if (level == Degradation::fewer_iterations && refined) {
     follow(b_.reduced_refine, from_ms(ms.refine), cut_short);
-  } else {
+  } else if (level != Degradation::fewer_iterations) {
     relax(b_.reduced_refine, initial_.reduced_refine);
   }
 }

@@ -21,6 +21,7 @@
 //   frame_rate_hz = 30.0
 //   latency_budget_ms = 100.0
 //   margin_ms = 1.0
+//   work_budget_ms = 35.0         # what a frame may spend from its start; 0: to the deadline
 //   workers = 2
 //   queue = 4
 //   reduced_iterations = 8

@@ -66,6 +66,10 @@ struct PipelineConfig {
   Duration latency_budget{std::chrono::milliseconds(100)};
   // Kept back from the recogniser's deadline, for handing the result on.
   Duration margin{std::chrono::milliseconds(1)};
+  // What one frame may spend from its start, at most (the recogniser is anytime: it takes
+  // all the time it is given); zero: up to its deadline. Latency stays near this while the
+  // deadline stays the hard limit.
+  Duration work_budget{};
   std::size_t workers = 1;               // threads (1 .. 8), one processor each
   std::size_t queue = 4;                 // frames waiting to be taken (1 .. 64)
   std::uint32_t reduced_iterations = 8;  // the refinement's cap at `fewer_iterations`
@@ -194,6 +198,9 @@ class Pipeline {
   void drop_queued_at(std::size_t i, hal::DropReason reason) noexcept;
   void run_job(std::size_t worker, std::size_t slot, Degradation level, Timestamp started) noexcept;
   void deliver(std::size_t worker, const PipelineResult& r) noexcept;
+  // When a frame started at `started` must stop working: its deadline less the margin, or
+  // the work budget's end if that comes first.
+  [[nodiscard]] Timestamp work_end(Timestamp deadline, Timestamp started) const noexcept;
   void count_drop(hal::DropReason reason) noexcept;
 
   PipelineConfig config_;

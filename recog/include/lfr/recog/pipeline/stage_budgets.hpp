@@ -2,8 +2,11 @@
 // What the pipeline expects each stage of a recognition to cost, and how it learns: each
 // estimate starts from the configuration and follows the frames' measured stage times, rising
 // at once half-way to a slower sample (a frame planned on too small a budget is late) and
-// sinking by a sixteenth toward a faster one (one quick frame is not yet a trend). A stage the
-// deadline cut short only ever raises its estimate: its time is a lower bound. A stage a
+// sinking by a sixteenth toward a faster one (one quick frame is not yet a trend). The stage
+// the deadline cut short (the last that ran) teaches nothing: the recogniser's stages are
+// anytime and take the time they are given, so a cut one's time says nothing of its need
+// (raising on it made every estimate climb to the budget); the stages before it ran whole
+// and teach as usual. A stage a
 // degraded frame skipped drifts back toward its configured start (and is measured again once
 // a frame runs it), so that the pipeline climbs back up the ladder after an overload.
 //
