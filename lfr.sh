@@ -5,6 +5,9 @@
 #   ./lfr.sh test [preset]   deps + build + every test through ctest; exits with ctest's status
 #   ./lfr.sh lint            clang-format check of all C++ files, clang-tidy over the rooms and tools
 #   ./lfr.sh fuzz [seconds]  build the libFuzzer targets (clang) and run each for N s (default 60)
+#   ./lfr.sh demo [folder]   the main job: three objects through the onboard pipeline for 10 s at
+#                            30 fps on the simulated rig, a report folder (default demo-report)
+#   ./lfr.sh bench           the long measurements: the soak scenario, 100,000 frames
 #   ./lfr.sh ci              what CI runs (.ci/run, with CI=true): every stage, times at the end
 # Presets: release, debug, minimal, asan, tsan, aarch64, fuzz (see CMakePresets.json).
 set -euo pipefail
@@ -36,7 +39,7 @@ export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 export CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-20G}"
 
 usage() {
-  sed -n '2,10s/^# \{0,1\}//p' "$0"
+  sed -n '2,13s/^# \{0,1\}//p' "$0"
 }
 
 as_root() {
@@ -199,6 +202,36 @@ cmd_fuzz() {
   say "fuzz: ${#fuzzers[@]} targets ran ${seconds}s each without a finding"
 }
 
+# The sample models the demo and the soak run on (the shared data beside the checkout).
+models_dir() {
+  local dir="${LFR_MODELS:-../shared/data/models}"
+  [ -d "$dir" ] || { say "no sample models at $dir (set LFR_MODELS to their folder)"; exit 1; }
+  printf '%s\n' "$dir"
+}
+
+cmd_demo() {
+  local report="${1:-demo-report}" models
+  models=$(models_dir)
+  cmd_build release
+  say "demo: light fields and a database for three sample models (made once, then cached),"
+  say "demo: then 10 s of the nominal scenario at 30 fps through the onboard pipeline"
+  local rc=0
+  build/release/tools/lfr hil --scenario scenarios/nominal.toml --models "$models" \
+    --report "$report" || rc=$?
+  # The demo shows the run; a threshold the run missed is reported above (exit 1 of lfr hil
+  # with a report written), not a failure of the demo.
+  [ -f "$report/summary.json" ] || { say "demo: the run did not finish (exit $rc)"; exit 1; }
+  say "demo: report in $report/: frames.png, latency.png, timeline.png (README.md there says how to read them)"
+}
+
+cmd_bench() {
+  local models
+  models=$(models_dir)
+  cmd_build release
+  say "bench: the soak scenario, 100,000 frames in simulated time with faults throughout"
+  build/release/tools/lfr hil --scenario scenarios/soak.toml --models "$models" --json
+}
+
 main() {
   local cmd="${1:-}"
   [ $# -gt 0 ] && shift
@@ -208,6 +241,8 @@ main() {
     test) [ $# -le 1 ] || { say "test takes at most a preset"; exit 2; }; cmd_test "$@" ;;
     lint) [ $# -eq 0 ] || { say "lint takes no arguments"; exit 2; }; cmd_lint ;;
     fuzz) [ $# -le 1 ] || { say "fuzz takes at most a number of seconds"; exit 2; }; cmd_fuzz "$@" ;;
+    demo) [ $# -le 1 ] || { say "demo takes at most a report folder"; exit 2; }; cmd_demo "$@" ;;
+    bench) [ $# -eq 0 ] || { say "bench takes no arguments"; exit 2; }; cmd_bench ;;
     ci) [ $# -eq 0 ] || { say "ci takes no arguments"; exit 2; }; exec bash .ci/run ;;
     -h | --help | help) usage ;;
     "") usage; exit 2 ;;

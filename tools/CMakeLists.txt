@@ -7,6 +7,7 @@ add_library(lfr_tools STATIC
   src/coil_sift_eval.cpp
   src/contact_sheet.cpp
   src/eval_objects.cpp
+  src/hil_report.cpp
   src/hil_run.cpp
   src/hil_scenario.cpp
   src/median.cpp

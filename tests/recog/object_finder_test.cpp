@@ -46,6 +46,22 @@ double iou(std::span<const std::uint8_t> a, std::span<const std::uint8_t> b) {
   return either == 0 ? 0.0 : double(both) / double(either);
 }
 
+TEST(ObjectFinder, DepthWithNothingInRangeFindsNoObject) {
+  auto& fx = lfr::testing::shared_recognition_fixture();
+  const std::vector<std::uint8_t> black(3 * fx.k.pixels(), 0);
+  const std::vector<float> nothing(fx.k.pixels(), 0.0f);
+  lfr::recog::RecogniserFrame f;
+  f.k = fx.k;
+  f.rgb = black;
+  f.depth = nothing;
+  std::vector<std::uint8_t> foreground(fx.k.pixels());
+  std::vector<float> scratch(fx.k.pixels() / 4 + 1);
+  std::vector<std::uint32_t> counts(fx.k.width + fx.k.height);
+  const auto found = lfr::recog::detail::find_object(f, 0.07f, true, scratch, counts, foreground);
+  EXPECT_EQ(found.roi.width, 0);
+  EXPECT_FALSE(found.has_mask);
+}
+
 TEST(ObjectFinder, ColourSilhouetteOnAPlainBackgroundIsTheObjects) {
   auto& fx = lfr::testing::shared_recognition_fixture();
   const auto truth = fx.pose_at(rotation_of(70.0f, {1, 1, 0}), 150.0f, 130.0f, 0.4f);

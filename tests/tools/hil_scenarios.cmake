@@ -1,6 +1,7 @@
 # lfr hil: every scenario in the repository reads and checks; a small scenario with every fault
 # runs in simulated time through the real pipeline (light fields and database through the cache)
-# and says, in the JSON the README promises, that every frame is accounted for; a broken
+# and says, in the JSON the README promises, that every frame is accounted for, and writes its
+# report; a broken
 # scenario is refused with the file, the line and the key.
 #   -DLFR=<lfr> -DMODELS=<models folder> -DSCENARIOS=<scenarios folder> -DWORK=<dir>
 #   [-DFRAMES=<frames of the faulted run>] [-DEMULATOR=...]
@@ -65,7 +66,7 @@ if(NOT FRAMES)
   set(FRAMES 60)
 endif()
 lfr_run(run hil --scenario "${WORK}/faults.toml" --models "${MODELS}" --cache "${WORK}/cache"
-        --simulated-time --frames ${FRAMES} --json)
+        --simulated-time --frames ${FRAMES} --report "${WORK}/report" --json)
 lfr_expect_json_keys("lfr hil" "${run}" frames_received processed dropped conserved
                      deadline_misses degraded class_accuracy add_01d ms_p50 ms_p99 ms_max
                      not_sent levels resume_s pass)
@@ -82,6 +83,18 @@ string(JSON late ERROR_VARIABLE none GET "${run}" dropped deadline_missed)
 if(NOT triggered EQUAL FRAMES OR not_sent LESS 9 OR NOT lost GREATER 0 OR NOT late GREATER 0)
   message(FATAL_ERROR "lfr hil: ${FRAMES} triggers, >= 9 not sent (the disconnect), frames lost "
                       "in transfer and frames dropped as late (the clock's jump) expected:\n${run}")
+endif()
+
+# The report: its pictures and its files.
+foreach(file frames.png latency.png timeline.png summary.json frames.jsonl README.md)
+  if(NOT EXISTS "${WORK}/report/${file}")
+    message(FATAL_ERROR "lfr hil --report wrote no ${file}")
+  endif()
+endforeach()
+file(STRINGS "${WORK}/report/frames.jsonl" frame_lines)
+list(LENGTH frame_lines frame_count)
+if(NOT frame_count EQUAL FRAMES)
+  message(FATAL_ERROR "frames.jsonl: ${frame_count} lines for ${FRAMES} frames")
 endif()
 
 # A scenario with a key out of range names it.

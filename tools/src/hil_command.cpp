@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "eval_objects.hpp"
+#include "hil_report.hpp"
 #include "hil_run.hpp"
 #include "hil_scenario.hpp"
 
@@ -23,6 +24,7 @@ struct HilArgs {
   bool verbose = false;
   bool json = false;
   bool check = false;
+  std::string report;
 };
 
 nlohmann::ordered_json summary_json(const HilRun& run, const Scenario& sc, bool realtime) {
@@ -119,6 +121,13 @@ int run_hil(const HilArgs& a) {
     }
   }
   const auto j = summary_json(*run, *sc, realtime);
+  if (!a.report.empty()) {
+    if (auto written = write_hil_report(a.report, *sc, o, *run, j); !written) {
+      std::cerr << "lfr hil: report: " << written.error() << '\n';
+      return 1;
+    }
+    std::cerr << "lfr hil: report in " << a.report << " (README.md there says how to read it)\n";
+  }
   if (a.json) {
     std::cout << j.dump() << '\n';
   } else {
@@ -151,6 +160,8 @@ Command add_hil_command(CLI::App& lfr) {
   app->add_flag("--verbose", args->verbose, "A line per frame");
   app->add_flag("--json", args->json, "The summary as one JSON line");
   app->add_flag("--check", args->check, "Only read and check the scenario file");
+  app->add_option("--report", args->report,
+                  "Write a report folder: frames with the poses, latency and timeline plots");
   return {app, [args] { return run_hil(*args); }};
 }
 

@@ -337,6 +337,15 @@ std::string setup_summary(recog::Pipeline& pipeline) {
 
 }  // namespace
 
+expected<EvalObjects, std::string> load_scenario_objects(const Scenario& sc,
+                                                         const HilOptions& opt) {
+  auto specs = model_specs(sc, opt.models);
+  if (!specs) {
+    return unexpected(specs.error());
+  }
+  return load_eval_objects(*specs, sc.cameras, sc.resolution, sc.symmetric, opt.cache);
+}
+
 expected<HilRun, std::string> run_scenario(const Scenario& sc, const HilOptions& opt,
                                            const HilProgress& progress) {
   const bool realtime = opt.realtime.value_or(sc.realtime);

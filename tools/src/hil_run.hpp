@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "eval_objects.hpp"
 #include "hil_scenario.hpp"
 #include "lfr/platform/expected.hpp"
 #include "lfr/recog/pipeline/pipeline.hpp"
@@ -79,6 +80,10 @@ struct HilRun {
   std::vector<std::string> names;   // the objects, in class order
   std::string thread_setup;         // what the workers' setup reported
 };
+
+// The scenario's objects (their light fields made or found in the cache), in class order.
+expected<EvalObjects, std::string> load_scenario_objects(const Scenario& scenario,
+                                                         const HilOptions& options);
 
 // `progress(done, total, run_so_far)` is called about once a second of wall time.
 using HilProgress = std::function<void(std::uint64_t, std::uint64_t, const HilSummary&)>;

@@ -138,6 +138,7 @@ void read_pipeline(Section& s, PipelineConfig& p) {
 
 void read_recogniser(Section& s, RecogniserConfig& r) {
   s.integer("candidates", 1, kMaxRecogniserCandidates, r.candidates);
+  s.number("prestage_gate", 0.0, 1.0, r.prestage_gate);
   s.integer("views_per_class", 1, 64, r.views_per_class);
   s.integer("rolls", 1, 72, r.rolls);
   s.integer("sift_size", 0, 1024, r.sift_size);

@@ -159,6 +159,10 @@ Found find_object(const RecogniserFrame& f, float max_radius, bool colour_mask,
       }
     }
     if (n == 0) {
+      // A depth camera that sees nothing in range sees no object: what the colour image
+      // alone would offer here is the whole frame, and in an empty scene that is a guess.
+      found.roi.width = 0;
+      found.roi.height = 0;
       return found;
     }
     const float far =

@@ -46,9 +46,10 @@ bool valid_config(const RecogniserConfig& c) noexcept {
          c.candidates >= 1 && c.candidates <= kMaxRecogniserCandidates && c.views_per_class >= 1 &&
          c.views_per_class <= 64 && c.rolls >= 1 && c.rolls <= 72 && c.keypoints >= 1 &&
          c.ratio > 0.0f && c.ratio <= 1.0f && c.min_pnp_inliers >= 4 && levels_ok &&
-         c.roi_margin >= 0.0f && c.roi_margin <= 2.0f && c.refine_iterations >= 1 &&
-         c.align_iterations <= 200 && c.aligned_per_class >= 1 && c.aligned_per_class <= 64 &&
-         (c.pnp_init || c.view_init) && c.starts >= 1 && c.starts <= kMaxStarts;
+         c.prestage_gate >= 0.0f && c.prestage_gate <= 1.0f && c.roi_margin >= 0.0f &&
+         c.roi_margin <= 2.0f && c.refine_iterations >= 1 && c.align_iterations <= 200 &&
+         c.aligned_per_class >= 1 && c.aligned_per_class <= 64 && (c.pnp_init || c.view_init) &&
+         c.starts >= 1 && c.starts <= kMaxStarts;
 }
 
 std::uint32_t largest_level(const RecogniserConfig& c) noexcept {
@@ -172,8 +173,8 @@ struct Recogniser::State {
   std::array<lf::Dissimilarity, kMaxBatch> batch_scores{};
   PoseRefiner refiner;
 
-  // The `keep` best classes into out.candidates.
-  void prestage(const RecogniserFrame& f, const detail::Found& found, std::size_t keep,
+  // The `keep` best classes into out.candidates, less those under `gate` x the best.
+  void prestage(const RecogniserFrame& f, const detail::Found& found, std::size_t keep, float gate,
                 Recognition& out) noexcept;
   // NOLINTNEXTLINE(bugprone-exception-escape): see the definition.
   std::optional<ScoredPose> pnp_pose(const RecogniserFrame& f, const detail::Found& found,
@@ -248,7 +249,7 @@ expected<Recogniser, Error> Recogniser::create(const RecogniserConfig& config,
 }
 
 void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& found,
-                                 std::size_t keep, Recognition& out) noexcept {
+                                 std::size_t keep, float gate, Recognition& out) noexcept {
   // The histogram of the object's pixels (the foreground's, where known; the dark background
   // rule of ColourHistogram drops the masked-out rest).
   const CropWindow w = detail::crop_window(found.roi, 0.0f, kPrestageSize);
@@ -274,6 +275,10 @@ void Recogniser::State::prestage(const RecogniserFrame& f, const detail::Found& 
     count = detail::keep_best(std::span(best), count, keep,
                               RecognitionCandidate{static_cast<std::uint16_t>(c), top, 0.0},
                               [](const RecognitionCandidate& x) { return -x.prestage; });
+  }
+  // Sorted best first: the gate cuts the tail (the best always stays).
+  while (count > 1 && best[count - 1].prestage < gate * best[0].prestage) {
+    --count;
   }
   out.candidate_count = count;
   std::copy_n(best.begin(), count, out.candidates.begin());
@@ -713,7 +718,7 @@ Recognition Recogniser::recognise(const RecogniserFrame& f, const Deadline& dead
     return out;
   }
   const Timestamp t_found = clock.now();
-  s.prestage(f, found, c.candidates, out);
+  s.prestage(f, found, c.candidates, c.prestage_gate, out);
   if (!limits.pose) {
     const Timestamp t_end = clock.now();
     out.status =

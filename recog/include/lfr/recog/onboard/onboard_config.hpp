@@ -37,6 +37,7 @@
 //   reduced_refine_ms = 10.0
 //   [recogniser]                  # every key optional; the defaults are RecogniserConfig's
 //   candidates = 3
+//   prestage_gate = 0.0           # drop classes under this share of the best pre-stage match
 //   views_per_class = 16
 //   rolls = 12
 //   sift_size = 256

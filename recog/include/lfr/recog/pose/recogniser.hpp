@@ -56,6 +56,11 @@ struct RecogniserConfig {
   std::uint32_t max_width = 1280;  // the largest frame
   std::uint32_t max_height = 1024;
   std::uint32_t candidates = 3;  // classes the pre-stage passes on (1 .. 8)
+  // Of those, only the classes whose pre-stage similarity is at least this share of the best
+  // one's go on (0 .. 1; 0: all): a colour histogram that tells the classes apart clearly
+  // (the object's own pixels, with depth) keeps the pose search from answering a class the
+  // colours rule out.
+  float prestage_gate = 0.0f;
   // (view, roll) pairs per class rendered as initial poses: those whose small templates
   // (grey levels and silhouette over the box) look most like the ROI (1 .. 64).
   std::uint32_t views_per_class = 16;
