@@ -72,6 +72,7 @@ refine_ms = 20
 reduced_refine_ms = 7
 [recogniser]
 candidates = 2
+prestage_gate = 0.25
 views_per_class = 8
 rolls = 6
 sift_size = 0
@@ -106,6 +107,7 @@ flip_twins = false
   EXPECT_EQ(p.budgets.reduced_refine, milliseconds(7));
   const auto& r = c.recogniser;
   EXPECT_EQ(r.candidates, 2u);
+  EXPECT_FLOAT_EQ(r.prestage_gate, 0.25f);
   EXPECT_EQ(r.views_per_class, 8u);
   EXPECT_EQ(r.rolls, 6u);
   EXPECT_EQ(r.sift_size, 0u);

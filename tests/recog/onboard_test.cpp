@@ -35,7 +35,7 @@ struct Files {
                              light_field +
                              "\"]\n[camera]\nwidth = 320\nheight = 240\nfx = 300\nfy = 300\n"
                              "cx = 159.5\ncy = 119.5\n[pipeline]\nworkers = 2\n"
-                             "latency_budget_ms = 5000\n" +
+                             "latency_budget_ms = 60000\n" +  // sanitizers are slow
                              extra;
     write("onboard.toml", text);
     return (dir / "onboard.toml").string();

@@ -70,13 +70,17 @@ TEST(PipelineRealTime, TheRecogniserBehindTwoWorkersAllocatesNothing) {
   const std::size_t pixels = std::size_t{fx.k.width} * fx.k.height;
   std::vector<std::unique_ptr<lfr::recog::CpuSynthesiser>> synths;
   std::vector<lfr::recog::Recogniser> recognisers;
+  // A database serves one recogniser at a time (its matching has scratch of its own).
+  std::vector<lfr::recog::ObjectDatabase> databases(2, fx.database);
   std::vector<std::unique_ptr<lfr::recog::RecogniserProcessor>> processors;
   auto frame = fx.frame(fx.pose_at(lfr::testing::rotation_of(30.0f, {1, 1, 0}), 150, 120, 0.45f));
   for (int w = 0; w < 2; ++w) {
     synths.push_back(std::make_unique<lfr::recog::CpuSynthesiser>(
         lfr::recog::CpuSynthesiser::create(fx.renderer, pixels).value()));
     lfr::recog::ViewSynthesiser* one[] = {synths.back().get()};
-    recognisers.push_back(lfr::recog::Recogniser::create(rc, fx.database, one, clock).value());
+    recognisers.push_back(
+        lfr::recog::Recogniser::create(rc, databases[static_cast<std::size_t>(w)], one, clock)
+            .value());
   }
   for (auto& rec : recognisers) {
     processors.push_back(std::make_unique<lfr::recog::RecogniserProcessor>(rec));

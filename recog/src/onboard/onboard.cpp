@@ -26,8 +26,11 @@ expected<std::unique_ptr<Onboard>, std::string> Onboard::create(const OnboardCon
   if (!db) {
     return unexpected(config.database + ": " + std::string(message(db.error())));
   }
-  o->database_ = std::make_unique<ObjectDatabase>(std::move(*db));
-  const auto objects = o->database_->objects();
+  o->databases_.push_back(std::make_unique<ObjectDatabase>(std::move(*db)));
+  for (std::size_t w = 1; w < config.pipeline.workers; ++w) {
+    o->databases_.push_back(std::make_unique<ObjectDatabase>(*o->databases_.front()));
+  }
+  const auto objects = o->databases_.front()->objects();
   std::vector<std::optional<lf::LightFieldFile>> files(objects.size());
   for (const std::string& path : config.light_fields) {
     auto file = lf::LightFieldFile::open(path);
@@ -82,7 +85,7 @@ expected<std::unique_ptr<Onboard>, std::string> Onboard::create(const OnboardCon
       o->synthesisers_.push_back(std::make_unique<CpuSynthesiser>(std::move(*s)));
       synths.push_back(o->synthesisers_.back().get());
     }
-    auto rec = Recogniser::create(config.recogniser, *o->database_, synths, clock);
+    auto rec = Recogniser::create(config.recogniser, *o->databases_[w], synths, clock);
     if (!rec) {
       return unexpected("recogniser: " + std::string(message(rec.error())));
     }

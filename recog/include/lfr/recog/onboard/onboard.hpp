@@ -2,8 +2,8 @@
 // What an onboard vehicle module links: from a configuration (onboard_config.hpp) to a
 // running recognition pipeline. create() loads the object database and the light fields it
 // was trained from (matched by identity, never by file name), prepares each light field once
-// and gives every worker its own CPU renderer over it, its own recogniser, and the pipeline
-// over them; then
+// and gives every worker its own CPU renderer over it, its own copy of the database, its own
+// recogniser, and the pipeline over them; then
 //
 //   auto onboard = Onboard::create(config, clock);   // init: loads, sizes, allocates
 //   onboard->pipeline().start();
@@ -38,7 +38,7 @@ class Onboard {
   Onboard& operator=(const Onboard&) = delete;
 
   [[nodiscard]] Pipeline& pipeline() noexcept { return *pipeline_; }
-  [[nodiscard]] const ObjectDatabase& database() const noexcept { return *database_; }
+  [[nodiscard]] const ObjectDatabase& database() const noexcept { return *databases_.front(); }
   [[nodiscard]] const OnboardConfig& config() const noexcept { return config_; }
   // Object `class_id`'s light field (database order), for drawing what was recognised.
   [[nodiscard]] const lf::LightFieldFile& light_field(std::size_t class_id) const noexcept {
@@ -49,7 +49,9 @@ class Onboard {
   Onboard() = default;
 
   OnboardConfig config_;
-  std::unique_ptr<ObjectDatabase> database_;
+  // One per worker: matching uses the database's own scratch, so each recogniser has its own
+  // copy (a few MB; the light fields, the large part, are shared).
+  std::vector<std::unique_ptr<ObjectDatabase>> databases_;
   std::vector<lf::LightFieldFile> files_;   // database order
   std::vector<lf::CpuRenderer> renderers_;  // worker-major: workers x objects
   std::vector<std::unique_ptr<CpuSynthesiser>> synthesisers_;

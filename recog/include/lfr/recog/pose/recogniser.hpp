@@ -24,7 +24,9 @@
 //      points; or to the outline, kept where it compares no worse) and scored.
 //
 // Everything is sized at create(); recognise() allocates nothing. One caller at a time.
-// The database and the synthesisers (one per database object, in its order) must outlive it.
+// The database and the synthesisers (one per database object, in its order) must outlive it,
+// and serve it alone while it runs (matching uses the database's scratch): recognisers on
+// several threads each need their own database copy and synthesisers.
 
 #include <array>
 #include <cstdint>
