@@ -148,13 +148,19 @@ expected<std::string, std::string> cached_database(const std::vector<std::string
                                                    const std::string& cache_dir) {
   std::vector<lf::LightFieldFile> files;
   files.reserve(light_fields.size());
-  std::string key = "db1|" + std::to_string(views) + "|" + std::to_string(view_size);
+  // Appended piece by piece: GCC 12 at -O3 takes `"..." + std::string&&` in a unity build for
+  // an overlapping memcpy (-Wrestrict, a false positive).
+  std::string key = "db1|";
+  key += std::to_string(views);
+  key += '|';
+  key += std::to_string(view_size);
   for (const std::string& path : light_fields) {
     auto lf = lf::LightFieldFile::open(path);
     if (!lf) {
       return unexpected(path + ": " + std::string(lf::message(lf.error())));
     }
-    key += "|" + std::to_string(lf->identity());
+    key += '|';
+    key += std::to_string(lf->identity());
     files.push_back(std::move(*lf));
   }
   const fs::path out = fs::path(cache_dir) / ("objects-" + hex_of(key) + ".lfm");
