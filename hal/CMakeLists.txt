@@ -7,6 +7,7 @@ set(hal_sources
   src/core/frame_queue.cpp
   src/core/lens.cpp
   src/gige/gvcp_discovery.cpp
+  src/gpio/strobe_stamps.cpp
   src/gpio/trigger_book.cpp
   src/sync/depth_registration.cpp
   src/sync/frame_sync.cpp

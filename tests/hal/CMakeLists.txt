@@ -8,6 +8,7 @@ lfr_add_test(lfr_hal_tests
     frame_sync_test.cpp
     gvcp_discovery_test.cpp
     still_image_scene_test.cpp
+    strobe_stamps_test.cpp
     test_pattern_test.cpp
     tof_decoder_test.cpp
     tof_frame_test.cpp

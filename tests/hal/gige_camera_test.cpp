@@ -234,6 +234,41 @@ TEST(GigeCamera, RgbFramesArriveIntactAndDescribed) {
   EXPECT_TRUE(cam->stats().frames.conserved());
 }
 
+// GVSP has no trigger id: the strobes recorded for the camera's line stamp its frames, each
+// strobe once, the oldest one within the window before the frame, stale ones passed over.
+TEST(GigeCamera, FramesTakeTheTriggerIdOfTheStrobeBeforeThem) {
+  auto sim = simulator();
+  ASSERT_TRUE(sim);
+  const lfr::SteadyClock clock;
+  auto strobes = lfr::hal::StrobeStamps::create(30s).value();  // a loaded machine starts slowly
+  lfr::hal::GigeCameraOptions o;
+  o.device = "127.0.0.2";
+  o.interface_address = "127.0.0.1";
+  o.clock = &clock;
+  o.strobes = strobes.get();
+  auto cam = GigeCamera::create(o).value();
+  ASSERT_TRUE(cam->acquire());
+  ASSERT_TRUE(cam->configure(vga()));
+  // Recorded before the stream starts (the receiver thread, started later, sees them).
+  ASSERT_TRUE(strobes->record({0, 1, clock.now() - 60s, 41}));  // its frame never came
+  ASSERT_TRUE(strobes->record({0, 2, clock.now(), 42}));
+  ASSERT_TRUE(cam->start());
+  auto first = cam->pop(5s);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->info.trigger_id, 42u);
+  ASSERT_TRUE(cam->release_frame(*first));
+  auto second = cam->pop(5s);
+  ASSERT_TRUE(second);
+  EXPECT_EQ(second->info.trigger_id, 0u);  // no strobe of its own: free-running
+  ASSERT_TRUE(cam->release_frame(*second));
+  ASSERT_TRUE(cam->stop());
+  const auto& s = strobes->stats();
+  EXPECT_EQ(s.recorded.value(), 2u);
+  EXPECT_EQ(s.unclaimed.value(), 1u);
+  EXPECT_EQ(s.stamped.value(), 1u);
+  EXPECT_EQ(s.unstamped.value(), cam->stats().frames.received.value() - 1);
+}
+
 // 150 frames of 640x480 at 30 fps through 0 %, 1 % and 5 % packet loss, with resend, by
 // each of Aravis's ways of receiving (a packet socket where permitted, a standard socket).
 class GigePacketLoss : public ::testing::TestWithParam<std::tuple<double, bool>> {};

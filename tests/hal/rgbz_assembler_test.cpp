@@ -5,12 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <thread>
 #include <vector>
 
+#include "lfr/platform/simulated_clock.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 #include "scripted_camera.hpp"
 
@@ -314,6 +316,31 @@ TEST(RgbzAssembler, RefusesWhatDoesNotFitTheRig) {
   EXPECT_EQ(a->start().error(), Error::wrong_state);  // cameras not configured
   ASSERT_TRUE(a->configure(colour_config(), depth_config()));
   EXPECT_EQ(a->pop(1ms).error(), Error::timeout);  // configured, not started
+}
+
+// pop()'s timeout runs on the pairing's clock: an hour of simulated time passes in moments,
+// and nothing but that clock ends the wait (the steady clock would keep it for the hour).
+TEST(RgbzAssembler, APopTimesOutOnThePairingsClock) {
+  lfr::SimulatedClock clock;
+  ScriptedCamera colour(colour_options());
+  ScriptedCamera depth(depth_options());
+  ASSERT_TRUE(colour.acquire());
+  ASSERT_TRUE(depth.acquire());
+  RgbzConfig config = rig();
+  config.sync.clock = &clock;
+  auto a = RgbzAssembler::create(colour, depth, config).value();
+  ASSERT_TRUE(a->configure(colour_config(), depth_config()));
+  std::atomic<bool> done{false};
+  std::thread waiter([&] {
+    EXPECT_EQ(a->pop(std::chrono::hours(1)).error(), Error::timeout);
+    done = true;
+  });
+  while (!done) {
+    EXPECT_TRUE(clock.advance(std::chrono::minutes(1)));
+    std::this_thread::sleep_for(1ms);
+  }
+  waiter.join();
+  EXPECT_GE(clock.now() - lfr::Timestamp{}, std::chrono::hours(1));
 }
 
 }  // namespace

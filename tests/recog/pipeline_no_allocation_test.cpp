@@ -96,7 +96,9 @@ TEST(PipelineRealTime, TheRecogniserBehindTwoWorkersAllocatesNothing) {
   config.max_width = fx.k.width;
   config.max_height = fx.k.height;
   config.workers = 2;
-  config.latency_budget = std::chrono::seconds(5);  // a loaded machine: nothing may drop
+  // The longest budget there is: under TSan on a loaded machine a frame has taken ~3.5 s, and a
+  // frame the ladder trims (a learned cost close to a 5 s budget did, once) does not converge.
+  config.latency_budget = std::chrono::seconds(60);
   auto pipeline = lfr::recog::Pipeline::create(config, ps, clock).value();
   lfr::recog::PipelineFrame f;
   f.k = fx.k;

@@ -433,6 +433,8 @@ struct GigeCamera::Impl : detail::StreamingCamera {
                     arv_buffer_get_image_height(buffer) != static_cast<gint>(config.height))) {
       reason = DropReason::wrong_geometry;
     }
+    // A dropped frame takes its strobe too, so that the next frame cannot.
+    const std::uint32_t trigger_id = options.strobes != nullptr ? options.strobes->stamp(now) : 0;
     if (reason) {
       stats.frames.drop(*reason);
       const std::lock_guard lock(mutex);
@@ -444,6 +446,7 @@ struct GigeCamera::Impl : detail::StreamingCamera {
     frame.info.sequence = static_cast<std::uint32_t>(block);
     frame.info.device_time_ns = arv_buffer_get_timestamp(buffer);
     frame.info.host_time = now;
+    frame.info.trigger_id = trigger_id;
     frame.info.format = config.format;
     frame.info.width = config.width;
     frame.info.height = config.height;

@@ -163,7 +163,10 @@ expected<RgbzFrame, Error> RgbzAssembler::pop(Duration timeout) {
   if (pool_.available() == 0) {
     return unexpected(Error::pool_exhausted);
   }
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  // The timeout runs on the pairing's clock (a simulated one in the HIL and in tests), the
+  // waits between looks at it in real time.
+  const Clock& clock = sync_.clock();
+  const Timestamp deadline = clock.now() + timeout;
   // Wake at least twice per max_wait, to drop frames whose partner will not come.
   const Duration tick = std::max<Duration>(config_.sync.max_wait / 2, std::chrono::milliseconds(1));
   Pair pair;
@@ -171,7 +174,7 @@ expected<RgbzFrame, Error> RgbzAssembler::pop(Duration timeout) {
     std::unique_lock lock(mutex_);
     while (ready_count_ == 0) {
       give_back(sync_.expire());
-      const auto now = std::chrono::steady_clock::now();
+      const Timestamp now = clock.now();
       if (now >= deadline) {
         return unexpected(Error::timeout);
       }

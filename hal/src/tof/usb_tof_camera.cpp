@@ -299,9 +299,11 @@ expected<void, Error> UsbTofCamera::stop() {
   for (libusb_transfer* t : s.transfers) {
     libusb_cancel_transfer(t);  // LIBUSB_ERROR_NOT_FOUND for those not in flight: fine
   }
-  // Let every cancelled transfer come back before their buffers may be touched again.
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  while (s.in_flight > 0 && std::chrono::steady_clock::now() < until) {
+  // Let every cancelled transfer come back before their buffers may be touched again: up to
+  // ~2 s of libusb's own (real-time) event waits, counted in turns rather than read from a
+  // clock, so that a simulated clock standing still cannot make it wait for ever.
+  constexpr int kDrainTurns = 2'000'000 / kEventMicroseconds;
+  for (int turn = 0; s.in_flight > 0 && turn < kDrainTurns; ++turn) {
     timeval tv{0, kEventMicroseconds};
     libusb_handle_events_timeout_completed(s.context, &tv, nullptr);
   }

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "lfr/hal/core/camera.hpp"
+#include "lfr/hal/gpio/strobe_stamps.hpp"
 #include "lfr/platform/clock.hpp"
 
 namespace lfr::hal {
@@ -40,6 +41,11 @@ struct GigeCameraOptions {
   // standard UDP socket. Both behave the same to the consumer.
   bool packet_socket = true;
   const Clock* clock = nullptr;  // host timestamps; null: the steady clock
+  // GVSP carries no trigger id: with this, each frame takes the id of the strobe of this
+  // camera's line that came before it (recorded there by the thread that waits on the
+  // trigger, read on the clock above). Null: trigger_id stays 0. Not owned; outlives the
+  // camera.
+  StrobeStamps* strobes = nullptr;
 };
 
 class GigeCamera final : public Camera {

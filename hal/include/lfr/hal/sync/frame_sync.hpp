@@ -85,6 +85,8 @@ class FrameSync {
 
   [[nodiscard]] std::size_t waiting(SyncStream stream) const noexcept;
   [[nodiscard]] const FrameSyncStats& stats() const noexcept { return *stats_; }
+  // The clock it ages frames by (the configured one, or the steady clock).
+  [[nodiscard]] const Clock& clock() const noexcept { return *clock_; }
 
  private:
   struct Waiting {
