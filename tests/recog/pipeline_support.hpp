@@ -20,6 +20,9 @@ using std::chrono::milliseconds;
 struct StageCosts {
   Duration front = milliseconds(4);
   Duration match = milliseconds(12);
+  // Of the match, what runs whole even past the deadline (the recogniser's first batch of
+  // initial poses, without which there is no pose at all).
+  Duration match_floor = Duration::zero();
   Duration refine = milliseconds(24);  // at the configuration's iterations
   std::uint32_t iterations = 30;       // those iterations: fewer cost proportionally less
   bool empty_scene = false;            // nothing to find: no_match after the pre-stage
@@ -51,7 +54,12 @@ class FakeProcessor final : public recog::FrameProcessor {
       r.status = recog::RecognitionStatus::classified;
       return r;
     }
-    r.ms.sift = spend(costs_.match, deadline);
+    r.ms.sift =
+        spend(costs_.match - costs_.match_floor, deadline) + spend_whole(costs_.match_floor);
+    if (deadline.expired(*clock_)) {
+      r.status = recog::RecognitionStatus::deadline;
+      return r;
+    }
     if (limits.refine) {
       const std::uint32_t n = limits.refine_iterations > 0
                                   ? std::min(limits.refine_iterations, costs_.iterations)
@@ -94,6 +102,11 @@ class FakeProcessor final : public recog::FrameProcessor {
     const auto moved = clock_->advance(d);
     LFR_ASSERT(moved.has_value(), "a step of zero or more is always taken");
     return std::chrono::duration<double, std::milli>(d).count();
+  }
+  double spend_whole(Duration cost) noexcept {
+    const auto moved = clock_->advance(cost);
+    LFR_ASSERT(moved.has_value(), "a step of zero or more is always taken");
+    return std::chrono::duration<double, std::milli>(cost).count();
   }
 
   SimulatedClock* clock_;

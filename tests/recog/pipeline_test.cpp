@@ -365,6 +365,35 @@ TEST(Pipeline, LearnsStageCostsAndClimbsBackAfterAnOverload) {
   EXPECT_TRUE(s.conserved());
 }
 
+// Matching needs 30 ms it cannot cut (its first batch), the work budget gives 25: after the
+// frames that overran teach the estimate that floor, the ladder stops choosing a level whose
+// frames all overrun, and tries it again only now and then (as the skipped stage relaxes).
+TEST(Pipeline, AStageThatCannotStopInTimeTeachesItsFloor) {
+  PipelineConfig config = Rig::small_config();
+  config.adapt = true;
+  config.work_budget = milliseconds(25);
+  StageCosts floor;
+  floor.match = milliseconds(30);
+  floor.match_floor = milliseconds(30);
+  Rig rig(config, floor);
+  ASSERT_TRUE(rig.pipeline->start());
+  std::size_t overran = 0;
+  for (std::uint32_t i = 0; i < 60; ++i) {
+    ASSERT_TRUE(rig.pipeline->submit(rig.frame(i)));
+    rig.pipeline->wait_idle();
+    for (const PipelineResult& r : rig.results()) {
+      overran += r.finished - r.started > milliseconds(28) ? 1 : 0;
+    }
+  }
+  ASSERT_TRUE(rig.pipeline->stop());
+  const auto& s = rig.pipeline->stats();
+  EXPECT_GE(rig.pipeline->budgets().match, milliseconds(20));
+  EXPECT_GE(s.levels[static_cast<std::size_t>(Degradation::prestage_only)].value(), 45u);
+  EXPECT_GE(overran, 2u);  // the frames that taught it
+  EXPECT_LE(overran, 12u);
+  EXPECT_TRUE(s.conserved());
+}
+
 TEST(Pipeline, FramesWithNothingToFindTeachNoCosts) {
   PipelineConfig config = Rig::small_config();
   config.adapt = true;
@@ -414,6 +443,20 @@ TEST(StageEstimates, RiseHalfWayAtOnceSinkSlowlyIgnoreTheCutStageAndRelaxWhenSki
   EXPECT_EQ(e.budgets().refine, milliseconds(23));  // 24 - 16/16
   e.learn(Degradation::full, ms, true);             // cut short: only ever up
   EXPECT_EQ(e.budgets().refine, milliseconds(23));
+  // A refinement that overran its cut finished a batch: still nothing from it.
+  ms.refine = 33.0;
+  e.learn(Degradation::full, ms, true, true);
+  EXPECT_EQ(e.budgets().refine, milliseconds(23));
+  // A match cut short that overran far ran its first batch whole: a floor, so it raises.
+  ms.refine = 0.0;
+  ms.initialise = 22.0;  // match 32 against 12
+  e.learn(Degradation::no_refinement, ms, true, true);
+  EXPECT_EQ(e.budgets().match, milliseconds(22));
+  ms.initialise = 0.0;  // match 10: a floor below the estimate says nothing
+  e.learn(Degradation::no_refinement, ms, true, true);
+  EXPECT_EQ(e.budgets().match, milliseconds(22));
+  ms.initialise = 2.0;
+  ms.refine = 8.0;
   // Pre-stage only: the skipped stages relax toward the start (not below it).
   lfr::recog::StageEstimates f(start);
   ms.refine = 56.0;

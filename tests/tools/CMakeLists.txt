@@ -101,6 +101,15 @@ lfr_script_test(pose_models SCRIPT pose_models DATA TIMEOUT 600
 lfr_script_test(hil_scenarios SCRIPT hil_scenarios DATA TIMEOUT 600
   DEFINES "MODELS=${LFR_DATA_DIR}/models" "SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
           "WORK=${CMAKE_CURRENT_BINARY_DIR}/hil")
+# The soak shortened: a few thousand frames (fewer under the sanitizers and qemu).
+if(LFR_SANITIZE OR CMAKE_CROSSCOMPILING_EMULATOR)
+  set(LFR_SOAK_FRAMES 300)
+else()
+  set(LFR_SOAK_FRAMES 2000)
+endif()
+lfr_script_test(hil_soak SCRIPT hil_soak DATA TIMEOUT 900
+  DEFINES "MODELS=${LFR_DATA_DIR}/models" "SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
+          "WORK=${CMAKE_CURRENT_BINARY_DIR}/soak" "FRAMES=${LFR_SOAK_FRAMES}")
 lfr_cli_test(pose_needs_intrinsics ARGS "pose --db /dev/null --lf /dev/null --image /dev/null" RC 2
   REGEX "--K is required")
 lfr_cli_test(pose_refuses_bad_rois

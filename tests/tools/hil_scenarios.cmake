@@ -86,7 +86,7 @@ if(NOT triggered EQUAL FRAMES OR not_sent LESS 9 OR NOT lost GREATER 0 OR NOT la
 endif()
 
 # The report: its pictures and its files.
-foreach(file frames.png latency.png timeline.png summary.json frames.jsonl README.md)
+foreach(file frames.png latency.png timeline.png summary.json frames.jsonl samples.jsonl README.md)
   if(NOT EXISTS "${WORK}/report/${file}")
     message(FATAL_ERROR "lfr hil --report wrote no ${file}")
   endif()

@@ -50,6 +50,10 @@ nlohmann::ordered_json summary_json(const HilRun& run, const Scenario& sc, bool 
       {"ms_max", s.ms_max}};
   j["resume_s"] = s.resume_s ? nlohmann::ordered_json(*s.resume_s) : nlohmann::ordered_json();
   j["queue_high_water"] = s.queue_high_water;
+  j["queue_high_water_warm"] = s.queue_high_water_warm;
+  j["monotonic"] = s.monotonic;
+  j["rss_mb_warm"] = s.rss_mb_warm;
+  j["rss_mb_end"] = s.rss_mb_end;
   j["wall_s"] = s.wall_s;
   j["thread_setup"] = run.thread_setup;
   j["failed"] = run.failed;

@@ -291,7 +291,9 @@ constexpr const char* kReadme = R"(# HIL run report
   pre-stage only), a red ring where it finished after its deadline (the red line), a red cross
   where it was dropped, a grey tick where no frame came (the camera gone, shaded, or a missed
   trigger).
-- `summary.json`: the run's numbers (lfr hil --json); `frames.jsonl`: one line per frame.
+- `summary.json`: the run's numbers (lfr hil --json); `frames.jsonl`: one line per frame;
+  `samples.jsonl`: the counters, the queue's high-water mark and the resident memory about a
+  hundred times over the run (what a soak shows: nothing goes backwards, nothing grows).
 )";
 
 }  // namespace
@@ -335,9 +337,22 @@ expected<void, std::string> write_hil_report(const std::string& dir, const Scena
     }
     lines << j.dump() << '\n';
   }
+  std::ofstream samples(dir + "/samples.jsonl");
+  for (const HilSample& m : run.samples) {
+    samples << nlohmann::ordered_json{{"frame", m.frame},
+                                      {"received", m.received},
+                                      {"processed", m.processed},
+                                      {"dropped", m.dropped},
+                                      {"deadline_misses", m.deadline_misses},
+                                      {"degraded", m.degraded},
+                                      {"queue_high_water", m.queue_high_water},
+                                      {"rss_mb", m.rss_mb}}
+                   .dump()
+            << '\n';
+  }
   std::ofstream(dir + "/README.md") << kReadme;
-  if (!lines.flush()) {
-    return unexpected("cannot write " + dir + "/frames.jsonl");
+  if (!lines.flush() || !samples.flush()) {
+    return unexpected("cannot write " + dir + "/frames.jsonl or samples.jsonl");
   }
   return {};
 }

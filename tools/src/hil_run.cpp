@@ -4,10 +4,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <thread>
 
+#include <unistd.h>
 #include <glm/gtc/quaternion.hpp>
 
 #include "eval_objects.hpp"
@@ -154,7 +156,7 @@ void score(HilFrame& f, const EvalObjects& objects) {
 }
 
 void summarise(HilRun& run, const recog::PipelineStats& stats, std::uint64_t lost_in_transfer,
-               const Scenario& sc, Timestamp t0) {
+               const Scenario& sc) {
   HilSummary& s = run.summary;
   s.processed = stats.processed.value();
   s.dropped.clear();
@@ -211,10 +213,59 @@ void summarise(HilRun& run, const recog::PipelineStats& stats, std::uint64_t los
       return f.t_s >= d.to_s && f.result.has_value();
     });
     if (first != run.frames.end()) {
-      const double resumed = seconds_of(first->result->finished - t0) - d.to_s;
+      // In scenario time: its trigger after the camera's return, plus its latency (the
+      // simulated clock may run ahead of scenario time where frames took longer than a period).
+      const double resumed = first->t_s - d.to_s + first->ms / 1000.0;
       s.resume_s = std::max(s.resume_s.value_or(0.0), resumed);
     }
   }
+}
+
+// The process's resident memory (Linux: /proc/self/statm's second field, in pages).
+double resident_mb() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (f == nullptr) {
+    return 0.0;
+  }
+  unsigned long long size = 0;
+  unsigned long long resident = 0;
+  const int read = std::fscanf(f, "%llu %llu", &size, &resident);
+  std::fclose(f);
+  return read == 2 ? double(resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0) : 0.0;
+}
+
+HilSample sample_of(std::uint64_t frame, const recog::PipelineStats& stats,
+                    std::uint64_t lost_in_transfer) {
+  HilSample s;
+  s.frame = frame;
+  s.received = stats.received.value() + lost_in_transfer;
+  s.processed = stats.processed.value();
+  s.dropped = stats.dropped_total() + lost_in_transfer;
+  s.deadline_misses = stats.deadline_misses.value();
+  s.degraded = stats.degraded();
+  s.queue_high_water = stats.queue_high_water.load();
+  s.rss_mb = resident_mb();
+  return s;
+}
+
+// Monotonic counters, and the high-water mark and memory after warm-up and at the end.
+void summarise_samples(const std::vector<HilSample>& samples, HilSummary& s) {
+  s.monotonic = true;
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    const HilSample& a = samples[i - 1];
+    const HilSample& b = samples[i];
+    s.monotonic = s.monotonic && b.frame >= a.frame && b.received >= a.received &&
+                  b.processed >= a.processed && b.dropped >= a.dropped &&
+                  b.deadline_misses >= a.deadline_misses && b.degraded >= a.degraded &&
+                  b.queue_high_water >= a.queue_high_water;
+  }
+  if (samples.empty()) {
+    return;
+  }
+  const HilSample& warm = samples[samples.size() / 10];
+  s.queue_high_water_warm = warm.queue_high_water;
+  s.rss_mb_warm = warm.rss_mb;
+  s.rss_mb_end = samples.back().rss_mb;
 }
 
 std::vector<std::string> check_thresholds(const HilSummary& s, const HilThresholds& t) {
@@ -244,8 +295,12 @@ std::vector<std::string> check_thresholds(const HilSummary& s, const HilThreshol
       at_most("resume_within_s", *s.resume_s, t.resume_within_s);
     }
   }
+  at_most("rss_growth_mb", s.rss_mb_end - s.rss_mb_warm, t.rss_growth_mb);
   if (!s.conserved) {
     failed.push_back("conserved: frames unaccounted for");
+  }
+  if (!s.monotonic) {
+    failed.push_back("monotonic: a counter went backwards");
   }
   return failed;
 }
@@ -322,6 +377,29 @@ expected<void, std::string> make_frame(const Scenario& sc, Rig& rig, double t, H
   return {};
 }
 
+// Frame f as the host hands it over, captured at `now` (the capture clock jumped as the
+// scenario says by then).
+recog::PipelineFrame pipeline_frame(const Scenario& sc, const lf::ViewImage& image,
+                                    const HilFrame& f, Timestamp now) {
+  double offset = 0.0;
+  for (const TimestampJump& j : sc.faults.timestamp_jumps) {
+    offset += f.t_s >= j.at_s ? j.by_s : 0.0;
+  }
+  recog::PipelineFrame pf;
+  pf.k = sc.camera;
+  pf.rgb = image.rgb;
+  if (sc.depth) {
+    pf.depth = image.depth;
+  }
+  pf.sequence = f.sequence;
+  pf.trigger_id = f.sequence + 1;
+  pf.captured = now + seconds(offset);
+  if (pf.captured == Timestamp{}) {
+    pf.captured += Duration(1);  // zero means "now" to the pipeline; this frame has a time
+  }
+  return pf;
+}
+
 std::string setup_summary(recog::Pipeline& pipeline) {
   std::string out;
   for (const auto& report : pipeline.thread_reports()) {
@@ -365,6 +443,8 @@ expected<HilRun, std::string> run_scenario(const Scenario& sc, const HilOptions&
   const std::uint64_t total =
       opt.frames.value_or(static_cast<std::uint64_t>(std::llround(sc.duration_s * fps)));
   run.frames.resize(total);
+  const std::uint64_t sample_every = std::max<std::uint64_t>(1, total / 100);
+  run.samples.reserve(total / sample_every + 2);
   lf::ViewImage image(sc.camera.pixels());
   std::mt19937_64 faults(sc.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -419,33 +499,20 @@ expected<HilRun, std::string> run_scenario(const Scenario& sc, const HilOptions&
       ++lost_in_transfer;
       continue;
     }
-    double offset = 0.0;
-    for (const TimestampJump& j : sc.faults.timestamp_jumps) {
-      offset += t >= j.at_s ? j.by_s : 0.0;
-    }
-    recog::PipelineFrame pf;
-    pf.k = sc.camera;
-    pf.rgb = image.rgb;
-    if (sc.depth) {
-      pf.depth = image.depth;
-    }
-    pf.sequence = f.sequence;
-    pf.trigger_id = f.sequence + 1;
-    pf.captured = clock.now() + seconds(offset);
-    if (pf.captured == Timestamp{}) {
-      pf.captured += Duration(1);  // zero means "now" to the pipeline; this frame has a time
-    }
-    const auto submitted = pipeline.submit(pf);
+    const auto submitted = pipeline.submit(pipeline_frame(sc, image, f, clock.now()));
     // Until a result says otherwise: a frame taken that never comes back was dropped late.
     f.fate = submitted ? std::string("deadline_missed") : drop_name(submitted.error());
     if (!realtime) {
       pipeline.wait_idle();  // simulated time: each frame done before the idle time is skipped
     }
     collect();
+    if ((i + 1) % sample_every == 0) {
+      run.samples.push_back(sample_of(i + 1, pipeline.stats(), lost_in_transfer));
+    }
     const auto wall = std::chrono::steady_clock::now();
     if (progress && wall - last_progress >= std::chrono::seconds(1)) {
       last_progress = wall;
-      summarise(run, pipeline.stats(), lost_in_transfer, sc, t0);
+      summarise(run, pipeline.stats(), lost_in_transfer, sc);
       progress(i + 1, total, run.summary);
     }
   }
@@ -455,7 +522,9 @@ expected<HilRun, std::string> run_scenario(const Scenario& sc, const HilOptions&
   }
   collect();
   busy.set(false);
-  summarise(run, pipeline.stats(), lost_in_transfer, sc, t0);
+  run.samples.push_back(sample_of(total, pipeline.stats(), lost_in_transfer));
+  summarise(run, pipeline.stats(), lost_in_transfer, sc);
+  summarise_samples(run.samples, run.summary);
   run.summary.wall_s = seconds_of(std::chrono::steady_clock::now() - wall0);
   run.failed = check_thresholds(run.summary, sc.thresholds);
   if (progress) {

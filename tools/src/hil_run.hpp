@@ -51,6 +51,19 @@ struct HilFrame {
   double ms = 0.0;          // capture to result
 };
 
+// The run's counters as they stood after a frame (about a hundred samples a run): a soak's
+// evidence that nothing leaks or goes backwards.
+struct HilSample {
+  std::uint64_t frame = 0;  // frames triggered so far
+  std::uint64_t received = 0;
+  std::uint64_t processed = 0;
+  std::uint64_t dropped = 0;
+  std::uint64_t deadline_misses = 0;
+  std::uint64_t degraded = 0;
+  std::size_t queue_high_water = 0;
+  double rss_mb = 0.0;  // the process's resident memory
+};
+
 struct HilSummary {
   std::uint64_t frames_triggered = 0;  // pulses fired
   std::uint64_t not_sent = 0;          // no frame: camera gone or trigger missed
@@ -71,10 +84,17 @@ struct HilSummary {
   std::optional<double> resume_s;  // the slowest first result after a disconnect ended
   double wall_s = 0.0;
   std::size_t queue_high_water = 0;
+  // Over the samples: every counter never fell; the high-water mark and resident memory at
+  // the end of the warm-up (the first tenth of the frames) and at the end.
+  bool monotonic = true;
+  std::size_t queue_high_water_warm = 0;
+  double rss_mb_warm = 0.0;
+  double rss_mb_end = 0.0;
 };
 
 struct HilRun {
   std::vector<HilFrame> frames;
+  std::vector<HilSample> samples;
   HilSummary summary;
   std::vector<std::string> failed;  // thresholds not met, as "name: value against limit"
   std::vector<std::string> names;   // the objects, in class order

@@ -107,6 +107,7 @@ void read_thresholds(Section& thresholds, HilThresholds& t, bool& conserved) {
   optional_number("add_01d", 0.0, 1.0, t.add_01d);
   optional_number("ms_p99", 0.0, 1e6, t.ms_p99);
   optional_number("resume_within_s", 0.0, 1e6, t.resume_within_s);
+  optional_number("rss_growth_mb", 0.0, 1e6, t.rss_growth_mb);
   std::int64_t misses = -1;
   thresholds.integer("deadline_misses", 0, INT64_MAX, misses);
   if (misses >= 0) {

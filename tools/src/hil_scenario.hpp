@@ -89,6 +89,8 @@ struct HilThresholds {
   std::optional<std::uint64_t> deadline_misses;
   std::optional<double> ms_p99;
   std::optional<double> resume_within_s;
+  // Resident memory the run may add after its warm-up (the first tenth of its frames).
+  std::optional<double> rss_growth_mb;
 };
 
 struct Scenario {

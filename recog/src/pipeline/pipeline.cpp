@@ -291,8 +291,13 @@ void Pipeline::run_job(std::size_t worker, std::size_t slot, Degradation level,
   const RecognitionStatus st = r.recognition.status;
   if (config_.adapt && (st == RecognitionStatus::converged || st == RecognitionStatus::deadline ||
                         st == RecognitionStatus::classified)) {
+    // A frame that ran well past its cut (by more than an eighth of the time it was given)
+    // had a stage that could not stop sooner, such as the first batch of initial poses: its
+    // time is that stage's floor, and teaches upward.
+    const Timestamp cut = work_end(s.deadline, started);
+    const bool overran = r.cut_short && r.finished - cut > (cut - started) / 8;
     const std::lock_guard lock(mutex_);
-    estimates_.learn(level, r.recognition.ms, r.cut_short);
+    estimates_.learn(level, r.recognition.ms, r.cut_short, overran);
   }
   const RecognitionTimes& ms = r.recognition.ms;
   const std::array<double, 5> stage_ms{ms.find, ms.prestage, ms.sift, ms.initialise, ms.refine};

@@ -9,9 +9,10 @@ Duration from_ms(double ms) noexcept {
   return std::chrono::duration_cast<Duration>(std::chrono::duration<double, std::milli>(ms));
 }
 
-// Half-way up at once, a sixteenth of the way down; nothing from a stage that was cut.
-void follow(Duration& estimate, Duration sample, bool cut) noexcept {
-  if (cut) {
+// Half-way up at once, a sixteenth of the way down; from a stage that was cut, nothing, or
+// only up when it overran its cut (its time is then a floor of its need).
+void follow(Duration& estimate, Duration sample, bool cut, bool overran = false) noexcept {
+  if (cut && (!overran || sample <= estimate)) {
     return;
   }
   if (sample > estimate) {
@@ -55,9 +56,12 @@ bool StageEstimates::choose(Duration available, Degradation& level) const noexce
   return false;
 }
 
-void StageEstimates::learn(Degradation level, const RecognitionTimes& ms, bool cut_short) noexcept {
+void StageEstimates::learn(Degradation level, const RecognitionTimes& ms, bool cut_short,
+                           bool overran) noexcept {
   // The deadline cuts the stage that was running, the last one with time; those before it
   // ran whole. A refinement with no time at all was never begun: the stage before it was cut.
+  // Only the match has a floor (its first batch of initial poses runs whole): a refinement
+  // that overran ran one batch of renders past its cut, which says nothing of what it needs.
   const bool refined = level <= Degradation::fewer_iterations && ms.refine > 0.0;
   const bool match_cut = cut_short && !refined;
   follow(b_.front, from_ms(ms.find + ms.prestage),
@@ -65,7 +69,7 @@ void StageEstimates::learn(Degradation level, const RecognitionTimes& ms, bool c
   if (level == Degradation::prestage_only) {
     relax(b_.match, initial_.match);
   } else {
-    follow(b_.match, from_ms(ms.sift + ms.initialise), match_cut);
+    follow(b_.match, from_ms(ms.sift + ms.initialise), match_cut, overran);
   }
   if (level == Degradation::full && refined) {
     follow(b_.refine, from_ms(ms.refine), cut_short);

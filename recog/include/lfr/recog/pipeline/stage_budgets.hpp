@@ -5,8 +5,12 @@
 // sinking by a sixteenth toward a faster one (one quick frame is not yet a trend). The stage
 // the deadline cut short (the last that ran) teaches nothing: the recogniser's stages are
 // anytime and take the time they are given, so a cut one's time says nothing of its need
-// (raising on it made every estimate climb to the budget); the stages before it ran whole
-// and teach as usual. A stage a
+// (raising on it made every estimate climb to the budget) — unless it was the match and the
+// frame overran its cut by far: the first batch of initial poses runs whole, so the match's
+// time is then a floor of its need and raises the estimate (without this, a budget too short
+// for matching kept choosing a level whose frames all overran). A refinement that overran
+// only finished its last batch, and says nothing of its need. The stages before the cut one
+// ran whole and teach as usual. A stage a
 // degraded frame skipped drifts back toward its configured start (and is measured again once
 // a frame runs it), so that the pipeline climbs back up the ladder after an overload.
 //
@@ -37,8 +41,10 @@ class StageEstimates {
   // The first level, from `full` down, expected to fit in `available`; false when not even
   // the pre-stage does.
   [[nodiscard]] bool choose(Duration available, Degradation& level) const noexcept;
-  // A frame that ran at `level` and took `ms` per stage (cut short by its deadline or not).
-  void learn(Degradation level, const RecognitionTimes& ms, bool cut_short) noexcept;
+  // A frame that ran at `level` and took `ms` per stage (cut short by its deadline or not;
+  // overran: cut short, and finished far past the cut).
+  void learn(Degradation level, const RecognitionTimes& ms, bool cut_short,
+             bool overran = false) noexcept;
 
   [[nodiscard]] const StageBudgets& budgets() const noexcept { return b_; }
 

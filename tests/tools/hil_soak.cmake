@@ -1,0 +1,30 @@
+# lfr hil: the soak scenario shortened (a few thousand frames; ./lfr.sh bench runs its
+# 100,000), in simulated time, with its faults: every frame accounted for, no counter going
+# backwards, the resident memory within the scenario's bound after the warm-up, a sample of
+# the counters about a hundred times over the run.
+#   -DLFR=<lfr> -DMODELS=<models folder> -DSCENARIOS=<scenarios folder> -DWORK=<dir>
+#   -DFRAMES=<frames> [-DEMULATOR=...]
+include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
+lfr_require_data("${MODELS}/duck/duck.obj")
+file(REMOVE_RECURSE "${WORK}/report")
+file(MAKE_DIRECTORY "${WORK}")
+lfr_run(run hil --scenario "${SCENARIOS}/soak.toml" --models "${MODELS}" --cache "${WORK}/cache"
+        --frames ${FRAMES} --report "${WORK}/report" --json)
+lfr_expect_json_keys("lfr hil" "${run}" frames_triggered conserved monotonic rss_mb_warm
+                     rss_mb_end queue_high_water_warm queue_high_water pass)
+foreach(key conserved monotonic pass)
+  string(JSON value GET "${run}" ${key})
+  if(NOT value)
+    message(FATAL_ERROR "lfr hil soak: ${key} should hold:\n${run}")
+  endif()
+endforeach()
+string(JSON triggered GET "${run}" frames_triggered)
+string(JSON not_sent GET "${run}" not_sent)
+if(NOT triggered EQUAL FRAMES OR NOT not_sent GREATER 0)
+  message(FATAL_ERROR "lfr hil soak: ${FRAMES} triggers and some not sent expected:\n${run}")
+endif()
+file(STRINGS "${WORK}/report/samples.jsonl" samples)
+list(LENGTH samples sample_count)
+if(sample_count LESS 50 OR sample_count GREATER 102)
+  message(FATAL_ERROR "samples.jsonl: ${sample_count} samples for ${FRAMES} frames")
+endif()
