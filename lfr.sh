@@ -229,7 +229,8 @@ cmd_bench() {
   models=$(models_dir)
   cmd_build release
   say "bench: the soak scenario, 100,000 frames in simulated time with faults throughout"
-  build/release/tools/lfr hil --scenario scenarios/soak.toml --models "$models" --json
+  build/release/tools/lfr hil --scenario scenarios/soak.toml --models "$models" --json \
+    --report build/soak-report
 }
 
 main() {

@@ -7,6 +7,7 @@ add_library(lfr_tools STATIC
   src/coil_sift_eval.cpp
   src/contact_sheet.cpp
   src/eval_objects.cpp
+  src/hil_gige.cpp
   src/hil_report.cpp
   src/hil_run.cpp
   src/hil_scenario.cpp
@@ -25,7 +26,7 @@ target_include_directories(lfr_tools PUBLIC src)
 target_include_directories(lfr_tools PRIVATE ${PROJECT_SOURCE_DIR}/recog/src)
 target_include_directories(lfr_tools SYSTEM PRIVATE ${LFR_TOMLPP_INCLUDE_DIR})
 target_link_libraries(lfr_tools PUBLIC
-  lfr::platform lfr::lf lfr::lf_offline lfr::recog lfr::recog_offline
+  lfr::platform lfr::hal lfr::hal_sim lfr::lf lfr::lf_offline lfr::recog lfr::recog_offline
   assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d CLI11::CLI11
   nlohmann_json::nlohmann_json)
 lfr_target_warnings(lfr_tools)

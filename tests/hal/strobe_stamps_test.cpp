@@ -54,6 +54,27 @@ TEST(StrobeStamps, AStrobeWhoseFrameNeverCameIsPassedOver) {
   EXPECT_EQ(s->stats().unclaimed.value(), 1u);
 }
 
+TEST(StrobeStamps, AFrameHeldBackByResendsStillTakesItsOwnStrobe) {
+  // Frame 1 arrives 100 ms after its exposure, frames 2 and 3 right behind it.
+  auto s = StrobeStamps::create(1s).value();
+  for (std::uint32_t i = 1; i <= 4; ++i) {
+    ASSERT_TRUE(s->record(strobe(i, 33 * i)));
+  }
+  EXPECT_EQ(s->stamp(at_ms(133)), 1u);
+  EXPECT_EQ(s->stamp(at_ms(134)), 2u);
+  EXPECT_EQ(s->stamp(at_ms(135)), 3u);
+}
+
+TEST(StrobeStamps, TheStrobesOfFramesLostBetweenBlockIdsArePassedOver) {
+  auto s = StrobeStamps::create(1s).value();
+  for (std::uint32_t i = 1; i <= 4; ++i) {
+    ASSERT_TRUE(s->record(strobe(i, 33 * i)));
+  }
+  EXPECT_EQ(s->stamp(at_ms(40)), 1u);
+  EXPECT_EQ(s->stamp(at_ms(140), 2), 4u);  // frames 2 and 3 never arrived
+  EXPECT_EQ(s->stats().unclaimed.value(), 2u);
+}
+
 TEST(StrobeStamps, AFrameBeforeAnyStrobeKeepsZeroAndLeavesTheStrobeForTheNext) {
   auto s = StrobeStamps::create(20ms).value();
   ASSERT_TRUE(s->record(strobe(5, 100)));

@@ -101,6 +101,13 @@ lfr_script_test(pose_models SCRIPT pose_models DATA TIMEOUT 600
 lfr_script_test(hil_scenarios SCRIPT hil_scenarios DATA TIMEOUT 600
   DEFINES "MODELS=${LFR_DATA_DIR}/models" "SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
           "WORK=${CMAKE_CURRENT_BINARY_DIR}/hil")
+# The HIL over the simulated GigE camera (one at a time with the GigE tests: the loopback
+# addresses' control port).
+if(LFR_WITH_ARAVIS)
+  lfr_script_test(hil_gige SCRIPT hil_gige DATA TIMEOUT 600
+    DEFINES "MODELS=${LFR_DATA_DIR}/models" "WORK=${CMAKE_CURRENT_BINARY_DIR}/hil_gige")
+  set_tests_properties(cli_hil_gige PROPERTIES RESOURCE_LOCK gige_loopback)
+endif()
 # The soak shortened: a few thousand frames (fewer under the sanitizers and qemu).
 if(LFR_SANITIZE OR CMAKE_CROSSCOMPILING_EMULATOR)
   set(LFR_SOAK_FRAMES 300)

@@ -54,6 +54,13 @@ nlohmann::ordered_json summary_json(const HilRun& run, const Scenario& sc, bool 
   j["monotonic"] = s.monotonic;
   j["rss_mb_warm"] = s.rss_mb_warm;
   j["rss_mb_end"] = s.rss_mb_end;
+  if (s.gige) {
+    j["gige"] = {{"missing_packets", s.gige->missing_packets},
+                 {"resend_requests", s.gige->resend_requests},
+                 {"resent_packets", s.gige->resent_packets},
+                 {"reconnects", s.gige->reconnects},
+                 {"trigger_mismatches", s.gige->trigger_mismatches}};
+  }
   j["wall_s"] = s.wall_s;
   j["thread_setup"] = run.thread_setup;
   j["failed"] = run.failed;

@@ -13,6 +13,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "eval_objects.hpp"
+#include "hil_gige.hpp"
 #include "lfr/lf/offline/mesh_rasteriser.hpp"
 #include "lfr/lf/render/view_image.hpp"
 #include "lfr/platform/steady_clock.hpp"
@@ -155,13 +156,27 @@ void score(HilFrame& f, const EvalObjects& objects) {
   }
 }
 
-void summarise(HilRun& run, const recog::PipelineStats& stats, std::uint64_t lost_in_transfer,
+// Frames the host lost before the pipeline, by reason (what the camera dropped, what the
+// rig did not pass on).
+using HostDrops = std::map<std::string, std::uint64_t>;
+
+std::uint64_t total_of(const HostDrops& drops) {
+  std::uint64_t n = 0;
+  for (const auto& [reason, count] : drops) {
+    n += count;
+  }
+  return n;
+}
+
+void summarise(HilRun& run, const recog::PipelineStats& stats, const HostDrops& host,
                const Scenario& sc) {
   HilSummary& s = run.summary;
   s.processed = stats.processed.value();
   s.dropped.clear();
-  if (lost_in_transfer > 0) {
-    s.dropped[std::string(hal::name(hal::DropReason::incomplete_transfer))] = lost_in_transfer;
+  for (const auto& [reason, n] : host) {
+    if (n > 0) {
+      s.dropped[reason] += n;
+    }
   }
   for (const hal::DropReason r : hal::kAllDropReasons) {
     if (stats.dropped_for(r) > 0) {
@@ -235,12 +250,12 @@ double resident_mb() {
 }
 
 HilSample sample_of(std::uint64_t frame, const recog::PipelineStats& stats,
-                    std::uint64_t lost_in_transfer) {
+                    std::uint64_t host_drops) {
   HilSample s;
   s.frame = frame;
-  s.received = stats.received.value() + lost_in_transfer;
+  s.received = stats.received.value() + host_drops;
   s.processed = stats.processed.value();
-  s.dropped = stats.dropped_total() + lost_in_transfer;
+  s.dropped = stats.dropped_total() + host_drops;
   s.deadline_misses = stats.deadline_misses.value();
   s.degraded = stats.degraded();
   s.queue_high_water = stats.queue_high_water.load();
@@ -352,47 +367,49 @@ int class_of(const EvalObjects& objects, const std::string& name) {
                           objects.names.begin());
 }
 
-// Frame f of the scene at scenario time t: the object the trajectory has in view rendered at
-// its pose (f's truth), on black, the depth with ToF noise.
-expected<void, std::string> make_frame(const Scenario& sc, Rig& rig, double t, HilFrame& f,
-                                       lf::ViewImage& image) {
+// The scene at scenario time t (frame `sequence`): the object the trajectory has in view
+// rendered at its pose (the truth, class -1 for none), on black, the depth with ToF noise.
+expected<void, std::string> render_scene(const Scenario& sc, Rig& rig, double t,
+                                         std::uint64_t sequence, int& truth_class, lf::Pose& truth,
+                                         const lf::ViewBuffers& out) {
   const double tt = sc.repeat_s > 0.0 ? std::fmod(t, sc.repeat_s) : t;  // trajectory time
   const auto seg =
       std::find_if(sc.trajectory.begin(), sc.trajectory.end(),
                    [tt](const TrajectorySegment& s) { return tt >= s.from_s && tt < s.to_s; });
-  std::fill(image.rgb.begin(), image.rgb.end(), std::uint8_t{0});
-  std::fill(image.depth.begin(), image.depth.end(), 0.0f);
+  std::fill(out.rgb.begin(), out.rgb.end(), std::uint8_t{0});
+  std::fill(out.depth.begin(), out.depth.end(), 0.0f);
+  truth_class = -1;
   if (seg != sc.trajectory.end()) {
-    f.truth_class = class_of(rig.objects, seg->object);
-    const SceneObject& o = rig.objects.objects[static_cast<std::size_t>(f.truth_class)];
-    f.truth = pose_at(*seg, tt, o.sphere.centre);
-    if (!rig.rasterisers[static_cast<std::size_t>(f.truth_class)].render(sc.camera, f.truth,
-                                                                         image.buffers())) {
+    truth_class = class_of(rig.objects, seg->object);
+    const SceneObject& o = rig.objects.objects[static_cast<std::size_t>(truth_class)];
+    truth = pose_at(*seg, tt, o.sphere.centre);
+    if (!rig.rasterisers[static_cast<std::size_t>(truth_class)].render(sc.camera, truth, out)) {
       return unexpected(o.name + ": the rasteriser refused the frame's pose");
     }
   }
   if (sc.depth && sc.noise) {
-    add_depth_noise(image.depth, sc.camera.width, sc.camera.height, sc.seed * 1000003 + f.sequence);
+    add_depth_noise(out.depth, sc.camera.width, sc.camera.height, sc.seed * 1000003 + sequence);
   }
   return {};
 }
 
 // Frame f as the host hands it over, captured at `now` (the capture clock jumped as the
 // scenario says by then).
-recog::PipelineFrame pipeline_frame(const Scenario& sc, const lf::ViewImage& image,
-                                    const HilFrame& f, Timestamp now) {
+recog::PipelineFrame pipeline_frame(const Scenario& sc, std::span<const std::uint8_t> rgb,
+                                    std::span<const float> depth, const HilFrame& f,
+                                    std::uint32_t trigger_id, Timestamp now) {
   double offset = 0.0;
   for (const TimestampJump& j : sc.faults.timestamp_jumps) {
     offset += f.t_s >= j.at_s ? j.by_s : 0.0;
   }
   recog::PipelineFrame pf;
   pf.k = sc.camera;
-  pf.rgb = image.rgb;
+  pf.rgb = rgb;
   if (sc.depth) {
-    pf.depth = image.depth;
+    pf.depth = depth;
   }
   pf.sequence = f.sequence;
-  pf.trigger_id = f.sequence + 1;
+  pf.trigger_id = trigger_id;
   pf.captured = now + seconds(offset);
   if (pf.captured == Timestamp{}) {
     pf.captured += Duration(1);  // zero means "now" to the pipeline; this frame has a time
@@ -413,6 +430,183 @@ std::string setup_summary(recog::Pipeline& pipeline) {
   return out;
 }
 
+// What feeding the pipeline needs, whichever way the frames come.
+struct Feed {
+  const Scenario& sc;
+  Rig& rig;
+  recog::Pipeline& pipeline;
+  HilRun& run;
+  const Clock& clock;
+  IdleSkippingClock* simulated;  // null in real time
+  BusyThreads& busy;
+  const HilProgress& progress;
+  Timestamp t0{};
+  std::uint64_t total = 0;  // frames the run is for
+  std::uint64_t sample_every = 1;
+  HostDrops host;
+  std::chrono::steady_clock::time_point last_progress = std::chrono::steady_clock::now();
+  recog::PipelineResult result;
+
+  Feed(const Scenario& s, Rig& r, recog::Pipeline& p, HilRun& h, const Clock& c,
+       IdleSkippingClock* sim, BusyThreads& b, const HilProgress& pr)
+      : sc(s), rig(r), pipeline(p), run(h), clock(c), simulated(sim), busy(b), progress(pr) {}
+
+  // Takes the results waiting and scores them.
+  void collect() {
+    while (pipeline.poll(result)) {
+      if (result.sequence < run.frames.size()) {
+        HilFrame& f = run.frames[result.sequence];
+        f.result = result;
+        f.fate = "processed";
+        f.ms = std::chrono::duration<double, std::milli>(result.finished - result.captured).count();
+        score(f, rig.objects);
+      }
+    }
+  }
+  // After frame `done`: a sample now and then, progress once a second.
+  void tick(std::uint64_t done) {
+    if (done % sample_every == 0) {
+      run.samples.push_back(sample_of(done, pipeline.stats(), total_of(host)));
+    }
+    const auto wall = std::chrono::steady_clock::now();
+    if (progress && wall - last_progress >= std::chrono::seconds(1)) {
+      last_progress = wall;
+      summarise(run, pipeline.stats(), host, sc);
+      progress(done, total, run.summary);
+    }
+  }
+  // Hands frame f over; its fate until a result says otherwise.
+  void submit(HilFrame& f, std::span<const std::uint8_t> rgb, std::span<const float> depth,
+              std::uint32_t trigger_id, Timestamp captured) {
+    const auto submitted = pipeline.submit(pipeline_frame(sc, rgb, depth, f, trigger_id, captured));
+    // A frame taken that never comes back was dropped late.
+    f.fate = submitted ? std::string("deadline_missed") : drop_name(submitted.error());
+  }
+};
+
+// The rig renders each frame and hands it over, with the scenario's faults on the way.
+expected<void, std::string> feed_direct(Feed& x) {
+  const Scenario& sc = x.sc;
+  const double fps = sc.pipeline.frame_rate_hz;
+  lf::ViewImage image(sc.camera.pixels());
+  std::mt19937_64 faults(sc.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uint64_t& lost = x.host[std::string(hal::name(hal::DropReason::incomplete_transfer))];
+  for (std::uint64_t i = 0; i < x.total; ++i) {
+    const double t = static_cast<double>(i) / fps;
+    const Timestamp release = x.t0 + seconds(t);
+    if (x.simulated == nullptr) {
+      for (Timestamp now = x.clock.now(); now < release; now = x.clock.now()) {
+        std::this_thread::sleep_for(release - now);
+      }
+    } else {
+      x.simulated->skip_to(release);  // the pipeline is idle: the last frame was waited for
+    }
+    x.busy.set(t >= sc.faults.busy.from_s && t < sc.faults.busy.to_s);
+    HilFrame& f = x.run.frames[i];
+    f.sequence = static_cast<std::uint32_t>(i);
+    f.t_s = t;
+    ++x.run.summary.frames_triggered;
+    const bool missed = unit(faults) < sc.faults.trigger_loss;
+    const bool lost_now = unit(faults) < sc.faults.frame_loss;
+    if (inside(sc.faults.disconnects, t) || missed) {
+      f.fate = "not_sent";
+      ++x.run.summary.not_sent;
+      continue;
+    }
+    if (auto made = render_scene(sc, x.rig, t, i, f.truth_class, f.truth, image.buffers()); !made) {
+      return unexpected(made.error());
+    }
+    ++x.run.summary.frames_received;
+    if (lost_now) {
+      f.fate = std::string(hal::name(hal::DropReason::incomplete_transfer));
+      ++lost;
+      continue;
+    }
+    x.submit(f, image.rgb, image.depth, f.sequence + 1, x.clock.now());
+    if (x.simulated != nullptr) {
+      x.pipeline.wait_idle();  // simulated time: each frame done before the idle time is skipped
+    }
+    x.collect();
+    x.tick(i + 1);
+  }
+  return {};
+}
+
+// After a run over GigE: what the camera and the rig did with the frames the scene showed.
+void account_gige(Feed& x, const GigeScene& scene) {
+  const GigeSceneStats g = scene.stats();
+  const hal::CameraStats& cs = scene.camera_stats();
+  HilSummary& s = x.run.summary;
+  s.frames_triggered = g.shown;
+  s.frames_received = cs.frames.received.value();
+  s.not_sent = s.frames_triggered > s.frames_received ? s.frames_triggered - s.frames_received : 0;
+  for (const hal::DropReason r : hal::kAllDropReasons) {
+    x.host[std::string(hal::name(r))] += cs.frames.dropped_for(r);
+  }
+  // Completed but never handed over: still queued when the run ended, or untraceable.
+  x.host[std::string(hal::name(hal::DropReason::stopped))] +=
+      cs.frames.completed.value() - g.popped;
+  x.host[std::string(hal::name(hal::DropReason::unpaired))] += g.untagged;
+  s.gige = HilGigeStats{cs.missing_packets.value(), cs.resend_requests.value(),
+                        cs.resent_packets.value(), cs.reconnects.value(), g.trigger_mismatches};
+  x.run.frames.resize(std::min<std::size_t>(x.run.frames.size(), g.shown));
+  for (HilFrame& f : x.run.frames) {
+    if (f.fate.empty()) {
+      f.fate = "not_received";  // lost on the way: the camera's drops say why
+    }
+  }
+}
+
+// The colour frames through the simulated GigE camera and the GigE backend (real time).
+expected<void, std::string> feed_gige(Feed& x) {
+  const Scenario& sc = x.sc;
+  const std::size_t pixels = sc.camera.pixels();
+  std::vector<std::uint8_t> mask(pixels);  // the fake camera's thread's
+  SceneRender render = [&sc, &rig = x.rig, &mask](double t, std::uint64_t index,
+                                                  std::span<std::uint8_t> rgb, ShownFrame& shown) {
+    if (!render_scene(sc, rig, t, index, shown.truth_class, shown.truth,
+                      {rgb, shown.depth, mask})) {
+      shown.truth_class = -1;  // the rasteriser refused: counted as an empty view
+    }
+  };
+  GigeSceneOptions options{sc.camera, sc.pipeline.frame_rate_hz, sc.faults.packet_loss, sc.seed};
+  auto scene = GigeScene::create(options, std::move(render), x.clock, x.t0);
+  if (!scene) {
+    return unexpected(scene.error());
+  }
+  x.run.frames.resize(x.total + static_cast<std::uint64_t>(sc.pipeline.frame_rate_hz));  // slack
+  std::vector<std::uint8_t> rgb(3 * pixels);
+  ShownFrame shown;
+  shown.depth.resize(pixels);
+  hal::FrameInfo info;
+  const double end_s = static_cast<double>(x.total) / sc.pipeline.frame_rate_hz;
+  std::uint64_t popped = 0;
+  for (double t = 0.0; t < end_s; t = seconds_of(x.clock.now() - x.t0)) {
+    if (auto plugged = (*scene)->plug(!inside(sc.faults.disconnects, t)); !plugged) {
+      return unexpected(plugged.error());
+    }
+    x.busy.set(t >= sc.faults.busy.from_s && t < sc.faults.busy.to_s);
+    if ((*scene)->next(std::chrono::milliseconds(20), rgb, shown, info)) {
+      if (shown.index >= x.run.frames.size()) {
+        ++x.host[std::string(hal::name(hal::DropReason::stopped))];  // past the run's end
+      } else {
+        HilFrame& f = x.run.frames[shown.index];
+        f.sequence = static_cast<std::uint32_t>(shown.index);
+        f.t_s = shown.t_s;
+        f.truth_class = shown.truth_class;
+        f.truth = shown.truth;
+        x.submit(f, rgb, shown.depth, info.trigger_id, info.host_time);
+      }
+      x.tick(++popped);
+    }
+    x.collect();
+  }
+  (*scene)->stop();
+  account_gige(x, **scene);
+  return {};
+}
+
 }  // namespace
 
 expected<EvalObjects, std::string> load_scenario_objects(const Scenario& sc,
@@ -427,6 +621,11 @@ expected<EvalObjects, std::string> load_scenario_objects(const Scenario& sc,
 expected<HilRun, std::string> run_scenario(const Scenario& sc, const HilOptions& opt,
                                            const HilProgress& progress) {
   const bool realtime = opt.realtime.value_or(sc.realtime);
+  if (sc.gige && !realtime) {
+    return unexpected(sc.name +
+                      ": camera.transport \"gige\" runs in real time only (Aravis's "
+                      "threads keep the steady clock)");
+  }
   IdleSkippingClock simulated;
   SteadyClock steady;
   const Clock& clock = realtime ? static_cast<const Clock&>(steady) : simulated;
@@ -434,96 +633,34 @@ expected<HilRun, std::string> run_scenario(const Scenario& sc, const HilOptions&
   if (!rig) {
     return unexpected(rig.error());
   }
-  const EvalObjects* objects = &rig->objects;
   recog::Pipeline& pipeline = rig->onboard->pipeline();
   HilRun run;
-  run.names = objects->names;
+  run.names = rig->objects.names;
   run.thread_setup = setup_summary(pipeline);
-  const double fps = sc.pipeline.frame_rate_hz;
-  const std::uint64_t total =
-      opt.frames.value_or(static_cast<std::uint64_t>(std::llround(sc.duration_s * fps)));
+  const std::uint64_t total = opt.frames.value_or(
+      static_cast<std::uint64_t>(std::llround(sc.duration_s * sc.pipeline.frame_rate_hz)));
   run.frames.resize(total);
-  const std::uint64_t sample_every = std::max<std::uint64_t>(1, total / 100);
-  run.samples.reserve(total / sample_every + 2);
-  lf::ViewImage image(sc.camera.pixels());
-  std::mt19937_64 faults(sc.seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   BusyThreads busy(sc.faults.busy_threads);
-  std::uint64_t lost_in_transfer = 0;
+  Feed x(sc, *rig, pipeline, run, clock, realtime ? nullptr : &simulated, busy, progress);
+  x.total = total;
+  x.sample_every = std::max<std::uint64_t>(1, total / 100);
+  run.samples.reserve(total / x.sample_every + 2);
   const auto wall0 = std::chrono::steady_clock::now();
-  auto last_progress = wall0;
   if (!pipeline.start()) {
     return unexpected("the pipeline would not start");
   }
-  const Timestamp t0 = clock.now();
-  recog::PipelineResult result;
-  const auto collect = [&] {
-    while (pipeline.poll(result)) {
-      if (result.sequence < run.frames.size()) {
-        HilFrame& f = run.frames[result.sequence];
-        f.result = result;
-        f.fate = "processed";
-        f.ms = std::chrono::duration<double, std::milli>(result.finished - result.captured).count();
-        score(f, *objects);
-      }
-    }
-  };
-  for (std::uint64_t i = 0; i < total; ++i) {
-    const double t = static_cast<double>(i) / fps;
-    const Timestamp release = t0 + seconds(t);
-    if (realtime) {
-      for (Timestamp now = clock.now(); now < release; now = clock.now()) {
-        std::this_thread::sleep_for(release - now);
-      }
-    } else {
-      simulated.skip_to(release);  // the pipeline is idle: the last frame was waited for
-    }
-    busy.set(t >= sc.faults.busy.from_s && t < sc.faults.busy.to_s);
-    HilFrame& f = run.frames[i];
-    f.sequence = static_cast<std::uint32_t>(i);
-    f.t_s = t;
-    ++run.summary.frames_triggered;
-    const bool missed = unit(faults) < sc.faults.trigger_loss;
-    const bool lost = unit(faults) < sc.faults.frame_loss;
-    if (inside(sc.faults.disconnects, t) || missed) {
-      f.fate = "not_sent";
-      ++run.summary.not_sent;
-      continue;
-    }
-    if (auto made = make_frame(sc, *rig, t, f, image); !made) {
-      return unexpected(made.error());
-    }
-    ++run.summary.frames_received;
-    if (lost) {
-      f.fate = std::string(hal::name(hal::DropReason::incomplete_transfer));
-      ++lost_in_transfer;
-      continue;
-    }
-    const auto submitted = pipeline.submit(pipeline_frame(sc, image, f, clock.now()));
-    // Until a result says otherwise: a frame taken that never comes back was dropped late.
-    f.fate = submitted ? std::string("deadline_missed") : drop_name(submitted.error());
-    if (!realtime) {
-      pipeline.wait_idle();  // simulated time: each frame done before the idle time is skipped
-    }
-    collect();
-    if ((i + 1) % sample_every == 0) {
-      run.samples.push_back(sample_of(i + 1, pipeline.stats(), lost_in_transfer));
-    }
-    const auto wall = std::chrono::steady_clock::now();
-    if (progress && wall - last_progress >= std::chrono::seconds(1)) {
-      last_progress = wall;
-      summarise(run, pipeline.stats(), lost_in_transfer, sc);
-      progress(i + 1, total, run.summary);
-    }
+  x.t0 = clock.now();
+  if (auto fed = sc.gige ? feed_gige(x) : feed_direct(x); !fed) {
+    return unexpected(fed.error());
   }
   pipeline.wait_idle();
   if (!pipeline.stop()) {
     return unexpected("the pipeline would not stop");
   }
-  collect();
+  x.collect();
   busy.set(false);
-  run.samples.push_back(sample_of(total, pipeline.stats(), lost_in_transfer));
-  summarise(run, pipeline.stats(), lost_in_transfer, sc);
+  run.samples.push_back(sample_of(total, pipeline.stats(), total_of(x.host)));
+  summarise(run, pipeline.stats(), x.host, sc);
   summarise_samples(run.samples, run.summary);
   run.summary.wall_s = seconds_of(std::chrono::steady_clock::now() - wall0);
   run.failed = check_thresholds(run.summary, sc.thresholds);

@@ -11,9 +11,12 @@
 // back, capture timestamps that jump, competing busy threads. Every result is scored against
 // the truth (class, ADD / ADD-S under 0.1 of the diameter, latency), every frame accounted for.
 //
-// The rig hands frames to the pipeline directly; the device path (the GigE fake camera and
-// the USB ToF device under a simulated trigger, through hal::RgbzAssembler) is not yet part
-// of it.
+// Two ways for the frames to come (camera.transport): "direct", the rig hands each frame to
+// the pipeline (real or simulated time, every fault above); "gige", the colour frames travel
+// through Aravis's fake camera and the GigE backend over loopback, with the network's packet
+// loss and resends, the camera unplugged and back, trigger ids stamped from its strobes (real
+// time only; hil_gige.hpp). Not yet: the ToF camera over the USB path (the depth is the
+// rig's, registered), nor the pairing through hal::RgbzAssembler.
 
 #include <cstdint>
 #include <functional>
@@ -64,6 +67,15 @@ struct HilSample {
   double rss_mb = 0.0;  // the process's resident memory
 };
 
+// Over transport gige: what the network and the backend did.
+struct HilGigeStats {
+  std::uint64_t missing_packets = 0;  // packets that never arrived, resends included
+  std::uint64_t resend_requests = 0;
+  std::uint64_t resent_packets = 0;
+  std::uint64_t reconnects = 0;
+  std::uint64_t trigger_mismatches = 0;  // frames whose stamped trigger id was not their own
+};
+
 struct HilSummary {
   std::uint64_t frames_triggered = 0;  // pulses fired
   std::uint64_t not_sent = 0;          // no frame: camera gone or trigger missed
@@ -90,6 +102,7 @@ struct HilSummary {
   std::size_t queue_high_water_warm = 0;
   double rss_mb_warm = 0.0;
   double rss_mb_end = 0.0;
+  std::optional<HilGigeStats> gige;
 };
 
 struct HilRun {

@@ -74,6 +74,7 @@ void read_objects(Section& objects, Scenario& sc) {
 }
 
 void read_faults(Section& faults, HilFaults& f) {
+  faults.number("packet_loss", 0.0, 0.5, f.packet_loss);
   faults.number("frame_loss", 0.0, 0.99, f.frame_loss);
   faults.number("trigger_loss", 0.0, 0.99, f.trigger_loss);
   faults.array("disconnects", 1000, "[from_s, to_s] pairs", [&](const toml::node& e) {
@@ -144,6 +145,13 @@ std::string check(const Scenario& sc, std::string_view source) {
   if (sc.faults.busy.to_s < sc.faults.busy.from_s) {
     return where + "faults: busy_to_s before busy_from_s";
   }
+  if (sc.gige && (sc.faults.frame_loss > 0.0 || sc.faults.trigger_loss > 0.0)) {
+    return where + "faults: frame_loss and trigger_loss are for transport \"direct\"; over " +
+           "\"gige\" the network loses packets (packet_loss)";
+  }
+  if (!sc.gige && sc.faults.packet_loss > 0.0) {
+    return where + "faults.packet_loss needs camera.transport = \"gige\"";
+  }
   return {};
 }
 
@@ -173,6 +181,9 @@ expected<Scenario, std::string> parse_scenario(std::string_view text, std::strin
   Section camera = root.sub("camera");
   camera.boolean("depth", sc.depth);
   camera.boolean("noise", sc.noise);
+  std::size_t transport = sc.gige ? 1 : 0;
+  camera.choice("transport", {"direct", "gige"}, transport);
+  sc.gige = transport == 1;
   recog::detail::read_camera(camera, sc.camera);
   Section pipeline = root.sub("pipeline");
   recog::detail::read_pipeline(pipeline, sc.pipeline);

@@ -20,6 +20,9 @@
 //   width = 640 ... cy = 239.5
 //   depth = true                  # the ToF depth, registered to the colour image
 //   noise = true                  # ToF-like depth noise
+//   transport = "direct"          # frames handed to the pipeline; "gige": the colour frames
+//                                 # through Aravis's fake camera and the GigE backend over
+//                                 # loopback (real time only; the depth still direct)
 //   [pipeline]                    # as in the onboard configuration (frame_rate_hz, workers, ...)
 //   [recogniser]                  # likewise
 //   [[trajectory]]                # one object in view from from_s to to_s, moving from start
@@ -29,8 +32,10 @@
 //   start = [0.0, 0.0, 0.6, 0.0, 0.0, 0.0]
 //   end = [0.05, 0.0, 0.6, 0.0, 60.0, 0.0]
 //   [faults]
-//   frame_loss = 0.0              # frames lost in transfer (dropped `incomplete_transfer`)
-//   trigger_loss = 0.0            # trigger pulses the cameras miss (no frame at all)
+//   packet_loss = 0.0             # transport gige: GVSP packets lost (the backend asks for
+//                                 # resends; frames it cannot complete are dropped)
+//   frame_loss = 0.0              # transport direct: frames lost in transfer
+//   trigger_loss = 0.0            # transport direct: trigger pulses missed (no frame at all)
 //   disconnects = [[2.0, 4.0]]    # the camera gone from .. to (seconds)
 //   timestamp_jumps = [[5.0, -0.5]]  # from at_s on, capture times off by (seconds)
 //   busy_threads = 0              # competing threads spinning from busy_from_s to busy_to_s
@@ -42,6 +47,7 @@
 //   deadline_misses = 0
 //   ms_p99 = 50.0
 //   resume_within_s = 2.0         # first result after each disconnect ends
+//   rss_growth_mb = 16.0          # resident memory added after the warm-up (a tenth)
 //   conserved = true              # always checked
 
 #include <cstdint>
@@ -75,6 +81,7 @@ struct TimestampJump {
 };
 
 struct HilFaults {
+  double packet_loss = 0.0;  // GVSP packets lost (resends too), over transport gige
   double frame_loss = 0.0;
   double trigger_loss = 0.0;
   std::vector<TimeInterval> disconnects;
@@ -99,6 +106,7 @@ struct Scenario {
   double repeat_s = 0.0;
   std::uint64_t seed = 1;
   bool realtime = true;
+  bool gige = false;  // camera.transport: the colour frames over the simulated GigE camera
   std::vector<std::string> models;
   std::vector<std::string> symmetric;
   std::uint32_t cameras = 642;

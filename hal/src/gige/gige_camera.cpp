@@ -434,7 +434,8 @@ struct GigeCamera::Impl : detail::StreamingCamera {
       reason = DropReason::wrong_geometry;
     }
     // A dropped frame takes its strobe too, so that the next frame cannot.
-    const std::uint32_t trigger_id = options.strobes != nullptr ? options.strobes->stamp(now) : 0;
+    const std::uint32_t trigger_id =
+        options.strobes != nullptr ? options.strobes->stamp(now, gaps.lost + gaps.no_buffer) : 0;
     if (reason) {
       stats.frames.drop(*reason);
       const std::lock_guard lock(mutex);

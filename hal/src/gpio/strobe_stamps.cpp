@@ -18,7 +18,7 @@ bool StrobeStamps::record(const StrobeEvent& strobe) noexcept {
   return true;
 }
 
-std::uint32_t StrobeStamps::stamp(Timestamp arrived) noexcept {
+std::uint32_t StrobeStamps::stamp(Timestamp arrived, std::uint64_t skipped) noexcept {
   for (;;) {
     if (!held_) {
       auto next = queue_.try_pop();
@@ -26,6 +26,12 @@ std::uint32_t StrobeStamps::stamp(Timestamp arrived) noexcept {
         break;
       }
       held_ = *next;
+    }
+    if (skipped > 0 && held_->time <= arrived) {
+      --skipped;  // a lost frame's
+      stats_.unclaimed.add();
+      held_.reset();
+      continue;
     }
     if (held_->time > arrived) {
       break;  // the next exposure's: it waits for its frame

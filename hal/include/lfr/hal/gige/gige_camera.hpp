@@ -42,9 +42,9 @@ struct GigeCameraOptions {
   bool packet_socket = true;
   const Clock* clock = nullptr;  // host timestamps; null: the steady clock
   // GVSP carries no trigger id: with this, each frame takes the id of the strobe of this
-  // camera's line that came before it (recorded there by the thread that waits on the
-  // trigger, read on the clock above). Null: trigger_id stays 0. Not owned; outlives the
-  // camera.
+  // camera's line that answered it (recorded there by the thread that waits on the trigger,
+  // read on the clock above), the strobes of frames lost between two block ids passed over.
+  // Null: trigger_id stays 0. Not owned; outlives the camera.
   StrobeStamps* strobes = nullptr;
 };
 

@@ -2,11 +2,12 @@
 // Trigger ids for a camera whose frames do not carry one (GigE Vision: GVSP has no field for
 // it). The thread that waits on the trigger records each strobe of the camera's line here;
 // the camera's delivery thread stamps each frame, as it arrives, with the oldest strobe that
-// came before it and no longer ago than `window` (the camera's exposure + readout + transfer,
-// at most; shorter than the trigger period). A strobe older than that answered a frame that
-// never arrived and is passed over; a frame with no strobe before it keeps trigger id 0.
-// Oldest first, so a strobe of the next exposure that comes before this frame has finished
-// arriving (exposure overlapping transfer) waits for the next frame.
+// came before it. Frames and strobes are both in exposure order, so this pairs them one to
+// one — however late a frame arrives (resends can hold one back for several periods) —
+// provided the frames that never arrived are skipped: the stream's block ids say how many
+// were lost before this one (`skipped`), and that many strobes are passed over first. A
+// strobe older than `window` is passed over too (its frame was lost unseen: the last ones
+// before a disconnect); a frame with no strobe before it keeps trigger id 0.
 //
 // One recording thread and one stamping thread (a wait-free queue between them); capacity
 // fixed; nothing allocates after create().
@@ -28,7 +29,7 @@ struct StrobeStampStats {
   Counter recorded;   // strobes recorded
   Counter overflow;   // strobes not recorded: kCapacity waited unclaimed
   Counter stamped;    // frames given a trigger id
-  Counter unclaimed;  // strobes passed over: older than the window when a frame came
+  Counter unclaimed;  // strobes passed over: their frames lost, or older than the window
   Counter unstamped;  // frames with no strobe before them
 };
 
@@ -44,8 +45,9 @@ class StrobeStamps {
 
   // The recording thread: a strobe of this camera's line. False (and counted) when full.
   bool record(const StrobeEvent& strobe) noexcept;
-  // The stamping thread: the trigger id of a frame that arrived at `arrived`; 0 for none.
-  std::uint32_t stamp(Timestamp arrived) noexcept;
+  // The stamping thread: the trigger id of a frame that arrived at `arrived`, `skipped`
+  // frames after the last one stamped (those lost on the way); 0 for none.
+  std::uint32_t stamp(Timestamp arrived, std::uint64_t skipped = 0) noexcept;
 
   [[nodiscard]] const StrobeStampStats& stats() const noexcept { return stats_; }
   [[nodiscard]] Duration window() const noexcept { return window_; }

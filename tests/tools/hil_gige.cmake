@@ -1,0 +1,65 @@
+# lfr hil over camera.transport "gige": the colour frames through Aravis's fake camera and the
+# GigE backend over loopback, 5 % of the packets lost (resent on request), the camera
+# unplugged and back: every frame the scene showed accounted for, the resends and the
+# reconnect counted, processing resumed, trigger ids stamped from the strobes.
+#   -DLFR=<lfr> -DMODELS=<models folder> -DWORK=<dir> [-DEMULATOR=...]
+include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
+lfr_require_data("${MODELS}/duck/duck.obj")
+file(MAKE_DIRECTORY "${WORK}")
+file(WRITE "${WORK}/gige.toml" [=[
+name = "gige"
+duration_s = 4.0
+seed = 5
+mode = "realtime"
+[objects]
+models = ["duck", "spot"]
+cameras = 162
+resolution = 128
+views = 42
+[camera]
+width = 320
+height = 240
+fx = 262.5
+fy = 262.5
+cx = 159.5
+cy = 119.5
+transport = "gige"
+[pipeline]
+frame_rate_hz = 30.0
+latency_budget_ms = 200.0
+work_budget_ms = 40.0
+workers = 2
+[[trajectory]]
+object = "duck"
+from_s = 0.0
+to_s = 2.0
+start = [-0.3, 0.0, 5.0, 20.0, 0.0, 0.0]
+end = [0.3, 0.1, 5.0, 20.0, 40.0, 0.0]
+[[trajectory]]
+object = "spot"
+from_s = 2.0
+to_s = 4.0
+start = [0.2, 0.0, 5.5, 0.0, 90.0, 0.0]
+end = [-0.2, 0.0, 5.5, 0.0, 120.0, 0.0]
+[faults]
+packet_loss = 0.05
+disconnects = [[1.5, 2.3]]
+[thresholds]
+resume_within_s = 2.0
+conserved = true
+]=])
+lfr_run(run hil --scenario "${WORK}/gige.toml" --models "${MODELS}" --cache "${WORK}/cache" --json)
+foreach(key conserved pass)
+  string(JSON value GET "${run}" ${key})
+  if(NOT value)
+    message(FATAL_ERROR "lfr hil over gige: ${key} should hold:\n${run}")
+  endif()
+endforeach()
+string(JSON processed GET "${run}" processed)
+string(JSON requests GET "${run}" gige resend_requests)
+string(JSON resent GET "${run}" gige resent_packets)
+string(JSON reconnects GET "${run}" gige reconnects)
+if(processed LESS 20 OR requests EQUAL 0 OR resent EQUAL 0 OR reconnects LESS 1)
+  message(FATAL_ERROR "lfr hil over gige: frames processed, packets resent and a reconnect "
+                      "expected:\n${run}")
+endif()

@@ -1,0 +1,261 @@
+#include "hil_gige.hpp"
+
+#include <array>
+#include <cstring>
+#include <mutex>
+
+#include "lfr/platform/build_config.hpp"
+#include "lfr/platform/panic.hpp"
+#if LFR_WITH_ARAVIS
+#include "lfr/hal/gige/gige_camera.hpp"
+#include "lfr/hal/gpio/strobe_stamps.hpp"
+#include "lfr/hal/sim/gige_simulator.hpp"
+#endif
+
+namespace lfr::tools {
+
+#if LFR_WITH_ARAVIS
+
+namespace {
+
+constexpr std::size_t kTag = sizeof(std::uint64_t);  // the index, at the image's start
+constexpr std::size_t kRing = 32;                    // exposures remembered: ~1 s at 30 fps
+
+std::string what(const char* doing, hal::Error e) {
+  return std::string(doing) + ": " + std::string(hal::message(e));
+}
+
+}  // namespace
+
+struct GigeScene::Impl {
+  struct Entry {
+    ShownFrame shown;
+    std::array<std::uint8_t, kTag> under{};  // the image's bytes under the tag
+    bool valid = false;
+  };
+
+  GigeSceneOptions options;
+  SceneRender render;
+  const Clock* clock = nullptr;
+  Timestamp t0{};
+  hal::GigeSimulatorOptions sim_options;
+  std::unique_ptr<hal::GigeSimulator> sim;
+  std::unique_ptr<hal::StrobeStamps> strobes;
+  std::unique_ptr<hal::GigeCamera> camera;
+  bool streaming = false;
+  // Exposures of the simulators destroyed so far: the current one counts from there (its own
+  // count starts at 0). Written only while no simulator runs.
+  std::uint64_t base = 0;
+  GigeSceneStats stats;  // host side, but `shown`
+
+  std::mutex mutex;  // the ring, between the fake camera's thread and the host's
+  std::vector<Entry> ring;
+
+  static void fill(void* self, std::uint64_t index, std::span<std::byte> image, std::uint32_t width,
+                   std::uint32_t height, hal::PixelFormat format) {
+    static_cast<Impl*>(self)->on_fill(index, image, width, height, format);
+  }
+
+  void on_fill(std::uint64_t index, std::span<std::byte> image, std::uint32_t width,
+               std::uint32_t height, hal::PixelFormat format) {
+    const Timestamp exposed = clock->now();
+    const std::size_t bytes = std::size_t{width} * height * 3;
+    if (format != hal::PixelFormat::rgb8 || width != options.camera.width ||
+        height != options.camera.height || image.size() < bytes) {
+      std::memset(image.data(), 0, image.size());  // not yet configured: nothing to show
+      return;
+    }
+    const std::uint64_t n = base + index;
+    const std::span<std::uint8_t> rgb(reinterpret_cast<std::uint8_t*>(image.data()), bytes);
+    {
+      const std::lock_guard lock(mutex);
+      Entry& e = ring[n % kRing];
+      e.shown.index = n;
+      e.shown.t_s = std::chrono::duration<double>(exposed - t0).count();
+      render(e.shown.t_s, n, rgb, e.shown);
+      std::memcpy(e.under.data(), rgb.data(), kTag);
+      std::memcpy(rgb.data(), &n, kTag);
+      e.valid = true;
+    }
+    // The exposure is a strobe on the camera's line; its trigger id is the frame's index + 1.
+    const auto id = static_cast<std::uint32_t>(n + 1);
+    strobes->record(hal::StrobeEvent{0, id, exposed, id});
+  }
+
+  expected<void, std::string> plug(bool present) {
+    if (present == (sim != nullptr)) {
+      return {};
+    }
+    if (!present) {
+      base += sim->stats().frames;
+      sim.reset();  // joins the fake camera's threads: no fill() after this
+      return {};
+    }
+    auto s = hal::GigeSimulator::create(sim_options);
+    if (!s) {
+      return unexpected(what("the simulated camera on 127.0.0.1 / 127.0.0.2", s.error()));
+    }
+    sim = std::move(*s);
+    return {};
+  }
+};
+
+expected<std::unique_ptr<GigeScene>, std::string> GigeScene::create(const GigeSceneOptions& options,
+                                                                    SceneRender render,
+                                                                    const Clock& clock,
+                                                                    Timestamp t0) {
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  impl->render = std::move(render);
+  impl->clock = &clock;
+  impl->t0 = t0;
+  impl->ring.resize(kRing);
+  for (Impl::Entry& e : impl->ring) {
+    e.shown.depth.assign(options.camera.pixels(), 0.0f);
+  }
+  // Resends can hold a frame back for several periods; a strobe a second old answered a
+  // frame that was lost unseen (the last ones before the camera went).
+  auto strobes = hal::StrobeStamps::create(std::chrono::seconds(1));
+  if (!strobes) {
+    return unexpected(what("strobe stamps", strobes.error()));
+  }
+  impl->strobes = std::move(*strobes);
+  impl->sim_options.packet_loss = options.packet_loss;
+  impl->sim_options.seed = options.seed;
+  impl->sim_options.scene = &Impl::fill;
+  impl->sim_options.scene_context = impl.get();
+  if (auto plugged = impl->plug(true); !plugged) {
+    return unexpected(plugged.error());
+  }
+  hal::GigeCameraOptions co;
+  co.device = impl->sim->device_address();
+  co.interface_address = "127.0.0.1";
+  co.clock = &clock;
+  co.strobes = impl->strobes.get();
+  auto camera = hal::GigeCamera::create(co);
+  if (!camera) {
+    return unexpected(what("the GigE camera", camera.error()));
+  }
+  impl->camera = std::move(*camera);
+  hal::CameraConfig config;
+  config.width = options.camera.width;
+  config.height = options.camera.height;
+  config.format = hal::PixelFormat::rgb8;
+  config.frame_rate_hz = options.frame_rate_hz;
+  config.buffers = 8;
+  if (auto r = impl->camera->acquire(); !r) {
+    return unexpected(what("acquiring the GigE camera", r.error()));
+  }
+  if (auto r = impl->camera->configure(config); !r) {
+    return unexpected(what("configuring the GigE camera", r.error()));
+  }
+  if (auto r = impl->camera->start(); !r) {
+    return unexpected(what("starting the GigE camera", r.error()));
+  }
+  impl->streaming = true;
+  return std::unique_ptr<GigeScene>(new GigeScene(std::move(impl)));
+}
+
+GigeScene::GigeScene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+GigeScene::~GigeScene() {
+  stop();
+  if (impl_->camera) {
+    const bool released = impl_->camera->release().has_value();
+    LFR_ASSERT(released, "a stopped camera is released");
+  }
+  impl_->camera.reset();
+  impl_->sim.reset();
+}
+
+expected<void, std::string> GigeScene::plug(bool present) {
+  return impl_->plug(present);
+}
+
+bool GigeScene::next(Duration timeout, std::span<std::uint8_t> rgb, ShownFrame& shown,
+                     hal::FrameInfo& info) {
+  Impl& s = *impl_;
+  auto f = s.camera->pop(timeout);
+  if (!f) {
+    return false;
+  }
+  ++s.stats.popped;
+  info = f->info;
+  std::uint64_t n = 0;
+  std::memcpy(&n, f->data.data(), kTag);
+  bool found = false;
+  {
+    const std::lock_guard lock(s.mutex);
+    const Impl::Entry& e = s.ring[n % kRing];
+    if (e.valid && e.shown.index == n && rgb.size() == f->data.size()) {
+      shown.index = n;
+      shown.t_s = e.shown.t_s;
+      shown.truth_class = e.shown.truth_class;
+      shown.truth = e.shown.truth;
+      shown.depth = e.shown.depth;  // same size: no allocation
+      std::memcpy(rgb.data(), f->data.data(), rgb.size());
+      std::memcpy(rgb.data(), e.under.data(), kTag);
+      found = true;
+    }
+  }
+  const bool released = s.camera->release_frame(*f).has_value();
+  LFR_ASSERT(released, "a popped frame goes back once");
+  if (!found) {
+    ++s.stats.untagged;
+    return false;
+  }
+  if (info.trigger_id != n + 1) {
+    ++s.stats.trigger_mismatches;
+  }
+  return true;
+}
+
+void GigeScene::stop() {
+  if (impl_->streaming) {
+    const bool stopped = impl_->camera->stop().has_value();
+    LFR_ASSERT(stopped, "a streaming camera stops");
+    impl_->streaming = false;
+  }
+}
+
+GigeSceneStats GigeScene::stats() const {
+  GigeSceneStats s = impl_->stats;
+  s.shown = impl_->base + (impl_->sim ? impl_->sim->stats().frames : 0);
+  return s;
+}
+
+const hal::CameraStats& GigeScene::camera_stats() const {
+  return impl_->camera->stats();
+}
+
+#else  // without Aravis there is no simulated GigE camera
+
+struct GigeScene::Impl {
+  hal::CameraStats none;
+};
+
+expected<std::unique_ptr<GigeScene>, std::string> GigeScene::create(const GigeSceneOptions&,
+                                                                    SceneRender, const Clock&,
+                                                                    Timestamp) {
+  return unexpected(std::string(
+      "camera.transport = \"gige\" needs Aravis, which this build lacks (lfr --version)"));
+}
+GigeScene::GigeScene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+GigeScene::~GigeScene() = default;
+expected<void, std::string> GigeScene::plug(bool) {
+  return {};
+}
+bool GigeScene::next(Duration, std::span<std::uint8_t>, ShownFrame&, hal::FrameInfo&) {
+  return false;
+}
+void GigeScene::stop() {}
+GigeSceneStats GigeScene::stats() const {
+  return {};
+}
+const hal::CameraStats& GigeScene::camera_stats() const {
+  return impl_->none;
+}
+
+#endif
+
+}  // namespace lfr::tools

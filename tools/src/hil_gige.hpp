@@ -1,0 +1,85 @@
+#pragma once
+// The HIL's colour camera over GigE Vision (scenario `[camera] transport = "gige"`): Aravis's
+// fake camera, behind the simulator's lossy relay that answers resend requests, shows the
+// scene — each frame rendered on the fake camera's thread when it exposes, at the scenario
+// time of that moment — and the real GigeCamera backend receives it over loopback, packet
+// loss, resends, reconnects and all. The frame's index is written into its first bytes (a
+// burned-in tag, as HIL rigs stamp a timecode) so that the host side finds what was shown —
+// the truth, and the registered depth the ToF camera would have seen — and the bytes under
+// the tag are restored before the frame goes on. Each exposure is also a strobe on the
+// camera's line: the backend stamps the frame's trigger id from it, and the tag checks it.
+//
+// Real time only: Aravis's threads run on the steady clock.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "lfr/hal/core/camera.hpp"
+#include "lfr/lf/geometry/view.hpp"
+#include "lfr/platform/clock.hpp"
+#include "lfr/platform/expected.hpp"
+
+namespace lfr::tools {
+
+// What the camera showed at one exposure.
+struct ShownFrame {
+  std::uint64_t index = 0;
+  double t_s = 0.0;      // scenario time of the exposure
+  int truth_class = -1;  // -1: nothing in view
+  lf::Pose truth;
+  std::vector<float> depth;  // what the ToF camera saw, registered to the colour image
+};
+
+// Renders the scene at scenario time t_s into `rgb` (camera size) and fills in the truth and
+// depth of `shown` (whose depth is camera size already). Called on the fake camera's thread.
+using SceneRender =
+    std::function<void(double t_s, std::uint64_t index, std::span<std::uint8_t> rgb, ShownFrame&)>;
+
+struct GigeSceneOptions {
+  lf::Intrinsics camera;
+  double frame_rate_hz = 30.0;
+  double packet_loss = 0.0;
+  std::uint64_t seed = 1;
+};
+
+struct GigeSceneStats {
+  std::uint64_t shown = 0;               // exposures (frames the fake camera filled)
+  std::uint64_t popped = 0;              // frames the host took from the camera
+  std::uint64_t trigger_mismatches = 0;  // a frame whose trigger id was not its exposure's
+  std::uint64_t untagged = 0;            // a frame whose tag named no recent exposure
+};
+
+class GigeScene {
+ public:
+  // Starts the simulated camera and the host camera streaming; the reason when it cannot
+  // (no Aravis in this build, the loopback addresses taken).
+  static expected<std::unique_ptr<GigeScene>, std::string> create(const GigeSceneOptions& options,
+                                                                  SceneRender render,
+                                                                  const Clock& clock, Timestamp t0);
+  ~GigeScene();
+  GigeScene(const GigeScene&) = delete;
+  GigeScene& operator=(const GigeScene&) = delete;
+
+  // The camera plugged in or not (gone: the simulator destroyed; back: made again on the same
+  // addresses, and the host camera reconnects by itself).
+  expected<void, std::string> plug(bool present);
+  // The next frame within `timeout`: its colour, tag bytes restored, into `rgb` and what was
+  // shown into `shown`; false when none came (or its tag named no exposure, counted).
+  bool next(Duration timeout, std::span<std::uint8_t> rgb, ShownFrame& shown, hal::FrameInfo& info);
+  // Stops the host camera (frames it still queues are released, completed but not popped).
+  void stop();
+
+  [[nodiscard]] GigeSceneStats stats() const;
+  [[nodiscard]] const hal::CameraStats& camera_stats() const;
+
+  struct Impl;
+
+ private:
+  explicit GigeScene(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lfr::tools
