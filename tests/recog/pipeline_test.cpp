@@ -365,13 +365,13 @@ TEST(Pipeline, LearnsStageCostsAndClimbsBackAfterAnOverload) {
   EXPECT_TRUE(s.conserved());
 }
 
-// Matching needs 30 ms it cannot cut (its first batch), the work budget gives 25: after the
-// frames that overran teach the estimate that floor, the ladder stops choosing a level whose
-// frames all overrun, and tries it again only now and then (as the skipped stage relaxes).
+// Matching needs 30 ms it cannot cut (its first batch), the deadline gives 28: after the
+// frames that came late teach the estimate that floor, the ladder stops choosing a level whose
+// frames all come late, and tries it again only now and then (as the skipped stage relaxes).
 TEST(Pipeline, AStageThatCannotStopInTimeTeachesItsFloor) {
   PipelineConfig config = Rig::small_config();
   config.adapt = true;
-  config.work_budget = milliseconds(25);
+  config.latency_budget = milliseconds(28);
   StageCosts floor;
   floor.match = milliseconds(30);
   floor.match_floor = milliseconds(30);

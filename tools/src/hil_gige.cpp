@@ -1,6 +1,7 @@
 #include "hil_gige.hpp"
 
 #include <array>
+#include <atomic>
 #include <cstring>
 #include <mutex>
 
@@ -34,22 +35,26 @@ struct GigeScene::Impl {
     bool valid = false;
   };
 
+  // In this order so that, however the object goes, the simulator (whose thread fills from
+  // the ring and records strobes) goes first, then the camera (which reads the strobes).
   GigeSceneOptions options;
   SceneRender render;
   const Clock* clock = nullptr;
   Timestamp t0{};
   hal::GigeSimulatorOptions sim_options;
-  std::unique_ptr<hal::GigeSimulator> sim;
-  std::unique_ptr<hal::StrobeStamps> strobes;
-  std::unique_ptr<hal::GigeCamera> camera;
-  bool streaming = false;
   // Exposures of the simulators destroyed so far: the current one counts from there (its own
   // count starts at 0). Written only while no simulator runs.
   std::uint64_t base = 0;
+  // Every fill, counted here rather than read from a simulator about to go (a fill between
+  // the read and its threads' end would be missed).
+  std::atomic<std::uint64_t> fills{0};
   GigeSceneStats stats;  // host side, but `shown`
-
-  std::mutex mutex;  // the ring, between the fake camera's thread and the host's
+  std::mutex mutex;      // the ring, between the fake camera's thread and the host's
   std::vector<Entry> ring;
+  std::unique_ptr<hal::StrobeStamps> strobes;
+  std::unique_ptr<hal::GigeCamera> camera;
+  bool streaming = false;
+  std::unique_ptr<hal::GigeSimulator> sim;
 
   static void fill(void* self, std::uint64_t index, std::span<std::byte> image, std::uint32_t width,
                    std::uint32_t height, hal::PixelFormat format) {
@@ -59,6 +64,7 @@ struct GigeScene::Impl {
   void on_fill(std::uint64_t index, std::span<std::byte> image, std::uint32_t width,
                std::uint32_t height, hal::PixelFormat format) {
     const Timestamp exposed = clock->now();
+    fills.fetch_add(1, std::memory_order_relaxed);
     const std::size_t bytes = std::size_t{width} * height * 3;
     if (format != hal::PixelFormat::rgb8 || width != options.camera.width ||
         height != options.camera.height || image.size() < bytes) {
@@ -87,8 +93,8 @@ struct GigeScene::Impl {
       return {};
     }
     if (!present) {
-      base += sim->stats().frames;
       sim.reset();  // joins the fake camera's threads: no fill() after this
+      base = fills.load();
       return {};
     }
     auto s = hal::GigeSimulator::create(sim_options);
@@ -220,7 +226,7 @@ void GigeScene::stop() {
 
 GigeSceneStats GigeScene::stats() const {
   GigeSceneStats s = impl_->stats;
-  s.shown = impl_->base + (impl_->sim ? impl_->sim->stats().frames : 0);
+  s.shown = impl_->fills.load();
   return s;
 }
 

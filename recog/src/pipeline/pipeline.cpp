@@ -291,11 +291,11 @@ void Pipeline::run_job(std::size_t worker, std::size_t slot, Degradation level,
   const RecognitionStatus st = r.recognition.status;
   if (config_.adapt && (st == RecognitionStatus::converged || st == RecognitionStatus::deadline ||
                         st == RecognitionStatus::classified)) {
-    // A frame that ran well past its cut (by more than an eighth of the time it was given)
-    // had a stage that could not stop sooner, such as the first batch of initial poses: its
-    // time is that stage's floor, and teaches upward.
-    const Timestamp cut = work_end(s.deadline, started);
-    const bool overran = r.cut_short && r.finished - cut > (cut - started) / 8;
+    // A frame cut short that still finished past its deadline had a stage that could not
+    // stop sooner, such as the first batch of initial poses: its time is that stage's floor,
+    // and teaches upward. (Overrunning the work budget alone does not: under overload the
+    // frames that overran it still ended in time, and were better for their poses.)
+    const bool overran = r.cut_short && r.late;
     const std::lock_guard lock(mutex_);
     estimates_.learn(level, r.recognition.ms, r.cut_short, overran);
   }

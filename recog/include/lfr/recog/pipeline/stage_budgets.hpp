@@ -6,11 +6,11 @@
 // the deadline cut short (the last that ran) teaches nothing: the recogniser's stages are
 // anytime and take the time they are given, so a cut one's time says nothing of its need
 // (raising on it made every estimate climb to the budget) — unless it was the match and the
-// frame overran its cut by far: the first batch of initial poses runs whole, so the match's
-// time is then a floor of its need and raises the estimate (without this, a budget too short
-// for matching kept choosing a level whose frames all overran). A refinement that overran
-// only finished its last batch, and says nothing of its need. The stages before the cut one
-// ran whole and teach as usual. A stage a
+// frame overran its deadline: the first batch of initial poses runs whole, so the match's
+// time is then a floor of its need and raises the estimate (without this, a deadline too
+// short for matching kept choosing a level whose frames all came late). A refinement that
+// overran only finished its last batch, and says nothing of its need. The stages before the
+// cut one ran whole and teach as usual. A stage a
 // degraded frame skipped drifts back toward its configured start (and is measured again once
 // a frame runs it), so that the pipeline climbs back up the ladder after an overload.
 //
@@ -42,7 +42,7 @@ class StageEstimates {
   // the pre-stage does.
   [[nodiscard]] bool choose(Duration available, Degradation& level) const noexcept;
   // A frame that ran at `level` and took `ms` per stage (cut short by its deadline or not;
-  // overran: cut short, and finished far past the cut).
+  // overran: cut short, and finished past its deadline all the same).
   void learn(Degradation level, const RecognitionTimes& ms, bool cut_short,
              bool overran = false) noexcept;
 
