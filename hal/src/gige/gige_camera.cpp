@@ -234,7 +234,7 @@ struct GigeCamera::Impl : detail::StreamingCamera {
       return unexpected(Error::device_not_found);
     }
     ArvDevice* device = arv_camera_get_device(cam);
-    if (ARV_IS_GV_DEVICE(device)) {
+    if (detail::is_a(device, ARV_TYPE_GV_DEVICE)) {
       if (!options.packet_socket) {
         arv_gv_device_set_stream_options(ARV_GV_DEVICE(device),
                                          ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
@@ -308,7 +308,7 @@ struct GigeCamera::Impl : detail::StreamingCamera {
     if (s == nullptr) {
       return unexpected(Error::io_error);
     }
-    if (ARV_IS_GV_STREAM(s)) {
+    if (detail::is_a(s, ARV_TYPE_GV_STREAM)) {
       // A frame's packets arrive in a burst. Aravis leaves a standard socket's receive buffer
       // at the kernel's default (~208 KiB), less than one VGA frame, so every frame overflows
       // it and lives on resends; ask for a few frames' worth (the kernel caps it at
@@ -394,7 +394,7 @@ struct GigeCamera::Impl : detail::StreamingCamera {
   }
 
   void poll_statistics() noexcept {
-    if (stream == nullptr || !ARV_IS_GV_STREAM(stream)) {
+    if (!detail::is_a(stream, ARV_TYPE_GV_STREAM)) {
       return;
     }
     const auto update = [this](const char* name, guint64& seen, Counter& counter) {

@@ -125,7 +125,7 @@ bool gvcp_device_answers(const std::string& interface_address, const std::string
 }
 
 std::string address_string(GSocketAddress* address) {
-  if (address == nullptr || !G_IS_INET_SOCKET_ADDRESS(address)) {
+  if (!is_a(address, G_TYPE_INET_SOCKET_ADDRESS)) {
     return {};
   }
   gchar* text =

@@ -27,6 +27,16 @@ void unref(T*& object) noexcept {
   }
 }
 
+// Whether `object` (or null) is an instance of `type`. GLib's G_IS_* macros read the
+// instance's class pointer inline, in lfr's own instrumented code; the objects are GLib's,
+// made and freed by its uninstrumented allocator, so ThreadSanitizer sees that read race the
+// last instrumented write to the recycled memory (CI's TSan stage failed on it). Asking
+// GObject's function keeps every access to a GLib object inside GLib.
+[[nodiscard]] inline bool is_a(gpointer object, GType type) noexcept {
+  return object != nullptr &&
+         g_type_check_instance_is_a(static_cast<GTypeInstance*>(object), type) != FALSE;
+}
+
 // A UDP socket bound to address:port (port 0: any free one), or null. `receive_buffer`: the
 // kernel's receive buffer to ask for (0: its default; capped by net.core.rmem_max), so that
 // a frame's burst of packets is not dropped before it is read.

@@ -83,7 +83,7 @@ std::vector<GvcpWrite> GvspRelay::writes() const {
 }
 
 GvspRelay::Host* GvspRelay::host_for(GSocketAddress* from) noexcept {
-  if (from == nullptr || !G_IS_INET_SOCKET_ADDRESS(from)) {
+  if (!detail::is_a(from, G_TYPE_INET_SOCKET_ADDRESS)) {
     return nullptr;
   }
   auto* inet = G_INET_SOCKET_ADDRESS(from);
