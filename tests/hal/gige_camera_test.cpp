@@ -269,6 +269,42 @@ TEST(GigeCamera, FramesTakeTheTriggerIdOfTheStrobeBeforeThem) {
   EXPECT_EQ(s.unstamped.value(), cam->stats().frames.received.value() - 1);
 }
 
+// Triggered on its line (TriggerMode::hardware), the camera exposes once per edge and never
+// by itself: before the rate was set ahead of the trigger, Aravis's set_frame_rate cleared
+// the trigger and the camera ran free. Each edge waits for its frame, so the count is exact
+// on a loaded machine; an edge the camera has not taken yet is refused, not queued.
+TEST(GigeCamera, ATriggeredCameraExposesOncePerEdgeOnItsLine) {
+  auto sim = simulator();
+  ASSERT_TRUE(sim);
+  EXPECT_FALSE(sim->pulse()) << "an edge before any host set the camera up to take it";
+  lfr::hal::GigeCameraOptions o;
+  o.device = "127.0.0.2";
+  o.interface_address = "127.0.0.1";
+  o.trigger_line = "Line0";  // the fake camera's input, where the simulator drives edges
+  auto cam = GigeCamera::create(o).value();
+  ASSERT_TRUE(cam->acquire());
+  CameraConfig c = vga();
+  c.trigger = lfr::hal::TriggerMode::hardware;
+  ASSERT_TRUE(cam->configure(c));
+  ASSERT_TRUE(cam->start());
+  EXPECT_FALSE(cam->pop(500ms)) << "a frame without an edge: the camera runs free";
+  constexpr int kEdges = 12;
+  for (int i = 0; i < kEdges; ++i) {
+    // The stream may still be setting up when the first edge comes: that edge is taken
+    // once the camera streams (the fake camera holds it until it exposes).
+    ASSERT_TRUE(sim->pulse()) << "edge " << i;
+    auto f = cam->pop(10s);
+    ASSERT_TRUE(f) << "no frame for edge " << i;
+    EXPECT_TRUE(lfr::hal::check_test_pattern(f->data, 640, 480, PixelFormat::mono8));
+    ASSERT_TRUE(cam->release_frame(*f));
+  }
+  EXPECT_FALSE(cam->pop(300ms)) << "more frames than edges";
+  ASSERT_TRUE(cam->stop());
+  EXPECT_EQ(cam->stats().frames.received.value(), std::uint64_t{kEdges});
+  EXPECT_EQ(sim->stats().frames, std::uint64_t{kEdges});
+  EXPECT_TRUE(cam->stats().frames.conserved());
+}
+
 // 150 frames of 640x480 at 30 fps through 0 %, 1 % and 5 % packet loss, with resend, by
 // each of Aravis's ways of receiving (a packet socket where permitted, a standard socket).
 class GigePacketLoss : public ::testing::TestWithParam<std::tuple<double, bool>> {};

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -94,9 +95,52 @@ TEST(UsbTofCamera, StreamsDecodedFramesAndRefusesWrongConfigurations) {
   ASSERT_TRUE(cam->configure(depth_config()));
   ASSERT_TRUE(cam->start());
   EXPECT_GE(stream(*cam, 100, 30s), 95u);
+  EXPECT_FALSE(device.trigger(1)) << "a free-running device takes no edges";
   ASSERT_TRUE(cam->stop());
   EXPECT_EQ(cam->stats().frames.dropped_total(), 0u);
   expect_conserved(*cam);
+  ASSERT_TRUE(cam->release());
+}
+
+// A scene whose distance follows the trigger: 1 m + 10 cm per edge id, everywhere.
+void ramp_scene(void* /*context*/, std::uint32_t trigger_id, std::span<float> distance_m,
+                std::span<float> reflectance) {
+  std::fill(distance_m.begin(), distance_m.end(), 1.0f + 0.1f * static_cast<float>(trigger_id));
+  std::fill(reflectance.begin(), reflectance.end(), 0.8f);
+}
+
+// Triggered, the device sends one frame per edge and nothing between them; each frame
+// carries its edge's id and shows what the scene put in front of the sensor for that edge.
+// Edges beyond what it holds are refused, not queued without bound.
+TEST(UsbTofCamera, ATriggeredDeviceSendsOneFramePerEdgeWithItsIdAndItsScene) {
+  lfr::hal::EmulatedTofOptions o;
+  o.triggered = true;
+  o.scene = &ramp_scene;
+  auto device = lfr::hal::EmulatedTofDevice::create(kW, kH, o).value();
+  auto cam = camera();
+  ASSERT_TRUE(cam->acquire());
+  ASSERT_TRUE(cam->configure(depth_config()));
+  ASSERT_TRUE(cam->start());
+  EXPECT_FALSE(cam->pop(300ms)) << "a frame without an edge";
+  for (std::uint32_t id = 1; id <= 8; ++id) {
+    ASSERT_TRUE(device.trigger(id));
+    auto f = cam->pop(10s);
+    ASSERT_TRUE(f) << "no frame for edge " << id;
+    EXPECT_EQ(f->info.trigger_id, id);
+    const auto images = cam->images(*f);
+    const float centre = images.depth_m[std::size_t{kH / 2} * kW + kW / 2];
+    EXPECT_NEAR(centre, 1.0f + 0.1f * static_cast<float>(id), 0.08f) << "edge " << id;
+    ASSERT_TRUE(cam->release_frame(*f));
+  }
+  ASSERT_TRUE(cam->stop());
+  EXPECT_EQ(cam->stats().frames.received.value(), 8u);
+  EXPECT_EQ(device.frames_sent(), 8u);
+  expect_conserved(*cam);
+  // Stopped, nobody takes the frames: the device holds kPendingEdges edges, then refuses.
+  for (std::size_t i = 0; i < lfr::hal::EmulatedTofDevice::kPendingEdges; ++i) {
+    EXPECT_TRUE(device.trigger(static_cast<std::uint32_t>(100 + i)));
+  }
+  EXPECT_FALSE(device.trigger(200));
   ASSERT_TRUE(cam->release());
 }
 

@@ -24,6 +24,17 @@ function(lfr_expect_json_keys what json)
   endforeach()
 endfunction()
 
+# Fails the script unless every named key of the JSON object is true.
+function(lfr_expect_json_true what json)
+  lfr_expect_json_keys("${what}" "${json}" ${ARGN})
+  foreach(key IN LISTS ARGN)
+    string(JSON value GET "${json}" ${key})
+    if(NOT value)
+      message(FATAL_ERROR "${what}: ${key} should hold:\n${json}")
+    endif()
+  endforeach()
+endfunction()
+
 # Runs lfr (under ${EMULATOR}, if set) with the remaining arguments and sets `out` to what
 # it printed (and `out`_stderr to its diagnostics); a non-zero exit fails the script with the command and both of its outputs.
 function(lfr_run out)

@@ -51,17 +51,20 @@ resume_within_s = 5.0
 conserved = true
 ]=])
 lfr_run(run hil --scenario "${WORK}/gige.toml" --models "${MODELS}" --cache "${WORK}/cache" --json)
-foreach(key conserved pass)
-  string(JSON value GET "${run}" ${key})
-  if(NOT value)
-    message(FATAL_ERROR "lfr hil over gige: ${key} should hold:\n${run}")
-  endif()
-endforeach()
+lfr_expect_json_true("lfr hil over gige" "${run}" conserved pass)
+string(JSON triggered GET "${run}" frames_triggered)
 string(JSON processed GET "${run}" processed)
 string(JSON requests GET "${run}" gige resend_requests)
 string(JSON resent GET "${run}" gige resent_packets)
 string(JSON reconnects GET "${run}" gige reconnects)
+string(JSON mismatches GET "${run}" gige trigger_mismatches)
 if(processed LESS 10 OR requests EQUAL 0 OR resent EQUAL 0 OR reconnects LESS 1)
   message(FATAL_ERROR "lfr hil over gige: frames processed, packets resent and a reconnect "
                       "expected:\n${run}")
+endif()
+# The camera runs on the trigger's edges, one a frame period (~120 in 4 s; fewer when the
+# machine is so loaded that the trigger's thread falls behind), and every frame's trigger id
+# is the edge its exposure answered.
+if(triggered LESS 60 OR triggered GREATER 125 OR NOT mismatches EQUAL 0)
+  message(FATAL_ERROR "lfr hil over gige: ~120 edges and no trigger mismatch expected:\n${run}")
 endif()

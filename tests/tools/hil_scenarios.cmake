@@ -70,12 +70,7 @@ lfr_run(run hil --scenario "${WORK}/faults.toml" --models "${MODELS}" --cache "$
 lfr_expect_json_keys("lfr hil" "${run}" frames_received processed dropped conserved
                      deadline_misses degraded class_accuracy add_01d ms_p50 ms_p99 ms_max
                      not_sent levels resume_s pass)
-foreach(key conserved pass)
-  string(JSON value GET "${run}" ${key})
-  if(NOT value)
-    message(FATAL_ERROR "lfr hil: ${key} should hold:\n${run}")
-  endif()
-endforeach()
+lfr_expect_json_true("lfr hil" "${run}" conserved pass)
 string(JSON triggered GET "${run}" frames_triggered)
 string(JSON not_sent GET "${run}" not_sent)
 string(JSON lost ERROR_VARIABLE none GET "${run}" dropped incomplete_transfer)

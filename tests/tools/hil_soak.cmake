@@ -12,12 +12,7 @@ lfr_run(run hil --scenario "${SCENARIOS}/soak.toml" --models "${MODELS}" --cache
         --frames ${FRAMES} --report "${WORK}/report" --json)
 lfr_expect_json_keys("lfr hil" "${run}" frames_triggered conserved monotonic rss_mb_warm
                      rss_mb_end queue_high_water_warm queue_high_water pass)
-foreach(key conserved monotonic pass)
-  string(JSON value GET "${run}" ${key})
-  if(NOT value)
-    message(FATAL_ERROR "lfr hil soak: ${key} should hold:\n${run}")
-  endif()
-endforeach()
+lfr_expect_json_true("lfr hil soak" "${run}" conserved monotonic pass)
 string(JSON triggered GET "${run}" frames_triggered)
 string(JSON not_sent GET "${run}" not_sent)
 # The first disconnect (20-22 s) falls inside runs of 700 frames or more.

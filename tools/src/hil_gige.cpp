@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cstring>
 #include <mutex>
+#include <random>
+#include <thread>
 
 #include "lfr/platform/build_config.hpp"
 #include "lfr/platform/panic.hpp"
@@ -32,11 +34,13 @@ struct GigeScene::Impl {
   struct Entry {
     ShownFrame shown;
     std::array<std::uint8_t, kTag> under{};  // the image's bytes under the tag
+    std::uint32_t trigger_id = 0;            // of the edge the exposure answered
     bool valid = false;
   };
 
-  // In this order so that, however the object goes, the simulator (whose thread fills from
-  // the ring and records strobes) goes first, then the camera (which reads the strobes).
+  // In this order so that, however the object goes, the trigger stops first (it pulses the
+  // simulator), the simulator (whose thread fills the ring and records strobes) next, then
+  // the camera (which reads the strobes).
   GigeSceneOptions options;
   SceneRender render;
   const Clock* clock = nullptr;
@@ -51,10 +55,51 @@ struct GigeScene::Impl {
   GigeSceneStats stats;  // host side, but `shown`
   std::mutex mutex;      // the ring, between the fake camera's thread and the host's
   std::vector<Entry> ring;
+  ShownFrame scratch;  // the fake camera's thread renders here, outside the lock
+  // The id of the last edge that reached the camera's line (the exposure answers it).
+  std::atomic<std::uint32_t> last_edge{0};
+  std::atomic<std::uint64_t> edges{0};          // fired by the trigger
+  std::atomic<std::uint64_t> edges_lost{0};     // the trigger_loss fault: never reached it
+  std::atomic<std::uint64_t> edges_refused{0};  // no camera there to take it, or still busy
   std::unique_ptr<hal::StrobeStamps> strobes;
   std::unique_ptr<hal::GigeCamera> camera;
   bool streaming = false;
+  std::mutex sim_mutex;  // the simulator, between plug() and the trigger's pulses
   std::unique_ptr<hal::GigeSimulator> sim;
+  std::atomic<bool> triggering{false};
+  std::thread trigger;  // last: joined first
+
+  ~Impl() { stop_trigger(); }
+
+  void stop_trigger() {
+    triggering.store(false);
+    if (trigger.joinable()) {
+      trigger.join();
+    }
+  }
+
+  // The host's GPIO trigger output, wired to the camera's Line0: an edge each frame period
+  // on the scenario's clock, ids 1, 2, ...; with `trigger_loss`, an edge the line loses.
+  void trigger_loop() {
+    std::mt19937_64 rng(options.seed ^ 0x7a11'93e5ULL);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const auto period = std::chrono::duration_cast<Duration>(
+        std::chrono::duration<double>(1.0 / options.frame_rate_hz));
+    Timestamp next = clock->now();
+    for (std::uint32_t id = 1; triggering.load(); ++id, next += period) {
+      std::this_thread::sleep_for(next - clock->now());  // real time only (see the header)
+      edges.fetch_add(1, std::memory_order_relaxed);
+      if (unit(rng) < options.trigger_loss) {
+        edges_lost.fetch_add(1, std::memory_order_relaxed);
+        continue;
+      }
+      const std::lock_guard lock(sim_mutex);
+      last_edge.store(id);
+      if (sim == nullptr || !sim->pulse()) {
+        edges_refused.fetch_add(1, std::memory_order_relaxed);
+      }
+    }
+  }
 
   static void fill(void* self, std::uint64_t index, std::span<std::byte> image, std::uint32_t width,
                    std::uint32_t height, hal::PixelFormat format) {
@@ -72,26 +117,32 @@ struct GigeScene::Impl {
       return;
     }
     const std::uint64_t n = base + index;
+    const std::uint32_t id = last_edge.load();
     const std::span<std::uint8_t> rgb(reinterpret_cast<std::uint8_t*>(image.data()), bytes);
+    scratch.index = n;
+    scratch.t_s = std::chrono::duration<double>(exposed - t0).count();
+    render(scratch.t_s, n, rgb, scratch);
+    std::array<std::uint8_t, kTag> under{};
+    std::memcpy(under.data(), rgb.data(), kTag);
+    std::memcpy(rgb.data(), &n, kTag);
     {
+      // Swapped in (same sizes: no allocation): the host waits for no rendering.
       const std::lock_guard lock(mutex);
       Entry& e = ring[n % kRing];
-      e.shown.index = n;
-      e.shown.t_s = std::chrono::duration<double>(exposed - t0).count();
-      render(e.shown.t_s, n, rgb, e.shown);
-      std::memcpy(e.under.data(), rgb.data(), kTag);
-      std::memcpy(rgb.data(), &n, kTag);
+      std::swap(e.shown, scratch);
+      e.under = under;
+      e.trigger_id = id;
       e.valid = true;
     }
-    // The exposure is a strobe on the camera's line; its trigger id is the frame's index + 1.
-    const auto id = static_cast<std::uint32_t>(n + 1);
-    strobes->record(hal::StrobeEvent{0, id, exposed, id});
+    // The exposure is a strobe on the camera's strobe output, read back by the host's GPIO.
+    strobes->record(hal::StrobeEvent{0, static_cast<std::uint32_t>(n + 1), exposed, id});
   }
 
   expected<void, std::string> plug(bool present) {
     if (present == (sim != nullptr)) {
       return {};
     }
+    const std::lock_guard lock(sim_mutex);
     if (!present) {
       sim.reset();  // joins the fake camera's threads: no fill() after this
       base = fills.load();
@@ -119,6 +170,7 @@ expected<std::unique_ptr<GigeScene>, std::string> GigeScene::create(const GigeSc
   for (Impl::Entry& e : impl->ring) {
     e.shown.depth.assign(options.camera.pixels(), 0.0f);
   }
+  impl->scratch.depth.assign(options.camera.pixels(), 0.0f);
   // Resends can hold a frame back for several periods; a strobe a second old answered a
   // frame that was lost unseen (the last ones before the camera went).
   auto strobes = hal::StrobeStamps::create(std::chrono::seconds(1));
@@ -138,6 +190,7 @@ expected<std::unique_ptr<GigeScene>, std::string> GigeScene::create(const GigeSc
   co.interface_address = "127.0.0.1";
   co.clock = &clock;
   co.strobes = impl->strobes.get();
+  co.trigger_line = "Line0";  // where the simulator takes the trigger's edges
   auto camera = hal::GigeCamera::create(co);
   if (!camera) {
     return unexpected(what("the GigE camera", camera.error()));
@@ -149,6 +202,7 @@ expected<std::unique_ptr<GigeScene>, std::string> GigeScene::create(const GigeSc
   config.format = hal::PixelFormat::rgb8;
   config.frame_rate_hz = options.frame_rate_hz;
   config.buffers = 8;
+  config.trigger = hal::TriggerMode::hardware;
   if (auto r = impl->camera->acquire(); !r) {
     return unexpected(what("acquiring the GigE camera", r.error()));
   }
@@ -159,12 +213,15 @@ expected<std::unique_ptr<GigeScene>, std::string> GigeScene::create(const GigeSc
     return unexpected(what("starting the GigE camera", r.error()));
   }
   impl->streaming = true;
+  impl->triggering.store(true);
+  impl->trigger = std::thread([s = impl.get()] { s->trigger_loop(); });
   return std::unique_ptr<GigeScene>(new GigeScene(std::move(impl)));
 }
 
 GigeScene::GigeScene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 GigeScene::~GigeScene() {
+  impl_->stop_trigger();
   stop();
   if (impl_->camera) {
     const bool released = impl_->camera->release().has_value();
@@ -190,6 +247,7 @@ bool GigeScene::next(Duration timeout, std::span<std::uint8_t> rgb, ShownFrame& 
   std::uint64_t n = 0;
   std::memcpy(&n, f->data.data(), kTag);
   bool found = false;
+  std::uint32_t edge = 0;
   {
     const std::lock_guard lock(s.mutex);
     const Impl::Entry& e = s.ring[n % kRing];
@@ -201,6 +259,7 @@ bool GigeScene::next(Duration timeout, std::span<std::uint8_t> rgb, ShownFrame& 
       shown.depth = e.shown.depth;  // same size: no allocation
       std::memcpy(rgb.data(), f->data.data(), rgb.size());
       std::memcpy(rgb.data(), e.under.data(), kTag);
+      edge = e.trigger_id;
       found = true;
     }
   }
@@ -210,13 +269,14 @@ bool GigeScene::next(Duration timeout, std::span<std::uint8_t> rgb, ShownFrame& 
     ++s.stats.untagged;
     return false;
   }
-  if (info.trigger_id != n + 1) {
+  if (info.trigger_id != edge) {
     ++s.stats.trigger_mismatches;
   }
   return true;
 }
 
 void GigeScene::stop() {
+  impl_->stop_trigger();
   if (impl_->streaming) {
     const bool stopped = impl_->camera->stop().has_value();
     LFR_ASSERT(stopped, "a streaming camera stops");
@@ -227,6 +287,9 @@ void GigeScene::stop() {
 GigeSceneStats GigeScene::stats() const {
   GigeSceneStats s = impl_->stats;
   s.shown = impl_->fills.load();
+  s.edges = impl_->edges.load();
+  s.edges_lost = impl_->edges_lost.load();
+  s.edges_refused = impl_->edges_refused.load();
   return s;
 }
 

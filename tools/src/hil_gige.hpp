@@ -6,8 +6,11 @@
 // loss, resends, reconnects and all. The frame's index is written into its first bytes (a
 // burned-in tag, as HIL rigs stamp a timecode) so that the host side finds what was shown —
 // the truth, and the registered depth the ToF camera would have seen — and the bytes under
-// the tag are restored before the frame goes on. Each exposure is also a strobe on the
-// camera's line: the backend stamps the frame's trigger id from it, and the tag checks it.
+// the tag are restored before the frame goes on. A trigger thread plays the host's GPIO
+// output: an edge each frame period on the camera's Line0 (the camera runs triggered, as on
+// the vehicle; the simulator is the wire), and each exposure is a strobe back on the host's
+// line: the backend stamps the frame's trigger id from it, and the tag checks it against
+// the edge the exposure answered.
 //
 // Real time only: Aravis's threads run on the steady clock.
 #include <cstdint>
@@ -42,10 +45,14 @@ struct GigeSceneOptions {
   lf::Intrinsics camera;
   double frame_rate_hz = 30.0;
   double packet_loss = 0.0;
+  double trigger_loss = 0.0;  // edges of the trigger the camera's line loses
   std::uint64_t seed = 1;
 };
 
 struct GigeSceneStats {
+  std::uint64_t edges = 0;               // trigger edges fired, one a frame period
+  std::uint64_t edges_lost = 0;          // of those, lost on the line (trigger_loss)
+  std::uint64_t edges_refused = 0;       // no camera to take them (unplugged) or still busy
   std::uint64_t shown = 0;               // exposures (frames the fake camera filled)
   std::uint64_t popped = 0;              // frames the host took from the camera
   std::uint64_t trigger_mismatches = 0;  // a frame whose trigger id was not its exposure's

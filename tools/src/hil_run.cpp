@@ -538,7 +538,9 @@ void account_gige(Feed& x, const GigeScene& scene) {
   const GigeSceneStats g = scene.stats();
   const hal::CameraStats& cs = scene.camera_stats();
   HilSummary& s = x.run.summary;
-  s.frames_triggered = g.shown;
+  // Every edge the trigger fired: those lost on the line, refused (no camera) and the
+  // exposures lost on the network are not sent.
+  s.frames_triggered = g.edges;
   s.frames_received = cs.frames.received.value();
   s.not_sent = s.frames_triggered > s.frames_received ? s.frames_triggered - s.frames_received : 0;
   for (const hal::DropReason r : hal::kAllDropReasons) {
@@ -570,7 +572,8 @@ expected<void, std::string> feed_gige(Feed& x) {
       shown.truth_class = -1;  // the rasteriser refused: counted as an empty view
     }
   };
-  GigeSceneOptions options{sc.camera, sc.pipeline.frame_rate_hz, sc.faults.packet_loss, sc.seed};
+  GigeSceneOptions options{sc.camera, sc.pipeline.frame_rate_hz, sc.faults.packet_loss,
+                           sc.faults.trigger_loss, sc.seed};
   auto scene = GigeScene::create(options, std::move(render), x.clock, x.t0);
   if (!scene) {
     return unexpected(scene.error());

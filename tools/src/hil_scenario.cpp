@@ -145,9 +145,9 @@ std::string check(const Scenario& sc, std::string_view source) {
   if (sc.faults.busy.to_s < sc.faults.busy.from_s) {
     return where + "faults: busy_to_s before busy_from_s";
   }
-  if (sc.gige && (sc.faults.frame_loss > 0.0 || sc.faults.trigger_loss > 0.0)) {
-    return where + "faults: frame_loss and trigger_loss are for transport \"direct\"; over " +
-           "\"gige\" the network loses packets (packet_loss)";
+  if (sc.gige && sc.faults.frame_loss > 0.0) {
+    return where + "faults.frame_loss is for transport \"direct\"; over \"gige\" the network " +
+           "loses packets (packet_loss)";
   }
   if (!sc.gige && sc.faults.packet_loss > 0.0) {
     return where + "faults.packet_loss needs camera.transport = \"gige\"";

@@ -266,16 +266,20 @@ struct GigeCamera::Impl : detail::StreamingCamera {
         return unexpected(Error::unsupported_format);
       }
     }
+    // The rate first: Aravis's set_frame_rate clears the triggers (set after it, a triggered
+    // camera ran free at the rate instead).
+    if (error == nullptr) {
+      arv_camera_set_frame_rate(camera, config.frame_rate_hz, &error);
+    }
     if (error == nullptr) {
       if (config.trigger == TriggerMode::free_running) {
         arv_camera_clear_triggers(camera, &error);
       } else {
         arv_camera_set_trigger(
-            camera, config.trigger == TriggerMode::software ? "Software" : "Line1", &error);
+            camera,
+            config.trigger == TriggerMode::software ? "Software" : options.trigger_line.c_str(),
+            &error);
       }
-    }
-    if (error == nullptr) {
-      arv_camera_set_frame_rate(camera, config.frame_rate_hz, &error);
     }
     const bool failed = error != nullptr;
     g_clear_error(&error);
@@ -468,17 +472,15 @@ struct GigeCamera::Impl : detail::StreamingCamera {
     }
   }
 
-  // The device is lost when Aravis says so; or when a free-running stream that has buffers to
-  // fill went quiet and the device does not answer; or when a stream that was running stays
+  // The device is lost when Aravis says so; or when a stream that has buffers to fill went
+  // quiet and the device does not answer; or when a free-running stream that was running stays
   // quiet three times as long although the device answers: a camera that restarted faster than
   // we noticed is alive but no longer streams to us, and only opening it again sets its stream
   // up. (A stream just (re)started gets no such deadline: a slow first frame is not a stall.)
+  // A triggered camera is quiet whenever its line is, so it is only asked, once a quiet period.
   bool lost() {
     if (control_lost.load()) {
       return true;
-    }
-    if (config.trigger != TriggerMode::free_running) {
-      return false;
     }
     {
       const std::lock_guard lock(mutex);
@@ -493,6 +495,11 @@ struct GigeCamera::Impl : detail::StreamingCamera {
     const Duration silent = clock->now() - last_buffer;
     if (silent <= quiet) {
       return false;
+    }
+    if (config.trigger != TriggerMode::free_running) {
+      last_buffer = clock->now();  // the next question a quiet period on
+      return !detail::gvcp_device_answers(interface_address, control_address, kLivenessMicroseconds,
+                                          2);
     }
     if (buffer_since_start && silent > 3 * quiet) {
       return true;
@@ -549,7 +556,7 @@ struct GigeCamera::Impl : detail::StreamingCamera {
 };
 
 expected<std::unique_ptr<GigeCamera>, Error> GigeCamera::create(const GigeCameraOptions& options) {
-  if (options.device.empty() ||
+  if (options.device.empty() || options.trigger_line.empty() ||
       !detail::valid_backoff(options.reconnect_backoff_min, options.reconnect_backoff_max)) {
     return unexpected(Error::invalid_configuration);
   }

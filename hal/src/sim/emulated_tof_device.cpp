@@ -6,6 +6,7 @@
 #include <sys/ioctl.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -44,13 +45,13 @@ constexpr const char* kDevice =
 }  // namespace
 
 struct EmulatedTofDevice::Impl {
-  Impl(TofSimulator sim, std::uint16_t width, std::uint16_t height,
-       std::chrono::microseconds frame_period)
-      : simulator(std::move(sim)),
+  Impl(TofSimulator sim, std::uint16_t width, std::uint16_t height, const EmulatedTofOptions& o)
+      : options(o),
+        simulator(std::move(sim)),
         distance(std::size_t{width} * height, 1.2f),
         reflectance(std::size_t{width} * height, 0.7f),
         frame(simulator.frame_bytes()),
-        period(frame_period) {}
+        period(o.period) {}
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
   ~Impl();
@@ -63,6 +64,7 @@ struct EmulatedTofDevice::Impl {
   // Completes a reap with this URB.
   static void reap(UMockdevIoctlClient* client, UMockdevIoctlData* arg, UMockdevIoctlData* urb);
 
+  EmulatedTofOptions options;
   UMockdevTestbed* testbed = nullptr;
   UMockdevIoctlBase* handler = nullptr;
   std::mutex mutex;  // umockdev's handler thread against the caller's
@@ -73,6 +75,10 @@ struct EmulatedTofDevice::Impl {
   std::vector<float> reflectance;
   std::vector<std::uint8_t> frame;
   std::uint32_t sequence = 1;
+  // Triggered: the edges not yet answered by a frame, oldest first.
+  std::array<std::uint32_t, kPendingEdges> pending{};
+  std::size_t pending_head = 0;
+  std::size_t pending_count = 0;
   bool fault_truncate = false;
   bool fault_corrupt = false;
   bool fault_magic = false;
@@ -84,11 +90,22 @@ struct EmulatedTofDevice::Impl {
 
 expected<EmulatedTofDevice, Error> EmulatedTofDevice::create(
     std::uint16_t width, std::uint16_t height, std::chrono::microseconds frame_period) {
-  auto sim = TofSimulator::create({}, width, height, 11);
+  EmulatedTofOptions o;
+  o.period = frame_period;
+  return create(width, height, o);
+}
+
+expected<EmulatedTofDevice, Error> EmulatedTofDevice::create(std::uint16_t width,
+                                                             std::uint16_t height,
+                                                             const EmulatedTofOptions& options) {
+  if (options.period.count() <= 0) {
+    return unexpected(Error::invalid_configuration);
+  }
+  auto sim = TofSimulator::create({}, width, height, options.seed);
   if (!sim) {
     return unexpected(sim.error());
   }
-  auto impl = std::make_unique<Impl>(std::move(*sim), width, height, frame_period);
+  auto impl = std::make_unique<Impl>(std::move(*sim), width, height, options);
   impl->testbed = umockdev_testbed_new();
   impl->handler = umockdev_ioctl_base_new();
   g_signal_connect(impl->handler, "handle-ioctl", G_CALLBACK(&Impl::on_ioctl), impl.get());
@@ -140,6 +157,17 @@ void EmulatedTofDevice::plug() {
   umockdev_testbed_uevent(impl_->testbed, kSysPath, "add");
 }
 
+bool EmulatedTofDevice::trigger(std::uint32_t trigger_id) {
+  Impl& d = *impl_;
+  const std::lock_guard lock(d.mutex);
+  if (!d.options.triggered || d.unplugged || d.pending_count == kPendingEdges) {
+    return false;
+  }
+  d.pending[(d.pending_head + d.pending_count) % kPendingEdges] = trigger_id;
+  ++d.pending_count;
+  return true;
+}
+
 EmulatedTofDevice::Impl::~Impl() {
   {
     const std::lock_guard lock(mutex);
@@ -167,6 +195,14 @@ std::size_t EmulatedTofDevice::Impl::next_frame(std::uint8_t* out, std::size_t c
   TofFrameHeader stamp;
   stamp.sequence = sequence++;
   stamp.device_time_ns = std::uint64_t{stamp.sequence} * 33'000'000;
+  if (options.triggered) {
+    stamp.trigger_id = pending[pending_head];
+    pending_head = (pending_head + 1) % kPendingEdges;
+    --pending_count;
+  }
+  if (options.scene != nullptr) {
+    options.scene(options.scene_context, stamp.trigger_id, distance, reflectance);
+  }
   const auto n = simulator.synthesise(distance, reflectance, stamp, frame);
   std::size_t bytes = n ? *n : 0;
   bytes = std::min(bytes, capacity);
@@ -256,7 +292,7 @@ gboolean EmulatedTofDevice::Impl::handle(UMockdevIoctlClient* client) {
     case USBDEVFS_REAPURB:
     case USBDEVFS_REAPURBNDELAY: {
       const auto now = std::chrono::steady_clock::now();
-      if (flying.empty() || now < next_due) {
+      if (flying.empty() || now < next_due || (options.triggered && pending_count == 0)) {
         umockdev_ioctl_client_complete(client, -1, EAGAIN);
         return TRUE;
       }

@@ -10,6 +10,11 @@ expected<EmulatedTofDevice, Error> EmulatedTofDevice::create(std::uint16_t /*wid
                                                              std::chrono::microseconds /*period*/) {
   return unexpected(Error::backend_unavailable);
 }
+expected<EmulatedTofDevice, Error> EmulatedTofDevice::create(std::uint16_t /*width*/,
+                                                             std::uint16_t /*height*/,
+                                                             const EmulatedTofOptions& /*o*/) {
+  return unexpected(Error::backend_unavailable);
+}
 
 EmulatedTofDevice::EmulatedTofDevice(std::unique_ptr<Impl> impl) noexcept
     : impl_(std::move(impl)) {}
@@ -24,6 +29,9 @@ void EmulatedTofDevice::wrong_magic_next() {}
 void EmulatedTofDevice::skip_sequences(std::uint32_t /*n*/) {}
 void EmulatedTofDevice::unplug() {}
 void EmulatedTofDevice::plug() {}
+bool EmulatedTofDevice::trigger(std::uint32_t /*trigger_id*/) {
+  return false;
+}
 std::uint64_t EmulatedTofDevice::frames_sent() const {
   return 0;
 }

@@ -71,7 +71,11 @@ expected<void, Error> GigeSimulator::Impl::start_camera() {
     return unexpected(Error::io_error);  // the address is not local, or its port is taken
   }
   camera.store(c);
-  arv_fake_camera_set_fill_pattern(arv_gv_fake_camera_get_fake_camera(c), fill, this);
+  ArvFakeCamera* fake = arv_gv_fake_camera_get_fake_camera(c);
+  arv_fake_camera_set_fill_pattern(fake, fill, this);
+  // Triggered, the fake camera looks at its trigger this often: an exposure within a
+  // millisecond of the edge (its default, 25 Hz, would quantise a 30 fps trigger).
+  arv_fake_camera_set_trigger_frequency(fake, 1000.0);
   return {};
 }
 
@@ -100,6 +104,33 @@ expected<std::unique_ptr<GigeSimulator>, Error> GigeSimulator::create(
 
 expected<void, Error> GigeSimulator::restart() {
   return impl_->start_camera();
+}
+
+bool GigeSimulator::pulse() noexcept {
+  // The fake camera's values (its GenICam XML): TriggerMode Off 0 / On 1, TriggerSource
+  // Line0 0 / Software 1; the FrameStart selector's registers.
+  constexpr guint32 kOn = 1;
+  constexpr guint32 kLine0 = 0;
+  constexpr guint32 kSoftware = 1;
+  ArvGvFakeCamera* c = impl_->camera.load();
+  if (c == nullptr) {
+    return false;
+  }
+  ArvFakeCamera* fake = arv_gv_fake_camera_get_fake_camera(c);
+  guint32 mode = 0;
+  guint32 source = 0;
+  guint32 pending = 0;
+  arv_fake_camera_read_register(fake, ARV_FAKE_CAMERA_REGISTER_TRIGGER_MODE, &mode);
+  arv_fake_camera_read_register(fake, ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOURCE, &source);
+  arv_fake_camera_read_register(fake, ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOFTWARE, &pending);
+  if (mode != kOn || (source != kLine0 && source != kSoftware) || pending != 0) {
+    return false;
+  }
+  if (source == kLine0) {
+    arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOURCE, kSoftware);
+  }
+  arv_fake_camera_write_register(fake, ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOFTWARE, 1);
+  return true;
 }
 
 std::vector<GvcpWrite> GigeSimulator::control_writes() const {

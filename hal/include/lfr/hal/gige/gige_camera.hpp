@@ -33,6 +33,9 @@ struct GigeCameraOptions {
   std::string discovery_address;
   std::chrono::milliseconds reconnect_backoff_min{50};
   std::chrono::milliseconds reconnect_backoff_max{400};
+  // The camera's input that TriggerMode::hardware selects (GenICam TriggerSource): where the
+  // host's trigger output is wired.
+  std::string trigger_line = "Line1";
   // Lost when no buffer arrived for this long (and not fewer than 10 frame periods) and a
   // register read fails.
   std::chrono::milliseconds watchdog{300};

@@ -79,6 +79,15 @@ class GigeSimulator {
   // The first 4096 register writes since create(), restarts included.
   [[nodiscard]] std::vector<GvcpWrite> control_writes() const;
 
+  // An edge on the camera's trigger input Line0, wired to the host's trigger output (the
+  // GPIO). Aravis's fake camera names Line0 but cannot be driven through it, so the simulator
+  // plays the wire: a camera whose host selected Line0 (TriggerMode On) is switched to its
+  // software trigger, which this sets; the fake camera samples it every millisecond and
+  // exposes once per edge. False when the edge found no camera to expose: not triggered on
+  // Line0 (or Software), or the previous edge not yet taken (busy, as a real camera ignores
+  // a trigger during its exposure).
+  bool pulse() noexcept;
+
   // The camera power-cycles at once (the network stays): a new fake camera on the same
   // address, with every register at its default, no controller and no stream, before this
   // returns. Hosts that held it see control and stream gone although it answers throughout.
