@@ -49,6 +49,7 @@ add_executable(lfr
   src/eval_pose_command.cpp
   src/eval_sift_command.cpp
   src/hil_command.cpp
+  src/umockdev_preload.cpp
   src/inspect_command.cpp
   src/main.cpp
   src/lf_quality_command.cpp

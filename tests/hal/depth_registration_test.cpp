@@ -81,6 +81,28 @@ TEST(DepthRegistration, TheNearerSurfaceHidesTheFartherWhereBothLand) {
   }
 }
 
+TEST(DepthRegistration, AHalfSizeDepthImageFillsTheColourImageWithoutHoles) {
+  // The same field of view at half the size: each depth pixel covers 2x2 colour pixels
+  // (nearest-pixel splatting left three in four empty). A step from 1.0 m to 0.8 m at depth
+  // column 16 lands on colour columns 32 on.
+  const RigCamera tof = camera(32, 24, 30.0f);
+  const RigCamera colour = camera(64, 48, 60.0f);
+  const auto reg = DepthRegistration::create(tof, colour, {}).value();
+  std::vector<float> depth(32 * 24);
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    depth[i] = i % 32 < 16 ? 1.0f : 0.8f;
+  }
+  std::vector<float> out(64 * 48);
+  const auto stats = reg.register_depth(depth, out).value();
+  for (std::uint32_t v = 0; v < 48; ++v) {
+    for (std::uint32_t u = 0; u < 64; ++u) {
+      EXPECT_FLOAT_EQ(out[v * 64 + u], u < 32 ? 1.0f : 0.8f) << u << "," << v;
+    }
+  }
+  EXPECT_EQ(stats.projected, depth.size());
+  EXPECT_EQ(stats.written, out.size());
+}
+
 TEST(DepthRegistration, BadRigsAndBuffersAreRefused) {
   const RigCamera cam = camera(16, 16, 20.0f);
   RigExtrinsics mirror;

@@ -107,6 +107,19 @@ if(LFR_WITH_ARAVIS)
   lfr_script_test(hil_gige SCRIPT hil_gige DATA TIMEOUT 600
     DEFINES "MODELS=${LFR_DATA_DIR}/models" "WORK=${CMAKE_CURRENT_BINARY_DIR}/hil_gige")
   set_tests_properties(cli_hil_gige PROPERTIES RESOURCE_LOCK gige_loopback)
+  # The depth over the emulated USB ToF camera too (umockdev's preload library is x86-64's:
+  # not under an emulator).
+  if(LFR_WITH_UMOCKDEV AND LFR_WITH_LIBUSB AND NOT CMAKE_CROSSCOMPILING_EMULATOR)
+    if(LFR_SANITIZE)
+      set(LFR_HIL_ACCURACY OFF)
+    else()
+      set(LFR_HIL_ACCURACY ON)
+    endif()
+    lfr_script_test(hil_tof SCRIPT hil_gige DATA TIMEOUT 600
+      DEFINES "MODELS=${LFR_DATA_DIR}/models" "WORK=${CMAKE_CURRENT_BINARY_DIR}/hil_tof"
+              "TOF=usb" "ACCURACY=${LFR_HIL_ACCURACY}")
+    set_tests_properties(cli_hil_tof PROPERTIES RESOURCE_LOCK gige_loopback)
+  endif()
 endif()
 # The soak shortened: a few thousand frames (fewer under the sanitizers and qemu).
 if(LFR_SANITIZE OR CMAKE_CROSSCOMPILING_EMULATOR)

@@ -1,12 +1,16 @@
 # lfr hil over camera.transport "gige": the colour frames through Aravis's fake camera and the
 # GigE backend over loopback, 5 % of the packets lost (resent on request), the camera
 # unplugged and back: every frame the scene showed accounted for, the resends and the
-# reconnect counted, processing resumed, trigger ids stamped from the strobes.
-#   -DLFR=<lfr> -DMODELS=<models folder> -DWORK=<dir> [-DEMULATOR=...]
+# reconnect counted, processing resumed, trigger ids stamped from the strobes. With TOF=usb
+# the depth comes from the ToF camera emulated on USB (lfr runs itself under umockdev's
+# preload library), triggered by the same edges and paired by trigger id; ACCURACY=ON also
+# asks the poses to be right (the depth usable), which a sanitizer build is too slow for.
+#   -DLFR=<lfr> -DMODELS=<models folder> -DWORK=<dir> [-DTOF=usb] [-DACCURACY=ON]
+#   [-DEMULATOR=...]
 include(${CMAKE_CURRENT_LIST_DIR}/../support/script_checks.cmake)
 lfr_require_data("${MODELS}/duck/duck.obj")
 file(MAKE_DIRECTORY "${WORK}")
-file(WRITE "${WORK}/gige.toml" [=[
+set(scenario [=[
 name = "gige"
 duration_s = 4.0
 seed = 5
@@ -24,6 +28,7 @@ fy = 262.5
 cx = 159.5
 cy = 119.5
 transport = "gige"
+@TOF_LINE@
 [pipeline]
 frame_rate_hz = 30.0
 latency_budget_ms = 200.0
@@ -50,6 +55,13 @@ disconnects = [[1.5, 2.3]]
 resume_within_s = 5.0
 conserved = true
 ]=])
+if(TOF STREQUAL "usb")
+  set(TOF_LINE "tof = \"usb\"")
+else()
+  set(TOF_LINE "")
+endif()
+string(CONFIGURE "${scenario}" scenario @ONLY)
+file(WRITE "${WORK}/gige.toml" "${scenario}")
 lfr_run(run hil --scenario "${WORK}/gige.toml" --models "${MODELS}" --cache "${WORK}/cache" --json)
 lfr_expect_json_true("lfr hil over gige" "${run}" conserved pass)
 string(JSON triggered GET "${run}" frames_triggered)
@@ -67,4 +79,22 @@ endif()
 # is the edge its exposure answered.
 if(triggered LESS 60 OR triggered GREATER 125 OR NOT mismatches EQUAL 0)
   message(FATAL_ERROR "lfr hil over gige: ~120 edges and no trigger mismatch expected:\n${run}")
+endif()
+if(TOF STREQUAL "usb")
+  # Every edge made a depth frame; the colour frames found theirs by trigger id, never by time.
+  string(JSON sent GET "${run}" tof sent)
+  string(JSON pairs GET "${run}" tof pairs)
+  string(JSON by_time GET "${run}" tof pairs_by_time)
+  if(NOT sent GREATER 50 OR pairs LESS processed OR NOT by_time EQUAL 0)
+    message(FATAL_ERROR "lfr hil over gige and usb: depth frames for the edges, every processed "
+                        "frame paired by trigger id expected:\n${run}")
+  endif()
+  if(ACCURACY)
+    string(JSON add GET "${run}" add_01d)
+    string(JSON accuracy GET "${run}" class_accuracy)
+    if(add LESS 0.6 OR accuracy LESS 0.9)
+      message(FATAL_ERROR "lfr hil over gige and usb: poses right with the ToF camera's depth "
+                          "expected:\n${run}")
+    endif()
+  endif()
 endif()

@@ -10,6 +10,7 @@
 #include "hil_report.hpp"
 #include "hil_run.hpp"
 #include "hil_scenario.hpp"
+#include "umockdev_preload.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -61,6 +62,16 @@ nlohmann::ordered_json summary_json(const HilRun& run, const Scenario& sc, bool 
                  {"reconnects", s.gige->reconnects},
                  {"trigger_mismatches", s.gige->trigger_mismatches}};
   }
+  if (s.tof) {
+    j["tof"] = {{"sent", s.tof->sent},
+                {"received", s.tof->received},
+                {"dropped", s.tof->dropped},
+                {"pairs", s.tof->pairs},
+                {"pairs_by_time", s.tof->pairs_by_time},
+                {"colour_unpaired", s.tof->colour_unpaired},
+                {"depth_unpaired", s.tof->depth_unpaired},
+                {"pairs_dropped", s.tof->pairs_dropped}};
+  }
   j["wall_s"] = s.wall_s;
   j["thread_setup"] = run.thread_setup;
   j["failed"] = run.failed;
@@ -101,6 +112,12 @@ int run_hil(const HilArgs& a) {
               << sc->pipeline.frame_rate_hz << " fps, "
               << (sc->realtime ? "real time" : "simulated time") << ": valid\n";
     return 0;
+  }
+  if (sc->tof_usb && !umockdev_preloaded()) {
+    if (auto rerun = rerun_with_umockdev_preload(); !rerun) {
+      std::cerr << "lfr hil: camera.tof = \"usb\": " << rerun.error() << '\n';
+      return 1;
+    }
   }
   HilOptions o;
   o.models = a.models;

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstring>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -12,7 +13,10 @@
 #if LFR_WITH_ARAVIS
 #include "lfr/hal/gige/gige_camera.hpp"
 #include "lfr/hal/gpio/strobe_stamps.hpp"
+#include "lfr/hal/sim/emulated_tof_device.hpp"
 #include "lfr/hal/sim/gige_simulator.hpp"
+#include "lfr/hal/sync/rgbz_assembler.hpp"
+#include "lfr/hal/tof/usb_tof_camera.hpp"
 #endif
 
 namespace lfr::tools {
@@ -26,6 +30,10 @@ constexpr std::size_t kRing = 32;                    // exposures remembered: ~1
 
 std::string what(const char* doing, hal::Error e) {
   return std::string(doing) + ": " + std::string(hal::message(e));
+}
+
+hal::RigCamera rig_camera(const lf::Intrinsics& k) {
+  return hal::RigCamera{k.width, k.height, hal::Intrinsics{k.fx, k.fy, k.cx, k.cy}, {}};
 }
 
 }  // namespace
@@ -61,9 +69,14 @@ struct GigeScene::Impl {
   std::atomic<std::uint64_t> edges{0};          // fired by the trigger
   std::atomic<std::uint64_t> edges_lost{0};     // the trigger_loss fault: never reached it
   std::atomic<std::uint64_t> edges_refused{0};  // no camera there to take it, or still busy
+  // Scenario time of each edge, at id % kRing: what the ToF camera's exposure shows.
+  std::array<std::atomic<double>, kRing> edge_t{};
   std::unique_ptr<hal::StrobeStamps> strobes;
+  std::optional<hal::EmulatedTofDevice> tof_device;
+  std::unique_ptr<hal::UsbTofCamera> tof;
   std::unique_ptr<hal::GigeCamera> camera;
   bool streaming = false;
+  std::unique_ptr<hal::RgbzAssembler> rgbz;  // with the ToF camera: the pairs come from here
   std::mutex sim_mutex;  // the simulator, between plug() and the trigger's pulses
   std::unique_ptr<hal::GigeSimulator> sim;
   std::atomic<bool> triggering{false};
@@ -93,6 +106,10 @@ struct GigeScene::Impl {
         edges_lost.fetch_add(1, std::memory_order_relaxed);
         continue;
       }
+      edge_t[id % kRing].store(std::chrono::duration<double>(clock->now() - t0).count());
+      if (tof_device) {
+        tof_device->trigger(id);  // refused only when 4 of its frames wait unread
+      }
       const std::lock_guard lock(sim_mutex);
       last_edge.store(id);
       if (sim == nullptr || !sim->pulse()) {
@@ -104,6 +121,82 @@ struct GigeScene::Impl {
   static void fill(void* self, std::uint64_t index, std::span<std::byte> image, std::uint32_t width,
                    std::uint32_t height, hal::PixelFormat format) {
     static_cast<Impl*>(self)->on_fill(index, image, width, height, format);
+  }
+
+  static void tof_fill(void* self, std::uint32_t trigger_id, std::span<float> distance_m,
+                       std::span<float> reflectance) {
+    auto& s = *static_cast<Impl*>(self);
+    s.options.tof.render(s.edge_t[trigger_id % kRing].load(), distance_m, reflectance);
+  }
+
+  // The ToF camera on the USB path, acquired; the reason when it cannot be.
+  expected<void, std::string> open_tof() {
+    hal::EmulatedTofOptions o;
+    o.triggered = true;
+    o.period = std::chrono::microseconds(5000);  // exposure and readout
+    o.scene = &Impl::tof_fill;
+    o.scene_context = this;
+    o.seed = options.seed;
+    const lf::Intrinsics& k = options.tof.camera;
+    auto device = hal::EmulatedTofDevice::create(static_cast<std::uint16_t>(k.width),
+                                                 static_cast<std::uint16_t>(k.height), o);
+    if (!device) {
+      return unexpected(
+          what("the emulated USB ToF camera (lfr hil runs itself under umockdev's "
+               "preload library, libumockdev-preload.so.0)",
+               device.error()));
+    }
+    tof_device.emplace(std::move(*device));
+    hal::UsbTofOptions uo;
+    uo.decoder.width = static_cast<std::uint16_t>(k.width);
+    uo.decoder.height = static_cast<std::uint16_t>(k.height);
+    uo.decoder.intrinsics = rig_camera(k).intrinsics;
+    // Where nothing is in range the sensor sees only ambient light, whose noise alone reaches
+    // the default threshold's amplitude now and then (a speckle of false depths on the
+    // background); the objects, 5 m off, return ~40.
+    uo.decoder.min_amplitude = 20.0f;
+    uo.transfer_timeout = std::chrono::milliseconds(200);
+    uo.clock = clock;
+    auto t = hal::UsbTofCamera::create(uo);
+    if (!t) {
+      return unexpected(what("the USB ToF camera", t.error()));
+    }
+    tof = std::move(*t);
+    if (auto r = tof->acquire(); !r) {
+      return unexpected(what("acquiring the USB ToF camera", r.error()));
+    }
+    return {};
+  }
+
+  // Both cameras into the pairing, configured and streaming.
+  expected<void, std::string> start_rgbz(const hal::CameraConfig& colour) {
+    hal::RgbzConfig rc;
+    rc.colour = rig_camera(options.camera);
+    rc.depth = rig_camera(options.tof.camera);
+    rc.extrinsics.translation = {-options.tof.baseline_m, 0.0f, 0.0f};
+    // Over a lossy network a colour frame completes well after its depth (resends): the
+    // depth waits for it up to half a second.
+    rc.sync.max_wait = std::chrono::milliseconds(500);
+    rc.sync.capacity = 16;
+    rc.sync.clock = clock;
+    rc.ready = 4;
+    auto a = hal::RgbzAssembler::create(*camera, *tof, rc);
+    if (!a) {
+      return unexpected(what("the RGBz pairing", a.error()));
+    }
+    rgbz = std::move(*a);
+    hal::CameraConfig depth;
+    depth.width = options.tof.camera.width;
+    depth.height = options.tof.camera.height;
+    depth.format = hal::PixelFormat::depth_m32f;
+    depth.buffers = 8;
+    if (auto r = rgbz->configure(colour, depth); !r) {
+      return unexpected(what("configuring the RGBz cameras", r.error()));
+    }
+    if (auto r = rgbz->start(); !r) {
+      return unexpected(what("starting the RGBz cameras", r.error()));
+    }
+    return {};
   }
 
   void on_fill(std::uint64_t index, std::span<std::byte> image, std::uint32_t width,
@@ -196,6 +289,11 @@ expected<std::unique_ptr<GigeScene>, std::string> GigeScene::create(const GigeSc
     return unexpected(what("the GigE camera", camera.error()));
   }
   impl->camera = std::move(*camera);
+  if (options.tof.render) {
+    if (auto opened = impl->open_tof(); !opened) {
+      return unexpected(opened.error());
+    }
+  }
   hal::CameraConfig config;
   config.width = options.camera.width;
   config.height = options.camera.height;
@@ -206,11 +304,14 @@ expected<std::unique_ptr<GigeScene>, std::string> GigeScene::create(const GigeSc
   if (auto r = impl->camera->acquire(); !r) {
     return unexpected(what("acquiring the GigE camera", r.error()));
   }
-  if (auto r = impl->camera->configure(config); !r) {
+  if (impl->tof) {
+    if (auto started = impl->start_rgbz(config); !started) {
+      return unexpected(started.error());
+    }
+  } else if (auto r = impl->camera->configure(config); !r) {
     return unexpected(what("configuring the GigE camera", r.error()));
-  }
-  if (auto r = impl->camera->start(); !r) {
-    return unexpected(what("starting the GigE camera", r.error()));
+  } else if (auto s = impl->camera->start(); !s) {
+    return unexpected(what("starting the GigE camera", s.error()));
   }
   impl->streaming = true;
   impl->triggering.store(true);
@@ -221,14 +322,20 @@ expected<std::unique_ptr<GigeScene>, std::string> GigeScene::create(const GigeSc
 GigeScene::GigeScene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 GigeScene::~GigeScene() {
-  impl_->stop_trigger();
+  Impl& s = *impl_;
   stop();
-  if (impl_->camera) {
-    const bool released = impl_->camera->release().has_value();
-    LFR_ASSERT(released, "a stopped camera is released");
+  s.rgbz.reset();  // it holds both cameras
+  for (hal::Camera* c :
+       {static_cast<hal::Camera*>(s.camera.get()), static_cast<hal::Camera*>(s.tof.get())}) {
+    if (c != nullptr && c->state() == hal::CameraState::acquired) {
+      const bool released = c->release().has_value();
+      LFR_ASSERT(released, "a stopped camera is released");
+    }
   }
-  impl_->camera.reset();
-  impl_->sim.reset();
+  s.camera.reset();
+  s.tof.reset();
+  s.sim.reset();
+  s.tof_device.reset();
 }
 
 expected<void, std::string> GigeScene::plug(bool present) {
@@ -238,32 +345,47 @@ expected<void, std::string> GigeScene::plug(bool present) {
 bool GigeScene::next(Duration timeout, std::span<std::uint8_t> rgb, ShownFrame& shown,
                      hal::FrameInfo& info) {
   Impl& s = *impl_;
-  auto f = s.camera->pop(timeout);
-  if (!f) {
+  // One frame, from the camera or (with the ToF camera) the pairing, with its depth.
+  std::optional<hal::Frame> single;
+  std::optional<hal::RgbzFrame> pair;
+  if (s.rgbz) {
+    if (auto p = s.rgbz->pop(timeout)) {
+      pair = *p;
+    }
+  } else if (auto f = s.camera->pop(timeout)) {
+    single = *f;
+  }
+  if (!single && !pair) {
     return false;
   }
+  const hal::Frame& f = pair ? pair->colour : *single;
   ++s.stats.popped;
-  info = f->info;
+  info = f.info;
   std::uint64_t n = 0;
-  std::memcpy(&n, f->data.data(), kTag);
+  std::memcpy(&n, f.data.data(), kTag);
   bool found = false;
   std::uint32_t edge = 0;
   {
     const std::lock_guard lock(s.mutex);
     const Impl::Entry& e = s.ring[n % kRing];
-    if (e.valid && e.shown.index == n && rgb.size() == f->data.size()) {
+    if (e.valid && e.shown.index == n && rgb.size() == f.data.size()) {
       shown.index = n;
       shown.t_s = e.shown.t_s;
       shown.truth_class = e.shown.truth_class;
       shown.truth = e.shown.truth;
-      shown.depth = e.shown.depth;  // same size: no allocation
-      std::memcpy(rgb.data(), f->data.data(), rgb.size());
+      if (pair && pair->depth_m.size() == shown.depth.size()) {
+        std::copy(pair->depth_m.begin(), pair->depth_m.end(), shown.depth.begin());
+      } else {
+        shown.depth = e.shown.depth;  // same size: no allocation
+      }
+      std::memcpy(rgb.data(), f.data.data(), rgb.size());
       std::memcpy(rgb.data(), e.under.data(), kTag);
       edge = e.trigger_id;
       found = true;
     }
   }
-  const bool released = s.camera->release_frame(*f).has_value();
+  const bool released =
+      pair ? s.rgbz->release(*pair).has_value() : s.camera->release_frame(f).has_value();
   LFR_ASSERT(released, "a popped frame goes back once");
   if (!found) {
     ++s.stats.untagged;
@@ -276,11 +398,12 @@ bool GigeScene::next(Duration timeout, std::span<std::uint8_t> rgb, ShownFrame& 
 }
 
 void GigeScene::stop() {
-  impl_->stop_trigger();
-  if (impl_->streaming) {
-    const bool stopped = impl_->camera->stop().has_value();
+  Impl& s = *impl_;
+  s.stop_trigger();
+  if (s.streaming) {
+    const bool stopped = s.rgbz ? s.rgbz->stop().has_value() : s.camera->stop().has_value();
     LFR_ASSERT(stopped, "a streaming camera stops");
-    impl_->streaming = false;
+    s.streaming = false;
   }
 }
 
@@ -295,6 +418,38 @@ GigeSceneStats GigeScene::stats() const {
 
 const hal::CameraStats& GigeScene::camera_stats() const {
   return impl_->camera->stats();
+}
+
+GigeSceneTofStats GigeScene::tof_stats() const {
+  const Impl& s = *impl_;
+  GigeSceneTofStats t;
+  if (!s.rgbz) {
+    return t;
+  }
+  const hal::StreamStats& tof = s.tof->stats().frames;
+  const hal::RgbzStats& r = s.rgbz->stats();
+  t.sent = s.tof_device->frames_sent();
+  t.received = tof.received.value();
+  t.dropped = tof.dropped_total();
+  t.pairs = r.frames.received.value();
+  t.pairs_by_time = r.sync->pairs_by_time.value();
+  t.colour_unpaired = r.sync->colour.dropped_total();
+  t.depth_unpaired = r.sync->depth.dropped_total();
+  t.pairs_dropped = r.frames.dropped_total();
+  return t;
+}
+
+std::uint64_t GigeScene::colour_dropped_for(hal::DropReason reason) const {
+  const Impl& s = *impl_;
+  if (!s.rgbz) {
+    // Completed but never popped: still queued when the camera stopped.
+    const std::uint64_t completed = s.camera->stats().frames.completed.value();
+    return reason == hal::DropReason::stopped && completed > s.stats.popped
+               ? completed - s.stats.popped
+               : 0;
+  }
+  const hal::RgbzStats& r = s.rgbz->stats();
+  return r.sync->colour.dropped_for(reason) + r.frames.dropped_for(reason);
 }
 
 #else  // without Aravis there is no simulated GigE camera
@@ -323,6 +478,12 @@ GigeSceneStats GigeScene::stats() const {
 }
 const hal::CameraStats& GigeScene::camera_stats() const {
   return impl_->none;
+}
+GigeSceneTofStats GigeScene::tof_stats() const {
+  return {};
+}
+std::uint64_t GigeScene::colour_dropped_for(hal::DropReason) const {
+  return 0;
 }
 
 #endif

@@ -41,12 +41,28 @@ struct ShownFrame {
 using SceneRender =
     std::function<void(double t_s, std::uint64_t index, std::span<std::uint8_t> rgb, ShownFrame&)>;
 
+// Renders what the ToF camera sees at scenario time t_s: each pixel's distance along its ray
+// (0: nothing) and reflectance, ToF-sized. Called on umockdev's handler thread.
+using TofRender =
+    std::function<void(double t_s, std::span<float> distance_m, std::span<float> reflectance)>;
+
+// The depth over the USB path (camera.tof = "usb"): the ToF camera emulated with umockdev
+// (the process runs with its preload library), triggered by the same edges as the colour
+// camera, received by hal::UsbTofCamera and paired with the colour frames by trigger id and
+// registered into them by hal::RgbzAssembler.
+struct GigeSceneTof {
+  TofRender render;  // null: no ToF camera (the depth is the rig's, registered)
+  lf::Intrinsics camera;
+  float baseline_m = 0.0f;  // the ToF camera this far left (-x) of the colour camera
+};
+
 struct GigeSceneOptions {
   lf::Intrinsics camera;
   double frame_rate_hz = 30.0;
   double packet_loss = 0.0;
   double trigger_loss = 0.0;  // edges of the trigger the camera's line loses
   std::uint64_t seed = 1;
+  GigeSceneTof tof;
 };
 
 struct GigeSceneStats {
@@ -57,6 +73,18 @@ struct GigeSceneStats {
   std::uint64_t popped = 0;              // frames the host took from the camera
   std::uint64_t trigger_mismatches = 0;  // a frame whose trigger id was not its exposure's
   std::uint64_t untagged = 0;            // a frame whose tag named no recent exposure
+};
+
+// The ToF camera's and the pairing's books (camera.tof = "usb").
+struct GigeSceneTofStats {
+  std::uint64_t sent = 0;             // frames the emulated device sent
+  std::uint64_t received = 0;         // by the USB backend
+  std::uint64_t dropped = 0;          // by it, every reason
+  std::uint64_t pairs = 0;            // RGBz pairs made (by trigger id)
+  std::uint64_t pairs_by_time = 0;    // of those, by time (a frame without a trigger id)
+  std::uint64_t colour_unpaired = 0;  // colour frames without a depth partner
+  std::uint64_t depth_unpaired = 0;
+  std::uint64_t pairs_dropped = 0;  // made, but not popped (the consumer behind; stopped)
 };
 
 class GigeScene {
@@ -74,13 +102,18 @@ class GigeScene {
   // addresses, and the host camera reconnects by itself).
   expected<void, std::string> plug(bool present);
   // The next frame within `timeout`: its colour, tag bytes restored, into `rgb` and what was
-  // shown into `shown`; false when none came (or its tag named no exposure, counted).
+  // shown into `shown` (its depth the ToF camera's, registered, with camera.tof = "usb");
+  // false when none came (or its tag named no exposure, counted).
   bool next(Duration timeout, std::span<std::uint8_t> rgb, ShownFrame& shown, hal::FrameInfo& info);
   // Stops the host camera (frames it still queues are released, completed but not popped).
   void stop();
 
   [[nodiscard]] GigeSceneStats stats() const;
   [[nodiscard]] const hal::CameraStats& camera_stats() const;
+  // Zero without the ToF camera; read once stopped.
+  [[nodiscard]] GigeSceneTofStats tof_stats() const;
+  // The colour frames the pairing dropped, by reason (unpaired, or pairs not popped).
+  [[nodiscard]] std::uint64_t colour_dropped_for(hal::DropReason reason) const;
 
   struct Impl;
 

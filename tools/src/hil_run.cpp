@@ -326,6 +326,10 @@ struct Rig {
   EvalObjects objects;
   std::unique_ptr<recog::Onboard> onboard;
   std::vector<lf::MeshRasteriser> rasterisers;
+  // camera.tof = "usb": the ToF camera's own (on umockdev's thread), and its scratch.
+  std::vector<lf::MeshRasteriser> tof_rasterisers;
+  std::vector<float> tof_z;
+  std::vector<std::uint8_t> tof_mask;
 };
 
 expected<Rig, std::string> load_rig(const Scenario& sc, const HilOptions& opt, const Clock& clock) {
@@ -351,13 +355,23 @@ expected<Rig, std::string> load_rig(const Scenario& sc, const HilOptions& opt, c
   if (!onboard) {
     return unexpected(onboard.error());
   }
-  Rig rig{std::move(*objects), std::move(*onboard), {}};
+  Rig rig{std::move(*objects), std::move(*onboard), {}, {}, {}, {}};
   for (const SceneObject& o : rig.objects.objects) {
     auto r = lf::MeshRasteriser::create(o.mesh, sc.camera.width, sc.camera.height);
     if (!r) {
       return unexpected(o.name + ": cannot rasterise: " + std::string(lf::message(r.error())));
     }
     rig.rasterisers.push_back(std::move(*r));
+    if (sc.tof_usb) {
+      const lf::Intrinsics k = tof_camera(sc);
+      auto t = lf::MeshRasteriser::create(o.mesh, k.width, k.height);
+      if (!t) {
+        return unexpected(o.name + ": cannot rasterise: " + std::string(lf::message(t.error())));
+      }
+      rig.tof_rasterisers.push_back(std::move(*t));
+      rig.tof_z.assign(k.pixels(), 0.0f);
+      rig.tof_mask.assign(k.pixels(), 0);
+    }
   }
   return rig;
 }
@@ -367,22 +381,38 @@ int class_of(const EvalObjects& objects, const std::string& name) {
                           objects.names.begin());
 }
 
+// The object the trajectory has in view at scenario time t (-1: none) and its pose.
+struct InView {
+  int object = -1;
+  lf::Pose pose;
+};
+
+InView in_view_at(const Scenario& sc, const Rig& rig, double t) {
+  const double tt = sc.repeat_s > 0.0 ? std::fmod(t, sc.repeat_s) : t;  // trajectory time
+  const auto seg =
+      std::find_if(sc.trajectory.begin(), sc.trajectory.end(),
+                   [tt](const TrajectorySegment& s) { return tt >= s.from_s && tt < s.to_s; });
+  InView v;
+  if (seg != sc.trajectory.end()) {
+    v.object = class_of(rig.objects, seg->object);
+    v.pose =
+        pose_at(*seg, tt, rig.objects.objects[static_cast<std::size_t>(v.object)].sphere.centre);
+  }
+  return v;
+}
+
 // The scene at scenario time t (frame `sequence`): the object the trajectory has in view
 // rendered at its pose (the truth, class -1 for none), on black, the depth with ToF noise.
 expected<void, std::string> render_scene(const Scenario& sc, Rig& rig, double t,
                                          std::uint64_t sequence, int& truth_class, lf::Pose& truth,
                                          const lf::ViewBuffers& out) {
-  const double tt = sc.repeat_s > 0.0 ? std::fmod(t, sc.repeat_s) : t;  // trajectory time
-  const auto seg =
-      std::find_if(sc.trajectory.begin(), sc.trajectory.end(),
-                   [tt](const TrajectorySegment& s) { return tt >= s.from_s && tt < s.to_s; });
+  const InView in_view = in_view_at(sc, rig, t);
   std::fill(out.rgb.begin(), out.rgb.end(), std::uint8_t{0});
   std::fill(out.depth.begin(), out.depth.end(), 0.0f);
-  truth_class = -1;
-  if (seg != sc.trajectory.end()) {
-    truth_class = class_of(rig.objects, seg->object);
+  truth_class = in_view.object;
+  if (in_view.object >= 0) {
     const SceneObject& o = rig.objects.objects[static_cast<std::size_t>(truth_class)];
-    truth = pose_at(*seg, tt, o.sphere.centre);
+    truth = in_view.pose;
     if (!rig.rasterisers[static_cast<std::size_t>(truth_class)].render(sc.camera, truth, out)) {
       return unexpected(o.name + ": the rasteriser refused the frame's pose");
     }
@@ -391,6 +421,34 @@ expected<void, std::string> render_scene(const Scenario& sc, Rig& rig, double t,
     add_depth_noise(out.depth, sc.camera.width, sc.camera.height, sc.seed * 1000003 + sequence);
   }
   return {};
+}
+
+// What the ToF camera (camera.tof = "usb", left of the colour camera by the baseline) sees at
+// scenario time t: each pixel's distance along its ray (0: nothing) and the reflectance of a
+// matt surface there. The sensor's noise is the ToF simulator's, on the device's side.
+void render_tof(const Scenario& sc, Rig& rig, double t, std::span<float> distance_m,
+                std::span<float> reflectance) {
+  constexpr float kReflectance = 0.7f;
+  const lf::Intrinsics k = tof_camera(sc);
+  const InView in_view = in_view_at(sc, rig, t);
+  std::fill(rig.tof_z.begin(), rig.tof_z.end(), 0.0f);
+  if (in_view.object >= 0) {
+    const auto c = static_cast<std::size_t>(in_view.object);
+    lf::Pose pose = in_view.pose;
+    pose.translation.x += sc.tof_baseline_m;  // x_tof = x_rgb + baseline along x
+    if (!rig.tof_rasterisers[c].render(k, pose, {{}, rig.tof_z, rig.tof_mask})) {
+      std::fill(rig.tof_z.begin(), rig.tof_z.end(), 0.0f);  // refused: nothing seen
+    }
+  }
+  for (std::uint32_t v = 0; v < k.height; ++v) {
+    for (std::uint32_t u = 0; u < k.width; ++u) {
+      const std::size_t i = std::size_t{v} * k.width + u;
+      const float x = (static_cast<float>(u) - k.cx) / k.fx;
+      const float y = (static_cast<float>(v) - k.cy) / k.fy;
+      distance_m[i] = rig.tof_z[i] * std::sqrt(1.0f + x * x + y * y);
+      reflectance[i] = rig.tof_z[i] > 0.0f ? kReflectance : 0.0f;
+    }
+  }
 }
 
 // Frame f as the host hands it over, captured at `now` (the capture clock jumped as the
@@ -543,13 +601,15 @@ void account_gige(Feed& x, const GigeScene& scene) {
   s.frames_triggered = g.edges;
   s.frames_received = cs.frames.received.value();
   s.not_sent = s.frames_triggered > s.frames_received ? s.frames_triggered - s.frames_received : 0;
+  // Completed but never handed over: still queued when the run ended, no depth to pair with
+  // (camera.tof = "usb"), or untraceable (no tag).
   for (const hal::DropReason r : hal::kAllDropReasons) {
-    x.host[std::string(hal::name(r))] += cs.frames.dropped_for(r);
+    x.host[std::string(hal::name(r))] += cs.frames.dropped_for(r) + scene.colour_dropped_for(r);
   }
-  // Completed but never handed over: still queued when the run ended, or untraceable.
-  x.host[std::string(hal::name(hal::DropReason::stopped))] +=
-      cs.frames.completed.value() - g.popped;
   x.host[std::string(hal::name(hal::DropReason::unpaired))] += g.untagged;
+  if (x.sc.tof_usb) {
+    s.tof = scene.tof_stats();
+  }
   s.gige = HilGigeStats{cs.missing_packets.value(), cs.resend_requests.value(),
                         cs.resent_packets.value(), cs.reconnects.value(), g.trigger_mismatches};
   x.run.frames.resize(std::min<std::size_t>(x.run.frames.size(), g.shown));
@@ -572,8 +632,17 @@ expected<void, std::string> feed_gige(Feed& x) {
       shown.truth_class = -1;  // the rasteriser refused: counted as an empty view
     }
   };
-  GigeSceneOptions options{sc.camera, sc.pipeline.frame_rate_hz, sc.faults.packet_loss,
-                           sc.faults.trigger_loss, sc.seed};
+  GigeSceneOptions options{
+      sc.camera, sc.pipeline.frame_rate_hz, sc.faults.packet_loss, sc.faults.trigger_loss, sc.seed,
+      {}};
+  if (sc.tof_usb) {
+    options.tof.camera = tof_camera(sc);
+    options.tof.baseline_m = sc.tof_baseline_m;
+    options.tof.render = [&sc, &rig = x.rig](double t, std::span<float> distance_m,
+                                             std::span<float> reflectance) {
+      render_tof(sc, rig, t, distance_m, reflectance);
+    };
+  }
   auto scene = GigeScene::create(options, std::move(render), x.clock, x.t0);
   if (!scene) {
     return unexpected(scene.error());

@@ -15,8 +15,9 @@
 // the pipeline (real or simulated time, every fault above); "gige", the colour frames travel
 // through Aravis's fake camera and the GigE backend over loopback, with the network's packet
 // loss and resends, the camera unplugged and back, trigger ids stamped from its strobes (real
-// time only; hil_gige.hpp). Not yet: the ToF camera over the USB path (the depth is the
-// rig's, registered), nor the pairing through hal::RgbzAssembler.
+// time only; hil_gige.hpp), the camera triggered by the rig's edges; with camera.tof = "usb"
+// the depth too comes over its real path, the ToF camera emulated on USB (umockdev),
+// triggered by the same edges, paired and registered by hal::RgbzAssembler.
 
 #include <cstdint>
 #include <functional>
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "eval_objects.hpp"
+#include "hil_gige.hpp"
 #include "hil_scenario.hpp"
 #include "lfr/platform/expected.hpp"
 #include "lfr/recog/pipeline/pipeline.hpp"
@@ -103,6 +105,7 @@ struct HilSummary {
   double rss_mb_warm = 0.0;
   double rss_mb_end = 0.0;
   std::optional<HilGigeStats> gige;
+  std::optional<GigeSceneTofStats> tof;  // camera.tof = "usb"
 };
 
 struct HilRun {

@@ -149,6 +149,13 @@ std::string check(const Scenario& sc, std::string_view source) {
     return where + "faults.frame_loss is for transport \"direct\"; over \"gige\" the network " +
            "loses packets (packet_loss)";
   }
+  if (sc.tof_usb && (!sc.gige || !sc.depth)) {
+    return where + "camera.tof = \"usb\" needs camera.transport = \"gige\" and depth = true";
+  }
+  if (sc.tof_usb && (sc.camera.width < 32 || sc.camera.height < 32 ||
+                     sc.camera.width / 2 > 0xffff || sc.camera.height / 2 > 0xffff)) {
+    return where + "camera.tof = \"usb\": the colour image must be 32x32 or larger";
+  }
   if (!sc.gige && sc.faults.packet_loss > 0.0) {
     return where + "faults.packet_loss needs camera.transport = \"gige\"";
   }
@@ -184,6 +191,12 @@ expected<Scenario, std::string> parse_scenario(std::string_view text, std::strin
   std::size_t transport = sc.gige ? 1 : 0;
   camera.choice("transport", {"direct", "gige"}, transport);
   sc.gige = transport == 1;
+  std::size_t tof = sc.tof_usb ? 1 : 0;
+  camera.choice("tof", {"rig", "usb"}, tof);
+  sc.tof_usb = tof == 1;
+  double baseline = sc.tof_baseline_m;
+  camera.number("tof_baseline_m", -1.0, 1.0, baseline);
+  sc.tof_baseline_m = static_cast<float>(baseline);
   recog::detail::read_camera(camera, sc.camera);
   Section pipeline = root.sub("pipeline");
   recog::detail::read_pipeline(pipeline, sc.pipeline);
@@ -239,6 +252,14 @@ expected<Scenario, std::string> load_scenario(const std::string& path) {
     return unexpected(text.error());
   }
   return parse_scenario(*text, path);
+}
+
+lf::Intrinsics tof_camera(const Scenario& sc) noexcept {
+  // Half the size, the same field of view: pixel centres (x + 0.5) scale by one half.
+  const lf::Intrinsics& c = sc.camera;
+  return lf::Intrinsics{
+      c.fx / 2.0f, c.fy / 2.0f, (c.cx + 0.5f) / 2.0f - 0.5f, (c.cy + 0.5f) / 2.0f - 0.5f,
+      c.width / 2, c.height / 2};
 }
 
 }  // namespace lfr::tools

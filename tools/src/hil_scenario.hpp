@@ -22,7 +22,12 @@
 //   noise = true                  # ToF-like depth noise
 //   transport = "direct"          # frames handed to the pipeline; "gige": the colour frames
 //                                 # through Aravis's fake camera and the GigE backend over
-//                                 # loopback (real time only; the depth still direct)
+//                                 # loopback, triggered (real time only)
+//   tof = "rig"                   # the depth: "rig", rendered registered to the colour image;
+//                                 # "usb" (transport gige): the ToF camera emulated on the USB
+//                                 # path (umockdev), triggered by the same edges, half the
+//                                 # colour size, paired and registered by hal::RgbzAssembler
+//   tof_baseline_m = 0.02         # tof usb: the ToF camera this far left of the colour one
 //   [pipeline]                    # as in the onboard configuration (frame_rate_hz, workers, ...)
 //   [recogniser]                  # likewise
 //   [[trajectory]]                # one object in view from from_s to to_s, moving from start
@@ -35,7 +40,7 @@
 //   packet_loss = 0.0             # transport gige: GVSP packets lost (the backend asks for
 //                                 # resends; frames it cannot complete are dropped)
 //   frame_loss = 0.0              # transport direct: frames lost in transfer
-//   trigger_loss = 0.0            # transport direct: trigger pulses missed (no frame at all)
+//   trigger_loss = 0.0            # trigger pulses missed (no frame at all)
 //   disconnects = [[2.0, 4.0]]    # the camera gone from .. to (seconds)
 //   timestamp_jumps = [[5.0, -0.5]]  # from at_s on, capture times off by (seconds)
 //   busy_threads = 0              # competing threads spinning from busy_from_s to busy_to_s
@@ -115,6 +120,8 @@ struct Scenario {
   lf::Intrinsics camera{525.0f, 525.0f, 319.5f, 239.5f, 640, 480};
   bool depth = true;
   bool noise = true;
+  bool tof_usb = false;  // camera.tof = "usb": the depth over the emulated USB ToF camera
+  float tof_baseline_m = 0.02f;
   recog::PipelineConfig pipeline;
   recog::RecogniserConfig recogniser;
   std::vector<TrajectorySegment> trajectory;
@@ -123,6 +130,9 @@ struct Scenario {
 };
 
 expected<Scenario, std::string> parse_scenario(std::string_view text, std::string_view source);
+
+// The ToF camera of camera.tof = "usb": half the colour camera's size, the same field of view.
+[[nodiscard]] lf::Intrinsics tof_camera(const Scenario& sc) noexcept;
 expected<Scenario, std::string> load_scenario(const std::string& path);
 
 }  // namespace lfr::tools

@@ -1,5 +1,6 @@
 #include "lfr/hal/sync/depth_registration.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace lfr::hal {
@@ -28,6 +29,18 @@ bool is_rotation(const std::array<float, 9>& r) noexcept {
 
 }  // namespace
 
+DepthRegistration::Span DepthRegistration::footprint(float centre, float size) noexcept {
+  // Centres inside [centre - size / 2, centre + size / 2): none when the footprint is
+  // smaller than a colour pixel and falls between centres; then the nearest.
+  const auto first = static_cast<long>(std::ceil(centre - size / 2.0f));
+  const long last = static_cast<long>(std::ceil(centre + size / 2.0f)) - 1;
+  if (last < first) {
+    const long nearest = std::lround(centre);
+    return {nearest, nearest};
+  }
+  return {first, last};
+}
+
 expected<DepthRegistration, Error> DepthRegistration::create(const RigCamera& depth,
                                                              const RigCamera& colour,
                                                              const RigExtrinsics& extrinsics) {
@@ -38,6 +51,8 @@ expected<DepthRegistration, Error> DepthRegistration::create(const RigCamera& de
   r.depth_ = depth;
   r.colour_ = colour;
   r.extrinsics_ = extrinsics;
+  r.scale_u_ = colour.intrinsics.fx / depth.intrinsics.fx;
+  r.scale_v_ = colour.intrinsics.fy / depth.intrinsics.fy;
   r.rays_.resize(std::size_t{depth.width} * depth.height);
   const Intrinsics& k = depth.intrinsics;
   for (std::uint32_t v = 0; v < depth.height; ++v) {
@@ -84,18 +99,28 @@ expected<RegistrationStats, Error> DepthRegistration::register_depth(
       xn = static_cast<float>(xd);
       yn = static_cast<float>(yd);
     }
-    const long u = std::lround(xn * k.fx + k.cx);
-    const long v = std::lround(yn * k.fy + k.cy);
-    if (u < 0 || v < 0 || u >= long(colour_.width) || v >= long(colour_.height)) {
+    const float uc = xn * k.fx + k.cx;
+    const float vc = yn * k.fy + k.cy;
+    // The depth pixel's footprint in the colour image: the colour pixels whose centres it
+    // covers, at least the nearest one (a finer colour image would otherwise get holes).
+    const float scale = z / zc;
+    const Span su = footprint(uc, scale_u_ * scale);
+    const Span sv = footprint(vc, scale_v_ * scale);
+    if (su.last < 0 || sv.last < 0 || su.first >= long(colour_.width) ||
+        sv.first >= long(colour_.height)) {
       continue;
     }
     ++stats.projected;
-    float& dst = out[static_cast<std::size_t>(v) * colour_.width + static_cast<std::size_t>(u)];
-    if (dst == 0.0f) {
-      ++stats.written;
-      dst = zc;
-    } else if (zc < dst) {
-      dst = zc;  // the nearer surface hides the farther
+    for (long v = std::max(0L, sv.first); v <= std::min(sv.last, long(colour_.height) - 1); ++v) {
+      for (long u = std::max(0L, su.first); u <= std::min(su.last, long(colour_.width) - 1); ++u) {
+        float& dst = out[static_cast<std::size_t>(v) * colour_.width + static_cast<std::size_t>(u)];
+        if (dst == 0.0f) {
+          ++stats.written;
+          dst = zc;
+        } else if (zc < dst) {
+          dst = zc;  // the nearer surface hides the farther
+        }
+      }
     }
   }
   return stats;

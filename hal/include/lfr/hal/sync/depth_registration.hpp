@@ -6,8 +6,10 @@
 // nearest wins. Each depth pixel's ray is precomputed at create(); registering a frame is a
 // multiply-add and a projection per pixel and allocates nothing.
 //
-// Nearest-pixel splatting: where the colour image is finer than the depth image, the
-// registered depth has holes between samples (0, like every invalid pixel).
+// Footprint splatting: each depth sample covers the colour pixels whose centres fall inside
+// its pixel's footprint there (the focal lengths' ratio, scaled by the depth change between
+// the cameras), at least the nearest one, so a finer colour image gets no holes between
+// samples; pixels nothing lands on stay 0, like every invalid pixel.
 
 #include <array>
 #include <cstddef>
@@ -51,11 +53,19 @@ class DepthRegistration {
                                                     std::span<float> out) const noexcept;
 
  private:
+  struct Span {
+    long first;
+    long last;
+  };
+  static Span footprint(float centre, float size) noexcept;
+
   DepthRegistration() = default;
 
   RigCamera depth_;
   RigCamera colour_;
   RigExtrinsics extrinsics_;
+  float scale_u_ = 1.0f;  // colour pixels per depth pixel
+  float scale_v_ = 1.0f;
   std::vector<std::array<float, 2>> rays_;  // per depth pixel: (x / z, y / z)
 };
 
