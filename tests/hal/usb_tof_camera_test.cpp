@@ -144,6 +144,40 @@ TEST(UsbTofCamera, ATriggeredDeviceSendsOneFramePerEdgeWithItsIdAndItsScene) {
   ASSERT_TRUE(cam->release());
 }
 
+void near_scene(void* /*context*/, std::uint32_t /*trigger_id*/, std::span<float> distance_m,
+                std::span<float> reflectance) {
+  std::fill(distance_m.begin(), distance_m.end(), 0.3f);
+  std::fill(reflectance.begin(), reflectance.end(), 0.9f);
+}
+
+// A bright surface at 0.3 m saturates the samples at the model's exposure (every pixel
+// invalid); with auto-exposure the device shortens the exposure and the depth is measured.
+TEST(UsbTofCamera, AutoExposureKeepsANearSurfaceFromSaturating) {
+  for (const bool auto_exposure : {false, true}) {
+    lfr::hal::EmulatedTofOptions o;
+    o.triggered = true;
+    o.scene = &near_scene;
+    o.auto_exposure = auto_exposure;
+    auto device = lfr::hal::EmulatedTofDevice::create(kW, kH, o).value();
+    auto cam = camera();
+    ASSERT_TRUE(cam->acquire());
+    ASSERT_TRUE(cam->configure(depth_config()));
+    ASSERT_TRUE(cam->start());
+    ASSERT_TRUE(device.trigger(1));
+    auto f = cam->pop(10s);
+    ASSERT_TRUE(f);
+    const float centre = cam->images(*f).depth_m[std::size_t{kH / 2} * kW + kW / 2];
+    if (auto_exposure) {
+      EXPECT_NEAR(centre, 0.3f, 0.03f);
+    } else {
+      EXPECT_EQ(centre, 0.0f) << "saturated: no depth";
+    }
+    ASSERT_TRUE(cam->release_frame(*f));
+    ASSERT_TRUE(cam->stop());
+    ASSERT_TRUE(cam->release());
+  }
+}
+
 // Fault test: truncated frame, bad CRC, wrong magic, a sequence gap.
 TEST(UsbTofCamera, EveryMalformedFrameIsDroppedWithItsReason) {
   auto device = lfr::hal::EmulatedTofDevice::create(kW, kH).value();

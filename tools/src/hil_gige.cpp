@@ -137,6 +137,9 @@ struct GigeScene::Impl {
     o.scene = &Impl::tof_fill;
     o.scene_context = this;
     o.seed = options.seed;
+    // The scenarios range from 0.5 m to 6 m: at an exposure for 6 m the 12-bit samples of
+    // the cup at 0.5 m saturate, every pixel invalid (class accuracy 0.68 without this).
+    o.auto_exposure = true;
     const lf::Intrinsics& k = options.tof.camera;
     auto device = hal::EmulatedTofDevice::create(static_cast<std::uint16_t>(k.width),
                                                  static_cast<std::uint16_t>(k.height), o);
@@ -153,7 +156,7 @@ struct GigeScene::Impl {
     uo.decoder.intrinsics = rig_camera(k).intrinsics;
     // Where nothing is in range the sensor sees only ambient light, whose noise alone reaches
     // the default threshold's amplitude now and then (a speckle of false depths on the
-    // background); the objects, 5 m off, return ~40.
+    // background); the objects, 5 to 6 m off, return ~30 to 40.
     uo.decoder.min_amplitude = 20.0f;
     uo.transfer_timeout = std::chrono::milliseconds(200);
     uo.clock = clock;

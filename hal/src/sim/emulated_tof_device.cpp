@@ -9,6 +9,7 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <condition_variable>
 #include <cstring>
 #include <mutex>
 #include <vector>
@@ -67,7 +68,8 @@ struct EmulatedTofDevice::Impl {
   EmulatedTofOptions options;
   UMockdevTestbed* testbed = nullptr;
   UMockdevIoctlBase* handler = nullptr;
-  std::mutex mutex;  // umockdev's handler thread against the caller's
+  std::mutex mutex;              // umockdev's handler thread against the caller's
+  std::condition_variable edge;  // a trigger() came
   std::vector<UMockdevIoctlData*> flying;
   std::vector<UMockdevIoctlData*> discarded;  // cancelled, to be reaped with -ENOENT
   TofSimulator simulator;
@@ -101,7 +103,7 @@ expected<EmulatedTofDevice, Error> EmulatedTofDevice::create(std::uint16_t width
   if (options.period.count() <= 0) {
     return unexpected(Error::invalid_configuration);
   }
-  auto sim = TofSimulator::create({}, width, height, options.seed);
+  auto sim = TofSimulator::create(options.model, width, height, options.seed);
   if (!sim) {
     return unexpected(sim.error());
   }
@@ -165,6 +167,7 @@ bool EmulatedTofDevice::trigger(std::uint32_t trigger_id) {
   }
   d.pending[(d.pending_head + d.pending_count) % kPendingEdges] = trigger_id;
   ++d.pending_count;
+  d.edge.notify_all();
   return true;
 }
 
@@ -203,6 +206,20 @@ std::size_t EmulatedTofDevice::Impl::next_frame(std::uint8_t* out, std::size_t c
   if (options.scene != nullptr) {
     options.scene(options.scene_context, stamp.trigger_id, distance, reflectance);
   }
+  if (options.auto_exposure) {
+    // The brightest return's peak sample, 2 A over dark and ambient, kept to 80 % of the range.
+    float brightest = 0.0f;
+    for (std::size_t i = 0; i < distance.size(); ++i) {
+      const float d = distance[i];
+      if (d > 0.0f) {
+        brightest = std::max(brightest, std::clamp(reflectance[i], 0.0f, 1.0f) / (d * d));
+      }
+    }
+    const TofSensorModel& m = simulator.model();
+    const float room = 0.8f * static_cast<float>(kTofMaxSample) - m.dark;
+    const float peak = 2.0f * m.amplitude_at_1m * brightest + m.ambient;
+    simulator.set_exposure(peak > room ? room / peak : 1.0f);
+  }
   const auto n = simulator.synthesise(distance, reflectance, stamp, frame);
   std::size_t bytes = n ? *n : 0;
   bytes = std::min(bytes, capacity);
@@ -240,7 +257,7 @@ gboolean EmulatedTofDevice::Impl::on_ioctl(UMockdevIoctlBase* /*handler*/,
 gboolean EmulatedTofDevice::Impl::handle(UMockdevIoctlClient* client) {
   const gulong request = umockdev_ioctl_client_get_request(client);
   UMockdevIoctlData* arg = umockdev_ioctl_client_get_arg(client);
-  const std::lock_guard lock(mutex);
+  std::unique_lock lock(mutex);
   const bool reaping = request == USBDEVFS_REAPURB || request == USBDEVFS_REAPURBNDELAY;
   if (reaping && !discarded.empty()) {
     UMockdevIoctlData* urb = discarded.front();
@@ -291,11 +308,25 @@ gboolean EmulatedTofDevice::Impl::handle(UMockdevIoctlClient* client) {
     }
     case USBDEVFS_REAPURB:
     case USBDEVFS_REAPURBNDELAY: {
-      const auto now = std::chrono::steady_clock::now();
-      if (flying.empty() || now < next_due || (options.triggered && pending_count == 0)) {
+      // Nothing due: the answer waits up to a millisecond for it (an edge, or the period's
+      // end). libusb reaps until it hears EAGAIN and umockdev's node always polls ready, so
+      // an instant EAGAIN kept its event thread spinning, a core's worth beside the rig.
+      const auto ready = [this] {
+        return !flying.empty() && !unplugged && std::chrono::steady_clock::now() >= next_due &&
+               (!options.triggered || pending_count > 0);
+      };
+      if (!ready()) {
+        const auto soon = std::chrono::steady_clock::now() + std::chrono::milliseconds(1);
+        // Free-running, the period's end comes with no notification: wake for it.
+        const auto until = !options.triggered && next_due < soon ? next_due : soon;
+        edge.wait_until(lock, until, ready);
+      }
+      if (!ready()) {
+        // (Unplugged meanwhile: the next call hands the URBs in flight back as the kernel does.)
         umockdev_ioctl_client_complete(client, -1, EAGAIN);
         return TRUE;
       }
+      const auto now = std::chrono::steady_clock::now();
       next_due = now + period;
       UMockdevIoctlData* urb_data = flying.front();
       flying.erase(flying.begin());

@@ -44,12 +44,13 @@ double TofSimulator::expected_distance_m(double d) const noexcept {
 }
 
 double TofSimulator::predicted_sigma_m(double d, double reflectance) const noexcept {
-  const double a = double(model_.amplitude_at_1m) * reflectance / (d * d);
+  // At the exposure set now.
+  const double a = double(model_.amplitude_at_1m) * exposure_ * reflectance / (d * d);
   // I = a0 - a2 and Q = a3 - a1 each carry two samples' noise; their light levels add to
   // 2 (ambient + A) whatever the phase. Rounding adds 1/12 per sample.
   const double read = model_.read_noise;
-  const double var =
-      2.0 * (model_.ambient + a) / model_.electrons_per_unit + 2.0 * read * read + 2.0 / 12.0;
+  const double var = 2.0 * (model_.ambient * exposure_ + a) / model_.electrons_per_unit +
+                     2.0 * read * read + 2.0 / 12.0;
   const double sigma_phase = std::sqrt(var) / (2.0 * a);  // |(I, Q)| = 2 A
   return sigma_phase * kSpeedOfLight / (4.0 * kPi * model_.modulation_hz);
 }
@@ -65,10 +66,13 @@ expected<std::size_t, Error> TofSimulator::synthesise(std::span<const float> dis
   const float to_phase = static_cast<float>(4.0 * kPi * model_.modulation_hz / kSpeedOfLight);
   const float wiggle = model_.wiggling_m * to_phase;
   const float shot = 1.0f / model_.electrons_per_unit;
+  // The exposure scales every light the pixel integrates, the active and the ambient.
+  const float amplitude_at_1m = model_.amplitude_at_1m * exposure_;
+  const float ambient = model_.ambient * exposure_;
   const auto active = [&](std::size_t j) -> float {  // direct amplitude of pixel j
     const float dj = distance_m[j];
     return dj > 0.0f && std::isfinite(dj)
-               ? model_.amplitude_at_1m * std::clamp(reflectance[j], 0.0f, 1.0f) / (dj * dj)
+               ? amplitude_at_1m * std::clamp(reflectance[j], 0.0f, 1.0f) / (dj * dj)
                : 0.0f;
   };
   const auto r = static_cast<std::int64_t>(model_.multipath_reach_px);
@@ -119,7 +123,7 @@ expected<std::size_t, Error> TofSimulator::synthesise(std::span<const float> dis
     for (std::size_t k = 0; k < kTofPhases; ++k) {
       // cos(phase + k pi / 2) of the summed phasor: re, -im, -re, im.
       const float c = k == 0 ? re : k == 1 ? -im : k == 2 ? -re : im;
-      const float light = model_.ambient + a + c;
+      const float light = ambient + a + c;
       const float sigma =
           std::sqrt(std::max(light, 0.0f) * shot + model_.read_noise * model_.read_noise);
       const float level = model_.dark + light + sigma * normal_(rng_);
@@ -131,7 +135,7 @@ expected<std::size_t, Error> TofSimulator::synthesise(std::span<const float> dis
   h.width = width_;
   h.height = height_;
   h.modulation_hz = model_.modulation_hz;
-  h.exposure_us = model_.exposure_us;
+  h.exposure_us = static_cast<std::uint32_t>(std::lround(double(model_.exposure_us) * exposure_));
   return write_tof_frame(h, samples_, out);
 }
 

@@ -18,6 +18,7 @@
 #include <span>
 
 #include "lfr/hal/error.hpp"
+#include "lfr/hal/sim/tof_simulator.hpp"
 #include "lfr/platform/expected.hpp"
 
 namespace lfr::hal {
@@ -34,6 +35,11 @@ struct EmulatedTofOptions {
   bool triggered = false;        // one frame per trigger() edge, else free-running
   TofSceneFill scene = nullptr;  // null: a plane at 1.2 m of reflectance 0.7
   void* scene_context = nullptr;
+  TofSensorModel model;  // the sensor (its exposure: amplitude_at_1m)
+  // Shortens each frame's exposure (never lengthens it) so that its brightest return stays
+  // below saturation, as a ToF camera's auto-exposure does (a 12-bit sample at an exposure
+  // for 6 m saturates on a surface at 0.5 m).
+  bool auto_exposure = false;
   std::uint64_t seed = 11;  // of the sensor's noise
 };
 

@@ -21,6 +21,7 @@
 // a second phasor, it biases the decoded depth long near the crease, as real sensors do.
 // Decoding its output recovers d within predicted_sigma_m (a statistical test checks it).
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <random>
@@ -67,6 +68,14 @@ class TofSimulator {
   // What decoding should give for a surface at distance d: the distance the wiggling shifts
   // it to (wrapped into the unambiguous range), and the standard deviation of the decoded
   // distance from the noise (both in metres, radial).
+  // The exposure of the frames to come relative to the model's (> 0; 1 at create()): what an
+  // auto-exposure sets so that near, bright surfaces do not saturate.
+  void set_exposure(float relative) noexcept {
+    if (relative > 0.0f && std::isfinite(relative)) {
+      exposure_ = relative;
+    }
+  }
+  [[nodiscard]] float exposure() const noexcept { return exposure_; }
   [[nodiscard]] double expected_distance_m(double d) const noexcept;
   [[nodiscard]] double predicted_sigma_m(double d, double reflectance) const noexcept;
 
@@ -84,6 +93,7 @@ class TofSimulator {
   std::uint16_t width_;
   std::uint16_t height_;
   std::mt19937_64 rng_;
+  float exposure_ = 1.0f;
   std::normal_distribution<float> normal_{0.0f, 1.0f};
   std::vector<std::uint16_t> samples_;
 };
