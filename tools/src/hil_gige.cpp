@@ -107,13 +107,16 @@ struct GigeScene::Impl {
         continue;
       }
       edge_t[id % kRing].store(std::chrono::duration<double>(clock->now() - t0).count());
+      {
+        const std::lock_guard lock(sim_mutex);
+        last_edge.store(id);
+        if (sim == nullptr || !sim->pulse()) {
+          edges_refused.fetch_add(1, std::memory_order_relaxed);
+        }
+      }
+      // Second: the ToF device may be rendering its last frame (under its lock) just now.
       if (tof_device) {
         tof_device->trigger(id);  // refused only when 4 of its frames wait unread
-      }
-      const std::lock_guard lock(sim_mutex);
-      last_edge.store(id);
-      if (sim == nullptr || !sim->pulse()) {
-        edges_refused.fetch_add(1, std::memory_order_relaxed);
       }
     }
   }

@@ -112,7 +112,8 @@ class GigeScene {
   [[nodiscard]] const hal::CameraStats& camera_stats() const;
   // Zero without the ToF camera; read once stopped.
   [[nodiscard]] GigeSceneTofStats tof_stats() const;
-  // The colour frames the pairing dropped, by reason (unpaired, or pairs not popped).
+  // Colour frames completed but not handed over, by reason: still queued at the stop, and
+  // with the ToF camera those left without a depth partner or in pairs never popped.
   [[nodiscard]] std::uint64_t colour_dropped_for(hal::DropReason reason) const;
 
   struct Impl;
