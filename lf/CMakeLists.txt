@@ -32,8 +32,10 @@ lfr_add_room(lf
     src/storage/light_field_file.cpp
     src/render/cpu_renderer.cpp
     src/render/cpu_renderer_compare.cpp
+    src/render/cpu_warp.cpp
     src/render/depth_pyramid.cpp
     src/render/prepared_light_field.cpp
+    src/render/warp_levels.cpp
     src/render/ray_cast_geometry.cpp
     src/render/view_comparison.cpp
     ${lf_gl_sources}

@@ -12,6 +12,7 @@ lfr_add_test(lfr_lf_tests
     parabolic_map_test.cpp
     prepared_light_field_test.cpp
     view_comparison_test.cpp
+    warp_levels_test.cpp
   LIBS lfr::lf_offline
   LABEL lf)
 

@@ -99,8 +99,8 @@ TEST_P(RendererView, PaperAndFastMatchTheMeshAndNaiveGhosts) {
   const auto k = intrinsics(64);
   Image truth(k.pixels());
   ASSERT_TRUE(truth_renderer.render(k, pose, truth.buffers()));
-  Scores scores[3];
-  for (RenderMode m : {RenderMode::naive, RenderMode::paper, RenderMode::fast}) {
+  Scores scores[4];
+  for (RenderMode m : lfr::all_values<RenderMode>()) {
     Image view(k.pixels());
     ASSERT_TRUE(renderer.render(k, pose, m, view.buffers()));
     scores[static_cast<int>(m)] = compare(truth, view);
@@ -108,7 +108,8 @@ TEST_P(RendererView, PaperAndFastMatchTheMeshAndNaiveGhosts) {
   const auto& naive = scores[0];
   const auto& paper = scores[1];
   const auto& fast = scores[2];
-  for (const Scores* s : {&paper, &fast}) {
+  const auto& warp = scores[3];
+  for (const Scores* s : {&paper, &fast, &warp}) {
     EXPECT_GT(s->psnr_interior, 32.0);
     // Small 64x64 maps: silhouettes are a texel coarse, hence the modest union figure.
     EXPECT_GT(s->psnr_union, 24.0);
@@ -117,17 +118,23 @@ TEST_P(RendererView, PaperAndFastMatchTheMeshAndNaiveGhosts) {
   }
   EXPECT_LT(naive.psnr_interior, paper.psnr_interior - 3.0) << "no depth correction, ghosting";
   EXPECT_EQ(fast.psnr_union, paper.psnr_union) << "fast finds paper's surface";
+  // Cracks between splats or an occluder's spilled edge would cost the warp whole pixels.
+  EXPECT_GT(warp.psnr_union, paper.psnr_union - 0.5) << "warp is at least as good as paper";
 }
 
 INSTANTIATE_TEST_SUITE_P(Viewpoints, RendererView, ::testing::Range(0, 4));
 
 // Three balls that hide one another from many viewpoints: depth discontinuities, occlusion
 // and rays that pass between the parts.
-std::unique_ptr<lfr::testing::AcquiredLightField> three_balls() {
+lfr::lf::Mesh three_balls_mesh() {
   auto mesh = lfr::testing::sphere_mesh({0.0f, 0.0f, 0.0f}, 0.06f, 3);
   lfr::testing::append_mesh(mesh, lfr::testing::sphere_mesh({0.07f, 0.02f, 0.03f}, 0.035f, 3));
   lfr::testing::append_mesh(mesh, lfr::testing::sphere_mesh({-0.05f, 0.06f, -0.04f}, 0.03f, 3));
-  return lfr::testing::acquire_file(mesh, 2, 64);
+  return mesh;
+}
+
+std::unique_ptr<lfr::testing::AcquiredLightField> three_balls() {
+  return lfr::testing::acquire_file(three_balls_mesh(), 2, 64);
 }
 
 // `fast` is `paper` with the work it can prove useless skipped: the same first depth
@@ -161,6 +168,94 @@ TEST(CpuRenderer, FastRendersExactlyWhatPaperRenders) {
     }
   }
   EXPECT_GT(compared, 12 * 64 * 64 / 10) << "the views must show the objects";
+}
+
+// The warp finds paper's surfaces by warping instead of searching: where three balls hide
+// one another (occlusion edges, rays between the parts, a view from inside the bounding
+// sphere's reach), it covers what paper covers and shows the same colours and depths.
+TEST(CpuRenderer, WarpShowsWhatPaperShowsAcrossOcclusions) {
+  const auto mesh = three_balls_mesh();
+  const auto balls = lfr::testing::acquire_file(mesh, 2, 64);
+  const auto renderer = CpuRenderer::create(balls->file()).value();
+  const lfr::lf::MeshRenderer truth_renderer(mesh);
+  const glm::vec3 c = balls->file().info().centre;
+  const float r = balls->file().info().object_radius;
+  const auto k = intrinsics(64);
+  std::size_t both = 0;
+  std::size_t either = 0;
+  double colour_error = 0.0;
+  double paper_depth_error = 0.0;  // against the mesh, where all three cover
+  double warp_depth_error = 0.0;
+  std::size_t all_three = 0;
+  for (int v = 0; v < 12; ++v) {
+    const float a = 2.39996f * float(v);
+    const float z = 1.0f - 2.0f * (float(v) + 0.5f) / 12.0f;
+    const glm::vec3 dir(std::cos(a) * std::sqrt(1 - z * z), std::sin(a) * std::sqrt(1 - z * z), z);
+    const float distance = r * (v == 0 ? 1.3f : 2.0f + 0.5f * float(v % 5));
+    const auto pose = lfr::lf::Pose::look_at(c + distance * dir, c, {0.3f, 1, 0.1f});
+    Image truth(k.pixels());
+    Image paper(k.pixels());
+    Image warp(k.pixels());
+    ASSERT_TRUE(truth_renderer.render(k, pose, truth.buffers()));
+    ASSERT_TRUE(renderer.render(k, pose, RenderMode::paper, paper.buffers()));
+    ASSERT_TRUE(renderer.render(k, pose, RenderMode::warp, warp.buffers()));
+    for (std::size_t i = 0; i < k.pixels(); ++i) {
+      const bool p = paper.mask[i] != 0;
+      const bool w = warp.mask[i] != 0;
+      either += p || w ? 1 : 0;
+      if (p && w) {
+        ++both;
+        for (std::size_t ch = 0; ch < 3; ++ch) {
+          colour_error += std::abs(double(paper.rgb[i * 3 + ch]) - double(warp.rgb[i * 3 + ch]));
+        }
+        if (truth.mask[i] != 0) {
+          ++all_three;
+          paper_depth_error += std::abs(double(paper.depth[i]) - double(truth.depth[i]));
+          warp_depth_error += std::abs(double(warp.depth[i]) - double(truth.depth[i]));
+        }
+      } else if (!w) {
+        EXPECT_EQ(warp.depth[i], 0.0f);
+        EXPECT_EQ(warp.rgb[i * 3], 0);
+      }
+    }
+  }
+  ASSERT_GT(both, 12u * 64u * 64u / 10u) << "the views must show the balls";
+  EXPECT_GT(double(both) / double(either), 0.99) << "coverage IoU";
+  EXPECT_LT(colour_error / double(3 * both), 2.0) << "mean colour difference, of 255";
+  // paper's depth is its first sample that agrees within the tolerance, so up to a tolerance
+  // in front of the surface; the warp's is moved onto a camera's surface.
+  EXPECT_LT(warp_depth_error / double(all_three), double(r) / 128.0) << "metres, mean";
+  EXPECT_LT(warp_depth_error, paper_depth_error);
+}
+
+// A view larger than the warp's band is rendered band after band: no seams, nothing lost.
+TEST(CpuRenderer, WarpRendersAViewLargerThanItsBandWithoutSeams) {
+  const auto renderer = CpuRenderer::create(fixture().file).value();
+  const auto k = intrinsics(320);  // 102,400 pixels: four bands
+  const auto pose = view_from({0.2f, -0.4f, -1.0f}, 0.3f);
+  Image fast(k.pixels());
+  Image warp(k.pixels());
+  ASSERT_TRUE(renderer.render(k, pose, RenderMode::fast, fast.buffers()));
+  ASSERT_TRUE(renderer.render(k, pose, RenderMode::warp, warp.buffers()));
+  std::size_t both = 0;
+  std::size_t either = 0;
+  std::size_t holes = 0;  // inside fast's coverage (all four neighbours covered too)
+  const auto w = static_cast<std::size_t>(k.width);
+  for (std::size_t i = 0; i < k.pixels(); ++i) {
+    const bool f = fast.mask[i] != 0;
+    const bool v = warp.mask[i] != 0;
+    either += f || v ? 1 : 0;
+    both += f && v ? 1 : 0;
+    const std::size_t x = i % w;
+    const std::size_t y = i / w;
+    if (f && !v && x > 0 && y > 0 && x + 1 < w && y + 1 < k.height && fast.mask[i - 1] != 0 &&
+        fast.mask[i + 1] != 0 && fast.mask[i - w] != 0 && fast.mask[i + w] != 0) {
+      ++holes;
+    }
+  }
+  ASSERT_GT(both, k.pixels() / 4) << "the sphere fills much of the view";
+  EXPECT_GT(double(both) / double(either), 0.99);
+  EXPECT_EQ(holes, 0u) << "a seam between bands, or cracks";
 }
 
 TEST(CpuRenderer, RefusesBuffersOfTheWrongSize) {
@@ -200,7 +295,7 @@ TEST(CpuRenderer, LookingAwayRendersNothing) {
 }
 
 TEST(RenderMode, NamesRoundTrip) {
-  for (RenderMode m : {RenderMode::naive, RenderMode::paper, RenderMode::fast}) {
+  for (RenderMode m : lfr::all_values<RenderMode>()) {
     EXPECT_EQ(lfr::from_name<lfr::lf::RenderMode>(lfr::lf::name(m)), m);
   }
   EXPECT_FALSE(lfr::from_name<lfr::lf::RenderMode>("slow").has_value());
@@ -227,15 +322,17 @@ TEST(CpuRenderer, ThreadsRenderTheSameImageAsOne) {
   settings.threads = 3;
   const auto three = CpuRenderer::create(fixture().file, settings).value();
   const auto k = intrinsics(48);
-  for (int v = 0; v < 5; ++v) {
-    const auto pose = view_from({std::sin(float(v)), 0.3f, std::cos(float(v))}, 0.4f);
-    Image a(k.pixels());
-    Image b(k.pixels());
-    ASSERT_TRUE(one.render(k, pose, RenderMode::fast, a.buffers()));
-    ASSERT_TRUE(three.render(k, pose, RenderMode::fast, b.buffers()));
-    EXPECT_EQ(a.rgb, b.rgb);
-    EXPECT_EQ(a.depth, b.depth);
-    EXPECT_EQ(a.mask, b.mask);
+  for (RenderMode mode : {RenderMode::fast, RenderMode::warp}) {
+    for (int v = 0; v < 5; ++v) {
+      const auto pose = view_from({std::sin(float(v)), 0.3f, std::cos(float(v))}, 0.4f);
+      Image a(k.pixels());
+      Image b(k.pixels());
+      ASSERT_TRUE(one.render(k, pose, mode, a.buffers()));
+      ASSERT_TRUE(three.render(k, pose, mode, b.buffers()));
+      EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(mode) << " view " << v;
+      EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(mode) << " view " << v;
+      EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(mode) << " view " << v;
+    }
   }
   lfr::lf::RenderSettings none;
   none.threads = 0;

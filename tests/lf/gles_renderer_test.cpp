@@ -354,6 +354,13 @@ TEST(GlesRenderer, RefusesWhatIsBeyondItsCapacity) {
             Error::invalid_argument);
   EXPECT_TRUE(gles.render_and_compare(small, std::span(three).first(2), RenderMode::fast, o,
                                       std::span(d).first(2)));
+  // The forward warp is the CPU renderer's alone, and said so.
+  EXPECT_EQ(gles.render(small, pose, RenderMode::warp, ok.buffers()).error(),
+            Error::unsupported_mode);
+  EXPECT_EQ(gles.render_and_compare(small, std::span(three).first(2), RenderMode::warp, o,
+                                    std::span(d).first(2))
+                .error(),
+            Error::unsupported_mode);
   lfr::lf::ObservedImage no_tau{ok.rgb, ok.depth, {}};
   no_tau.depth_truncation_m = 0.0f;
   EXPECT_EQ(gles.render_and_compare(small, std::span(three).first(2), RenderMode::fast, no_tau,

@@ -27,8 +27,7 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
   std::vector<std::uint8_t> mask(k.pixels());
   // One warm-up frame per mode belongs to init: the first wake-up of the worker threads may
   // allocate inside the C library or a sanitizer's interceptors (seen under ASan).
-  for (auto mode :
-       {lfr::lf::RenderMode::naive, lfr::lf::RenderMode::paper, lfr::lf::RenderMode::fast}) {
+  for (auto mode : lfr::all_values<lfr::lf::RenderMode>()) {
     ASSERT_TRUE(renderer.render(k, lfr::lf::Pose::look_at({0, 0, -0.4f}, {0, 0, 0}, {0, 1, 0}),
                                 mode, {rgb, depth, mask}));
   }
@@ -39,14 +38,13 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
     const float a = 0.06f * static_cast<float>(frame);
     const auto pose = lfr::lf::Pose::look_at({0.4f * std::sin(a), 0.1f, -0.4f * std::cos(a)},
                                              {0, 0, 0}, {0, 1, 0});
-    for (auto mode :
-         {lfr::lf::RenderMode::naive, lfr::lf::RenderMode::paper, lfr::lf::RenderMode::fast}) {
+    for (auto mode : lfr::all_values<lfr::lf::RenderMode>()) {
       ASSERT_TRUE(renderer.render(k, pose, mode, {rgb, depth, mask}));
       covered += mask[16 * 32 + 16] != 0 ? 1 : 0;
     }
   }
   EXPECT_EQ(guard.allocations(), 0u) << "this thread: " << guard.this_thread_allocations();
-  EXPECT_EQ(covered, 300u);
+  EXPECT_EQ(covered, 400u);
 
   // Batches of candidates compared with an observed view, as the optimiser asks for them.
   const std::vector<std::uint8_t> observed_rgb = rgb;
@@ -59,9 +57,10 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
   std::vector<lfr::lf::Dissimilarity> scores(candidates.size());
   lfr::testing::AllocationGuard batch_guard;
   for (int batch = 0; batch < 10; ++batch) {
-    ASSERT_TRUE(renderer.render_and_compare(k, candidates, lfr::lf::RenderMode::fast,
-                                            {observed_rgb, observed_depth, {}}, {rgb, depth, mask},
-                                            scores));
+    for (auto mode : {lfr::lf::RenderMode::fast, lfr::lf::RenderMode::warp}) {
+      ASSERT_TRUE(renderer.render_and_compare(
+          k, candidates, mode, {observed_rgb, observed_depth, {}}, {rgb, depth, mask}, scores));
+    }
   }
   EXPECT_EQ(batch_guard.allocations(), 0u);
 }

@@ -149,7 +149,7 @@ lfr_cli_test(render_refuses_bad_backends ARGS "render --lf x.lf --backend vulkan
 lfr_cli_test(render_refuses_bad_sizes ARGS "render --lf x.lf --size 12 --out x.png" RC 2
   REGEX "--size: must be WIDTHxHEIGHT")
 lfr_cli_test(render_refuses_unknown_modes ARGS "render --lf x.lf --mode slow --out x.png" RC 2
-  REGEX "--mode: must be one of naive, paper, fast .not 'slow'")
+  REGEX "--mode: must be one of naive, paper, fast, warp .not 'slow'")
 lfr_cli_test(render_refuses_bad_poses ARGS "render --lf x.lf --pose 1,2,3 --out x.png" RC 2
   REGEX "--pose: must be rx,ry,rz,tx,ty,tz")
 lfr_cli_test(render_refuses_non_positive_focal_lengths

@@ -95,13 +95,18 @@ cv::Mat to_bgr(const Image& im, std::uint32_t w, std::uint32_t h) {
   return bgr;
 }
 
-// Ground truth, then every mode, side by side: the first view, as a picture.
+// Ground truth, then every mode the backend renders, side by side: the first view, as a
+// picture.
 bool write_picture(RenderBackend& renderer, const lf::Intrinsics& k, const lf::Pose& pose,
                    const Image& truth, const std::string& path) {
   std::vector<cv::Mat> row = {to_bgr(truth, k.width, k.height)};
   for (const lf::RenderMode m : lf::kAllRenderModes) {
     Image other(k.pixels());
-    if (auto ok = renderer.render(k, pose, m, other.buffers()); !ok) {
+    auto ok = renderer.render(k, pose, m, other.buffers());
+    if (!ok && ok.error() == lf::Error::unsupported_mode) {
+      continue;  // not on this backend (GLES has no warp): left out of the row
+    }
+    if (!ok) {
       std::cerr << "lfr lf-quality: the picture's " << lf::name(m)
                 << " view: " << lf::message(ok.error()) << '\n';
       return false;
@@ -244,7 +249,9 @@ Command add_lf_quality_command(CLI::App& lfr) {
       ->check(CLI::Range(1, 8))
       ->capture_default_str();
   app->add_option("--seed", args->seed, "Seed of the random viewpoints")->capture_default_str();
-  app->add_option("--picture", args->picture, "PNG of the first view: truth, naive, paper, fast");
+  app->add_option(
+      "--picture", args->picture,
+      "PNG of the first view: truth, then naive, paper, fast, warp (those the backend renders)");
   app->add_flag("--json", args->json, "Print one JSON object");
   return {app, [args] { return run_quality(*args); }};
 }

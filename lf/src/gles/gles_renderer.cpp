@@ -644,6 +644,9 @@ expected<void, Error> GlesRenderer::submit(const Intrinsics& k, const Pose& pose
   if (auto ok = s.context->check_thread(); !ok) {
     return ok;
   }
+  if (mode == RenderMode::warp) {
+    return unexpected(Error::unsupported_mode);  // the ray casters only, so far
+  }
   if (!k.valid() || k.width > s.options.max_width || k.height > s.options.max_height ||
       static_cast<std::size_t>(mode) > 2 || s.in_flight == s.pbo.size()) {
     return unexpected(Error::invalid_argument);
@@ -802,6 +805,9 @@ expected<void, Error> GlesRenderer::render_and_compare(const Intrinsics& k,
   State& s = *state_;
   if (auto ok = s.context->check_thread(); !ok) {
     return ok;
+  }
+  if (mode == RenderMode::warp) {
+    return unexpected(Error::unsupported_mode);
   }
   const std::size_t n = k.pixels();
   const bool has_depth = !observed.depth.empty();

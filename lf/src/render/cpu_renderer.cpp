@@ -10,6 +10,7 @@
 
 #include "lfr/lf/geometry/camera_frame.hpp"
 #include "render/colour_byte.hpp"
+#include "render/cpu_warp.hpp"
 #include "render/ray_cast_geometry.hpp"
 
 namespace lfr::lf {
@@ -111,6 +112,7 @@ expected<CpuRenderer, Error> CpuRenderer::create(
     }
     r.pool_ = std::move(*pool);
   }
+  r.warp_ = std::make_unique<detail::CpuWarp>(*r.prepared_, r.settings_.threads);
   return r;
 }
 
@@ -289,8 +291,8 @@ std::uint32_t CpuRenderer::first_agreement(std::uint32_t cam, const Ray& ray, st
   return end;
 }
 
-CpuRenderer::Hit CpuRenderer::trace(const glm::vec3& o, const glm::vec3& d,
-                                    RenderMode mode) const noexcept {
+CpuRenderer::Hit CpuRenderer::trace(const glm::vec3& o, const glm::vec3& d, RenderMode mode,
+                                    float t_from) const noexcept {
   const Hit miss{glm::vec3(0.0f), glm::vec3(0.0f), false};
   // The ray's span inside the object's bounding sphere.
   const glm::vec3 oc = o - info_.centre;
@@ -318,7 +320,7 @@ CpuRenderer::Hit CpuRenderer::trace(const glm::vec3& o, const glm::vec3& d,
   Ray ray{o,    d,      t_enter,
           step, t_exit, static_cast<std::uint32_t>(std::ceil((t_exit - t_enter) / step))};
   // Samples outside the object's box cannot agree: start at the box, stop after it.
-  float box_in = t_enter;
+  float box_in = std::max(t_enter, t_from);
   float box_out = t_exit;
   for (int a = 0; a < 3; ++a) {
     const float inv = 1.0f / d[a];
@@ -381,6 +383,10 @@ expected<void, Error> CpuRenderer::render(const Intrinsics& k, const Pose& pose,
       (!out.depth.empty() && out.depth.size() != n) ||
       (!out.mask.empty() && out.mask.size() != n)) {
     return unexpected(Error::invalid_argument);
+  }
+  if (mode == RenderMode::warp) {
+    warp_->render(*this, k, pose, out, pool_.get());
+    return {};
   }
   if (pool_) {
     // Task i renders the rows i, i + lanes, ...: interleaved rows share the work evenly

@@ -52,10 +52,11 @@ struct ViewBuffers {
   std::span<std::uint8_t> mask;
 };
 
-#define LFR_LF_RENDER_MODES(X)                                                                    \
-  X(naive, "no depth correction: every camera looks at the ray's entry into the bounding sphere") \
-  X(paper, "the paper's ray casting: fixed steps, depth agreement, divergent cameras discarded")  \
-  X(fast, "exactly paper's surface, with the stretches a min/max depth pyramid rules out skipped")
+#define LFR_LF_RENDER_MODES(X)                                                                     \
+  X(naive, "no depth correction: every camera looks at the ray's entry into the bounding sphere")  \
+  X(paper, "the paper's ray casting: fixed steps, depth agreement, divergent cameras discarded")   \
+  X(fast, "exactly paper's surface, with the stretches a min/max depth pyramid rules out skipped") \
+  X(warp, "forward warping: the cameras' texels splatted into the view, nearest surface blended")
 LFR_DECLARE_NAMED_ENUM(RenderMode, std::uint8_t, LFR_LF_RENDER_MODES);
 
 }  // namespace lfr::lf

@@ -1,8 +1,9 @@
 #pragma once
 // The light-field renderer on OpenGL ES 3 (headless, through lf::EglContext): the same three
-// modes as lf::CpuRenderer, computed per pixel by a fragment shader that follows the CPU's
-// trace step for step (lf/src/gles/shaders/light_field.frag), so that the two render the same
-// image.
+// ray-casting modes as lf::CpuRenderer (naive, paper, fast; `warp` is refused with
+// unsupported_mode: it is the CPU's alone so far), computed per pixel by a fragment shader that
+// follows the CPU's trace step for step (lf/src/gles/shaders/light_field.frag), so that the two
+// render the same image.
 //
 // At create() the light field goes to the GPU once: colour as a texture array in its stored
 // S3TC blocks where the driver samples them (else decoded once to RGB8), depth codes as an

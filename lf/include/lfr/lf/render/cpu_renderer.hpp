@@ -11,7 +11,12 @@
 //   fast   exactly paper's answer (the same samples along the ray, the same first agreement)
 //          with far less work: per camera, stretches of the ray that a min/max depth
 //          pyramid proves cannot agree are skipped whole, growing while they can be skipped
-//          and halving near the surface, and only the stretches left are sampled.
+//          and halving near the surface, and only the stretches left are sampled;
+//   warp   the loop turned around: the few cameras whose triangles the view's rays fall in
+//          project their texels into the view at the level of detail it needs, and each
+//          pixel blends its cameras' front surfaces, dropping those that see another one
+//          (render/cpu_warp.hpp). Not paper's image to the bit, but its answer without a
+//          search: an order of magnitude faster.
 // A raw light field is used in place, block codecs are decoded once, when the light field is
 // prepared (PreparedLightField, shareable with the GLES renderer); render() allocates nothing.
 
@@ -38,6 +43,10 @@
 #include "lfr/platform/worker_pool.hpp"
 
 namespace lfr::lf {
+
+namespace detail {
+class CpuWarp;
+}  // namespace detail
 
 class CpuRenderer {
  public:
@@ -66,13 +75,13 @@ class CpuRenderer {
                                            RenderMode mode, const ObservedImage& observed,
                                            const ViewBuffers& scratch,
                                            std::span<Dissimilarity> out) const noexcept;
-  // The rows y = first, first + stride, ... of a frame (what each thread does).
-  void render_rows(const Intrinsics& k, const Pose& pose, RenderMode mode, const ViewBuffers& out,
-                   std::uint32_t first, std::uint32_t stride) const noexcept;
-
   [[nodiscard]] const LightFieldInfo& info() const noexcept { return info_; }
 
  private:
+  // The rows y = first, first + stride, ... of a ray-cast frame (what each thread does).
+  void render_rows(const Intrinsics& k, const Pose& pose, RenderMode mode, const ViewBuffers& out,
+                   std::uint32_t first, std::uint32_t stride) const noexcept;
+
   struct Camera {
     glm::vec3 position;
     glm::mat3 to_camera;
@@ -118,6 +127,9 @@ class CpuRenderer {
     }
   };
 
+  // The warp finds each pixel's surface by warping and shades it as the ray casters do.
+  friend class detail::CpuWarp;
+
   explicit CpuRenderer(std::shared_ptr<const PreparedLightField> prepared);
   [[nodiscard]] Projection project(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;
@@ -132,7 +144,9 @@ class CpuRenderer {
   [[nodiscard]] std::uint32_t first_agreement(std::uint32_t cam, const Ray& ray,
                                               std::uint32_t begin,
                                               std::uint32_t end) const noexcept;
-  [[nodiscard]] Hit trace(const glm::vec3& o, const glm::vec3& d, RenderMode mode) const noexcept;
+  // The ray o + t d (d unit) from t = t_from on (earlier samples are not looked at).
+  [[nodiscard]] Hit trace(const glm::vec3& o, const glm::vec3& d, RenderMode mode,
+                          float t_from = 0.0f) const noexcept;
 
   // The maps, pyramid and geometry (shared); what the hot loops read is copied or pointed
   // to here, one indirection away.
@@ -158,6 +172,8 @@ class CpuRenderer {
   float half_res_ = 0.0f;
   float codes_per_metre_ = 0.0f;
   std::unique_ptr<WorkerPool> pool_;  // null for one thread
+  // RenderMode::warp's scratch and passes (one frame at a time, as render() is).
+  std::unique_ptr<detail::CpuWarp> warp_;
 };
 
 }  // namespace lfr::lf

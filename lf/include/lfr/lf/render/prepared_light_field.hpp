@@ -2,9 +2,9 @@
 // What both light-field renderers derive from a light field before their first frame, made
 // in one place: the settings checked, the icosphere, the maps decoded once (raw maps used in
 // place where they are aligned), the min/max depth pyramid and the ray-cast geometry (camera
-// frames, depth scale, the object's box). Shared, read-only, by every renderer made from it:
-// a block-codec light field is decoded once even when the GLES renderer falls back to the
-// CPU's, and two renderers of one light field hold one copy of its maps.
+// frames, depth scale, the object's box), and the warp's levels of detail. Shared, read-only, by
+// every renderer made from it: a block-codec light field is decoded once even when the GLES
+// renderer falls back to the CPU's, and two renderers of one light field hold one copy of its maps.
 
 #include <cstdint>
 #include <memory>
@@ -16,6 +16,7 @@
 #include "lfr/lf/geometry/parabolic_map.hpp"
 #include "lfr/lf/render/depth_pyramid.hpp"
 #include "lfr/lf/render/render_settings.hpp"
+#include "lfr/lf/render/warp_levels.hpp"
 #include "lfr/lf/storage/light_field_file.hpp"
 #include "lfr/platform/expected.hpp"
 
@@ -44,6 +45,8 @@ class PreparedLightField {
   [[nodiscard]] const ParabolicMap& map() const noexcept { return map_; }
   [[nodiscard]] const DepthPyramid& pyramid() const noexcept { return pyramid_; }
   [[nodiscard]] const detail::RayCastGeometry& geometry() const noexcept { return *geometry_; }
+  // The maps' levels of detail, as RenderMode::warp reads them.
+  [[nodiscard]] const WarpLevels& warp_levels() const noexcept { return warp_levels_; }
   // Every camera's maps, camera after camera: RGB8 colour and uint16 depth codes.
   [[nodiscard]] const std::uint8_t* colour() const noexcept { return colour_; }
   [[nodiscard]] const std::uint16_t* depth() const noexcept { return depth_; }
@@ -67,6 +70,7 @@ class PreparedLightField {
   std::vector<std::uint16_t> depth_copy_;
   DepthPyramid pyramid_;
   std::unique_ptr<const detail::RayCastGeometry> geometry_;
+  WarpLevels warp_levels_;
 };
 
 }  // namespace lfr::lf

@@ -1,0 +1,583 @@
+#include "render/cpu_warp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "lfr/lf/storage/codec.hpp"
+#include "render/colour_byte.hpp"
+#include "render/ray_cast_geometry.hpp"
+
+namespace lfr::lf::detail {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+// Texel spacing, in view pixels, that the level of detail aims at: the coarsest level whose
+// texels fall at most this far apart (at the object's centre) is warped.
+constexpr float kTargetSpacing = 1.0f;
+// A splat reaches at most this far (pixels): neighbours farther apart are on different
+// surfaces however close their depths look.
+constexpr float kLargestSplat = 8.0f;
+// Neighbouring texels whose depths differ by more than this slope (depth per lateral
+// distance, about 72 degrees) are across an edge, not on one surface.
+constexpr float kSteepestSlope = 3.0f;
+// Samples within this many discard distances of a layer's nearest are that layer: a slanted
+// surface's samples spread in depth across a pixel, and the shading finds the exact depth.
+constexpr float kLayerDepth = 4.0f;
+// How far (discard distances) a warped depth may be moved onto a camera's surface.
+constexpr float kLargestCorrection = 10.0f;
+// Nearest view depth a texel may have (metres): nothing behind or at the camera is drawn.
+constexpr float kNearest = 1e-4f;
+// Smallest barycentric weight at which a direction is taken to be inside the last pixel's
+// triangle without asking the icosphere (its own test allows for rounding on the edges).
+constexpr float kClearlyInside = 1e-4f;
+
+}  // namespace
+
+const CpuWarp::Layer CpuWarp::kEmptyLayer{kInfinity, 0.0f, 0.0f};
+
+CpuWarp::CpuWarp(const PreparedLightField& lf, std::size_t lanes)
+    : lf_(&lf),
+      cameras_(lf.geometry().cameras),
+      depth_near_(lf.info().depth_near),
+      depth_scale_(lf.geometry().depth_scale),
+      tolerance_(lf.geometry().tolerance),
+      discard_(lf.geometry().discard),
+      box_min_(lf.geometry().box_min),
+      box_max_(lf.geometry().box_max),
+      pixels_(kBandPixels),
+      slots_(3 * kBandPixels),
+      used_(lf.info().cameras, 0),
+      rects_(lf.info().cameras),
+      memory_(std::max<std::size_t>(lanes, 1)) {
+  involved_.reserve(lf.info().cameras);
+  const std::size_t res = lf.info().resolution;
+  for (RowMemory& m : memory_) {
+    m.u.resize(res);
+    m.v.resize(res);
+    m.dist.resize(res);
+    m.row.resize(res);
+  }
+}
+
+// The view rectangle the object's box projects into, a splat wider; the whole view when the
+// box reaches behind the camera. False when it misses the view.
+bool CpuWarp::object_rect(const Intrinsics& k, const Pose& pose, Band& rect) const noexcept {
+  if (box_min_.x > box_max_.x) {
+    return false;
+  }
+  float u0 = kInfinity;
+  float v0 = kInfinity;
+  float u1 = -kInfinity;
+  float v1 = -kInfinity;
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 corner((c & 1) != 0 ? box_max_.x : box_min_.x,
+                           (c & 2) != 0 ? box_max_.y : box_min_.y,
+                           (c & 4) != 0 ? box_max_.z : box_min_.z);
+    const glm::vec3 x = pose.rotation * corner + pose.translation;
+    if (x.z <= kNearest) {
+      rect = {0, 0, k.width, k.height};
+      return true;
+    }
+    const float u = k.fx * x.x / x.z + k.cx;
+    const float v = k.fy * x.y / x.z + k.cy;
+    u0 = std::min(u0, u);
+    v0 = std::min(v0, v);
+    u1 = std::max(u1, u);
+    v1 = std::max(v1, v);
+  }
+  const auto clip = [](float a, std::uint32_t n) {
+    return static_cast<std::uint32_t>(std::clamp(a, 0.0f, static_cast<float>(n)));
+  };
+  rect = {clip(std::floor(u0 - 1.0f), k.width), clip(std::floor(v0 - 1.0f), k.height),
+          clip(std::ceil(u1 + 1.0f), k.width), clip(std::ceil(v1 + 1.0f), k.height)};
+  return rect.x0 < rect.x1 && rect.y0 < rect.y1;
+}
+
+std::uint32_t CpuWarp::level_for(const Intrinsics& k, const Pose& pose,
+                                 std::uint32_t cam) const noexcept {
+  const WarpLevels& levels = lf_->warp_levels();
+  const LightFieldInfo& info = lf_->info();
+  const float z_centre = (pose.rotation * info.centre + pose.translation).z;
+  if (z_centre <= info.object_radius) {
+    return 0;  // the view is at or inside the object: finest
+  }
+  // A level-l texel at the map's centre spans levels.texels(l) angle; seen from the view at
+  // the object's distance it spans angle * distance-from-the-camera * focal / z pixels.
+  const float to_pixels =
+      glm::length(cameras_[cam].position - info.centre) * std::max(k.fx, k.fy) / z_centre;
+  std::uint32_t level = 0;
+  while (level + 1 < levels.level_count()) {
+    const auto texels = levels.texels(level + 1);
+    const std::uint32_t r = levels.resolution(level + 1);
+    const float angle = texels[std::size_t{r / 2} * r + r / 2].angle;
+    if (angle * to_pixels > kTargetSpacing) {
+      break;
+    }
+    ++level;
+  }
+  return level;
+}
+
+void CpuWarp::locate_rows(const View& view, std::uint32_t first, std::uint32_t stride) noexcept {
+  const Intrinsics& k = *view.k;
+  const Pose& pose = *view.pose;
+  const LightFieldInfo& info = lf_->info();
+  const Icosphere& sphere = lf_->sphere();
+  const glm::mat3 to_model = glm::transpose(pose.rotation);
+  const glm::vec3 o = pose.camera_centre();
+  const glm::vec3 oc = o - info.centre;
+  const float oc2 = glm::dot(oc, oc);
+  const float r2 = info.object_radius * info.object_radius;
+  const float rc2 = info.camera_radius * info.camera_radius;
+  const Band& b = view.band;
+  const std::uint32_t w = b.width();
+  std::uint32_t last_triangle = 0;
+  bool have_last = false;
+  for (std::uint32_t y = b.y0 + first; y < b.y1; y += stride) {
+    for (std::uint32_t x = b.x0; x < b.x1; ++x) {
+      const std::size_t i = std::size_t{y - b.y0} * w + (x - b.x0);
+      Pixel& px = pixels_[i];
+      px.cams[0] = kNoCamera;
+      for (std::size_t s = 0; s < 3; ++s) {
+        slots_[i * 3 + s] = {kEmptyLayer, kEmptyLayer};
+      }
+      const glm::vec3 d =
+          glm::normalize(to_model * glm::vec3((static_cast<float>(x) + 0.5f - k.cx) / k.fx,
+                                              (static_cast<float>(y) + 0.5f - k.cy) / k.fy, 1.0f));
+      // The ray's span in the object's bounding sphere, then in its box.
+      const float bd = glm::dot(oc, d);
+      const float disc = bd * bd - (oc2 - r2);
+      if (disc <= 0.0f || -bd + std::sqrt(disc) <= 0.0f) {
+        continue;
+      }
+      float t_in = 0.0f;
+      float t_out = kInfinity;
+      for (int a = 0; a < 3; ++a) {
+        const float inv = 1.0f / d[a];
+        float t1 = (box_min_[a] - o[a]) * inv;
+        float t2 = (box_max_[a] - o[a]) * inv;
+        if (t1 > t2) {
+          std::swap(t1, t2);
+        }
+        t_in = std::max(t_in, t1);
+        t_out = std::min(t_out, t2);
+      }
+      if (!(t_in <= t_out)) {
+        continue;
+      }
+      // The triangle where the ray's line enters the camera sphere; the last pixel's usually.
+      const float t_cam = -bd - std::sqrt(std::max(bd * bd - (oc2 - rc2), 0.0f));
+      const glm::vec3 p = oc + t_cam * d;
+      bool reused = false;
+      if (have_last) {
+        const auto n = sphere.edge_normals(last_triangle);
+        const float w0 = glm::dot(p, n[0]);
+        const float w1 = glm::dot(p, n[1]);
+        const float w2 = glm::dot(p, n[2]);
+        const float sum = w0 + w1 + w2;
+        // Clearly inside (not on an edge, where locate() might pick the neighbour): the same
+        // answer locate() gives, whichever pixel a thread rendered before.
+        if (sum > 0.0f && std::min({w0, w1, w2}) > kClearlyInside * sum) {
+          const float inv = 1.0f / sum;
+          const auto& v = sphere.triangles()[last_triangle].v;
+          px.cams = {static_cast<std::uint16_t>(v[0]), static_cast<std::uint16_t>(v[1]),
+                     static_cast<std::uint16_t>(v[2])};
+          px.weights = {w0 * inv, w1 * inv, w2 * inv};
+          reused = true;
+        }
+      }
+      if (!reused) {
+        const SphericalHit h = sphere.locate(p);
+        last_triangle = h.triangle;
+        have_last = true;
+        px.cams = {static_cast<std::uint16_t>(h.vertices[0]),
+                   static_cast<std::uint16_t>(h.vertices[1]),
+                   static_cast<std::uint16_t>(h.vertices[2])};
+        px.weights = h.weights;
+      }
+    }
+  }
+}
+
+void CpuWarp::splat(const View& view, std::uint16_t cam, const Rect& rect, float u, float v,
+                    float radius, float z) noexcept {
+  const std::uint32_t w = view.band.width();
+  // Pixels whose centres (i + 0.5) lie within `radius` of (u, v), in the camera's rectangle.
+  const float x_lo = std::max(std::ceil(u - radius - 0.5f), static_cast<float>(rect.x0));
+  const float x_hi = std::min(std::floor(u + radius - 0.5f), static_cast<float>(rect.x1));
+  const float y_lo = std::max(std::ceil(v - radius - 0.5f), static_cast<float>(rect.y0));
+  const float y_hi = std::min(std::floor(v + radius - 0.5f), static_cast<float>(rect.y1));
+  if (x_lo > x_hi || y_lo > y_hi) {
+    return;
+  }
+  const auto x0 = static_cast<std::uint32_t>(x_lo);
+  const auto x1 = static_cast<std::uint32_t>(x_hi);
+  const auto y0 = static_cast<std::uint32_t>(y_lo);
+  const auto y1 = static_cast<std::uint32_t>(y_hi);
+  const float inv_r = 1.0f / radius;
+  const float apart = kLayerDepth * discard_;
+  for (std::uint32_t py = y0; py <= y1; ++py) {
+    const float wy = 1.0f - std::abs(static_cast<float>(py) + 0.5f - v) * inv_r;
+    for (std::uint32_t px = x0; px <= x1; ++px) {
+      const std::size_t i = std::size_t{py} * w + px;
+      const Pixel& p = pixels_[i];
+      if (p.cams[0] == kNoCamera) {
+        continue;  // the pixel's ray misses the object
+      }
+      std::size_t s = 0;
+      while (s < 3 && p.cams[s] != cam) {
+        ++s;
+      }
+      if (s == 3) {
+        continue;  // the pixel does not use this camera
+      }
+      const float wt = wy * (1.0f - std::abs(static_cast<float>(px) + 0.5f - u) * inv_r);
+      Slot& slot = slots_[i * 3 + s];
+      const Layer fresh{z, wt * z, wt};
+      if (z < slot.front.z_front - apart) {
+        slot.back = slot.front;  // a nearer surface: the front one goes behind it
+        slot.front = fresh;
+      } else if (z <= slot.front.z_front + apart) {
+        slot.front.z_front = std::min(slot.front.z_front, z);
+        slot.front.z_sum += wt * z;
+        slot.front.w_sum += wt;
+      } else if (z < slot.back.z_front - apart) {
+        slot.back = fresh;
+      } else if (z <= slot.back.z_front + apart) {
+        slot.back.z_front = std::min(slot.back.z_front, z);
+        slot.back.z_sum += wt * z;
+        slot.back.w_sum += wt;
+      }
+    }
+  }
+}
+
+void CpuWarp::texel_bounds(const View& view, std::uint16_t cam, std::uint32_t level, int& x0,
+                           int& y0, int& x1, int& y1) const noexcept {
+  const WarpLevels& levels = lf_->warp_levels();
+  const auto res = static_cast<int>(levels.resolution(level));
+  x0 = 0;
+  y0 = 0;
+  x1 = res - 1;
+  y1 = res - 1;
+  const LightFieldInfo& info = lf_->info();
+  const Intrinsics& k = *view.k;
+  const Pose& pose = *view.pose;
+  // Every surface point lies in the object's bounding sphere, so between these view depths.
+  const float z_centre = (pose.rotation * info.centre + pose.translation).z;
+  const float z_lo = z_centre - info.object_radius;
+  const float z_hi = z_centre + info.object_radius;
+  if (z_lo <= kNearest) {
+    return;  // the view reaches into the object: every texel may show
+  }
+  const Rect& r = rects_[cam];
+  const CameraFrame& c = cameras_[cam];
+  const glm::mat3 to_model = glm::transpose(pose.rotation);
+  const float per_q = 0.5f * lf_->map().scale() * static_cast<float>(res);
+  const float half = 0.5f * static_cast<float>(res);
+  glm::vec2 lo(std::numeric_limits<float>::infinity());
+  glm::vec2 hi(-std::numeric_limits<float>::infinity());
+  // The corners of the frustum slice through the rectangle's pixels, in the camera's map.
+  for (int corner = 0; corner < 8; ++corner) {
+    const float px = static_cast<float>(view.band.x0 + ((corner & 1) != 0 ? r.x1 + 1u : r.x0));
+    const float py = static_cast<float>(view.band.y0 + ((corner & 2) != 0 ? r.y1 + 1u : r.y0));
+    const float z = (corner & 4) != 0 ? z_hi : z_lo;
+    const glm::vec3 x_view((px - k.cx) / k.fx * z, (py - k.cy) / k.fy * z, z);
+    const glm::vec3 local = c.to_camera * (to_model * (x_view - pose.translation) - c.position);
+    const float l = glm::length(local);
+    if (l + local.z <= 1e-6f * l) {
+      return;  // a corner behind the camera: no bound
+    }
+    const glm::vec2 t = half + (per_q / (l + local.z)) * glm::vec2(local.x, local.y);
+    lo = glm::min(lo, t);
+    hi = glm::max(hi, t);
+  }
+  // The slice's edges are arcs in the map (circles of radius >= per_q): their sagitta, and a
+  // splat's reach of a few texels.
+  const glm::vec2 span = hi - lo;
+  const float margin = glm::dot(span, span) / (4.0f * per_q) + 3.0f;
+  x0 = std::max(x0, static_cast<int>(std::floor(lo.x - margin)));
+  y0 = std::max(y0, static_cast<int>(std::floor(lo.y - margin)));
+  x1 = std::min(x1, static_cast<int>(std::ceil(hi.x + margin)));
+  y1 = std::min(y1, static_cast<int>(std::ceil(hi.y + margin)));
+}
+
+void CpuWarp::warp_camera(const View& view, std::uint16_t cam, RowMemory& memory) noexcept {
+  const Intrinsics& k = *view.k;
+  const Pose& pose = *view.pose;
+  const WarpLevels& levels = lf_->warp_levels();
+  const std::uint32_t level = level_for(k, pose, cam);
+  const std::uint32_t res = levels.resolution(level);
+  const auto texels = levels.texels(level);
+  const auto depth = levels.depth(level, cam);
+  const auto rows = levels.rows(level, cam);
+  const CameraFrame& c = cameras_[cam];
+  const Rect& rect = rects_[cam];
+  int tx0 = 0;
+  int ty0 = 0;
+  int tx1 = 0;
+  int ty1 = 0;
+  texel_bounds(view, cam, level, tx0, ty0, tx1, ty1);
+  // View point of a camera-local point p: pose (c + C^T p) = o + M p.
+  const glm::mat3 m = pose.rotation * glm::transpose(c.to_camera);
+  const glm::vec3 o = pose.rotation * c.position + pose.translation;
+  const float cx = k.cx - static_cast<float>(view.band.x0);
+  const float cy = k.cy - static_cast<float>(view.band.y0);
+  const float focal = std::max(k.fx, k.fy);
+  const float u_lo = static_cast<float>(rect.x0) - kLargestSplat;
+  const float u_hi = static_cast<float>(rect.x1) + 1.0f + kLargestSplat;
+  const float v_lo = static_cast<float>(rect.y0) - kLargestSplat;
+  const float v_hi = static_cast<float>(rect.y1) + 1.0f + kLargestSplat;
+  std::fill_n(memory.row.begin(), res, -2);
+  for (int y = ty0; y <= ty1; ++y) {
+    const WarpLevels::Span span = rows[static_cast<std::size_t>(y)];
+    const int first = std::max(static_cast<int>(span.first), tx0);
+    const int last = std::min(static_cast<int>(span.last), tx1 + 1);
+    bool have_left = false;
+    float left_u = 0.0f;
+    float left_v = 0.0f;
+    float left_dist = 0.0f;
+    for (int x = first; x < last; ++x) {
+      const std::size_t t = static_cast<std::size_t>(y) * res + static_cast<std::size_t>(x);
+      const auto xi = static_cast<std::size_t>(x);
+      const std::uint16_t code = depth[t];
+      if (code == kDepthEmpty) {
+        have_left = false;
+        continue;
+      }
+      const float dist = depth_near_ + static_cast<float>(code) * depth_scale_;
+      const WarpLevels::Texel& tx = texels[t];
+      const glm::vec3 p = o + m * (dist * tx.direction);
+      if (p.z <= kNearest) {
+        have_left = false;
+        continue;
+      }
+      const float inv_z = 1.0f / p.z;
+      const float u = k.fx * p.x * inv_z + cx;
+      const float v = k.fy * p.y * inv_z + cy;
+      // The splat reaches the neighbours on its surface already drawn (left, above), so the
+      // gap to each is covered whatever the surface's slant: every point of the cell between
+      // this texel and its left, upper and upper-left neighbours lies within the longest of
+      // the cell's sides and diagonals of a corner. A texel seen face on spans `step` pixels:
+      // a lone texel, or one where the surface turns away and its texels crowd together,
+      // still reaches that far.
+      const float jump = kSteepestSlope * dist * tx.angle + tolerance_;
+      const bool left = have_left && std::abs(dist - left_dist) <= jump;
+      const bool up = memory.row[xi] == y - 1 && std::abs(dist - memory.dist[xi]) <= jump;
+      const glm::vec2 dl = left ? glm::vec2(u - left_u, v - left_v) : glm::vec2(0.0f);
+      const glm::vec2 du = up ? glm::vec2(u - memory.u[xi], v - memory.v[xi]) : glm::vec2(0.0f);
+      const auto chebyshev = [](const glm::vec2& d) {
+        return std::max(std::abs(d.x), std::abs(d.y));
+      };
+      const float step = tx.angle * dist * focal * inv_z;
+      const float reach =
+          std::max({step, chebyshev(dl), chebyshev(du), chebyshev(dl + du), chebyshev(dl - du)});
+      const float radius = std::clamp(reach, 1.0f, kLargestSplat);
+      have_left = true;
+      left_u = u;
+      left_v = v;
+      left_dist = dist;
+      memory.u[xi] = u;
+      memory.v[xi] = v;
+      memory.dist[xi] = dist;
+      memory.row[xi] = y;
+      if (u < u_lo || u > u_hi || v < v_lo || v > v_hi) {
+        continue;  // lands outside the pixels that use this camera
+      }
+      splat(view, cam, rect, u, v, radius, p.z);
+    }
+  }
+}
+
+// The surfaces a pixel's cameras warped into it, nearest first: candidates for the shading.
+std::size_t CpuWarp::candidates(std::size_t i, std::array<float, 6>& z) const noexcept {
+  const Pixel& px = pixels_[i];
+  std::size_t n = 0;
+  for (std::size_t s = 0; s < 3; ++s) {
+    if (!(px.weights[s] > 0.0f)) {
+      continue;
+    }
+    for (const Layer* l : {&slots_[i * 3 + s].front, &slots_[i * 3 + s].back}) {
+      if (l->w_sum > 0.0f) {
+        const float d = l->z_sum / l->w_sum;
+        std::size_t j = n++;
+        for (; j > 0 && z[j - 1] > d; --j) {
+          z[j] = z[j - 1];
+        }
+        z[j] = d;
+      }
+    }
+  }
+  return n;
+}
+
+// A warped depth is a splat-weighted mean, and a splat may be an occluder's edge that spills
+// over the pixel. Each candidate, nearest first, is moved along the ray onto the surface of the
+// camera that sees the nearest one there; it is the pixel's surface when that camera then
+// agrees within the tolerance (as the ray casters' first agreement does) and the shading
+// confirms it (the cameras that see another surface there discarded, as theirs are). When
+// none is, the ray casters' search runs from the nearest candidate on: the warp never shows
+// less than they do.
+void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const ViewBuffers& out,
+                           std::uint32_t first, std::uint32_t stride) noexcept {
+  const Intrinsics& k = *view.k;
+  const Pose& pose = *view.pose;
+  const glm::mat3 to_model = glm::transpose(pose.rotation);
+  const glm::vec3 origin = pose.camera_centre();
+  const Band& b = view.band;
+  const std::uint32_t w = b.width();
+  for (std::uint32_t y = b.y0 + first; y < b.y1; y += stride) {
+    for (std::uint32_t x = b.x0; x < b.x1; ++x) {
+      const std::size_t i = std::size_t{y - b.y0} * w + (x - b.x0);
+      const Pixel& px = pixels_[i];
+      if (px.cams[0] == kNoCamera) {
+        continue;
+      }
+      std::array<float, 6> z{};
+      const std::size_t n = candidates(i, z);
+      if (n == 0) {
+        continue;
+      }
+      SphericalHit cams;
+      for (std::size_t s = 0; s < 3; ++s) {
+        cams.vertices[s] = px.cams[s];
+        cams.weights[s] = px.weights[s];
+      }
+      const glm::vec3 ray((static_cast<float>(x) + 0.5f - k.cx) / k.fx,
+                          (static_cast<float>(y) + 0.5f - k.cy) / k.fy, 1.0f);
+      const float length = glm::length(ray);
+      const glm::vec3 d = to_model * (ray / length);
+      CpuRenderer::Hit hit{glm::vec3(0.0f), glm::vec3(0.0f), false};
+      float tried = -kInfinity;
+      for (std::size_t j = 0; j < n && !hit.found; ++j) {
+        if (z[j] <= tried + discard_) {
+          continue;  // the same surface as one already refused
+        }
+        tried = z[j];
+        glm::vec3 point = origin + (z[j] * length) * d;
+        float correction = kInfinity;
+        std::size_t nearest = 0;
+        for (std::size_t s = 0; s < 3; ++s) {
+          if (!(px.weights[s] > 0.0f)) {
+            continue;
+          }
+          const CpuRenderer::Sample p = shader.probe(px.cams[s], point);
+          if (p.covered && p.depth != kInfinity &&
+              std::abs(p.depth - p.distance) < std::abs(correction)) {
+            correction = p.depth - p.distance;
+            nearest = s;
+          }
+        }
+        if (!(std::abs(correction) <= kLargestCorrection * discard_)) {
+          continue;
+        }
+        if (std::abs(correction) > tolerance_) {
+          point += correction * d;
+          const CpuRenderer::Sample p = shader.probe(px.cams[nearest], point);
+          if (!p.covered || !(std::abs(p.depth - p.distance) <= tolerance_)) {
+            continue;
+          }
+        }
+        hit = shader.shade(cams, point, true);
+      }
+      if (!hit.found) {
+        hit = shader.trace(origin, d, RenderMode::fast, (z[0] - discard_) * length);
+        if (!hit.found) {
+          continue;
+        }
+      }
+      const std::size_t o = std::size_t{y} * k.width + x;
+      if (!out.rgb.empty()) {
+        out.rgb[o * 3 + 0] = to_u8(hit.colour.r);
+        out.rgb[o * 3 + 1] = to_u8(hit.colour.g);
+        out.rgb[o * 3 + 2] = to_u8(hit.colour.b);
+      }
+      if (!out.depth.empty()) {
+        out.depth[o] = (pose.rotation * hit.point + pose.translation).z;
+      }
+      if (!out.mask.empty()) {
+        out.mask[o] = 255;
+      }
+    }
+  }
+}
+
+void CpuWarp::render(const CpuRenderer& shader, const Intrinsics& k, const Pose& pose,
+                     const ViewBuffers& out, WorkerPool* pool) noexcept {
+  std::fill(out.rgb.begin(), out.rgb.end(), std::uint8_t{0});
+  std::fill(out.depth.begin(), out.depth.end(), 0.0f);
+  std::fill(out.mask.begin(), out.mask.end(), std::uint8_t{0});
+  Band rect{};
+  if (!object_rect(k, pose, rect)) {
+    return;
+  }
+  const std::uint32_t lanes = pool != nullptr ? static_cast<std::uint32_t>(pool->lanes()) : 1;
+  const auto band_rows =
+      static_cast<std::uint32_t>(std::max<std::size_t>(kBandPixels / rect.width(), 1));
+  for (std::uint32_t y0 = rect.y0; y0 < rect.y1; y0 += band_rows) {
+    const View view{&k, &pose, {rect.x0, y0, rect.x1, std::min(y0 + band_rows, rect.y1)}};
+    auto locate = [&](std::size_t first, std::size_t) noexcept {
+      locate_rows(view, static_cast<std::uint32_t>(first), lanes);
+    };
+    if (pool != nullptr) {
+      pool->run(lanes, locate);
+    } else {
+      locate_rows(view, 0, 1);
+    }
+    // The cameras the band's pixels use, and where.
+    involved_.clear();
+    const std::uint32_t bw = view.band.width();
+    const std::uint32_t bh = view.band.y1 - view.band.y0;
+    for (std::uint32_t y = 0; y < bh; ++y) {
+      for (std::uint32_t x = 0; x < bw; ++x) {
+        const Pixel& px = pixels_[std::size_t{y} * bw + x];
+        if (px.cams[0] == kNoCamera) {
+          continue;
+        }
+        for (std::size_t s = 0; s < 3; ++s) {
+          if (!(px.weights[s] > 0.0f)) {
+            continue;
+          }
+          const std::uint16_t cam = px.cams[s];
+          Rect& r = rects_[cam];
+          const auto ux = static_cast<std::uint16_t>(x);
+          const auto uy = static_cast<std::uint16_t>(y);
+          if (used_[cam] == 0) {
+            used_[cam] = 1;
+            involved_.push_back(cam);
+            r = {ux, uy, ux, uy};
+          } else {
+            r = {std::min(r.x0, ux), std::min(r.y0, uy), std::max(r.x1, ux), std::max(r.y1, uy)};
+          }
+        }
+      }
+    }
+    auto warp = [&](std::size_t c, std::size_t lane) noexcept {
+      warp_camera(view, involved_[c], memory_[lane]);
+    };
+    if (pool != nullptr) {
+      pool->run(involved_.size(), warp);
+    } else {
+      for (std::size_t c = 0; c < involved_.size(); ++c) {
+        warp(c, 0);
+      }
+    }
+    for (const std::uint16_t cam : involved_) {
+      used_[cam] = 0;
+    }
+    auto resolve = [&](std::size_t first, std::size_t) noexcept {
+      resolve_rows(view, shader, out, static_cast<std::uint32_t>(first), lanes);
+    };
+    if (pool != nullptr) {
+      pool->run(lanes, resolve);
+    } else {
+      resolve_rows(view, shader, out, 0, 1);
+    }
+  }
+}
+
+}  // namespace lfr::lf::detail

@@ -1,0 +1,123 @@
+#pragma once
+// RenderMode::warp on the CPU: depth-image-based rendering of the light field. Internal to lf
+// (CpuRenderer holds one).
+//
+// The paper's renderer searches along each pixel's ray for the surface three cameras agree
+// on. The warp turns the loop around, in three passes over a band of the view:
+//   1. locate: each pixel's ray gives its icosphere triangle (where the ray's line enters the
+//      camera sphere, as the ray casters do) and its three cameras' barycentric weights;
+//   2. warp: each camera that some pixel uses projects its object texels (colour + depth =
+//      a 3D point), at the level of detail that matches the view, into the pixels that use
+//      it. A texel is a splat sized to the distance to its already projected neighbours on
+//      the same surface (so that no cracks open) with tent weights (a bilinear
+//      reconstruction where the texels fall a pixel apart); each pixel keeps per camera the
+//      front surface: samples within the tolerance of the nearest are averaged;
+//   3. resolve: per pixel, the nearest surface any of its cameras shows wins, cameras whose
+//      surface lies farther than the discard distance behind it are dropped (the paper's
+//      rejection of divergent cameras, on warped samples), the rest blended with their
+//      renormalised weights.
+// A pixel records its three cameras, so a camera writes only the slot it owns in the pixels
+// that use it: cameras warp in parallel without locks. Scratch is sized at construction (a
+// band of kBandPixels pixels; larger views are rendered band by band); render() allocates
+// nothing.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include "lfr/lf/geometry/camera_frame.hpp"
+#include "lfr/lf/geometry/view.hpp"
+#include "lfr/lf/render/cpu_renderer.hpp"
+#include "lfr/lf/render/prepared_light_field.hpp"
+#include "lfr/platform/worker_pool.hpp"
+
+namespace lfr::lf::detail {
+
+class CpuWarp {
+ public:
+  static constexpr std::size_t kBandPixels = std::size_t{160} * 160;
+
+  // `lanes`: the threads that will render with it (scratch per lane).
+  CpuWarp(const PreparedLightField& lf, std::size_t lanes);
+
+  // Renders into `out` (validated by the caller); `pool` may be null. One call at a time.
+  // `shader` is the renderer that owns this warp: it shades the surfaces found.
+  void render(const CpuRenderer& shader, const Intrinsics& k, const Pose& pose,
+              const ViewBuffers& out, WorkerPool* pool) noexcept;
+
+  // The level of detail camera `cam` would warp at for this view (for tests and tools).
+  [[nodiscard]] std::uint32_t level_for(const Intrinsics& k, const Pose& pose,
+                                        std::uint32_t cam) const noexcept;
+
+ private:
+  static constexpr std::uint16_t kNoCamera = 0xFFFF;
+  // What pass 1 finds for a pixel: its triangle's cameras and their weights.
+  struct Pixel {
+    std::array<std::uint16_t, 3> cams;  // kNoCamera in cams[0]: the ray misses the object
+    std::array<float, 3> weights;
+  };
+  // A surface one camera shows at a pixel: its nearest depth and the tent-weighted sums of
+  // its samples' depths.
+  struct Layer {
+    float z_front;
+    float z_sum;
+    float w_sum;
+  };
+  // Per camera and pixel the two nearest surfaces: the edge of a nearer one often reaches
+  // into a pixel only partly, and the surface behind it must still be there to show.
+  struct Slot {
+    Layer front;
+    Layer back;
+  };
+  static const Layer kEmptyLayer;
+  // The pixels of the band that use a camera.
+  struct Rect {
+    std::uint16_t x0, y0, x1, y1;  // inclusive
+  };
+  struct Band {
+    std::uint32_t x0, y0, x1, y1;  // pixels [x0, x1) x [y0, y1) of the view
+    [[nodiscard]] std::uint32_t width() const noexcept { return x1 - x0; }
+  };
+  // The previous row's projected texels (per lane): where each landed and at what distance.
+  struct RowMemory {
+    std::vector<float> u, v, dist;
+    std::vector<std::int32_t> row;  // the level row the entry belongs to
+  };
+  struct View {
+    const Intrinsics* k;
+    const Pose* pose;
+    Band band;
+  };
+
+  void locate_rows(const View& view, std::uint32_t first, std::uint32_t stride) noexcept;
+  void warp_camera(const View& view, std::uint16_t cam, RowMemory& memory) noexcept;
+  void splat(const View& view, std::uint16_t cam, const Rect& rect, float u, float v, float radius,
+             float z) noexcept;
+  [[nodiscard]] std::size_t candidates(std::size_t pixel, std::array<float, 6>& z) const noexcept;
+  // The texels of camera `cam`'s level `level` that can land in its rectangle of the view.
+  void texel_bounds(const View& view, std::uint16_t cam, std::uint32_t level, int& x0, int& y0,
+                    int& x1, int& y1) const noexcept;
+  void resolve_rows(const View& view, const CpuRenderer& shader, const ViewBuffers& out,
+                    std::uint32_t first, std::uint32_t stride) noexcept;
+  [[nodiscard]] bool object_rect(const Intrinsics& k, const Pose& pose, Band& rect) const noexcept;
+
+  const PreparedLightField* lf_;
+  std::vector<CameraFrame> cameras_;
+  float depth_near_ = 0.0f;
+  float depth_scale_ = 0.0f;
+  float tolerance_ = 0.0f;
+  float discard_ = 0.0f;
+  glm::vec3 box_min_{0.0f};
+  glm::vec3 box_max_{0.0f};
+  std::vector<Pixel> pixels_;
+  std::vector<Slot> slots_;              // 3 per pixel
+  std::vector<std::uint8_t> used_;       // per camera: some pixel of the band uses it
+  std::vector<std::uint16_t> involved_;  // the cameras used, in the order first met
+  std::vector<Rect> rects_;              // per camera, valid while it is involved
+  std::vector<RowMemory> memory_;        // per lane
+};
+
+}  // namespace lfr::lf::detail
