@@ -129,23 +129,6 @@ float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noe
   return info_.depth_near + (sum / weight) * depth_scale_;
 }
 
-bool CpuRenderer::colour_at(std::uint32_t cam, const glm::vec2& texel,
-                            glm::vec3& out) const noexcept {
-  const std::size_t base = std::size_t{cam} * res_ * res_;
-  const std::uint8_t* map = colour_ + base * 3;
-  glm::vec3 sum(0.0f);
-  // Background texels are left out: they would darken the silhouettes.
-  const float weight =
-      for_each_object_texel(depth_ + base, res_, texel, [&](std::size_t t, float w) {
-        sum += w * glm::vec3(map[t * 3], map[t * 3 + 1], map[t * 3 + 2]);
-      });
-  if (weight <= 1e-6f) {
-    return false;
-  }
-  out = sum / (weight * 255.0f);
-  return true;
-}
-
 // With local = R (x - c) and l = |x - c|, the unit direction is local / l and the map's disk
 // coordinate q = d.xy / (1 + d.z) = local.xy / (l + local.z): one division, no normalisation.
 CpuRenderer::Projection CpuRenderer::project(std::uint32_t cam, const glm::vec3& x) const noexcept {
@@ -160,13 +143,35 @@ CpuRenderer::Projection CpuRenderer::project(std::uint32_t cam, const glm::vec3&
   return p;
 }
 
+// The camera's bilinear depth (as depth_at) and colour at x's projection, in one walk over the
+// footprint. Background texels are left out of the colour: they would darken the silhouettes.
 CpuRenderer::Sample CpuRenderer::probe(std::uint32_t cam, const glm::vec3& x) const noexcept {
   const Projection p = project(cam, x);
-  return {p.covered ? depth_at(cam, p.texel) : kInfinity, p.distance, p.texel, p.covered};
+  Sample s{kInfinity, p.distance, p.texel, p.covered, false, glm::vec3(0.0f)};
+  if (!p.covered) {
+    return s;
+  }
+  const std::size_t base = std::size_t{cam} * res_ * res_;
+  const std::uint16_t* depth = depth_ + base;
+  const std::uint8_t* colour = colour_ + base * 3;
+  float code = 0.0f;
+  glm::vec3 sum(0.0f);
+  const float weight = for_each_object_texel(depth, res_, p.texel, [&](std::size_t t, float w) {
+    code += w * static_cast<float>(depth[t]);
+    sum += w * glm::vec3(colour[t * 3], colour[t * 3 + 1], colour[t * 3 + 2]);
+  });
+  if (weight >= 0.5f) {
+    s.depth = info_.depth_near + (code / weight) * depth_scale_;
+  }
+  if (weight > 1e-6f) {
+    s.coloured = true;
+    s.colour = sum / (weight * 255.0f);
+  }
+  return s;
 }
 
 CpuRenderer::Hit CpuRenderer::shade(const SphericalHit& cams, const glm::vec3& x,
-                                    bool check_depth) const noexcept {
+                                    bool check_depth, const Sample* probed) const noexcept {
   const float discard = settings_.tolerance * settings_.discard_factor * info_.object_radius;
   Hit h{glm::vec3(0.0f), x, false};
   float total = 0.0f;
@@ -175,15 +180,14 @@ CpuRenderer::Hit CpuRenderer::shade(const SphericalHit& cams, const glm::vec3& x
     if (w <= 0.0f) {
       continue;
     }
-    const Sample s = probe(cams.vertices[k], x);
+    const Sample s = probed != nullptr ? probed[k] : probe(cams.vertices[k], x);
     if (!s.covered || (check_depth && !(std::abs(s.depth - s.distance) <= discard))) {
       continue;  // this camera sees another surface here (occlusion, silhouette)
     }
-    glm::vec3 c;
-    if (!colour_at(cams.vertices[k], s.texel, c)) {
+    if (!s.coloured) {
       continue;
     }
-    h.colour += w * c;
+    h.colour += w * s.colour;
     total += w;
   }
   if (total > 0.0f) {

@@ -459,13 +459,15 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
         }
         tried = z[j];
         glm::vec3 point = origin + (z[j] * length) * d;
+        std::array<CpuRenderer::Sample, 3> probed{};
         float correction = kInfinity;
         std::size_t nearest = 0;
         for (std::size_t s = 0; s < 3; ++s) {
           if (!(px.weights[s] > 0.0f)) {
             continue;
           }
-          const CpuRenderer::Sample p = shader.probe(px.cams[s], point);
+          probed[s] = shader.probe(px.cams[s], point);
+          const CpuRenderer::Sample& p = probed[s];
           if (p.covered && p.depth != kInfinity &&
               std::abs(p.depth - p.distance) < std::abs(correction)) {
             correction = p.depth - p.distance;
@@ -475,12 +477,14 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
         if (!(std::abs(correction) <= kLargestCorrection * discard_)) {
           continue;
         }
-        if (std::abs(correction) > tolerance_) {
-          point += correction * d;
-          const CpuRenderer::Sample p = shader.probe(px.cams[nearest], point);
-          if (!p.covered || !(std::abs(p.depth - p.distance) <= tolerance_)) {
-            continue;
-          }
+        if (std::abs(correction) <= tolerance_) {
+          hit = shader.shade(cams, point, true, probed.data());  // it agrees where it is
+          continue;
+        }
+        point += correction * d;
+        const CpuRenderer::Sample p = shader.probe(px.cams[nearest], point);
+        if (!p.covered || !(std::abs(p.depth - p.distance) <= tolerance_)) {
+          continue;
         }
         hit = shader.shade(cams, point, true);
       }

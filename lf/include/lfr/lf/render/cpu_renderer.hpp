@@ -100,10 +100,12 @@ class CpuRenderer {
     float margin;    // metres taken off every clear stretch, against rounding
   };
   struct Sample {
-    float depth;      // metres from the camera along its ray; +inf where it sees nothing
-    float distance;   // metres from the camera to the probed point
-    glm::vec2 texel;  // continuous texel coordinates
-    bool covered;     // the probed point lies inside the camera's cone
+    float depth;        // metres from the camera along its ray; +inf where it sees nothing
+    float distance;     // metres from the camera to the probed point
+    glm::vec2 texel;    // continuous texel coordinates
+    bool covered;       // the probed point lies inside the camera's cone
+    bool coloured;      // some object texel is around it: `colour` holds their mean
+    glm::vec3 colour;   // [0, 1], the object texels' bilinear mean (background left out)
   };
   struct Hit {
     glm::vec3 colour;
@@ -134,10 +136,9 @@ class CpuRenderer {
   [[nodiscard]] Projection project(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] float depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept;
-  [[nodiscard]] bool colour_at(std::uint32_t cam, const glm::vec2& texel,
-                               glm::vec3& out) const noexcept;
-  [[nodiscard]] Hit shade(const SphericalHit& cams, const glm::vec3& x,
-                          bool check_depth) const noexcept;
+  // `probed`, when given, holds the three cameras' probes at x (those of zero weight unused).
+  [[nodiscard]] Hit shade(const SphericalHit& cams, const glm::vec3& x, bool check_depth,
+                          const Sample* probed = nullptr) const noexcept;
   [[nodiscard]] bool agrees(std::uint32_t cam, const Projection& p) const noexcept;
   [[nodiscard]] float clear_until(const RayToCamera& rc, float ta, float tb, const Projection& a,
                                   const Projection& b) const noexcept;
