@@ -83,6 +83,7 @@ starts = 2
 start_iterations = 4
 align_iterations = 5
 flip_twins = false
+render_mode = "warp"
 )"),
                                       "onboard.toml", "")
                      .value();
@@ -118,6 +119,7 @@ flip_twins = false
   EXPECT_EQ(r.start_iterations, 4u);
   EXPECT_EQ(r.align_iterations, 5u);
   EXPECT_FALSE(r.flip_twins);
+  EXPECT_EQ(r.render_mode, lfr::lf::RenderMode::warp);
   EXPECT_EQ(c.database, "objects.lfm");  // no folder given: as written
 }
 
@@ -131,6 +133,8 @@ TEST(OnboardConfig, AnythingWrongNamesTheFileTheLineAndTheKey) {
             "onboard.toml:13: pipeline.adapt: true or false");
   EXPECT_EQ(error_of(with("[pipeline]\npolicy = \"deadline\"\n")),
             "onboard.toml:13: pipeline.policy: one of normal, fifo, round_robin");
+  EXPECT_EQ(error_of(with("[recogniser]\nrender_mode = \"slow\"\n")),
+            "onboard.toml:13: recogniser.render_mode: one of naive, paper, fast, warp");
   EXPECT_EQ(error_of(with("[pipeline]\nlatency_budget_ms = nan\n")),
             "onboard.toml:13: pipeline.latency_budget_ms: a number in 0..60000");
   EXPECT_EQ(error_of(with("[pipeline]\ncpus = [0, 1, -3]\n")),

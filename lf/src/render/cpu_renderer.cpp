@@ -170,8 +170,8 @@ CpuRenderer::Sample CpuRenderer::probe(std::uint32_t cam, const glm::vec3& x) co
   return s;
 }
 
-CpuRenderer::Hit CpuRenderer::shade(const SphericalHit& cams, const glm::vec3& x,
-                                    bool check_depth, const Sample* probed) const noexcept {
+CpuRenderer::Hit CpuRenderer::shade(const SphericalHit& cams, const glm::vec3& x, bool check_depth,
+                                    const Sample* probed) const noexcept {
   const float discard = settings_.tolerance * settings_.discard_factor * info_.object_radius;
   Hit h{glm::vec3(0.0f), x, false};
   float total = 0.0f;

@@ -3,19 +3,23 @@
 // (CpuRenderer holds one).
 //
 // The paper's renderer searches along each pixel's ray for the surface three cameras agree
-// on. The warp turns the loop around, in three passes over a band of the view:
+// on. The warp finds that surface by turning the loop around, in three passes over a band of
+// the view:
 //   1. locate: each pixel's ray gives its icosphere triangle (where the ray's line enters the
 //      camera sphere, as the ray casters do) and its three cameras' barycentric weights;
-//   2. warp: each camera that some pixel uses projects its object texels (colour + depth =
-//      a 3D point), at the level of detail that matches the view, into the pixels that use
-//      it. A texel is a splat sized to the distance to its already projected neighbours on
-//      the same surface (so that no cracks open) with tent weights (a bilinear
-//      reconstruction where the texels fall a pixel apart); each pixel keeps per camera the
-//      front surface: samples within the tolerance of the nearest are averaged;
-//   3. resolve: per pixel, the nearest surface any of its cameras shows wins, cameras whose
-//      surface lies farther than the discard distance behind it are dropped (the paper's
-//      rejection of divergent cameras, on warped samples), the rest blended with their
-//      renormalised weights.
+//   2. warp: each camera that some pixel uses projects its object texels (depth = a 3D point)
+//      at the level of detail that matches the view (WarpLevels), those that can land in the
+//      rectangle of pixels using it, into those pixels. A texel is a tent splat reaching its
+//      already projected neighbours on the same surface (so that no cracks open); each pixel
+//      keeps per camera its two nearest surfaces (a splat-weighted depth each): an
+//      occluder's edge may spill over a pixel and the surface behind must still be there;
+//   3. resolve: per pixel, the surfaces found, nearest first, are confirmed as the ray
+//      casters confirm their first agreement: the depth moved onto the surface of the camera
+//      that sees it nearest, agreement within the tolerance, then shade() (cameras that see
+//      another surface there discarded, colours bilinear from the full-resolution maps). A
+//      pixel none of whose surfaces is confirmed gets fast's search from the nearest one on.
+// So the coverage and colours are the ray casters' rules at surfaces found without a search:
+// paper's image, with depths not quantised to its march steps.
 // A pixel records its three cameras, so a camera writes only the slot it owns in the pixels
 // that use it: cameras warp in parallel without locks. Scratch is sized at construction (a
 // band of kBandPixels pixels; larger views are rendered band by band); render() allocates
@@ -47,10 +51,6 @@ class CpuWarp {
   // `shader` is the renderer that owns this warp: it shades the surfaces found.
   void render(const CpuRenderer& shader, const Intrinsics& k, const Pose& pose,
               const ViewBuffers& out, WorkerPool* pool) noexcept;
-
-  // The level of detail camera `cam` would warp at for this view (for tests and tools).
-  [[nodiscard]] std::uint32_t level_for(const Intrinsics& k, const Pose& pose,
-                                        std::uint32_t cam) const noexcept;
 
  private:
   static constexpr std::uint16_t kNoCamera = 0xFFFF;
@@ -92,6 +92,9 @@ class CpuWarp {
     Band band;
   };
 
+  // The level of detail camera `cam` warps at for this view.
+  [[nodiscard]] std::uint32_t level_for(const Intrinsics& k, const Pose& pose,
+                                        std::uint32_t cam) const noexcept;
   void locate_rows(const View& view, std::uint32_t first, std::uint32_t stride) noexcept;
   void warp_camera(const View& view, std::uint16_t cam, RowMemory& memory) noexcept;
   void splat(const View& view, std::uint16_t cam, const Rect& rect, float u, float v, float radius,

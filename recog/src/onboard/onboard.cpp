@@ -78,7 +78,7 @@ expected<std::unique_ptr<Onboard>, std::string> Onboard::create(const OnboardCon
         return unexpected("cannot create a renderer: " + std::string(lf::message(r.error())));
       }
       o->renderers_.push_back(std::move(*r));
-      auto s = CpuSynthesiser::create(o->renderers_.back(), pixels);
+      auto s = CpuSynthesiser::create(o->renderers_.back(), pixels, config.recogniser.render_mode);
       if (!s) {
         return unexpected("cannot create a synthesiser: " + std::string(message(s.error())));
       }

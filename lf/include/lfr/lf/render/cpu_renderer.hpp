@@ -14,9 +14,9 @@
 //          and halving near the surface, and only the stretches left are sampled;
 //   warp   the loop turned around: the few cameras whose triangles the view's rays fall in
 //          project their texels into the view at the level of detail it needs, and each
-//          pixel blends its cameras' front surfaces, dropping those that see another one
-//          (render/cpu_warp.hpp). Not paper's image to the bit, but its answer without a
-//          search: an order of magnitude faster.
+//          pixel's surface found so is confirmed and shaded as paper confirms and shades
+//          its first agreement (render/cpu_warp.hpp): paper's coverage and colours, depths
+//          not quantised to its steps, no search (but where the warp finds nothing sure).
 // A raw light field is used in place, block codecs are decoded once, when the light field is
 // prepared (PreparedLightField, shareable with the GLES renderer); render() allocates nothing.
 
@@ -100,12 +100,12 @@ class CpuRenderer {
     float margin;    // metres taken off every clear stretch, against rounding
   };
   struct Sample {
-    float depth;        // metres from the camera along its ray; +inf where it sees nothing
-    float distance;     // metres from the camera to the probed point
-    glm::vec2 texel;    // continuous texel coordinates
-    bool covered;       // the probed point lies inside the camera's cone
-    bool coloured;      // some object texel is around it: `colour` holds their mean
-    glm::vec3 colour;   // [0, 1], the object texels' bilinear mean (background left out)
+    float depth;       // metres from the camera along its ray; +inf where it sees nothing
+    float distance;    // metres from the camera to the probed point
+    glm::vec2 texel;   // continuous texel coordinates
+    bool covered;      // the probed point lies inside the camera's cone
+    bool coloured;     // some object texel is around it: `colour` holds their mean
+    glm::vec3 colour;  // [0, 1], the object texels' bilinear mean (background left out)
   };
   struct Hit {
     glm::vec3 colour;

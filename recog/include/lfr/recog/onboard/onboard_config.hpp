@@ -48,6 +48,8 @@
 //   start_iterations = 6
 //   align_iterations = 8
 //   flip_twins = true
+//   render_mode = "fast"          # naive, paper, fast, warp (lf::RenderMode): the CPU
+//                                 # renderers' mode for the candidate views
 
 #include <string>
 #include <string_view>

@@ -97,6 +97,9 @@ struct RecogniserConfig {
   // side), refined as the starts were; the best of them all goes on.
   bool flip_twins = true;
   float roi_margin = 0.2f;  // added around the ROI on each side, share of its size
+  // How the candidate views are rendered: the synthesisers recog::Onboard makes for the
+  // recogniser render this way (a caller that makes its own chooses theirs).
+  lf::RenderMode render_mode = lf::RenderMode::fast;
   lf::SimilarityWeights weights{};
   // Which initial poses are tried (at least one) and whether they are refined: the variants
   // `lfr eval pose` compares (PnP alone, PnP + refinement, the views alone + refinement).
