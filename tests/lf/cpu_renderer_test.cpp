@@ -11,6 +11,7 @@
 
 #include "lfr/lf/offline/acquisition.hpp"
 #include "lfr/lf/offline/mesh_renderer.hpp"
+#include "lfr/lf/render/prepared_light_field.hpp"
 #include "mesh_support.hpp"
 
 namespace {
@@ -256,6 +257,28 @@ TEST(CpuRenderer, WarpRendersAViewLargerThanItsBandWithoutSeams) {
   ASSERT_GT(both, k.pixels() / 4) << "the sphere fills much of the view";
   EXPECT_GT(double(both) / double(either), 0.99);
   EXPECT_EQ(holes, 0u) << "a seam between bands, or cracks";
+}
+
+// Prepared without the warp (RenderSettings::warp): no levels of detail held, the warp refused,
+// the ray casters unchanged.
+TEST(CpuRenderer, PreparedWithoutTheWarpRefusesItAndHoldsNoLevels) {
+  lfr::lf::RenderSettings without;
+  without.warp = false;
+  const auto lean = lfr::lf::PreparedLightField::create(fixture().file, without).value();
+  const auto full = lfr::lf::PreparedLightField::create(fixture().file).value();
+  EXPECT_EQ(lean->warp_levels().bytes(), 0u);
+  EXPECT_GT(full->warp_levels().bytes(), 0u);
+  const auto renderer = CpuRenderer::create(lean).value();
+  const auto k = intrinsics(32);
+  const auto pose = view_from({0.2f, -0.4f, -1.0f}, 0.3f);
+  Image view(k.pixels());
+  EXPECT_EQ(renderer.render(k, pose, RenderMode::warp, view.buffers()).error(),
+            lfr::lf::Error::unsupported_mode);
+  Image fast(k.pixels());
+  ASSERT_TRUE(renderer.render(k, pose, RenderMode::fast, view.buffers()));
+  ASSERT_TRUE(CpuRenderer::create(full).value().render(k, pose, RenderMode::fast, fast.buffers()));
+  EXPECT_EQ(view.rgb, fast.rgb);
+  EXPECT_EQ(view.depth, fast.depth);
 }
 
 TEST(CpuRenderer, RefusesBuffersOfTheWrongSize) {

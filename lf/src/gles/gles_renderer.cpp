@@ -203,6 +203,7 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
                                                              const LightFieldFile& lf,
                                                              RenderSettings settings,
                                                              GlesRendererOptions options) {
+  settings.warp = false;  // GLES refuses RenderMode::warp: its levels would go unused
   auto prepared = PreparedLightField::create(lf, settings);
   if (!prepared) {
     return unexpected(failure(prepared.error()));

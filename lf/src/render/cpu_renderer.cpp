@@ -112,7 +112,9 @@ expected<CpuRenderer, Error> CpuRenderer::create(
     }
     r.pool_ = std::move(*pool);
   }
-  r.warp_ = std::make_unique<detail::CpuWarp>(*r.prepared_, r.settings_.threads);
+  if (r.settings_.warp) {
+    r.warp_ = std::make_unique<detail::CpuWarp>(*r.prepared_, r.settings_.threads);
+  }
   return r;
 }
 
@@ -326,17 +328,7 @@ CpuRenderer::Hit CpuRenderer::trace(const glm::vec3& o, const glm::vec3& d, Rend
   // Samples outside the object's box cannot agree: start at the box, stop after it.
   float box_in = std::max(t_enter, t_from);
   float box_out = t_exit;
-  for (int a = 0; a < 3; ++a) {
-    const float inv = 1.0f / d[a];
-    float t1 = (box_min_[a] - o[a]) * inv;
-    float t2 = (box_max_[a] - o[a]) * inv;
-    if (t1 > t2) {
-      std::swap(t1, t2);
-    }
-    box_in = std::max(box_in, t1);
-    box_out = std::min(box_out, t2);
-  }
-  if (!(box_in <= box_out)) {
+  if (!detail::clip_to_box(o, d, box_min_, box_max_, box_in, box_out)) {
     return miss;
   }
   const auto box_first =
@@ -389,6 +381,9 @@ expected<void, Error> CpuRenderer::render(const Intrinsics& k, const Pose& pose,
     return unexpected(Error::invalid_argument);
   }
   if (mode == RenderMode::warp) {
+    if (!warp_) {
+      return unexpected(Error::unsupported_mode);
+    }
     warp_->render(*this, k, pose, out, pool_.get());
     return {};
   }

@@ -156,17 +156,7 @@ void CpuWarp::locate_rows(const View& view, std::uint32_t first, std::uint32_t s
       }
       float t_in = 0.0f;
       float t_out = kInfinity;
-      for (int a = 0; a < 3; ++a) {
-        const float inv = 1.0f / d[a];
-        float t1 = (box_min_[a] - o[a]) * inv;
-        float t2 = (box_max_[a] - o[a]) * inv;
-        if (t1 > t2) {
-          std::swap(t1, t2);
-        }
-        t_in = std::max(t_in, t1);
-        t_out = std::min(t_out, t2);
-      }
-      if (!(t_in <= t_out)) {
+      if (!clip_to_box(o, d, box_min_, box_max_, t_in, t_out)) {
         continue;
       }
       // The triangle where the ray's line enters the camera sphere; the last pixel's usually.

@@ -56,8 +56,10 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
   p->pyramid_ = std::move(*pyramid);
   p->geometry_ = std::make_unique<const detail::RayCastGeometry>(
       detail::ray_cast_geometry(p->info_, p->sphere_, p->map_, p->depth_, settings));
-  p->warp_levels_ = WarpLevels(p->map_, res, p->info_.cameras, p->colour_, p->depth_,
-                               p->geometry_->tolerance / p->geometry_->depth_scale);
+  if (settings.warp) {
+    p->warp_levels_ = WarpLevels(p->map_, res, p->info_.cameras, p->colour_, p->depth_,
+                                 p->geometry_->tolerance / p->geometry_->depth_scale);
+  }
   return std::shared_ptr<const PreparedLightField>(std::move(p));
 }
 

@@ -2,7 +2,9 @@
 // What the light-field ray casters (CpuRenderer, GlesRenderer) derive from a light field
 // before the first frame, computed in one place so that both trace the same rays. Internal.
 
+#include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -30,6 +32,24 @@ struct RayCastGeometry {
   glm::vec3 box_min{1.0f};
   glm::vec3 box_max{-1.0f};
 };
+
+// Narrows [t_in, t_out] to where the ray o + t d lies inside the box [box_min, box_max] (the
+// slab test); false when nothing of the span is left. Inline: both ray casters run it per
+// pixel.
+inline bool clip_to_box(const glm::vec3& o, const glm::vec3& d, const glm::vec3& box_min,
+                        const glm::vec3& box_max, float& t_in, float& t_out) noexcept {
+  for (int a = 0; a < 3; ++a) {
+    const float inv = 1.0f / d[a];
+    float t1 = (box_min[a] - o[a]) * inv;
+    float t2 = (box_max[a] - o[a]) * inv;
+    if (t1 > t2) {
+      std::swap(t1, t2);
+    }
+    t_in = std::max(t_in, t1);
+    t_out = std::min(t_out, t2);
+  }
+  return t_in <= t_out;
+}
 
 // `depth`: every camera's map of depth codes, map after map.
 [[nodiscard]] RayCastGeometry ray_cast_geometry(const LightFieldInfo& info, const Icosphere& sphere,

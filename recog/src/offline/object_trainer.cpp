@@ -242,7 +242,9 @@ expected<ObjectDatabase, Error> train_objects(std::span<const TrainingObject> ob
   std::vector<TrainingFeature> features;
   for (std::size_t c = 0; c < objects.size(); ++c) {
     const lf::LightFieldFile& file = *objects[c].light_field;
-    auto prepared = lf::PreparedLightField::create(file, lf::RenderSettings{});
+    lf::RenderSettings settings;
+    settings.warp = false;  // its views are rendered `fast`
+    auto prepared = lf::PreparedLightField::create(file, settings);
     if (!prepared) {
       return unexpected(Error::invalid_input);
     }

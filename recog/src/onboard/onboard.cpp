@@ -57,9 +57,13 @@ expected<std::unique_ptr<Onboard>, std::string> Onboard::create(const OnboardCon
   }
   // Each light field prepared once; every worker renders it through its own renderer (a
   // renderer serves one frame at a time), so the workers never wait for each other.
+  // The warp's levels of detail only where the recogniser renders that way (a third more
+  // memory per light field otherwise unused).
+  lf::RenderSettings settings;
+  settings.warp = config.recogniser.render_mode == lf::RenderMode::warp;
   std::vector<std::shared_ptr<const lf::PreparedLightField>> prepared;
   for (const lf::LightFieldFile& f : o->files_) {
-    auto p = lf::PreparedLightField::create(f, lf::RenderSettings{});
+    auto p = lf::PreparedLightField::create(f, settings);
     if (!p) {
       return unexpected("cannot prepare light field " + hex(f.identity()) + ": " +
                         std::string(lf::message(p.error())));

@@ -160,9 +160,7 @@ void read_recogniser(Section& s, RecogniserConfig& r) {
   s.integer("start_iterations", 1, 1000, r.start_iterations);
   s.integer("align_iterations", 0, 200, r.align_iterations);
   s.boolean("flip_twins", r.flip_twins);
-  std::size_t mode = static_cast<std::size_t>(r.render_mode);
-  s.choice("render_mode", {"naive", "paper", "fast", "warp"}, mode);
-  r.render_mode = lf::kAllRenderModes[mode];
+  s.named("render_mode", r.render_mode);
   s.finish();
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -21,6 +22,7 @@
 #include "lfr/lf/geometry/view.hpp"
 #include "lfr/platform/clock.hpp"
 #include "lfr/platform/expected.hpp"
+#include "lfr/platform/named_enum.hpp"
 #include "lfr/recog/pipeline/pipeline.hpp"
 #include "lfr/recog/pose/recogniser.hpp"
 
@@ -136,6 +138,20 @@ class Section {
       expected += (i++ == 0 ? " " : ", ") + std::string(name);
     }
     fail(*n, key, expected);
+  }
+  // A named enum's value (lfr/platform/named_enum.hpp), by its name.
+  template <NamedEnum E>
+  void named(std::string_view key, E& value) {
+    const toml::node* n = find(key);
+    if (n == nullptr) {
+      return;
+    }
+    const auto v = n->value_exact<std::string>();
+    if (const std::optional<E> e = v ? from_name<E>(*v) : std::nullopt) {
+      value = *e;
+      return;
+    }
+    fail(*n, key, "one of " + joined_names<E>());
   }
   void require(std::string_view key) {
     if (ok() && (table_ == nullptr || !table_->contains(key))) {

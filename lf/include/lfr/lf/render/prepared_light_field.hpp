@@ -45,7 +45,7 @@ class PreparedLightField {
   [[nodiscard]] const ParabolicMap& map() const noexcept { return map_; }
   [[nodiscard]] const DepthPyramid& pyramid() const noexcept { return pyramid_; }
   [[nodiscard]] const detail::RayCastGeometry& geometry() const noexcept { return *geometry_; }
-  // The maps' levels of detail, as RenderMode::warp reads them.
+  // The maps' levels of detail, as RenderMode::warp reads them (empty unless settings().warp).
   [[nodiscard]] const WarpLevels& warp_levels() const noexcept { return warp_levels_; }
   // Every camera's maps, camera after camera: RGB8 colour and uint16 depth codes.
   [[nodiscard]] const std::uint8_t* colour() const noexcept { return colour_; }
