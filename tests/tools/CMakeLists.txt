@@ -101,6 +101,9 @@ lfr_script_test(pose_models SCRIPT pose_models DATA TIMEOUT 600
 lfr_script_test(hil_scenarios SCRIPT hil_scenarios DATA TIMEOUT 600
   DEFINES "MODELS=${LFR_DATA_DIR}/models" "SCENARIOS=${PROJECT_SOURCE_DIR}/scenarios"
           "WORK=${CMAKE_CURRENT_BINARY_DIR}/hil")
+# The duck from behind: the initial poses' twins find its side (and without them it is not).
+lfr_script_test(hil_twins SCRIPT hil_twins DATA TIMEOUT 600
+  DEFINES "MODELS=${LFR_DATA_DIR}/models" "WORK=${CMAKE_CURRENT_BINARY_DIR}/hil_twins")
 # The HIL over the simulated GigE camera (one at a time with the GigE tests: the loopback
 # addresses' control port).
 if(LFR_WITH_ARAVIS)

@@ -122,8 +122,23 @@ struct Recogniser::State {
   bool refine_starts(const RecogniserFrame& f, const detail::Found& found,
                      const RecogniserConfig& c, const Deadline& deadline, ScoredPose& best,
                      std::size_t& chosen, Recognition& out) noexcept;
-  // `best`'s twins (RecogniserConfig::flip_twins) refined like the starts; `best` becomes the
-  // best of them all. False when the deadline cut it short.
+  // `p` turned half round about `axis` (camera frame) through the object's centre, then
+  // aligned to the frame's points (or outlined to its silhouette) as the initial poses are.
+  [[nodiscard]] lf::Pose twin(const RecogniserFrame& f, const RecogniserConfig& c,
+                              const lf::Pose& p, std::uint16_t class_id,
+                              const glm::vec3& axis) noexcept;
+  // `p`'s twin about the object's own axis most nearly across the line of sight.
+  [[nodiscard]] lf::Pose other_side(const RecogniserFrame& f, const RecogniserConfig& c,
+                                    const lf::Pose& p, std::uint16_t class_id) noexcept;
+  // `p`'s twins (RecogniserConfig::flip_twins) about the silhouette's two axes and about the
+  // line of sight.
+  [[nodiscard]] std::array<lf::Pose, 3> silhouette_twins(const RecogniserFrame& f,
+                                                         const detail::Found& found,
+                                                         const RecogniserConfig& c,
+                                                         const lf::Pose& p,
+                                                         std::uint16_t class_id) noexcept;
+  // `best`'s twins refined like the starts; `best` becomes the best of them all. False when
+  // the deadline cut it short.
   bool try_twins(const RecogniserFrame& f, const detail::Found& found, const RecogniserConfig& c,
                  const Deadline& deadline, ScoredPose& best, Recognition& out) noexcept;
   // The frame's points (with depth) or its silhouette's boundary (without), for the
@@ -525,36 +540,59 @@ bool Recogniser::State::refine_starts(const RecogniserFrame& f, const detail::Fo
   return in_time;
 }
 
-bool Recogniser::State::try_twins(const RecogniserFrame& f, const detail::Found& found,
-                                  const RecogniserConfig& c, const Deadline& deadline,
-                                  ScoredPose& best, Recognition& out) noexcept {
-  const glm::vec3 centre = db->objects()[best.class_id].centre;
-  const glm::vec3 at = best.pose.rotation * centre + best.pose.translation;
-  const glm::vec3 sight = glm::normalize(at);
-  // The turns are about lines through the object's centre: along the silhouette's axes and
-  // the line of sight. (Through the silhouette's centroid instead, which maps a symmetric
-  // silhouette onto itself more exactly, fixed fewer of the 70 frames: bench/RESULTS.md.)
+lf::Pose Recogniser::State::twin(const RecogniserFrame& f, const RecogniserConfig& c,
+                                 const lf::Pose& p, std::uint16_t class_id,
+                                 const glm::vec3& axis) noexcept {
+  const glm::vec3 at = p.rotation * db->objects()[class_id].centre + p.translation;
+  const lf::Pose turned = rotate_about(p, axis, std::numbers::pi_v<float>, at);
+  return contour_ready && cloud_count == 0 ? outlined(turned, class_id, f.k)
+                                           : aligned(turned, class_id, c);
+}
+
+lf::Pose Recogniser::State::other_side(const RecogniserFrame& f, const RecogniserConfig& c,
+                                       const lf::Pose& p, std::uint16_t class_id) noexcept {
+  const glm::vec3 sight =
+      glm::normalize(p.rotation * db->objects()[class_id].centre + p.translation);
+  glm::length_t across = 0;
+  for (glm::length_t a = 1; a < 3; ++a) {
+    if (std::abs(glm::dot(p.rotation[a], sight)) < std::abs(glm::dot(p.rotation[across], sight))) {
+      across = a;
+    }
+  }
+  return twin(f, c, p, class_id, p.rotation[across]);
+}
+
+std::array<lf::Pose, 3> Recogniser::State::silhouette_twins(const RecogniserFrame& f,
+                                                            const detail::Found& found,
+                                                            const RecogniserConfig& c,
+                                                            const lf::Pose& p,
+                                                            std::uint16_t class_id) noexcept {
+  const glm::vec3 sight =
+      glm::normalize(p.rotation * db->objects()[class_id].centre + p.translation);
+  // (Turns through the silhouette's centroid instead, which maps a symmetric silhouette onto
+  // itself more exactly, fixed fewer of the 70 frames: bench/RESULTS.md.)
   const glm::vec2 axis =
       silhouette_axis(found.has_mask ? std::span<const std::uint8_t>(foreground).first(f.k.pixels())
                                      : std::span<const std::uint8_t>(),
                       f.k.width, found.roi);
   glm::vec3 along(axis.x, axis.y, 0.0f);
   along = glm::normalize(along - glm::dot(along, sight) * sight);
-  const std::array<glm::vec3, 3> turns{along, glm::cross(sight, along), sight};
+  return {twin(f, c, p, class_id, along), twin(f, c, p, class_id, glm::cross(sight, along)),
+          twin(f, c, p, class_id, sight)};
+}
+
+bool Recogniser::State::try_twins(const RecogniserFrame& f, const detail::Found& found,
+                                  const RecogniserConfig& c, const Deadline& deadline,
+                                  ScoredPose& best, Recognition& out) noexcept {
+  const glm::vec3 centre = db->objects()[best.class_id].centre;
   const CropWindow w = detail::crop_window(found.roi, c.roi_margin, c.levels[0]);
   const lf::ObservedImage observed = observe(f, found, w, best.class_id);
   RefineOptions o = level_options(c, 0);
   o.max_iterations = c.start_iterations;
   const ScoredPose from = best;
-  for (const glm::vec3& turn : turns) {
-    lf::Pose twin = rotate_about(from.pose, turn, std::numbers::pi_v<float>, at);
-    if (contour_ready && cloud_count == 0) {
-      twin = outlined(twin, from.class_id, f.k);
-    } else {
-      twin = aligned(twin, from.class_id, c);
-    }
+  for (const lf::Pose& t : silhouette_twins(f, found, c, from.pose, from.class_id)) {
     const RefineResult r = refiner.refine(*synthesisers[from.class_id], w.intrinsics(f.k), observed,
-                                          twin, centre, o, *clock, deadline);
+                                          t, centre, o, *clock, deadline);
     out.iterations += r.iterations;
     if (r.score < best.score) {
       best = {r.pose, r.score, from.class_id, from.init};
@@ -645,8 +683,21 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
     const bool aligning = c.align_iterations > 0 && cloud_count > 0;
     const std::size_t rendered =
         aligning ? rank_aligned(f, kept, cand.class_id, c, deadline, placed) : kept;
-    for (std::size_t i = 0; i < rendered; ++i) {
-      batch_poses[filled++] = aligning ? fits[i].pose : outlined(placed(i), cand.class_id, f.k);
+    // With depth, the best-fitting pair's twin beside them: turned half round about the
+    // object's own axis (of the frame its model was made in: up, forward, across) most nearly
+    // across the line of sight, which shows the object's other side. Its silhouette and
+    // points can fit as well as this side's (the duck from behind and from the front), so that
+    // every pair the templates rank first may come from the wrong side; the comparison, which
+    // sees the colours, tells the two apart at once. (About the silhouette's axes, or the
+    // surface's principal axes, the twin lands too far from the other side; without depth the
+    // outlined twins cost one frame of 70; twins about all three object axes cost too much
+    // time on a loaded machine: bench/RESULTS.md.)
+    const bool twinned = c.flip_twins && aligning && rendered > 0;
+    for (std::size_t i = 0; i < rendered + (twinned ? 1 : 0); ++i) {
+      batch_poses[filled++] = twinned && i == rendered
+                                  ? other_side(f, c, fits[0].pose, cand.class_id)
+                              : aligning ? fits[i].pose
+                                         : outlined(placed(i), cand.class_id, f.k);
       // Past the deadline with nothing scored yet: score what there is, at once (anytime).
       const bool late = start_count == 0 && deadline.expired(*clock);
       if ((filled == batch || late) && !flush()) {

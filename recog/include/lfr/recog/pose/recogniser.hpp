@@ -15,8 +15,9 @@
 //      placed where the ROI says (the silhouette's box fitted to it, the depth from the
 //      frame's where there is some), plus PnP's pose; with depth, each aligned to the
 //      foreground's points (ICP on the object's surface), without depth but with a
-//      silhouette, its outline aligned to the silhouette's boundary; rendered small and
-//      compared, the best kept.
+//      silhouette, its outline aligned to the silhouette's boundary; with depth, the best
+//      fit's twin besides (`flip_twins`: turned half round to show the object's other side);
+//      rendered small and compared, the best kept.
 //   5. refinement by synthesis (PoseRefiner): the best `starts` refined briefly at the
 //      coarsest level, the best of them and its half-turned twins (`flip_twins`) likewise;
 //      the winner coarse to fine over `levels` (the crop's larger side in pixels), until the
@@ -94,7 +95,9 @@ struct RecogniserConfig {
   bool contour_align = true;
   // The best start's twins, turned half round about the silhouette's two axes and about the
   // line of sight (what the silhouette cannot tell from it: the duck's, the banana's other
-  // side), refined as the starts were; the best of them all goes on.
+  // side), refined as the starts were; the best of them all goes on. With depth, also the
+  // best-fitting initial pose's twin about the object's own axis most nearly across the line
+  // of sight, compared with the initial poses (the duck from behind, taken for its front).
   bool flip_twins = true;
   float roi_margin = 0.2f;  // added around the ROI on each side, share of its size
   // How the candidate views are rendered: the synthesisers recog::Onboard makes for the
