@@ -330,6 +330,7 @@ struct Rig {
   std::vector<lf::MeshRasteriser> tof_rasterisers;
   std::vector<float> tof_z;
   std::vector<std::uint8_t> tof_mask;
+  std::vector<float> tof_ray;  // per pixel: the ray's length per metre of z, made once
 };
 
 expected<Rig, std::string> load_rig(const Scenario& sc, const HilOptions& opt, const Clock& clock) {
@@ -355,7 +356,7 @@ expected<Rig, std::string> load_rig(const Scenario& sc, const HilOptions& opt, c
   if (!onboard) {
     return unexpected(onboard.error());
   }
-  Rig rig{std::move(*objects), std::move(*onboard), {}, {}, {}, {}};
+  Rig rig{std::move(*objects), std::move(*onboard), {}, {}, {}, {}, {}};
   for (const SceneObject& o : rig.objects.objects) {
     auto r = lf::MeshRasteriser::create(o.mesh, sc.camera.width, sc.camera.height);
     if (!r) {
@@ -371,6 +372,14 @@ expected<Rig, std::string> load_rig(const Scenario& sc, const HilOptions& opt, c
       rig.tof_rasterisers.push_back(std::move(*t));
       rig.tof_z.assign(k.pixels(), 0.0f);
       rig.tof_mask.assign(k.pixels(), 0);
+      rig.tof_ray.resize(k.pixels());
+      for (std::uint32_t v = 0; v < k.height; ++v) {
+        for (std::uint32_t u = 0; u < k.width; ++u) {
+          const float x = (static_cast<float>(u) - k.cx) / k.fx;
+          const float y = (static_cast<float>(v) - k.cy) / k.fy;
+          rig.tof_ray[std::size_t{v} * k.width + u] = std::sqrt(1.0f + x * x + y * y);
+        }
+      }
     }
   }
   return rig;
@@ -440,14 +449,9 @@ void render_tof(const Scenario& sc, Rig& rig, double t, std::span<float> distanc
       std::fill(rig.tof_z.begin(), rig.tof_z.end(), 0.0f);  // refused: nothing seen
     }
   }
-  for (std::uint32_t v = 0; v < k.height; ++v) {
-    for (std::uint32_t u = 0; u < k.width; ++u) {
-      const std::size_t i = std::size_t{v} * k.width + u;
-      const float x = (static_cast<float>(u) - k.cx) / k.fx;
-      const float y = (static_cast<float>(v) - k.cy) / k.fy;
-      distance_m[i] = rig.tof_z[i] * std::sqrt(1.0f + x * x + y * y);
-      reflectance[i] = rig.tof_z[i] > 0.0f ? kReflectance : 0.0f;
-    }
+  for (std::size_t i = 0; i < rig.tof_z.size(); ++i) {
+    distance_m[i] = rig.tof_z[i] * rig.tof_ray[i];
+    reflectance[i] = rig.tof_z[i] > 0.0f ? kReflectance : 0.0f;
   }
 }
 
