@@ -462,8 +462,8 @@ Command add_eval_pose_command(CLI::App& eval) {
   app->add_flag("--no-contour", args->no_contour,
                 "Without depth: initial poses not aligned to the silhouette's outline");
   app->add_flag("--no-twins", args->no_twins,
-                "The best start's half-turned twins (about the silhouette's axes and the line "
-                "of sight) not tried");
+                "No half-turned twins: neither the best start's (about the silhouette's axes "
+                "and the line of sight) nor, with depth, the best initial pose's other side");
   app->add_flag("--json", args->json, "Print one JSON object on one line");
   return {app, [args] { return run_eval_pose(*args); }};
 }
