@@ -130,13 +130,12 @@ struct Recogniser::State {
   // `p`'s twin about the object's own axis most nearly across the line of sight.
   [[nodiscard]] lf::Pose other_side(const RecogniserFrame& f, const RecogniserConfig& c,
                                     const lf::Pose& p, std::uint16_t class_id) noexcept;
-  // `p`'s twins (RecogniserConfig::flip_twins) about the silhouette's two axes and about the
-  // line of sight.
-  [[nodiscard]] std::array<lf::Pose, 3> silhouette_twins(const RecogniserFrame& f,
-                                                         const detail::Found& found,
-                                                         const RecogniserConfig& c,
-                                                         const lf::Pose& p,
-                                                         std::uint16_t class_id) noexcept;
+  // The lines (camera frame) that `p`'s twins (RecogniserConfig::flip_twins) turn about:
+  // the silhouette's two axes and the line of sight.
+  [[nodiscard]] std::array<glm::vec3, 3> silhouette_turns(const RecogniserFrame& f,
+                                                          const detail::Found& found,
+                                                          const lf::Pose& p,
+                                                          std::uint16_t class_id) const noexcept;
   // `best`'s twins refined like the starts; `best` becomes the best of them all. False when
   // the deadline cut it short.
   bool try_twins(const RecogniserFrame& f, const detail::Found& found, const RecogniserConfig& c,
@@ -562,11 +561,9 @@ lf::Pose Recogniser::State::other_side(const RecogniserFrame& f, const Recognise
   return twin(f, c, p, class_id, p.rotation[across]);
 }
 
-std::array<lf::Pose, 3> Recogniser::State::silhouette_twins(const RecogniserFrame& f,
-                                                            const detail::Found& found,
-                                                            const RecogniserConfig& c,
-                                                            const lf::Pose& p,
-                                                            std::uint16_t class_id) noexcept {
+std::array<glm::vec3, 3> Recogniser::State::silhouette_turns(
+    const RecogniserFrame& f, const detail::Found& found, const lf::Pose& p,
+    std::uint16_t class_id) const noexcept {
   const glm::vec3 sight =
       glm::normalize(p.rotation * db->objects()[class_id].centre + p.translation);
   // (Turns through the silhouette's centroid instead, which maps a symmetric silhouette onto
@@ -577,8 +574,7 @@ std::array<lf::Pose, 3> Recogniser::State::silhouette_twins(const RecogniserFram
                       f.k.width, found.roi);
   glm::vec3 along(axis.x, axis.y, 0.0f);
   along = glm::normalize(along - glm::dot(along, sight) * sight);
-  return {twin(f, c, p, class_id, along), twin(f, c, p, class_id, glm::cross(sight, along)),
-          twin(f, c, p, class_id, sight)};
+  return {along, glm::cross(sight, along), sight};
 }
 
 bool Recogniser::State::try_twins(const RecogniserFrame& f, const detail::Found& found,
@@ -590,9 +586,10 @@ bool Recogniser::State::try_twins(const RecogniserFrame& f, const detail::Found&
   RefineOptions o = level_options(c, 0);
   o.max_iterations = c.start_iterations;
   const ScoredPose from = best;
-  for (const lf::Pose& t : silhouette_twins(f, found, c, from.pose, from.class_id)) {
-    const RefineResult r = refiner.refine(*synthesisers[from.class_id], w.intrinsics(f.k), observed,
-                                          t, centre, o, *clock, deadline);
+  for (const glm::vec3& turn : silhouette_turns(f, found, from.pose, from.class_id)) {
+    const RefineResult r =
+        refiner.refine(*synthesisers[from.class_id], w.intrinsics(f.k), observed,
+                       twin(f, c, from.pose, from.class_id, turn), centre, o, *clock, deadline);
     out.iterations += r.iterations;
     if (r.score < best.score) {
       best = {r.pose, r.score, from.class_id, from.init};
