@@ -370,15 +370,18 @@ expected<Rig, std::string> load_rig(const Scenario& sc, const HilOptions& opt, c
         return unexpected(o.name + ": cannot rasterise: " + std::string(lf::message(t.error())));
       }
       rig.tof_rasterisers.push_back(std::move(*t));
-      rig.tof_z.assign(k.pixels(), 0.0f);
-      rig.tof_mask.assign(k.pixels(), 0);
-      rig.tof_ray.resize(k.pixels());
-      for (std::uint32_t v = 0; v < k.height; ++v) {
-        for (std::uint32_t u = 0; u < k.width; ++u) {
-          const float x = (static_cast<float>(u) - k.cx) / k.fx;
-          const float y = (static_cast<float>(v) - k.cy) / k.fy;
-          rig.tof_ray[std::size_t{v} * k.width + u] = std::sqrt(1.0f + x * x + y * y);
-        }
+    }
+  }
+  if (sc.tof_usb) {  // the ToF camera's buffers, shared by every object
+    const lf::Intrinsics k = tof_camera(sc);
+    rig.tof_z.assign(k.pixels(), 0.0f);
+    rig.tof_mask.assign(k.pixels(), 0);
+    rig.tof_ray.resize(k.pixels());
+    for (std::uint32_t v = 0; v < k.height; ++v) {
+      for (std::uint32_t u = 0; u < k.width; ++u) {
+        const float x = (static_cast<float>(u) - k.cx) / k.fx;
+        const float y = (static_cast<float>(v) - k.cy) / k.fy;
+        rig.tof_ray[std::size_t{v} * k.width + u] = std::sqrt(1.0f + x * x + y * y);
       }
     }
   }

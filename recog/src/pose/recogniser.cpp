@@ -122,6 +122,10 @@ struct Recogniser::State {
   bool refine_starts(const RecogniserFrame& f, const detail::Found& found,
                      const RecogniserConfig& c, const Deadline& deadline, ScoredPose& best,
                      std::size_t& chosen, Recognition& out) noexcept;
+  // The object's centre in the camera frame at pose `p` (the line of sight's direction).
+  [[nodiscard]] glm::vec3 centre_seen(const lf::Pose& p, std::uint16_t class_id) const noexcept {
+    return p.rotation * db->objects()[class_id].centre + p.translation;
+  }
   // `p` turned half round about `axis` (camera frame) through the object's centre, then
   // aligned to the frame's points (or outlined to its silhouette) as the initial poses are.
   [[nodiscard]] lf::Pose twin(const RecogniserFrame& f, const RecogniserConfig& c,
@@ -542,16 +546,15 @@ bool Recogniser::State::refine_starts(const RecogniserFrame& f, const detail::Fo
 lf::Pose Recogniser::State::twin(const RecogniserFrame& f, const RecogniserConfig& c,
                                  const lf::Pose& p, std::uint16_t class_id,
                                  const glm::vec3& axis) noexcept {
-  const glm::vec3 at = p.rotation * db->objects()[class_id].centre + p.translation;
-  const lf::Pose turned = rotate_about(p, axis, std::numbers::pi_v<float>, at);
+  const lf::Pose turned =
+      rotate_about(p, axis, std::numbers::pi_v<float>, centre_seen(p, class_id));
   return contour_ready && cloud_count == 0 ? outlined(turned, class_id, f.k)
                                            : aligned(turned, class_id, c);
 }
 
 lf::Pose Recogniser::State::other_side(const RecogniserFrame& f, const RecogniserConfig& c,
                                        const lf::Pose& p, std::uint16_t class_id) noexcept {
-  const glm::vec3 sight =
-      glm::normalize(p.rotation * db->objects()[class_id].centre + p.translation);
+  const glm::vec3 sight = glm::normalize(centre_seen(p, class_id));
   glm::length_t across = 0;
   for (glm::length_t a = 1; a < 3; ++a) {
     if (std::abs(glm::dot(p.rotation[a], sight)) < std::abs(glm::dot(p.rotation[across], sight))) {
@@ -564,8 +567,7 @@ lf::Pose Recogniser::State::other_side(const RecogniserFrame& f, const Recognise
 std::array<glm::vec3, 3> Recogniser::State::silhouette_turns(
     const RecogniserFrame& f, const detail::Found& found, const lf::Pose& p,
     std::uint16_t class_id) const noexcept {
-  const glm::vec3 sight =
-      glm::normalize(p.rotation * db->objects()[class_id].centre + p.translation);
+  const glm::vec3 sight = glm::normalize(centre_seen(p, class_id));
   // (Turns through the silhouette's centroid instead, which maps a symmetric silhouette onto
   // itself more exactly, fixed fewer of the 70 frames: bench/RESULTS.md.)
   const glm::vec2 axis =
@@ -689,17 +691,21 @@ bool Recogniser::State::initialise(const RecogniserFrame& f, const detail::Found
     // surface's principal axes, the twin lands too far from the other side; without depth the
     // outlined twins cost one frame of 70; twins about all three object axes cost too much
     // time on a loaded machine: bench/RESULTS.md.)
-    const bool twinned = c.flip_twins && aligning && rendered > 0;
-    for (std::size_t i = 0; i < rendered + (twinned ? 1 : 0); ++i) {
-      batch_poses[filled++] = twinned && i == rendered
-                                  ? other_side(f, c, fits[0].pose, cand.class_id)
-                              : aligning ? fits[i].pose
-                                         : outlined(placed(i), cand.class_id, f.k);
+    // One pose into the batch, which is scored when full; false when the deadline ended it.
+    const auto add = [&](const lf::Pose& pose) noexcept {
+      batch_poses[filled++] = pose;
       // Past the deadline with nothing scored yet: score what there is, at once (anytime).
       const bool late = start_count == 0 && deadline.expired(*clock);
-      if ((filled == batch || late) && !flush()) {
+      return (filled < batch && !late) || flush();
+    };
+    for (std::size_t i = 0; i < rendered; ++i) {
+      if (!add(aligning ? fits[i].pose : outlined(placed(i), cand.class_id, f.k))) {
         return false;
       }
+    }
+    if (c.flip_twins && aligning && rendered > 0 &&
+        !add(other_side(f, c, fits[0].pose, cand.class_id))) {
+      return false;
     }
     if (!flush()) {
       return false;
