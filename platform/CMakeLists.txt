@@ -3,6 +3,7 @@ lfr_add_room(platform
     src/arena.cpp
     src/crc32c.cpp
     src/error.cpp
+    src/large_buffer.cpp
     src/latency_histogram.cpp
     src/log.cpp
     src/mapped_file.cpp

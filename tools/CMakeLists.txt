@@ -20,6 +20,7 @@ add_library(lfr_tools STATIC
   src/progress_bar.cpp
   src/recogniser_setup.cpp
   src/render_backend.cpp
+  src/resident_memory.cpp
   src/sift_runs.cpp)
 target_include_directories(lfr_tools PUBLIC src)
 # The HIL scenarios are read with recog's TOML reader (recog/src/onboard/toml_section.hpp).

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <random>
 #include <vector>
 
@@ -71,6 +72,46 @@ TEST(DepthPyramid, BoundsHoldEveryObjectCodeOfTheRectangle) {
     }
   }
   EXPECT_GT(non_empty, 5000);
+}
+
+// Every cell of every level is the exact range of its texels: codes at the edges of the
+// unsigned range and across the sign bit (the vector path compares them signed, flipped), at
+// a width whose last columns take the scalar path.
+TEST(DepthPyramid, EveryCellIsExactlyItsTexelsRange) {
+  std::mt19937 rng(3);
+  constexpr std::uint32_t res = 100;
+  const std::array<std::uint16_t, 7> edges{
+      0, 1, 0x7FFF, 0x8000, 0x8001, lfr::lf::kDepthMaxCode, lfr::lf::kDepthEmpty};
+  std::vector<std::uint16_t> depth(std::size_t{res} * res * 2);
+  std::uniform_int_distribution<std::size_t> pick(0, edges.size() - 1);
+  std::uniform_int_distribution<int> any(0, 0xFFFF);
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    depth[i] = i % 3 == 0 ? static_cast<std::uint16_t>(any(rng)) : edges[pick(rng)];
+  }
+  const auto pyramid = DepthPyramid::create(depth, res, 2).value();
+  for (std::uint32_t m = 0; m < 2; ++m) {
+    for (std::size_t level = 0; level < pyramid.level_count(); ++level) {
+      const std::uint32_t side = 1u << (DepthPyramid::kFirstLevel + level);
+      for (std::uint32_t cy = 0; cy < pyramid.level_cells(level); ++cy) {
+        for (std::uint32_t cx = 0; cx < pyramid.level_cells(level); ++cx) {
+          std::uint16_t lo = 0xFFFF;
+          std::uint16_t hi = 0;
+          for (std::uint32_t y = cy * side; y < std::min((cy + 1) * side, res); ++y) {
+            for (std::uint32_t x = cx * side; x < std::min((cx + 1) * side, res); ++x) {
+              const std::uint16_t c = depth[(m * res + y) * res + x];
+              if (c != lfr::lf::kDepthEmpty) {
+                lo = std::min(lo, c);
+                hi = std::max(hi, c);
+              }
+            }
+          }
+          const auto r = pyramid.cell(m, level, cx, cy);
+          ASSERT_EQ(r.min, lo) << m << " level " << level << " cell " << cx << "," << cy;
+          ASSERT_EQ(r.max, hi) << m << " level " << level << " cell " << cx << "," << cy;
+        }
+      }
+    }
+  }
 }
 
 TEST(DepthPyramid, EmptyWhereNothingIsAndExactOnOneCell) {

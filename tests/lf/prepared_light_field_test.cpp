@@ -5,7 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
+
+#include <glm/common.hpp>
+#include <glm/matrix.hpp>
+
+#include "lfr/lf/geometry/camera_frame.hpp"
+#include "lfr/lf/storage/codec.hpp"
 
 #include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/render/cpu_renderer.hpp"
@@ -44,6 +51,48 @@ TEST(PreparedLightField, UsesRawMapsInPlace) {
   EXPECT_EQ(static_cast<const void*>(prepared->depth()), lf->file().depth().data());
   EXPECT_EQ(prepared->depth_map(3).data(), prepared->depth() + 3 * 32 * 32);
   EXPECT_EQ(prepared->colour_map(3).size(), std::size_t{32} * 32 * 3);
+}
+
+// The bounds every renderer clips rays to, found by testing pyramid cells before their
+// texels: they must be what unprojecting every texel gives (the brute force, here), at a
+// resolution whose last cells are cut short too, and hold the sphere the maps were made of.
+TEST(PreparedLightField, SurfaceBoundsAreExactlyEveryObjectTexelsPoints) {
+  const glm::vec3 centre(0.0f, 0.01f, 0.0f);
+  for (const std::uint32_t res : {36u, 64u}) {
+    const auto lf = lfr::testing::acquire_file(sphere(), 2, res);
+    const auto prepared = PreparedLightField::create(lf->file()).value();
+    const lfr::lf::LightFieldInfo& info = lf->file().info();
+    const float scale =
+        (info.depth_far - info.depth_near) / static_cast<float>(lfr::lf::kDepthMaxCode);
+    glm::vec3 lo(INFINITY);
+    glm::vec3 hi(-INFINITY);
+    for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
+      const lfr::lf::CameraFrame c = lfr::lf::make_camera_frame(prepared->sphere().vertices()[cam],
+                                                                info.centre, info.camera_radius);
+      const auto codes = prepared->depth_map(cam);
+      for (std::uint32_t t = 0; t < res * res; ++t) {
+        if (codes[t] == lfr::lf::kDepthEmpty) {
+          continue;
+        }
+        const glm::vec2 uv((static_cast<float>(t % res) + 0.5f) / static_cast<float>(res),
+                           (static_cast<float>(t / res) + 0.5f) / static_cast<float>(res));
+        const float d = info.depth_near + static_cast<float>(codes[t]) * scale;
+        const glm::vec3 p =
+            c.position + d * (glm::transpose(c.to_camera) * prepared->map().to_direction(uv));
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
+    }
+    const lfr::lf::Bounds b = prepared->surface_bounds();
+    ASSERT_FALSE(b.empty()) << res;
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(b.min[a], lo[a], 1e-6f) << res << " axis " << a;
+      EXPECT_NEAR(b.max[a], hi[a], 1e-6f) << res << " axis " << a;
+      // The sphere (radius 0.1) to within its tessellation and a depth code.
+      EXPECT_NEAR(b.min[a], centre[a] - 0.1f, 2e-3f) << res << " axis " << a;
+      EXPECT_NEAR(b.max[a], centre[a] + 0.1f, 2e-3f) << res << " axis " << a;
+    }
+  }
 }
 
 class PreparedCodec : public ::testing::TestWithParam<Codec> {};

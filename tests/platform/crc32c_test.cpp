@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <iostream>
 #include <random>
 #include <string_view>
 #include <vector>
@@ -40,7 +41,25 @@ TEST(Crc32c, MatchesTheBitwiseReferenceAtEveryLengthAndAlignment) {
     for (std::size_t n = 0; n + offset <= data.size(); n += 7) {
       const auto part = std::span<const std::byte>(data).subspan(offset, n);
       ASSERT_EQ(lfr::crc32c(part), crc32c_reference(part)) << offset << "+" << n;
+      ASSERT_EQ(lfr::crc32c_portable(part), crc32c_reference(part)) << offset << "+" << n;
     }
+  }
+}
+
+TEST(Crc32c, TheInstructionAndTheTablesContinueEachOther) {
+  // Whichever path crc32c() takes here (the test log says), a checksum begun on one path
+  // continues on the other.
+  std::cout << "crc32c uses the CPU's instruction: " << lfr::crc32c_uses_instruction() << '\n';
+  std::mt19937 rng(11);
+  std::vector<std::byte> data(1000);
+  for (auto& b : data) {
+    b = static_cast<std::byte>(rng());
+  }
+  const std::span<const std::byte> all(data);
+  const std::uint32_t whole = crc32c_reference(all);
+  for (std::size_t cut = 0; cut <= data.size(); cut += 37) {
+    EXPECT_EQ(lfr::crc32c(all.subspan(cut), lfr::crc32c_portable(all.first(cut))), whole) << cut;
+    EXPECT_EQ(lfr::crc32c_portable(all.subspan(cut), lfr::crc32c(all.first(cut))), whole) << cut;
   }
 }
 

@@ -90,6 +90,7 @@ std::optional<Timings> time_views(RenderBackend& renderer, const lf::Intrinsics&
 int run_bench_render(const BenchRenderArgs& a) {
   lf::RenderSettings settings;
   settings.threads = a.threads;
+  settings.warp = a.mode == lf::RenderMode::warp;  // its levels of detail are made only for it
   auto opened =
       open_light_field(a.lf, a.backend, settings,
                        {a.size.width, a.size.height, std::max(a.batch, 1u)}, "lfr bench render");
@@ -116,13 +117,27 @@ int run_bench_render(const BenchRenderArgs& a) {
   const double median = ms[ms.size() / 2];
   const double p99 = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
   const double fps = double(ms.size() * per) / timed->seconds;
+  const double file_mb = double(opened->file->file_bytes()) / (1024.0 * 1024.0);
   if (a.json) {
-    nlohmann::ordered_json j = {
-        {"backend", renderer.name()},   {"gl", renderer.gl()}, {"fallback", renderer.fallback()},
-        {"mode", lf::name(a.mode)},     {"batch", a.batch},    {"fps", fps},
-        {"ms_median", median},          {"ms_p99", p99},       {"views", a.views},
-        {"threads", a.threads},         {"size", size},        {"cameras", info.cameras},
-        {"resolution", info.resolution}};
+    nlohmann::ordered_json j = {{"backend", renderer.name()},
+                                {"gl", renderer.gl()},
+                                {"fallback", renderer.fallback()},
+                                {"mode", lf::name(a.mode)},
+                                {"batch", a.batch},
+                                {"fps", fps},
+                                {"ms_median", median},
+                                {"ms_p99", p99},
+                                {"views", a.views},
+                                {"threads", a.threads},
+                                {"size", size},
+                                {"cameras", info.cameras},
+                                {"resolution", info.resolution},
+                                {"codec", lf::name(info.codec)},
+                                {"file_mb", file_mb},
+                                {"open_s", opened->open_s},
+                                {"create_s", opened->create_s},
+                                {"resident_mb_before", opened->resident_mb_before},
+                                {"resident_mb_after", opened->resident_mb_after}};
     std::cout << j.dump() << '\n';
   } else {
     std::cout << lf::name(a.mode) << " " << size << " on " << renderer.name();
@@ -137,6 +152,10 @@ int run_bench_render(const BenchRenderArgs& a) {
     }
     std::cout << ": " << fps << " views/s, median " << median << " ms, p99 " << p99 << " ms"
               << (a.batch > 0 ? " per batch\n" : "\n");
+    std::cout << "start: opened in " << opened->open_s << " s, renderer created in "
+              << opened->create_s << " s; resident " << opened->resident_mb_before << " -> "
+              << opened->resident_mb_after << " MB (" << lf::name(info.codec) << " file " << file_mb
+              << " MB)\n";
   }
   return 0;
 }

@@ -9,7 +9,6 @@
 #include <random>
 #include <thread>
 
-#include <unistd.h>
 #include <glm/gtc/quaternion.hpp>
 
 #include "eval_objects.hpp"
@@ -21,6 +20,7 @@
 #include "model_cache.hpp"
 #include "pose_error.hpp"
 #include "pose_scene.hpp"
+#include "resident_memory.hpp"
 
 namespace lfr::tools {
 namespace {
@@ -234,19 +234,6 @@ void summarise(HilRun& run, const recog::PipelineStats& stats, const HostDrops& 
       s.resume_s = std::max(s.resume_s.value_or(0.0), resumed);
     }
   }
-}
-
-// The process's resident memory (Linux: /proc/self/statm's second field, in pages).
-double resident_mb() {
-  std::FILE* f = std::fopen("/proc/self/statm", "r");
-  if (f == nullptr) {
-    return 0.0;
-  }
-  unsigned long long size = 0;
-  unsigned long long resident = 0;
-  const int read = std::fscanf(f, "%llu %llu", &size, &resident);
-  std::fclose(f);
-  return read == 2 ? double(resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0) : 0.0;
 }
 
 HilSample sample_of(std::uint64_t frame, const recog::PipelineStats& stats,

@@ -65,6 +65,7 @@ expected<LoadedRecogniser, std::string> load_recogniser(
   out.synthesisers.resize(objects.size());
   lf::RenderSettings settings;
   settings.threads = 2;
+  settings.warp = config.render_mode == lf::RenderMode::warp;
   lf::GlesRendererOptions capacity;
   capacity.max_width = 256;
   capacity.max_height = 256;

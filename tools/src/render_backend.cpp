@@ -1,9 +1,11 @@
 #include "render_backend.hpp"
 
+#include <chrono>
 #include <iostream>
 #include <utility>
 
 #include "cli_options.hpp"
+#include "resident_memory.hpp"
 
 namespace lfr::tools {
 
@@ -69,18 +71,28 @@ std::optional<OpenedLightField> open_light_field(const std::string& path, Backen
                                                  const lf::RenderSettings& settings,
                                                  const lf::GlesRendererOptions& capacity,
                                                  std::string_view who) {
+  using Clock = std::chrono::steady_clock;
+  const double resident_before = resident_mb();
+  const auto t0 = Clock::now();
   auto file = lf::LightFieldFile::open(path);
   if (!file) {
     std::cerr << who << ": " << path << ": " << lf::message(file.error()) << '\n';
     return std::nullopt;
   }
   auto held = std::make_unique<lf::LightFieldFile>(std::move(*file));
+  const auto t1 = Clock::now();
   auto renderer = RenderBackend::open(*held, backend, settings, capacity, who, std::cerr);
   if (!renderer) {
     std::cerr << who << ": " << renderer.error() << '\n';
     return std::nullopt;
   }
-  return OpenedLightField{std::move(held), std::move(*renderer)};
+  const auto t2 = Clock::now();
+  return OpenedLightField{std::move(held),
+                          std::move(*renderer),
+                          std::chrono::duration<double>(t1 - t0).count(),
+                          std::chrono::duration<double>(t2 - t1).count(),
+                          resident_before,
+                          resident_mb()};
 }
 
 CLI::Option* add_backend_option(CLI::App& app, Backend& backend) {

@@ -74,6 +74,13 @@ class RenderBackend {
 struct OpenedLightField {
   std::unique_ptr<lf::LightFieldFile> file;
   RenderBackend renderer;
+  // What starting cost: opening the file (checksums included), then creating the renderer
+  // (its preparation, and on GLES the context and the upload); resident memory before the
+  // file was opened and after the renderer was made.
+  double open_s = 0.0;
+  double create_s = 0.0;
+  double resident_mb_before = 0.0;
+  double resident_mb_after = 0.0;
 };
 [[nodiscard]] std::optional<OpenedLightField> open_light_field(
     const std::string& path, Backend backend, const lf::RenderSettings& settings,

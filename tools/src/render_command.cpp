@@ -26,8 +26,10 @@ struct RenderArgs {
 };
 
 int run_render(const RenderArgs& a) {
+  lf::RenderSettings settings;
+  settings.warp = a.mode == lf::RenderMode::warp;  // its levels of detail are made only for it
   auto opened =
-      open_light_field(a.lf, a.backend, {}, {a.size.width, a.size.height, 1}, "lfr render");
+      open_light_field(a.lf, a.backend, settings, {a.size.width, a.size.height, 1}, "lfr render");
   if (!opened) {
     return 1;
   }

@@ -2,6 +2,13 @@
 
 #include <algorithm>
 #include <bit>
+#include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#elif defined(__ARM_NEON) && defined(__aarch64__)
+#include <arm_neon.h>
+#endif
 
 #include "lfr/lf/storage/codec.hpp"
 
@@ -12,6 +19,43 @@ constexpr DepthPyramid::Range kEmpty{0xFFFF, 0};
 
 DepthPyramid::Range merge(DepthPyramid::Range a, DepthPyramid::Range b) noexcept {
   return {std::min(a.min, b.min), std::max(a.max, b.max)};
+}
+
+// lo[x] = min(lo[x], codes[x]) and hi[x] = max(hi[x], codes[x]) over the object's codes, for
+// x < n. The empty code is the largest, so a minimum passes over it, and a maximum over it
+// read as 0. Eight columns a step where the CPU has vectors (the compiler at -O2 keeps the
+// loop scalar, SSE2 having no unsigned 16-bit min or max), the scalar twin for the rest.
+void merge_columns(const std::uint16_t* codes, std::uint16_t* lo, std::uint16_t* hi,
+                   std::uint32_t n) noexcept {
+  static_assert(kDepthEmpty == 0xFFFF && kEmpty.min == kDepthEmpty && kEmpty.max == 0);
+  std::uint32_t x = 0;
+#if defined(__SSE2__)
+  // Unsigned order through signed compares: flip the sign bit of both sides.
+  const __m128i sign = _mm_set1_epi16(static_cast<short>(0x8000));
+  const __m128i empty = _mm_set1_epi16(static_cast<short>(0xFFFF));
+  for (; x + 8 <= n; x += 8) {
+    const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(codes + x));
+    const __m128i seen = _mm_andnot_si128(_mm_cmpeq_epi16(c, empty), c);
+    __m128i* l = reinterpret_cast<__m128i*>(lo + x);
+    __m128i* h = reinterpret_cast<__m128i*>(hi + x);
+    const __m128i l0 = _mm_xor_si128(_mm_loadu_si128(l), sign);
+    const __m128i h0 = _mm_xor_si128(_mm_loadu_si128(h), sign);
+    _mm_storeu_si128(l, _mm_xor_si128(_mm_min_epi16(l0, _mm_xor_si128(c, sign)), sign));
+    _mm_storeu_si128(h, _mm_xor_si128(_mm_max_epi16(h0, _mm_xor_si128(seen, sign)), sign));
+  }
+#elif defined(__ARM_NEON) && defined(__aarch64__)
+  const uint16x8_t empty = vdupq_n_u16(0xFFFF);
+  for (; x + 8 <= n; x += 8) {
+    const uint16x8_t c = vld1q_u16(codes + x);
+    const uint16x8_t seen = vbicq_u16(c, vceqq_u16(c, empty));
+    vst1q_u16(lo + x, vminq_u16(vld1q_u16(lo + x), c));
+    vst1q_u16(hi + x, vmaxq_u16(vld1q_u16(hi + x), seen));
+  }
+#endif
+  for (; x < n; ++x) {
+    lo[x] = std::min(lo[x], codes[x]);
+    hi[x] = std::max(hi[x], codes[x] == kDepthEmpty ? std::uint16_t{0} : codes[x]);
+  }
 }
 
 }  // namespace
@@ -35,17 +79,26 @@ expected<DepthPyramid, Error> DepthPyramid::create(std::span<const std::uint16_t
   }
   p.cells_.assign(std::size_t{p.per_map_} * maps, kEmpty);
   const std::uint32_t first = 1U << kFirstLevel;
+  std::vector<std::uint16_t> column_lo(resolution);
+  std::vector<std::uint16_t> column_hi(resolution);
   for (std::uint32_t m = 0; m < maps; ++m) {
     const std::uint16_t* map = depth.data() + m * texels;
     Range* block = p.cells_.data() + std::size_t{m} * p.per_map_;
     const Level& l0 = p.levels_[0];
-    for (std::uint32_t y = 0; y < resolution; ++y) {
-      Range* row = block + l0.offset + std::size_t{y / first} * l0.cells;
+    // A band of `first` rows at a time: their texels merged column by column first (eight
+    // at a time), then each cell's columns.
+    for (std::uint32_t y0 = 0; y0 < resolution; y0 += first) {
+      std::fill(column_lo.begin(), column_lo.end(), kDepthEmpty);
+      std::fill(column_hi.begin(), column_hi.end(), std::uint16_t{0});
+      for (std::uint32_t y = y0; y < std::min(y0 + first, resolution); ++y) {
+        const std::uint16_t* codes = map + std::size_t{y} * resolution;
+        std::uint16_t* lo = column_lo.data();
+        std::uint16_t* hi = column_hi.data();
+        merge_columns(codes, lo, hi, resolution);
+      }
+      Range* row = block + l0.offset + std::size_t{y0 / first} * l0.cells;
       for (std::uint32_t x = 0; x < resolution; ++x) {
-        const std::uint16_t code = map[std::size_t{y} * resolution + x];
-        if (code != kDepthEmpty) {
-          row[x / first] = merge(row[x / first], {code, code});
-        }
+        row[x / first] = merge(row[x / first], {column_lo[x], column_hi[x]});
       }
     }
     for (std::size_t li = 1; li < p.levels_.size(); ++li) {

@@ -38,12 +38,17 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
     p->colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
     p->depth_ = reinterpret_cast<const std::uint16_t*>(depth.data());
   } else {
-    p->colour_copy_.resize(texels * 3 * p->info_.cameras);
-    p->depth_copy_.resize(texels * p->info_.cameras);
+    auto colour = LargeBuffer<std::uint8_t>::create(texels * 3 * p->info_.cameras);
+    auto depth_codes = LargeBuffer<std::uint16_t>::create(texels * p->info_.cameras);
+    if (!colour || !depth_codes) {
+      return unexpected(Error::out_of_memory);
+    }
+    p->colour_copy_ = std::move(*colour);
+    p->depth_copy_ = std::move(*depth_codes);
     for (std::uint32_t cam = 0; cam < p->info_.cameras; ++cam) {
       decode_maps(p->info_.codec, res, lf.colour_map(cam), lf.depth_map(cam),
-                  std::span(p->colour_copy_).subspan(cam * texels * 3, texels * 3),
-                  std::span(p->depth_copy_).subspan(cam * texels, texels));
+                  p->colour_copy_.span().subspan(cam * texels * 3, texels * 3),
+                  p->depth_copy_.span().subspan(cam * texels, texels));
     }
     p->colour_ = p->colour_copy_.data();
     p->depth_ = p->depth_copy_.data();
@@ -55,12 +60,16 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
   }
   p->pyramid_ = std::move(*pyramid);
   p->geometry_ = std::make_unique<const detail::RayCastGeometry>(
-      detail::ray_cast_geometry(p->info_, p->sphere_, p->map_, p->depth_, settings));
+      detail::ray_cast_geometry(p->info_, p->sphere_, p->map_, p->depth_, p->pyramid_, settings));
   if (settings.warp) {
     p->warp_levels_ = WarpLevels(p->map_, res, p->info_.cameras, p->colour_, p->depth_,
                                  p->geometry_->tolerance / p->geometry_->depth_scale);
   }
   return std::shared_ptr<const PreparedLightField>(std::move(p));
+}
+
+Bounds PreparedLightField::surface_bounds() const noexcept {
+  return {geometry_->surface_min, geometry_->surface_max};
 }
 
 std::span<const std::uint8_t> PreparedLightField::colour_map(std::uint32_t cam) const noexcept {

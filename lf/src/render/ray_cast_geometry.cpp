@@ -1,17 +1,59 @@
 #include "render/ray_cast_geometry.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <vector>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
 #include "lfr/lf/storage/codec.hpp"
 
 namespace lfr::lf::detail {
+namespace {
+
+// The pyramid level whose cells are tested before their texels: 8x8 texels (level 1). Coarser
+// cells bound their points more loosely, so that more of them reach past the box and are
+// scanned; finer ones cost more tests than the texels they save.
+constexpr std::size_t kBoundsLevel = 1;
+
+// Grows [lo, hi] by every object texel's surface point of map `cam` in the texel rectangle
+// [x0, x1) x [y0, y1); `directions` holds every texel's direction in the camera's frame.
+void grow_by_texels(const CameraFrame& c, const glm::mat3& to_model,
+                    const std::vector<glm::vec3>& directions, const LightFieldInfo& info,
+                    float depth_scale, const std::uint16_t* codes, std::uint32_t x0,
+                    std::uint32_t y0, std::uint32_t x1, std::uint32_t y1, glm::vec3& lo,
+                    glm::vec3& hi) {
+  const std::uint32_t res = info.resolution;
+  for (std::uint32_t y = y0; y < y1; ++y) {
+    for (std::uint32_t x = x0; x < x1; ++x) {
+      const std::size_t t = std::size_t{y} * res + x;
+      if (codes[t] == kDepthEmpty) {
+        continue;
+      }
+      const float d = info.depth_near + static_cast<float>(codes[t]) * depth_scale;
+      const glm::vec3 p = c.position + d * (to_model * directions[t]);
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+  }
+}
+
+// The directions of a pyramid cell's texels (the same in every camera's frame): each is
+// within `spread` of the centre's `mid`.
+struct CellCone {
+  glm::vec3 mid;
+  float cos_spread;
+  float sin_spread;
+};
+
+}  // namespace
 
 RayCastGeometry ray_cast_geometry(const LightFieldInfo& info, const Icosphere& sphere,
                                   const ParabolicMap& map, const std::uint16_t* depth,
-                                  const RenderSettings& settings) {
+                                  const DepthPyramid& pyramid, const RenderSettings& settings) {
   RayCastGeometry g;
   const std::uint32_t res = info.resolution;
   g.depth_scale = (info.depth_far - info.depth_near) / static_cast<float>(kDepthMaxCode);
@@ -23,33 +65,98 @@ RayCastGeometry ray_cast_geometry(const LightFieldInfo& info, const Icosphere& s
   for (const glm::vec3& v : sphere.vertices()) {
     g.cameras.push_back(make_camera_frame(v, info.centre, info.camera_radius));
   }
-  // Every texel's surface point: the texel directions are the same in every camera's frame.
+  // The box of every object texel's surface point, exactly, without unprojecting every texel
+  // (670 million at 2562 cameras of 512x512): a pyramid cell's points lie within a bound made
+  // from its direction cone and depth range, and a cell whose bound is inside the box so far
+  // cannot grow it. Seeded first with one texel of every 32x32 (near the whole box at a tiny
+  // cost), only cells at the box's edges are then scanned texel by texel.
   constexpr float kInfinity = std::numeric_limits<float>::infinity();
   const std::size_t texels = std::size_t{res} * res;
   glm::vec3 lo(kInfinity);
   glm::vec3 hi(-kInfinity);
+  const bool has_level = pyramid.level_count() > kBoundsLevel;
+  const std::uint32_t cells = has_level ? pyramid.level_cells(kBoundsLevel) : 1;
+  constexpr std::uint32_t side = 1u << (DepthPyramid::kFirstLevel + kBoundsLevel);  // texels
+  const float inv_res = 1.0f / static_cast<float>(res);
+  std::vector<glm::vec3> directions(texels);
+  for (std::uint32_t y = 0; y < res; ++y) {
+    for (std::uint32_t x = 0; x < res; ++x) {
+      directions[std::size_t{y} * res + x] = map.to_direction(
+          {(static_cast<float>(x) + 0.5f) * inv_res, (static_cast<float>(y) + 0.5f) * inv_res});
+    }
+  }
+  // Every cell's cone: its texel centres span [a, b] in uv, and the farthest direction from
+  // the centre's is a corner's (widened a tenth, for the map's curvature across a cell).
+  std::vector<CellCone> cones(std::size_t{cells} * cells);
+  for (std::uint32_t cy = 0; has_level && cy < cells; ++cy) {
+    for (std::uint32_t cx = 0; cx < cells; ++cx) {
+      const std::uint32_t x0 = cx * side;
+      const std::uint32_t y0 = cy * side;
+      const std::uint32_t x1 = std::min(x0 + side, res);  // the last cells may be cut short
+      const std::uint32_t y1 = std::min(y0 + side, res);
+      const glm::vec2 a((static_cast<float>(x0) + 0.5f) * inv_res,
+                        (static_cast<float>(y0) + 0.5f) * inv_res);
+      const glm::vec2 b((static_cast<float>(x1) - 0.5f) * inv_res,
+                        (static_cast<float>(y1) - 0.5f) * inv_res);
+      const glm::vec3 mid = map.to_direction(0.5f * (a + b));
+      float cos_spread = 1.0f;
+      for (const glm::vec2& corner : {a, b, glm::vec2(a.x, b.y), glm::vec2(b.x, a.y)}) {
+        cos_spread = std::min(cos_spread, glm::dot(mid, map.to_direction(corner)));
+      }
+      const float spread = 1.1f * std::acos(std::clamp(cos_spread, -1.0f, 1.0f));
+      cones[std::size_t{cy} * cells + cx] = {mid, std::cos(spread), std::sin(spread)};
+    }
+  }
+  constexpr std::uint32_t kSeedStride = 32;
+  for (std::uint32_t cam = 0; has_level && cam < info.cameras; ++cam) {
+    const CameraFrame& c = g.cameras[cam];
+    const glm::mat3 to_model = glm::transpose(c.to_camera);
+    for (std::uint32_t y = kSeedStride / 2; y < res; y += kSeedStride) {
+      for (std::uint32_t x = kSeedStride / 2; x < res; x += kSeedStride) {
+        grow_by_texels(c, to_model, directions, info, g.depth_scale, depth + cam * texels, x, y,
+                       x + 1, y + 1, lo, hi);
+      }
+    }
+  }
   for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
     const CameraFrame& c = g.cameras[cam];
     const glm::mat3 to_model = glm::transpose(c.to_camera);
     const std::uint16_t* codes = depth + cam * texels;
-    for (std::uint32_t y = 0; y < res; ++y) {
-      for (std::uint32_t x = 0; x < res; ++x) {
-        const std::uint16_t code = codes[std::size_t{y} * res + x];
-        if (code == kDepthEmpty) {
+    if (!has_level) {
+      grow_by_texels(c, to_model, directions, info, g.depth_scale, codes, 0, 0, res, res, lo, hi);
+      continue;
+    }
+    for (std::uint32_t cy = 0; cy < cells; ++cy) {
+      for (std::uint32_t cx = 0; cx < cells; ++cx) {
+        const DepthPyramid::Range r = pyramid.cell(cam, kBoundsLevel, cx, cy);
+        if (r.empty()) {
           continue;
         }
-        const glm::vec2 uv((static_cast<float>(x) + 0.5f) / static_cast<float>(res),
-                           (static_cast<float>(y) + 0.5f) / static_cast<float>(res));
-        const float d = info.depth_near + static_cast<float>(code) * g.depth_scale;
-        const glm::vec3 p = c.position + d * (to_model * map.to_direction(uv));
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
+        // Along the cone's centre from near cos(spread) to far; across it at most
+        // far sin(spread).
+        const CellCone& cone = cones[std::size_t{cy} * cells + cx];
+        const float near = info.depth_near + static_cast<float>(r.min) * g.depth_scale;
+        const float far = info.depth_near + static_cast<float>(r.max) * g.depth_scale;
+        const glm::vec3 w = to_model * cone.mid;
+        const glm::vec3 p0 = c.position + near * cone.cos_spread * w;
+        const glm::vec3 p1 = c.position + far * w;
+        const glm::vec3 across(far * cone.sin_spread);
+        if (glm::all(glm::greaterThanEqual(glm::min(p0, p1) - across, lo)) &&
+            glm::all(glm::lessThanEqual(glm::max(p0, p1) + across, hi))) {
+          continue;  // cannot grow the box
+        }
+        const std::uint32_t x0 = cx * side;
+        const std::uint32_t y0 = cy * side;
+        grow_by_texels(c, to_model, directions, info, g.depth_scale, codes, x0, y0,
+                       std::min(x0 + side, res), std::min(y0 + side, res), lo, hi);
       }
     }
   }
   if (lo.x > hi.x) {
     return g;  // no object at all: an empty box that every ray misses
   }
+  g.surface_min = lo;
+  g.surface_max = hi;
   // An agreement is within the tolerance of a depth interpolated between texels up to a
   // bilinear footprint away (a texel spans at most 4 / (k res) radians, the map being a
   // stereographic projection): widen by both, generously.

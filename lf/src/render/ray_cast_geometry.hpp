@@ -12,6 +12,7 @@
 #include "lfr/lf/geometry/camera_frame.hpp"
 #include "lfr/lf/geometry/icosphere.hpp"
 #include "lfr/lf/geometry/parabolic_map.hpp"
+#include "lfr/lf/render/depth_pyramid.hpp"
 #include "lfr/lf/render/render_settings.hpp"
 #include "lfr/lf/storage/light_field_file.hpp"
 
@@ -31,6 +32,9 @@ struct RayCastGeometry {
   // (min > max) when the maps hold no object.
   glm::vec3 box_min{1.0f};
   glm::vec3 box_max{-1.0f};
+  // The same box before widening: exactly the bounds of every object texel's surface point.
+  glm::vec3 surface_min{1.0f};
+  glm::vec3 surface_max{-1.0f};
 };
 
 // Narrows [t_in, t_out] to where the ray o + t d lies inside the box [box_min, box_max] (the
@@ -51,9 +55,10 @@ inline bool clip_to_box(const glm::vec3& o, const glm::vec3& d, const glm::vec3&
   return t_in <= t_out;
 }
 
-// `depth`: every camera's map of depth codes, map after map.
+// `depth`: every camera's map of depth codes, map after map; `pyramid` made from them.
 [[nodiscard]] RayCastGeometry ray_cast_geometry(const LightFieldInfo& info, const Icosphere& sphere,
                                                 const ParabolicMap& map, const std::uint16_t* depth,
+                                                const DepthPyramid& pyramid,
                                                 const RenderSettings& settings);
 
 }  // namespace lfr::lf::detail

@@ -101,6 +101,37 @@ void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept 
   }
 }
 
+namespace {
+
+// A BC4 block of 8-bit depth codes widened to the uint16 scale: the palette widened once.
+void decode_bc4_depth(const std::byte* block, std::uint16_t out[16]) noexcept {
+  const auto a0 = static_cast<unsigned>(block[0]);
+  const auto a1 = static_cast<unsigned>(block[1]);
+  std::array<unsigned, 8> palette{a0, a1, 0, 0, 0, 0, 0, 0};
+  if (a0 > a1) {
+    for (unsigned i = 1; i < 7; ++i) {
+      palette[i + 1] = ((7 - i) * a0 + i * a1) / 7;
+    }
+  } else {
+    for (unsigned i = 1; i < 5; ++i) {
+      palette[i + 1] = ((5 - i) * a0 + i * a1) / 5;
+    }
+    palette[6] = 0;
+    palette[7] = 255;
+  }
+  std::array<std::uint16_t, 8> wide{};
+  for (std::size_t i = 0; i < 8; ++i) {
+    wide[i] = widen_depth(palette[i], kDepth8Empty, kDepth8MaxCode);
+  }
+  const std::uint64_t bits =
+      std::uint64_t{get_le16(block + 2)} | (std::uint64_t{get_le32(block + 4)} << 16);
+  for (int i = 0; i < 16; ++i) {
+    out[i] = wide[(bits >> (3 * i)) & 7];
+  }
+}
+
+}  // namespace
+
 void decode_dxt3_alpha(const std::byte* block, std::uint8_t alpha4[16]) noexcept {
   for (std::size_t i = 0; i < 8; ++i) {
     const auto b = static_cast<unsigned>(block[i]);
@@ -120,6 +151,9 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
     std::memcpy(depth_out.data(), depth.data(), depth.size());
     return;
   }
+  // Block by block, each block's palette made once (its depth codes widened once, not per
+  // texel) and its texels written row by row: decoding is what opening a block-coded light
+  // field costs, 5 million blocks at 642 cameras of 256x256.
   const std::uint32_t blocks = r / 4;
   for (std::uint32_t by = 0; by < blocks; ++by) {
     for (std::uint32_t bx = 0; bx < blocks; ++bx) {
@@ -136,18 +170,12 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
         }
       } else {
         decode_bc1_block(colour.data() + b * 8, rgb);
-        std::uint8_t v[16];
-        decode_bc4_block(depth.data() + b * 8, v);
-        for (int i = 0; i < 16; ++i) {
-          d[i] = widen_depth(v[i], kDepth8Empty, kDepth8MaxCode);
-        }
+        decode_bc4_depth(depth.data() + b * 8, d);
       }
-      for (int i = 0; i < 16; ++i) {
-        const std::size_t x = std::size_t{bx} * 4 + static_cast<std::size_t>(i % 4);
-        const std::size_t y = std::size_t{by} * 4 + static_cast<std::size_t>(i / 4);
-        const std::size_t t = y * r + x;
-        std::memcpy(rgb_out.data() + t * 3, rgb[i], 3);
-        depth_out[t] = d[i];
+      const std::size_t t0 = std::size_t{by} * 4 * r + std::size_t{bx} * 4;
+      for (std::size_t row = 0; row < 4; ++row) {
+        std::memcpy(rgb_out.data() + (t0 + row * r) * 3, rgb[row * 4], 12);
+        std::memcpy(depth_out.data() + t0 + row * r, d + row * 4, 8);
       }
     }
   }

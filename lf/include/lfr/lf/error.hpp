@@ -19,7 +19,8 @@ namespace lfr::lf {
   X(wrong_thread, "GL calls must come from the thread that owns the context")        \
   X(gl_limit, "the GL driver's limits are below what the light field or view needs") \
   X(no_threads, "the renderer's worker threads could not be started")                \
-  X(unsupported_mode, "this renderer does not implement the render mode asked for")
+  X(unsupported_mode, "this renderer does not implement the render mode asked for")  \
+  X(out_of_memory, "the system refused the memory that create() asked for")
 
 LFR_DECLARE_ERROR_ENUM(Error, LFR_LF_ERRORS);
 

@@ -11,6 +11,8 @@
 #include <span>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "lfr/lf/error.hpp"
 #include "lfr/lf/geometry/icosphere.hpp"
 #include "lfr/lf/geometry/parabolic_map.hpp"
@@ -19,12 +21,20 @@
 #include "lfr/lf/render/warp_levels.hpp"
 #include "lfr/lf/storage/light_field_file.hpp"
 #include "lfr/platform/expected.hpp"
+#include "lfr/platform/large_buffer.hpp"
 
 namespace lfr::lf {
 
 namespace detail {
 struct RayCastGeometry;
 }  // namespace detail
+
+// An axis-aligned box, model frame, metres; empty (min > max) when it holds nothing.
+struct Bounds {
+  glm::vec3 min{1.0f};
+  glm::vec3 max{-1.0f};
+  [[nodiscard]] bool empty() const noexcept { return min.x > max.x; }
+};
 
 class PreparedLightField {
  public:
@@ -45,6 +55,8 @@ class PreparedLightField {
   [[nodiscard]] const ParabolicMap& map() const noexcept { return map_; }
   [[nodiscard]] const DepthPyramid& pyramid() const noexcept { return pyramid_; }
   [[nodiscard]] const detail::RayCastGeometry& geometry() const noexcept { return *geometry_; }
+  // Where the maps see the object: the bounds of every object texel's surface point, exactly.
+  [[nodiscard]] Bounds surface_bounds() const noexcept;
   // The maps' levels of detail, as RenderMode::warp reads them (empty unless settings().warp).
   [[nodiscard]] const WarpLevels& warp_levels() const noexcept { return warp_levels_; }
   // Every camera's maps, camera after camera: RGB8 colour and uint16 depth codes.
@@ -66,8 +78,8 @@ class PreparedLightField {
   const std::uint8_t* colour_ = nullptr;
   const std::uint16_t* depth_ = nullptr;
   // Decoded maps, for block codecs (and a misaligned raw section); empty when used in place.
-  std::vector<std::uint8_t> colour_copy_;
-  std::vector<std::uint16_t> depth_copy_;
+  LargeBuffer<std::uint8_t> colour_copy_;
+  LargeBuffer<std::uint16_t> depth_copy_;
   DepthPyramid pyramid_;
   std::unique_ptr<const detail::RayCastGeometry> geometry_;
   WarpLevels warp_levels_;
