@@ -29,6 +29,7 @@ lfr_add_room(lf
     src/geometry/parabolic_map.cpp
     src/geometry/view.cpp
     src/storage/codec.cpp
+    src/storage/etc_blocks.cpp
     src/storage/light_field_file.cpp
     src/render/cpu_renderer.cpp
     src/render/cpu_renderer_compare.cpp
@@ -48,6 +49,7 @@ lfr_add_room(lf
 set(lf_offline_sources
   src/offline/acquisition.cpp
   src/offline/codec_encoder.cpp
+  src/offline/etc_encoder.cpp
   src/offline/mesh.cpp
   src/offline/mesh_bvh.cpp
   src/offline/mesh_rasteriser.cpp

@@ -19,7 +19,7 @@ lfr_add_test(lfr_lf_tests
 if(LFR_WITH_GLES)
   # Raw GL calls of their own (framebuffers, readback) around the room's programs.
   lfr_add_test(lfr_gl_tests
-    SOURCES gl_program_test.cpp gles_renderer_test.cpp
+    SOURCES etc_blocks_gl_test.cpp gl_program_test.cpp gles_renderer_test.cpp
     LIBS lfr::lf_offline PkgConfig::LFR_GLES
     LABEL lf)
 endif()

@@ -21,7 +21,8 @@ TEST(LfNamedEnums, CodecNumbersAreTheFileFormatsValues) {
   EXPECT_EQ(static_cast<std::uint32_t>(lfr::lf::Codec::raw), 0u);
   EXPECT_EQ(static_cast<std::uint32_t>(lfr::lf::Codec::dxt3), 1u);
   EXPECT_EQ(static_cast<std::uint32_t>(lfr::lf::Codec::bc1_bc4), 2u);
-  EXPECT_FALSE(lfr::from_value<lfr::lf::Codec>(3u).has_value());
+  EXPECT_EQ(static_cast<std::uint32_t>(lfr::lf::Codec::etc2_eac), 3u);
+  EXPECT_FALSE(lfr::from_value<lfr::lf::Codec>(4u).has_value());
   EXPECT_FALSE(lfr::from_value<lfr::lf::Codec>(0xffffffffu).has_value());
   EXPECT_EQ(lfr::joined_names<lfr::lf::RenderMode>("|"), "naive|paper|fast|warp");
 }

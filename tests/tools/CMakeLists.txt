@@ -159,7 +159,7 @@ lfr_cli_test(render_refuses_non_positive_focal_lengths
   ARGS "render --lf x.lf --K -100,100,64,64 --out x.png" RC 2 REGEX "--K: must be fx,fy,cx,cy")
 lfr_cli_test(acquire_refuses_unknown_codecs
   ARGS "acquire --model x.obj --codec etc2 --out x.lf" RC 2
-  REGEX "--codec: must be one of raw, dxt3, bc1_bc4")
+  REGEX "--codec: must be one of raw, dxt3, bc1_bc4, etc2_eac")
 lfr_cli_test(render_reports_missing_files ARGS "render --lf /nonexistent.lf --out x.png" RC 1
   REGEX "could not be opened")
 lfr_cli_test(bench_needs_a_subcommand ARGS "bench" RC 2 REGEX "subcommand")

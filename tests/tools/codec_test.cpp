@@ -137,19 +137,25 @@ TEST_P(CodecRoundTrip, DecodesCloseToTheRawMapsAndKeepsCoverage) {
   }
   EXPECT_EQ(coverage_mismatch, 0u) << "empty texels are coded exactly in every codec";
   EXPECT_LT(colour_error / double(covered * 3), 4.0);
-  // Mean depth error as a fraction of the depth range: 4-bit (dxt3) vs 8-bit (bc4) vs 16-bit.
-  const double limit =
-      codec == Codec::dxt3 ? 1.0 / 28.0 : (codec == Codec::bc1_bc4 ? 1.0 / 200.0 : 1e-9);
+  // Mean depth error as a fraction of the depth range: 4-bit (dxt3) vs 8-bit (bc4) vs 11-bit
+  // (eac) vs 16-bit. EAC's is above its 11 bits' (0.0017 today, bc4's 0.0010): in a block
+  // that is part empty, the empty texels reach 2047 only through the clamp, so its steps
+  // must span from the surface to the top.
+  const double limit = codec == Codec::dxt3      ? 1.0 / 28.0
+                       : codec == Codec::bc1_bc4  ? 1.0 / 200.0
+                       : codec == Codec::etc2_eac ? 1.0 / 400.0
+                                                  : 1e-9;
   EXPECT_LT(depth_error / double(covered), limit);
 }
 
 INSTANTIATE_TEST_SUITE_P(Codecs, CodecRoundTrip,
-                         ::testing::Values(Codec::raw, Codec::dxt3, Codec::bc1_bc4));
+                         ::testing::Values(Codec::raw, Codec::dxt3, Codec::bc1_bc4,
+                                           Codec::etc2_eac));
 
 TEST(CodecEncoder, RefusesMapsThatDoNotHoldTheCamerasItIsTold) {
   const Maps m;
   using lfr::lf::Error;
-  for (const Codec codec : {Codec::raw, Codec::dxt3, Codec::bc1_bc4}) {
+  for (const Codec codec : {Codec::raw, Codec::dxt3, Codec::bc1_bc4, Codec::etc2_eac}) {
     auto short_rgb = std::span<const std::byte>(m.rgb).first(m.rgb.size() - 1);
     EXPECT_EQ(lfr::lf::encode_maps(codec, m.r, m.cameras, short_rgb, m.depth, 1).error(),
               Error::invalid_argument);
@@ -163,7 +169,7 @@ TEST(CodecEncoder, RefusesMapsThatDoNotHoldTheCamerasItIsTold) {
 
 TEST(CodecFile, EncodedLightFieldsLoadAndRender) {
   const Maps m;
-  for (Codec codec : {Codec::dxt3, Codec::bc1_bc4}) {
+  for (Codec codec : {Codec::dxt3, Codec::bc1_bc4, Codec::etc2_eac}) {
     lfr::lf::LightFieldInfo info;
     info.level = 0;
     info.cameras = 12;
@@ -187,7 +193,7 @@ TEST(CodecFile, EncodedLightFieldsLoadAndRender) {
 }
 
 TEST(Codec, NamesRoundTrip) {
-  for (Codec c : {Codec::raw, Codec::dxt3, Codec::bc1_bc4}) {
+  for (Codec c : {Codec::raw, Codec::dxt3, Codec::bc1_bc4, Codec::etc2_eac}) {
     EXPECT_EQ(lfr::from_name<lfr::lf::Codec>(lfr::lf::name(c)), c);
   }
   EXPECT_FALSE(lfr::from_name<lfr::lf::Codec>("etc2").has_value());

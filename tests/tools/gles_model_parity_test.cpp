@@ -78,9 +78,10 @@ TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
   auto gles = lfr::lf::GlesRenderer::create(*context, file, {}, {96, 80, 1});
   ASSERT_TRUE(gles) << lfr::lf::message(gles.error().error) << ": " << gles.error().log;
   const auto& ext = context->info().extensions;
-  EXPECT_EQ(gles->samples_codec_natively(), GetParam() == lfr::lf::Codec::dxt3
-                                                ? ext.texture_compression_s3tc
-                                                : ext.texture_compression_dxt1);
+  EXPECT_EQ(gles->samples_codec_natively(),
+            GetParam() == lfr::lf::Codec::dxt3       ? ext.texture_compression_s3tc
+            : GetParam() == lfr::lf::Codec::etc2_eac ? true  // OpenGL ES 3.0 requires ETC2
+                                                     : ext.texture_compression_dxt1);
   lfr::tools::RandomViews views(3);
   for (int v = 0; v < 3; ++v) {
     const lfr::lf::Pose pose = views.next(info, 2.0f);
@@ -99,7 +100,8 @@ TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Codecs, GlesCodecParity,
-                         ::testing::Values(lfr::lf::Codec::bc1_bc4, lfr::lf::Codec::dxt3),
+                         ::testing::Values(lfr::lf::Codec::bc1_bc4, lfr::lf::Codec::dxt3,
+                                           lfr::lf::Codec::etc2_eac),
                          [](const auto& param) { return std::string(lfr::lf::name(param.param)); });
 
 INSTANTIATE_TEST_SUITE_P(SampleModels, GlesModelParity,

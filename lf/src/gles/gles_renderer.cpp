@@ -35,6 +35,8 @@ constexpr int kProxyLevel = 1;
 // EXT_texture_compression_s3tc's formats (not in the core GLES 3 header).
 constexpr GLenum kCompressedRgbDxt1 = 0x83F0;
 constexpr GLenum kCompressedRgbaDxt3 = 0x83F2;
+// OpenGL ES 3.0's own (every driver samples it; GLES3/gl3.h names it too).
+constexpr GLenum kCompressedRgb8PunchthroughAlpha1Etc2 = 0x9276;
 // The comparison's sums: four RGBA32UI targets per reduction pass (compare_rows.frag), the
 // most draw buffers GLES 3.0 guarantees.
 constexpr std::size_t kSumTargets = 4;
@@ -270,14 +272,18 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
 
   // Colour and depth, camera by camera, as prepared (a block codec decoded once there). The
-  // S3TC codecs' colour blocks go up as they are stored where the driver samples S3TC (BC1
-  // for bc1_bc4, BC2 = DXT3 for dxt3): a quarter or a third of the memory, and texel fetches
-  // decode them. Depth is always the decoded exact codes (agreement tests and the pyramid
-  // compare codes, and the codecs' depth is not a GL format).
+  // block codecs' colour blocks go up as they are stored where the driver samples them (BC1
+  // for bc1_bc4 and BC2 = DXT3 for dxt3 where it has S3TC; ETC2 with punch-through alpha for
+  // etc2_eac always, OpenGL ES 3.0 requiring it): a quarter or a third of the memory, and
+  // texel fetches decode them. Depth is always the decoded exact codes (agreement tests and
+  // the pyramid compare codes, and the codecs' depth is not a GL format).
   const GlesExtensions& ext = context->info().extensions;
   native_colour = (info.codec == Codec::bc1_bc4 && ext.texture_compression_dxt1) ||
-                  (info.codec == Codec::dxt3 && ext.texture_compression_s3tc);
-  const GLenum compressed = info.codec == Codec::dxt3 ? kCompressedRgbaDxt3 : kCompressedRgbDxt1;
+                  (info.codec == Codec::dxt3 && ext.texture_compression_s3tc) ||
+                  info.codec == Codec::etc2_eac;
+  const GLenum compressed = info.codec == Codec::dxt3       ? kCompressedRgbaDxt3
+                            : info.codec == Codec::etc2_eac ? kCompressedRgb8PunchthroughAlpha1Etc2
+                                                            : kCompressedRgbDxt1;
   glGenTextures(1, &colour);
   glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
   glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_colour ? compressed : GL_RGB8, r, r, cams);

@@ -6,17 +6,6 @@
 #include "offline/block_encoder.hpp"
 
 namespace lfr::lf {
-namespace {
-
-// uint16 depth code -> n-bit code with the all-ones value for "empty".
-unsigned narrow_depth(std::uint16_t code, unsigned max_code, unsigned empty) {
-  if (code == kDepthEmpty) {
-    return empty;
-  }
-  return (unsigned{code} * max_code + kDepthMaxCode / 2) / kDepthMaxCode;
-}
-
-}  // namespace
 
 bool block_encoder_available() noexcept {
   return true;

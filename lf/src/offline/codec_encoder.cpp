@@ -24,7 +24,7 @@ expected<void, Error> check_raw_maps(std::uint32_t resolution, std::uint32_t cam
 }  // namespace
 
 bool can_encode(Codec codec) noexcept {
-  return codec == Codec::raw || block_encoder_available();
+  return codec == Codec::raw || codec == Codec::etc2_eac || block_encoder_available();
 }
 
 expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
@@ -51,9 +51,15 @@ expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
   std::atomic<std::uint32_t> next{0};
   auto worker = [&] {
     for (std::uint32_t cam = next++; cam < cameras; cam = next++) {
-      encode_camera_blocks(codec, resolution, rgb.data() + cam * raw_colour,
-                           depth.data() + cam * raw_depth, out.colour.data() + cam * colour_bytes,
-                           out.depth.data() + cam * depth_bytes);
+      const std::byte* cam_rgb = rgb.data() + cam * raw_colour;
+      const std::byte* cam_depth = depth.data() + cam * raw_depth;
+      std::byte* colour_out = out.colour.data() + cam * colour_bytes;
+      std::byte* depth_out = out.depth.data() + cam * depth_bytes;
+      if (codec == Codec::etc2_eac) {
+        encode_camera_etc(resolution, cam_rgb, cam_depth, colour_out, depth_out);
+      } else {
+        encode_camera_blocks(codec, resolution, cam_rgb, cam_depth, colour_out, depth_out);
+      }
     }
   };
   const unsigned n = std::max(1u, threads == 0 ? std::thread::hardware_concurrency() : threads);

@@ -28,6 +28,7 @@ std::uint64_t colour_map_bytes(Codec c, std::uint32_t resolution) noexcept {
     case Codec::dxt3:
       return texels;  // 16 bytes per 16 texels
     case Codec::bc1_bc4:
+    case Codec::etc2_eac:
       return texels / 2;  // 8 bytes per 16 texels
   }
   return 0;
@@ -41,6 +42,7 @@ std::uint64_t depth_map_bytes(Codec c, std::uint32_t resolution) noexcept {
     case Codec::dxt3:
       return 0;
     case Codec::bc1_bc4:
+    case Codec::etc2_eac:
       return texels / 2;
   }
   return 0;
@@ -167,6 +169,13 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
         decode_bc1_block(block + 8, rgb);
         for (int i = 0; i < 16; ++i) {
           d[i] = widen_depth(alpha[i], kDepth4Empty, kDepth4MaxCode);
+        }
+      } else if (c == Codec::etc2_eac) {
+        bool opaque[16];
+        decode_etc2_a1_block(colour.data() + b * 8, rgb, opaque);
+        decode_eac_r11_block(depth.data() + b * 8, d);
+        for (int i = 0; i < 16; ++i) {
+          d[i] = opaque[i] ? widen_depth(d[i], kDepth11MaxCode + 1, kDepth11MaxCode) : kDepthEmpty;
         }
       } else {
         decode_bc1_block(colour.data() + b * 8, rgb);

@@ -1,6 +1,7 @@
 #pragma once
-// Encoding raw light-field maps into the block codecs (offline, with libsquish). Decoding
-// is in lf (storage/codec.hpp), without libsquish, so the runtime does not depend on it.
+// Encoding raw light-field maps into the block codecs (offline: the S3TC codecs with
+// libsquish, etc2_eac with lfr's own search). Decoding is in lf (storage/codec.hpp), without
+// libsquish, so the runtime does not depend on it.
 
 #include <cstdint>
 #include <span>
@@ -17,12 +18,12 @@ struct EncodedMaps {
   std::vector<std::byte> depth;
 };
 
-// Whether this build encodes `codec`: raw always, the block codecs where it has libsquish
-// (the cross-compiled builds may not).
+// Whether this build encodes `codec`: raw and etc2_eac (lfr's own encoder) always, the S3TC
+// codecs where it has libsquish (the cross-compiled builds may not).
 [[nodiscard]] bool can_encode(Codec codec) noexcept;
 
 // All cameras' maps, camera-major: `rgb` RGB8 and `depth` uint16 codes as acquired (raw).
-// Fails with unsupported_codec for a block codec in a build without libsquish, and with
+// Fails with unsupported_codec for an S3TC codec in a build without libsquish, and with
 // invalid_argument when the spans do not hold `cameras` raw maps of `resolution`.
 // `threads` 0 = one per core.
 [[nodiscard]] expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,

@@ -1,0 +1,533 @@
+#include "offline/etc_encoder.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+
+#include "lfr/lf/storage/codec.hpp"
+#include "lfr/platform/byte_order.hpp"
+#include "offline/block_encoder.hpp"
+#include "storage/etc_tables.hpp"
+
+namespace lfr::lf {
+namespace {
+
+using etc::index_bit;
+using Rgb = std::array<int, 3>;
+constexpr long kNever = std::numeric_limits<long>::max();
+constexpr unsigned kTransparent = 2;  // the pixel index a block that is not opaque keeps clear
+
+int clamp255(int v) {
+  return std::clamp(v, 0, 255);
+}
+
+// Squared RGB error of the block's used texels after decoding `block`, or kNever where its
+// coverage is not `used` exactly: the one measure every candidate is judged by, so that what
+// is chosen is what the decoder gives.
+long decoded_error(const std::byte block[8], const std::uint8_t rgb[16][3], const bool used[16]) {
+  std::uint8_t got[16][3];
+  bool opaque[16];
+  decode_etc2_a1_block(block, got, opaque);
+  long e = 0;
+  for (std::size_t t = 0; t < 16; ++t) {
+    if (opaque[t] != used[t]) {
+      return kNever;
+    }
+    if (used[t]) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        const long d = long{got[t][k]} - long{rgb[t][k]};
+        e += d * d;
+      }
+    }
+  }
+  return e;
+}
+
+// Whether texel t lies in half `half` of a block split by `flip` (0: left/right, 1: top/bottom).
+bool in_half(unsigned t, bool flip, unsigned half) {
+  const unsigned along = flip ? t / 4 : t % 4;
+  return (along < 2) == (half == 0);
+}
+
+// A half block's fit: its base colour's 5-bit levels, table and error.
+struct Half {
+  long error = kNever;
+  Rgb level{};
+  unsigned table = 0;
+};
+
+int extend5(int level) {
+  return (level << 3) | (level >> 2);
+}
+
+// The nearest 5-bit level to an 8-bit value.
+int nearest_level(float v) {
+  int best = 0;
+  float best_d = 1e9f;
+  const int guess = std::clamp(static_cast<int>(std::lround(v * 31.0f / 255.0f)), 0, 31);
+  for (int l = std::max(guess - 1, 0); l <= std::min(guess + 1, 31); ++l) {
+    const float d = std::abs(static_cast<float>(extend5(l)) - v);
+    if (d < best_d) {
+      best_d = d;
+      best = l;
+    }
+  }
+  return best;
+}
+
+// The modifier of pixel index i: in a block that is not opaque, index 0 is the base itself
+// (and index 2 transparent).
+int modifier(unsigned table, unsigned i, bool opaque) {
+  return !opaque && i == 0 ? 0 : etc::kIntensity[table][i];
+}
+
+// Error of one half at base `level` with `table`, each texel's best index written to `index`
+// (kTransparent for the unused ones of a block that is not opaque); also the mean modifier
+// chosen (for the next base estimate).
+long half_error(const std::uint8_t rgb[16][3], const bool used[16], bool opaque, bool flip,
+                unsigned half, const Rgb& level, unsigned table, unsigned index[16],
+                float* mean_mod) {
+  const Rgb base{extend5(level[0]), extend5(level[1]), extend5(level[2])};
+  long e = 0;
+  int mods = 0;
+  int n = 0;
+  for (unsigned t = 0; t < 16; ++t) {
+    if (!in_half(t, flip, half)) {
+      continue;
+    }
+    if (!used[t]) {
+      index[t] = opaque ? 0 : kTransparent;
+      continue;
+    }
+    long best = kNever;
+    unsigned pick = 0;
+    for (unsigned i = 0; i < 4; ++i) {
+      if (!opaque && i == kTransparent) {
+        continue;
+      }
+      const int m = modifier(table, i, opaque);
+      long d = 0;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const long c = clamp255(base[k] + m) - int{rgb[t][k]};
+        d += c * c;
+      }
+      if (d < best) {
+        best = d;
+        pick = i;
+      }
+    }
+    index[t] = pick;
+    e += best;
+    mods += modifier(table, pick, opaque);
+    ++n;
+  }
+  if (mean_mod != nullptr) {
+    *mean_mod = n > 0 ? static_cast<float>(mods) / static_cast<float>(n) : 0.0f;
+  }
+  return e;
+}
+
+// The best base and table for one half: from the used texels' mean, for every table the base
+// re-estimated as the mean less the modifiers chosen; then, with the best table, the bases a
+// level away from the best in one channel or in all three.
+Half fit_half(const std::uint8_t rgb[16][3], const bool used[16], bool opaque, bool flip,
+              unsigned half) {
+  std::array<float, 3> mean{};
+  int n = 0;
+  for (unsigned t = 0; t < 16; ++t) {
+    if (in_half(t, flip, half) && used[t]) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        mean[k] += rgb[t][k];
+      }
+      ++n;
+    }
+  }
+  Half best;
+  if (n == 0) {
+    best.error = 0;
+    return best;
+  }
+  for (float& m : mean) {
+    m /= static_cast<float>(n);
+  }
+  unsigned index[16];
+  for (unsigned table = 0; table < 8; ++table) {
+    float shift = 0.0f;
+    for (int round = 0; round < 2; ++round) {
+      const Rgb level{nearest_level(mean[0] - shift), nearest_level(mean[1] - shift),
+                      nearest_level(mean[2] - shift)};
+      const long e = half_error(rgb, used, opaque, flip, half, level, table, index, &shift);
+      if (e < best.error) {
+        best = {e, level, table};
+      }
+    }
+  }
+  const Half centre = best;
+  constexpr std::array<Rgb, 8> kSteps{{{1, 0, 0},
+                                       {-1, 0, 0},
+                                       {0, 1, 0},
+                                       {0, -1, 0},
+                                       {0, 0, 1},
+                                       {0, 0, -1},
+                                       {1, 1, 1},
+                                       {-1, -1, -1}}};
+  for (const Rgb& step : kSteps) {
+    const Rgb level{std::clamp(centre.level[0] + step[0], 0, 31),
+                    std::clamp(centre.level[1] + step[1], 0, 31),
+                    std::clamp(centre.level[2] + step[2], 0, 31)};
+    const long e = half_error(rgb, used, opaque, flip, half, level, centre.table, index, nullptr);
+    if (e < best.error) {
+      best = {e, level, centre.table};
+    }
+  }
+  return best;
+}
+
+// A differential-mode block: 5-bit colours, the second as a difference of -4..3 levels, each
+// texel's index the best for its half.
+void pack_halves(const std::uint8_t rgb[16][3], const bool used[16], bool opaque, bool flip,
+                 const Half& h1, const Half& h2, std::byte out[8]) {
+  std::uint64_t w = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const unsigned high = 63 - 8 * static_cast<unsigned>(k);
+    const auto delta = static_cast<unsigned>(h2.level[k] - h1.level[k]) & 7u;
+    w |= std::uint64_t(h1.level[k]) << (high - 4) | std::uint64_t(delta) << (high - 7);
+  }
+  w |= std::uint64_t(h1.table) << 37 | std::uint64_t(h2.table) << 34;
+  w |= std::uint64_t(opaque ? 1 : 0) << 33 | std::uint64_t(flip ? 1 : 0) << 32;
+  unsigned index[16];
+  unsigned other[16];
+  half_error(rgb, used, opaque, flip, 0, h1.level, h1.table, index, nullptr);
+  half_error(rgb, used, opaque, flip, 1, h2.level, h2.table, other, nullptr);
+  for (unsigned t = 0; t < 16; ++t) {
+    const unsigned v = in_half(t, flip, 0) ? index[t] : other[t];
+    w |= std::uint64_t(v >> 1) << (16 + index_bit(t)) | std::uint64_t(v & 1) << index_bit(t);
+  }
+  put_be64(out, w);
+}
+
+// Which channels' second colour the differential reading of `w` puts out of range (red: T
+// mode; else green: H mode; else blue: planar mode).
+std::array<bool, 3> overflows(std::uint64_t w) {
+  std::array<bool, 3> out{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const unsigned high = 63 - 8 * static_cast<unsigned>(k);
+    const int first = static_cast<int>((w >> (high - 4)) & 31);
+    const int delta = static_cast<int>(((w >> (high - 7)) & 7) ^ 4) - 4;
+    out[k] = first + delta < 0 || first + delta > 31;
+  }
+  return out;
+}
+
+bool reads_as_planar(std::uint64_t w) {
+  const auto o = overflows(w);
+  return !o[0] && !o[1] && o[2];
+}
+
+// Planar mode (always opaque): the least-squares plane through the 16 texels, its corners
+// quantised. False when some texel is unused.
+bool pack_planar(const std::uint8_t rgb[16][3], const bool used[16], std::byte out[8]) {
+  for (unsigned t = 0; t < 16; ++t) {
+    if (!used[t]) {
+      return false;
+    }
+  }
+  std::array<int, 3> o{};
+  std::array<int, 3> h{};
+  std::array<int, 3> v{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    float mean = 0.0f;
+    float gx = 0.0f;
+    float gy = 0.0f;
+    for (unsigned t = 0; t < 16; ++t) {
+      const float c = rgb[t][k];
+      mean += c / 16.0f;
+      gx += (static_cast<float>(t % 4) - 1.5f) * c / 20.0f;  // sum of (x - 1.5)^2 is 20
+      gy += (static_cast<float>(t / 4) - 1.5f) * c / 20.0f;
+    }
+    const float origin = mean - 1.5f * gx - 1.5f * gy;
+    const int top = k == 1 ? 127 : 63;  // green 7 bits, red and blue 6
+    const auto level = [&](float c) {
+      return std::clamp(static_cast<int>(std::lround(c * static_cast<float>(top) / 255.0f)), 0,
+                        top);
+    };
+    o[k] = level(origin);
+    h[k] = level(origin + 4.0f * gx);
+    v[k] = level(origin + 4.0f * gy);
+  }
+  const std::uint64_t w =
+      std::uint64_t(o[0]) << 57 | std::uint64_t(o[1] >> 6) << 56 | std::uint64_t(o[1] & 63) << 49 |
+      std::uint64_t(o[2] >> 5) << 48 | std::uint64_t((o[2] >> 3) & 3) << 43 |
+      std::uint64_t(o[2] & 7) << 39 | std::uint64_t(h[0] >> 1) << 34 | std::uint64_t(1) << 33 |
+      std::uint64_t(h[0] & 1) << 32 | std::uint64_t(h[1]) << 25 | std::uint64_t(h[2]) << 19 |
+      std::uint64_t(v[0]) << 13 | std::uint64_t(v[1]) << 6 | std::uint64_t(v[2]);
+  // Bits 63, 55, 47..45 and 42 carry nothing in planar mode: set so that the block reads as
+  // planar (red and green in range, blue out of it).
+  constexpr std::array<unsigned, 6> kFree{63, 55, 47, 46, 45, 42};
+  for (unsigned pattern = 0; pattern < 64; ++pattern) {
+    std::uint64_t candidate = w;
+    for (std::size_t b = 0; b < kFree.size(); ++b) {
+      candidate |= std::uint64_t((pattern >> b) & 1) << kFree[b];
+    }
+    if (reads_as_planar(candidate)) {
+      put_be64(out, candidate);
+      return true;
+    }
+  }
+  return false;
+}
+
+// H mode (opaque blocks): two base colours of 4 bits, each texel one of c1 +- d, c2 +- d.
+// The texels split in two about their mean along the channel of widest spread, each side's
+// mean a base (4 bits per channel, every level a step away in each channel tried), every
+// distance tried; the distance's lowest bit is the order of the two colours, so each
+// candidate is packed with the colours in the order its distance needs.
+void pack_h_candidates(const std::uint8_t rgb[16][3], const bool used[16],
+                       const std::function<void(const std::byte*)>& consider) {
+  std::array<float, 3> mean{};
+  for (unsigned t = 0; t < 16; ++t) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      mean[k] += rgb[t][k] / 16.0f;
+    }
+  }
+  std::size_t axis = 0;
+  std::array<float, 3> spread{};
+  for (unsigned t = 0; t < 16; ++t) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      spread[k] += std::abs(rgb[t][k] - mean[k]);
+    }
+  }
+  for (std::size_t k = 1; k < 3; ++k) {
+    axis = spread[k] > spread[axis] ? k : axis;
+  }
+  std::array<std::array<float, 3>, 2> side{};
+  std::array<int, 2> count{};
+  for (unsigned t = 0; t < 16; ++t) {
+    const std::size_t s = rgb[t][axis] > mean[axis] ? 1 : 0;
+    ++count[s];
+    for (std::size_t k = 0; k < 3; ++k) {
+      side[s][k] += rgb[t][k];
+    }
+  }
+  if (count[0] == 0 || count[1] == 0) {
+    return;
+  }
+  std::array<Rgb, 2> level{};
+  for (std::size_t s = 0; s < 2; ++s) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      level[s][k] = std::clamp(
+          static_cast<int>(std::lround(side[s][k] / static_cast<float>(count[s]) / 17.0f)), 0, 15);
+    }
+  }
+  std::byte block[8];
+  for (unsigned d = 0; d < 8; ++d) {
+    // The colours' order gives the distance's lowest bit: swap them where it must differ.
+    const auto value = [](const Rgb& c) { return (c[0] << 8) | (c[1] << 4) | c[2]; };
+    const bool first_larger = value(level[0]) >= value(level[1]);
+    const Rgb& c1 = first_larger == ((d & 1) != 0) ? level[0] : level[1];
+    const Rgb& c2 = &c1 == &level[0] ? level[1] : level[0];
+    if (value(c1) == value(c2) && (d & 1) == 0) {
+      continue;  // equal colours read as order 1 whichever comes first
+    }
+    const int dist = etc::kDistance[d];
+    const std::array<Rgb, 4> paint{{{c1[0] * 17 + dist, c1[1] * 17 + dist, c1[2] * 17 + dist},
+                                    {c1[0] * 17 - dist, c1[1] * 17 - dist, c1[2] * 17 - dist},
+                                    {c2[0] * 17 + dist, c2[1] * 17 + dist, c2[2] * 17 + dist},
+                                    {c2[0] * 17 - dist, c2[1] * 17 - dist, c2[2] * 17 - dist}}};
+    std::uint64_t w = std::uint64_t(c1[0]) << 59 | std::uint64_t(c1[1] >> 1) << 56 |
+                      std::uint64_t(c1[1] & 1) << 52 | std::uint64_t(c1[2] >> 3) << 51 |
+                      std::uint64_t(c1[2] & 7) << 47 | std::uint64_t(c2[0]) << 43 |
+                      std::uint64_t(c2[1]) << 39 | std::uint64_t(c2[2]) << 35 |
+                      std::uint64_t(d >> 2) << 34 | std::uint64_t(1) << 33 |
+                      std::uint64_t((d >> 1) & 1) << 32;
+    for (unsigned t = 0; t < 16; ++t) {
+      long nearest = kNever;
+      unsigned pick = 0;
+      for (unsigned i = 0; i < 4; ++i) {
+        long e = 0;
+        for (std::size_t k = 0; k < 3; ++k) {
+          const long c = clamp255(paint[i][k]) - int{rgb[t][k]};
+          e += c * c;
+        }
+        if (e < nearest) {
+          nearest = e;
+          pick = i;
+        }
+      }
+      w |= std::uint64_t(pick >> 1) << (16 + index_bit(t)) | std::uint64_t(pick & 1)
+                                                                  << index_bit(t);
+    }
+    // Bits 63, 55..53 and 50 carry nothing in H mode: set so that the block reads as H (red
+    // in range, green out of it).
+    constexpr std::array<unsigned, 5> kFree{63, 55, 54, 53, 50};
+    for (unsigned pattern = 0; pattern < 32; ++pattern) {
+      std::uint64_t candidate = w;
+      for (std::size_t b = 0; b < kFree.size(); ++b) {
+        candidate |= std::uint64_t((pattern >> b) & 1) << kFree[b];
+      }
+      if (overflows(candidate) == std::array<bool, 3>{false, true, false} ||
+          overflows(candidate) == std::array<bool, 3>{false, true, true}) {
+        put_be64(block, candidate);
+        consider(block);
+        break;
+      }
+    }
+  }
+  static_cast<void>(used);
+}
+
+}  // namespace
+
+void encode_etc2_block(const std::uint8_t rgb[16][3], const bool used[16], std::byte out[8]) {
+  // A block with every texel used is opaque (differential or planar mode); one with some
+  // unused keeps them transparent (its differential mode's index 2), which is the coverage.
+  bool opaque = true;
+  for (unsigned t = 0; t < 16; ++t) {
+    opaque = opaque && used[t];
+  }
+  long best = kNever;
+  std::byte candidate[8];
+  const auto consider = [&] {
+    const long e = decoded_error(candidate, rgb, used);
+    if (e < best) {
+      best = e;
+      std::memcpy(out, candidate, 8);
+    }
+  };
+  for (const bool flip : {false, true}) {
+    // The second half's base within -4..3 levels of the first's (where the two fits are
+    // farther apart, the second is refitted with its base held in reach).
+    const Half h1 = fit_half(rgb, used, opaque, flip, 0);
+    Half h2 = fit_half(rgb, used, opaque, flip, 1);
+    bool reach = true;
+    for (std::size_t k = 0; k < 3; ++k) {
+      reach = reach && h2.level[k] - h1.level[k] >= -4 && h2.level[k] - h1.level[k] <= 3;
+    }
+    if (!reach) {
+      Rgb level = h2.level;
+      for (std::size_t k = 0; k < 3; ++k) {
+        level[k] = std::clamp(level[k], h1.level[k] - 4, h1.level[k] + 3);
+      }
+      unsigned index[16];
+      h2.error = kNever;
+      for (unsigned table = 0; table < 8; ++table) {
+        const long e = half_error(rgb, used, opaque, flip, 1, level, table, index, nullptr);
+        if (e < h2.error) {
+          h2 = {e, level, table};
+        }
+      }
+    }
+    pack_halves(rgb, used, opaque, flip, h1, h2, candidate);
+    consider();
+  }
+  if (pack_planar(rgb, used, candidate)) {
+    consider();
+  }
+  if (opaque) {
+    pack_h_candidates(rgb, used, [&](const std::byte* block) {
+      std::memcpy(candidate, block, 8);
+      consider();
+    });
+  }
+}
+
+void encode_eac_r11_block(const std::uint16_t values[16], const bool used[16], std::byte out[8]) {
+  unsigned lo = 2047;
+  unsigned hi = 0;
+  bool any = false;
+  for (unsigned t = 0; t < 16; ++t) {
+    if (used[t]) {
+      lo = std::min<unsigned>(lo, values[t]);
+      hi = std::max<unsigned>(hi, values[t]);
+      any = true;
+    }
+  }
+  // The squared error of the used texels at a base, multiplier and table, each texel's
+  // nearest index into `pick`; it stops once past the best so far.
+  long best = kNever;
+  const auto cost = [&](unsigned base, unsigned mult, unsigned table, unsigned pick[16]) {
+    long e = 0;
+    for (unsigned t = 0; t < 16 && e < best; ++t) {
+      pick[t] = 0;
+      if (!used[t]) {
+        continue;
+      }
+      long nearest = kNever;
+      for (unsigned i = 0; i < 8; ++i) {
+        const long d = long(etc::r11_value(base, mult, etc::kEac[table][i])) - long(values[t]);
+        if (d * d < nearest) {
+          nearest = d * d;
+          pick[t] = i;
+        }
+      }
+      e += nearest;
+    }
+    return e;
+  };
+  unsigned index[16];
+  std::array<unsigned, 3> chosen{0, 0, 0};  // base, multiplier, table
+  for (unsigned table = 0; any && table < 16; ++table) {
+    int low = 0;
+    int high = 0;
+    for (const int m : etc::kEac[table]) {
+      low = std::min(low, m);
+      high = std::max(high, m);
+    }
+    // The multipliers whose steps span the block's range, and 0 (steps of 1) for flat ones;
+    // for each, the bases about the one that centres the table on the range.
+    const float wanted = static_cast<float>(hi - lo) / (8.0f * static_cast<float>(high - low));
+    const int m0 = static_cast<int>(wanted);
+    for (const int mult : {0, m0, m0 + 1}) {
+      if (mult < 0 || mult > 15 || (mult == 0 && m0 > 1)) {
+        continue;
+      }
+      const float step = mult == 0 ? 1.0f : 8.0f * static_cast<float>(mult);
+      const float centre =
+          0.5f * static_cast<float>(lo + hi) - 4.0f - 0.5f * static_cast<float>(low + high) * step;
+      const int b0 = static_cast<int>(std::lround(centre / 8.0f));
+      for (int b = std::max(b0 - 1, 0); b <= std::min(b0 + 1, 255); ++b) {
+        const long e = cost(static_cast<unsigned>(b), static_cast<unsigned>(mult), table, index);
+        if (e < best) {
+          best = e;
+          chosen = {static_cast<unsigned>(b), static_cast<unsigned>(mult), table};
+        }
+      }
+    }
+  }
+  best = kNever;
+  cost(chosen[0], chosen[1], chosen[2], index);
+  std::uint64_t w = std::uint64_t(chosen[0]) << 56 | std::uint64_t(chosen[1]) << 52 |
+                    std::uint64_t(chosen[2]) << 48;
+  for (unsigned t = 0; t < 16; ++t) {
+    w |= std::uint64_t(index[t]) << (45 - 3 * index_bit(t));
+  }
+  put_be64(out, w);
+}
+
+void encode_camera_etc(std::uint32_t r, const std::byte* rgb, const std::byte* depth,
+                       std::byte* colour_out, std::byte* depth_out) {
+  const std::uint32_t blocks = r / 4;
+  for (std::uint32_t by = 0; by < blocks; ++by) {
+    for (std::uint32_t bx = 0; bx < blocks; ++bx) {
+      std::uint8_t colour[16][3];
+      bool used[16];
+      std::uint16_t codes[16];
+      for (unsigned t = 0; t < 16; ++t) {
+        const std::size_t at = (std::size_t{by} * 4 + t / 4) * r + std::size_t{bx} * 4 + t % 4;
+        std::memcpy(colour[t], rgb + at * 3, 3);
+        std::uint16_t code = 0;
+        std::memcpy(&code, depth + at * 2, 2);
+        used[t] = code != kDepthEmpty;
+        codes[t] = used[t] ? static_cast<std::uint16_t>(narrow_depth(code, kDepth11MaxCode, 0)) : 0;
+      }
+      const std::size_t b = std::size_t{by} * blocks + bx;
+      encode_etc2_block(colour, used, colour_out + b * 8);
+      encode_eac_r11_block(codes, used, depth_out + b * 8);
+    }
+  }
+}
+
+}  // namespace lfr::lf
