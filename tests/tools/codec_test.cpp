@@ -141,7 +141,7 @@ TEST_P(CodecRoundTrip, DecodesCloseToTheRawMapsAndKeepsCoverage) {
   // (eac) vs 16-bit. EAC's is above its 11 bits' (0.0017 today, bc4's 0.0010): in a block
   // that is part empty, the empty texels reach 2047 only through the clamp, so its steps
   // must span from the surface to the top.
-  const double limit = codec == Codec::dxt3      ? 1.0 / 28.0
+  const double limit = codec == Codec::dxt3       ? 1.0 / 28.0
                        : codec == Codec::bc1_bc4  ? 1.0 / 200.0
                        : codec == Codec::etc2_eac ? 1.0 / 400.0
                                                   : 1e-9;

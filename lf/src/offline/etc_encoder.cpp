@@ -140,7 +140,7 @@ Half fit_half(const std::uint8_t rgb[16][3], const bool used[16], bool opaque, b
   for (unsigned t = 0; t < 16; ++t) {
     if (in_half(t, flip, half) && used[t]) {
       for (std::size_t k = 0; k < 3; ++k) {
-        mean[k] += rgb[t][k];
+        mean[k] += static_cast<float>(rgb[t][k]);
       }
       ++n;
     }
@@ -227,37 +227,18 @@ bool reads_as_planar(std::uint64_t w) {
   return !o[0] && !o[1] && o[2];
 }
 
-// Planar mode (always opaque): the least-squares plane through the 16 texels, its corners
-// quantised. False when some texel is unused.
-bool pack_planar(const std::uint8_t rgb[16][3], const bool used[16], std::byte out[8]) {
-  for (unsigned t = 0; t < 16; ++t) {
-    if (!used[t]) {
-      return false;
-    }
-  }
+// A planar-mode block's corner colours: origin, horizontal and vertical (6, 7, 6 bits).
+struct Plane {
   std::array<int, 3> o{};
   std::array<int, 3> h{};
   std::array<int, 3> v{};
-  for (std::size_t k = 0; k < 3; ++k) {
-    float mean = 0.0f;
-    float gx = 0.0f;
-    float gy = 0.0f;
-    for (unsigned t = 0; t < 16; ++t) {
-      const float c = rgb[t][k];
-      mean += c / 16.0f;
-      gx += (static_cast<float>(t % 4) - 1.5f) * c / 20.0f;  // sum of (x - 1.5)^2 is 20
-      gy += (static_cast<float>(t / 4) - 1.5f) * c / 20.0f;
-    }
-    const float origin = mean - 1.5f * gx - 1.5f * gy;
-    const int top = k == 1 ? 127 : 63;  // green 7 bits, red and blue 6
-    const auto level = [&](float c) {
-      return std::clamp(static_cast<int>(std::lround(c * static_cast<float>(top) / 255.0f)), 0,
-                        top);
-    };
-    o[k] = level(origin);
-    h[k] = level(origin + 4.0f * gx);
-    v[k] = level(origin + 4.0f * gy);
-  }
+};
+
+// The planar block of `p` (always opaque).
+std::uint64_t planar_word(const Plane& p) {
+  const auto& o = p.o;
+  const auto& h = p.h;
+  const auto& v = p.v;
   const std::uint64_t w =
       std::uint64_t(o[0]) << 57 | std::uint64_t(o[1] >> 6) << 56 | std::uint64_t(o[1] & 63) << 49 |
       std::uint64_t(o[2] >> 5) << 48 | std::uint64_t((o[2] >> 3) & 3) << 43 |
@@ -265,7 +246,7 @@ bool pack_planar(const std::uint8_t rgb[16][3], const bool used[16], std::byte o
       std::uint64_t(h[0] & 1) << 32 | std::uint64_t(h[1]) << 25 | std::uint64_t(h[2]) << 19 |
       std::uint64_t(v[0]) << 13 | std::uint64_t(v[1]) << 6 | std::uint64_t(v[2]);
   // Bits 63, 55, 47..45 and 42 carry nothing in planar mode: set so that the block reads as
-  // planar (red and green in range, blue out of it).
+  // planar (red and green in range, blue out of it; some setting always does).
   constexpr std::array<unsigned, 6> kFree{63, 55, 47, 46, 45, 42};
   for (unsigned pattern = 0; pattern < 64; ++pattern) {
     std::uint64_t candidate = w;
@@ -273,31 +254,57 @@ bool pack_planar(const std::uint8_t rgb[16][3], const bool used[16], std::byte o
       candidate |= std::uint64_t((pattern >> b) & 1) << kFree[b];
     }
     if (reads_as_planar(candidate)) {
-      put_be64(out, candidate);
-      return true;
+      return candidate;
     }
   }
-  return false;
+  return w;
+}
+
+// The least-squares plane through the 16 texels, its corners quantised.
+Plane fit_plane(const std::uint8_t rgb[16][3]) {
+  Plane p;
+  for (std::size_t k = 0; k < 3; ++k) {
+    float mean = 0.0f;
+    float gx = 0.0f;
+    float gy = 0.0f;
+    for (unsigned t = 0; t < 16; ++t) {
+      const float c = rgb[t][k];
+      mean += c / 16.0f;
+      const unsigned column = t % 4;
+      const unsigned row = t / 4;
+      gx += (static_cast<float>(column) - 1.5f) * c / 20.0f;  // sum of (x - 1.5)^2 is 20
+      gy += (static_cast<float>(row) - 1.5f) * c / 20.0f;
+    }
+    const float origin = mean - 1.5f * gx - 1.5f * gy;
+    const int top = k == 1 ? 127 : 63;  // green 7 bits, red and blue 6
+    const auto level = [&](float c) {
+      return std::clamp(static_cast<int>(std::lround(c * static_cast<float>(top) / 255.0f)), 0,
+                        top);
+    };
+    p.o[k] = level(origin);
+    p.h[k] = level(origin + 4.0f * gx);
+    p.v[k] = level(origin + 4.0f * gy);
+  }
+  return p;
 }
 
 // H mode (opaque blocks): two base colours of 4 bits, each texel one of c1 +- d, c2 +- d.
 // The texels split in two about their mean along the channel of widest spread, each side's
-// mean a base (4 bits per channel, every level a step away in each channel tried), every
-// distance tried; the distance's lowest bit is the order of the two colours, so each
-// candidate is packed with the colours in the order its distance needs.
-void pack_h_candidates(const std::uint8_t rgb[16][3], const bool used[16],
+// mean a base, every distance tried; the distance's lowest bit is the order of the two
+// colours, so each candidate is packed with the colours in the order its distance needs.
+void pack_h_candidates(const std::uint8_t rgb[16][3],
                        const std::function<void(const std::byte*)>& consider) {
   std::array<float, 3> mean{};
   for (unsigned t = 0; t < 16; ++t) {
     for (std::size_t k = 0; k < 3; ++k) {
-      mean[k] += rgb[t][k] / 16.0f;
+      mean[k] += static_cast<float>(rgb[t][k]) / 16.0f;
     }
   }
   std::size_t axis = 0;
   std::array<float, 3> spread{};
   for (unsigned t = 0; t < 16; ++t) {
     for (std::size_t k = 0; k < 3; ++k) {
-      spread[k] += std::abs(rgb[t][k] - mean[k]);
+      spread[k] += std::abs(static_cast<float>(rgb[t][k]) - mean[k]);
     }
   }
   for (std::size_t k = 1; k < 3; ++k) {
@@ -306,10 +313,10 @@ void pack_h_candidates(const std::uint8_t rgb[16][3], const bool used[16],
   std::array<std::array<float, 3>, 2> side{};
   std::array<int, 2> count{};
   for (unsigned t = 0; t < 16; ++t) {
-    const std::size_t s = rgb[t][axis] > mean[axis] ? 1 : 0;
+    const std::size_t s = static_cast<float>(rgb[t][axis]) > mean[axis] ? 1 : 0;
     ++count[s];
     for (std::size_t k = 0; k < 3; ++k) {
-      side[s][k] += rgb[t][k];
+      side[s][k] += static_cast<float>(rgb[t][k]);
     }
   }
   if (count[0] == 0 || count[1] == 0) {
@@ -358,7 +365,7 @@ void pack_h_candidates(const std::uint8_t rgb[16][3], const bool used[16],
         }
       }
       w |= std::uint64_t(pick >> 1) << (16 + index_bit(t)) | std::uint64_t(pick & 1)
-                                                                  << index_bit(t);
+                                                                 << index_bit(t);
     }
     // Bits 63, 55..53 and 50 carry nothing in H mode: set so that the block reads as H (red
     // in range, green out of it).
@@ -376,7 +383,6 @@ void pack_h_candidates(const std::uint8_t rgb[16][3], const bool used[16],
       }
     }
   }
-  static_cast<void>(used);
 }
 
 }  // namespace
@@ -423,15 +429,38 @@ void encode_etc2_block(const std::uint8_t rgb[16][3], const bool used[16], std::
     pack_halves(rgb, used, opaque, flip, h1, h2, candidate);
     consider();
   }
-  if (pack_planar(rgb, used, candidate)) {
+  if (!opaque) {
+    return;  // planar and H blocks are opaque
+  }
+  // Planar: the least-squares plane, then each corner's channels a level up or down while
+  // that decodes closer (rounding each on its own is not the best rounding of the nine).
+  Plane plane = fit_plane(rgb);
+  put_be64(candidate, planar_word(plane));
+  long planar = decoded_error(candidate, rgb, used);
+  consider();
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int param = 0; param < 9; ++param) {
+      auto& corner = param / 3 == 0 ? plane.o : param / 3 == 1 ? plane.h : plane.v;
+      const auto k = static_cast<std::size_t>(param % 3);
+      const int top = k == 1 ? 127 : 63;
+      for (const int step : {1, -1}) {
+        Plane trial = plane;
+        auto& level = (param / 3 == 0 ? trial.o : param / 3 == 1 ? trial.h : trial.v)[k];
+        level = std::clamp(corner[k] + step, 0, top);
+        put_be64(candidate, planar_word(trial));
+        const long e = decoded_error(candidate, rgb, used);
+        if (e < planar) {
+          planar = e;
+          plane = trial;
+          consider();
+        }
+      }
+    }
+  }
+  pack_h_candidates(rgb, [&](const std::byte* block) {
+    std::memcpy(candidate, block, 8);
     consider();
-  }
-  if (opaque) {
-    pack_h_candidates(rgb, used, [&](const std::byte* block) {
-      std::memcpy(candidate, block, 8);
-      consider();
-    });
-  }
+  });
 }
 
 void encode_eac_r11_block(const std::uint16_t values[16], const bool used[16], std::byte out[8]) {
