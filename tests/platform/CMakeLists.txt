@@ -8,6 +8,7 @@ lfr_add_test(lfr_platform_tests
     named_enum_test.cpp
     expected_test.cpp
     fixed_vector_test.cpp
+    large_buffer_test.cpp
     log_test.cpp
     mapped_file_test.cpp
     object_pool_test.cpp
