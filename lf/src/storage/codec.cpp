@@ -78,35 +78,10 @@ void decode_bc1_block(const std::byte* block, std::uint8_t rgb[16][3]) noexcept 
   }
 }
 
-void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept {
-  const auto a0 = static_cast<int>(block[0]);
-  const auto a1 = static_cast<int>(block[1]);
-  std::array<int, 8> palette{a0, a1, 0, 0, 0, 0, 0, 0};
-  if (a0 > a1) {
-    for (int i = 1; i < 7; ++i) {
-      const auto slot = static_cast<std::size_t>(i) + 1;
-      palette[slot] = ((7 - i) * a0 + i * a1) / 7;
-    }
-  } else {
-    for (int i = 1; i < 5; ++i) {
-      const auto slot = static_cast<std::size_t>(i) + 1;
-      palette[slot] = ((5 - i) * a0 + i * a1) / 5;
-    }
-    palette[6] = 0;
-    palette[7] = 255;
-  }
-  // 48 bits of 3-bit indices, little-endian.
-  const std::uint64_t bits =
-      std::uint64_t{get_le16(block + 2)} | (std::uint64_t{get_le32(block + 4)} << 16);
-  for (int i = 0; i < 16; ++i) {
-    values[i] = static_cast<std::uint8_t>(palette[(bits >> (3 * i)) & 7]);
-  }
-}
-
 namespace {
 
-// A BC4 block of 8-bit depth codes widened to the uint16 scale: the palette widened once.
-void decode_bc4_depth(const std::byte* block, std::uint16_t out[16]) noexcept {
+// A BC4 block's eight values: its two endpoints, then six interpolated, or four and 0 and 255.
+std::array<unsigned, 8> bc4_palette(const std::byte* block) noexcept {
   const auto a0 = static_cast<unsigned>(block[0]);
   const auto a1 = static_cast<unsigned>(block[1]);
   std::array<unsigned, 8> palette{a0, a1, 0, 0, 0, 0, 0, 0};
@@ -121,18 +96,36 @@ void decode_bc4_depth(const std::byte* block, std::uint16_t out[16]) noexcept {
     palette[6] = 0;
     palette[7] = 255;
   }
+  return palette;
+}
+
+// 48 bits of 3-bit indices, little-endian.
+std::uint64_t bc4_indices(const std::byte* block) noexcept {
+  return std::uint64_t{get_le16(block + 2)} | (std::uint64_t{get_le32(block + 4)} << 16);
+}
+
+// A BC4 block of 8-bit depth codes widened to the uint16 scale: the palette widened once.
+void decode_bc4_depth(const std::byte* block, std::uint16_t out[16]) noexcept {
+  const std::array<unsigned, 8> palette = bc4_palette(block);
   std::array<std::uint16_t, 8> wide{};
   for (std::size_t i = 0; i < 8; ++i) {
     wide[i] = widen_depth(palette[i], kDepth8Empty, kDepth8MaxCode);
   }
-  const std::uint64_t bits =
-      std::uint64_t{get_le16(block + 2)} | (std::uint64_t{get_le32(block + 4)} << 16);
+  const std::uint64_t bits = bc4_indices(block);
   for (int i = 0; i < 16; ++i) {
     out[i] = wide[(bits >> (3 * i)) & 7];
   }
 }
 
 }  // namespace
+
+void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept {
+  const std::array<unsigned, 8> palette = bc4_palette(block);
+  const std::uint64_t bits = bc4_indices(block);
+  for (int i = 0; i < 16; ++i) {
+    values[i] = static_cast<std::uint8_t>(palette[(bits >> (3 * i)) & 7]);
+  }
+}
 
 void decode_dxt3_alpha(const std::byte* block, std::uint8_t alpha4[16]) noexcept {
   for (std::size_t i = 0; i < 8; ++i) {
