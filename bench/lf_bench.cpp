@@ -1,5 +1,6 @@
-// Micro-benchmarks of the light-field geometry (direction -> spherical triangle lookup) and
-// of the two ground-truth mesh renderers (ray casting and rasterising).
+// Micro-benchmarks of the light-field geometry (direction -> spherical triangle lookup), of
+// the two ground-truth mesh renderers (ray casting and rasterising) and of the block codecs'
+// decoding (what opening a block-coded light field costs).
 //   build/release/bench/lfr_lf_bench --benchmark_repetitions=10
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -10,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "lfr/lf/geometry/icosphere.hpp"
+#include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/offline/mesh_rasteriser.hpp"
 #include "lfr/lf/offline/mesh_renderer.hpp"
 
@@ -89,6 +91,47 @@ void BM_Mesh_Rasterise(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Mesh_Rasterise)->Unit(benchmark::kMillisecond);
+
+// One 256x256 camera map of the ball (colour smooth, a silhouette in every other block row),
+// encoded by each codec; decoded into buffers already touched, so that page faults (what the
+// first decode of a light field also pays) are not counted.
+void BM_DecodeMaps(benchmark::State& state) {
+  const auto codec = static_cast<lfr::lf::Codec>(state.range(0));
+  constexpr std::uint32_t kRes = 256;
+  const lfr::lf::Intrinsics k{300.0f, 300.0f, 128.0f, 128.0f, kRes, kRes};
+  const auto mesh = ball();
+  const lfr::lf::MeshRenderer rays(mesh);
+  std::vector<std::uint8_t> rgb(k.pixels() * 3);
+  std::vector<float> depth(k.pixels());
+  const auto pose = lfr::lf::Pose::look_at({0.05f, 0.1f, -0.3f}, {0, 0, 0}, {0, 1, 0});
+  (void)rays.render(k, pose, {rgb, depth, {}});
+  std::vector<std::uint16_t> codes(k.pixels());
+  for (std::size_t i = 0; i < codes.size(); ++i) {
+    codes[i] = depth[i] > 0.0f ? static_cast<std::uint16_t>((depth[i] - 0.2f) / 0.2f * 60000.0f)
+                               : lfr::lf::kDepthEmpty;
+  }
+  auto maps = lfr::lf::encode_maps(codec, kRes, 1, std::as_bytes(std::span(rgb)),
+                                   std::as_bytes(std::span(codes)), 1);
+  if (!maps) {
+    state.SkipWithError("codec not encodable in this build");
+    return;
+  }
+  std::vector<std::uint8_t> rgb_out(rgb.size(), 1);
+  std::vector<std::uint16_t> depth_out(codes.size(), 1);
+  for (auto _ : state) {
+    lfr::lf::decode_maps(codec, kRes, maps->colour, maps->depth, rgb_out, depth_out);
+    benchmark::DoNotOptimize(rgb_out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t{kRes} * kRes);
+  state.SetLabel(std::string(lfr::lf::name(codec)));
+}
+BENCHMARK(BM_DecodeMaps)
+    ->Arg(static_cast<int>(lfr::lf::Codec::raw))
+    ->Arg(static_cast<int>(lfr::lf::Codec::dxt3))
+    ->Arg(static_cast<int>(lfr::lf::Codec::bc1_bc4))
+    ->Arg(static_cast<int>(lfr::lf::Codec::etc2_eac))
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -135,6 +135,42 @@ TEST_P(PreparedCodec, RenderersSharingOnePreparationRenderWhatTheFilesOwnDo) {
   }
 }
 
+// Decoding camera by camera on worker threads gives the maps one thread gives, byte for byte;
+// a depth_only preparation the same depth and no colour (raw keeps its colour, in place), and
+// neither a CPU renderer nor the warp's levels can be made from it.
+TEST_P(PreparedCodec, DecodesTheSameMapsOnThreadsAndDepthAlone) {
+  if (!lfr::lf::can_encode(GetParam())) {
+    GTEST_SKIP() << "this build has no " << lfr::lf::name(GetParam()) << " encoder";
+  }
+  const auto lf = lfr::testing::acquire_file(sphere(), 2, 32, GetParam());
+  const std::uint32_t cameras = lf->file().info().cameras;
+  const std::size_t texels = std::size_t{32} * 32 * cameras;
+  const auto one = PreparedLightField::create(lf->file()).value();
+  lfr::lf::RenderSettings threaded;
+  threaded.threads = 2;
+  const auto two = PreparedLightField::create(lf->file(), threaded).value();
+  lfr::lf::RenderSettings no_warp;
+  no_warp.warp = false;
+  const auto depth_only =
+      PreparedLightField::create(lf->file(), no_warp, lfr::lf::PreparedMaps::depth_only).value();
+  const auto bytes = [](const auto* p, std::size_t n) { return std::vector(p, p + n); };
+  EXPECT_EQ(bytes(one->colour(), texels * 3), bytes(two->colour(), texels * 3));
+  EXPECT_EQ(bytes(one->depth(), texels), bytes(two->depth(), texels));
+  EXPECT_EQ(bytes(one->depth(), texels), bytes(depth_only->depth(), texels));
+  if (GetParam() == Codec::raw) {
+    EXPECT_TRUE(depth_only->has_colour());
+    EXPECT_TRUE(depth_only->in_place());
+  } else {
+    EXPECT_FALSE(depth_only->has_colour());
+    EXPECT_FALSE(depth_only->in_place());
+    EXPECT_TRUE(depth_only->colour_map(1).empty());
+    EXPECT_EQ(CpuRenderer::create(depth_only).error(), lfr::lf::Error::invalid_argument);
+  }
+  EXPECT_EQ(PreparedLightField::create(lf->file(), {}, lfr::lf::PreparedMaps::depth_only).error(),
+            lfr::lf::Error::invalid_argument)
+      << "the warp's levels (prepared by default) need the colour";
+}
+
 INSTANTIATE_TEST_SUITE_P(Codecs, PreparedCodec, ::testing::ValuesIn(lfr::lf::kAllCodecs),
                          [](const auto& p) { return std::string(lfr::lf::name(p.param)); });
 

@@ -82,6 +82,10 @@ TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
             GetParam() == lfr::lf::Codec::dxt3       ? ext.texture_compression_s3tc
             : GetParam() == lfr::lf::Codec::etc2_eac ? true  // OpenGL ES 3.0 requires ETC2
                                                      : ext.texture_compression_dxt1);
+  // Rendered from a preparation of the depth alone where the colour blocks are sampled.
+  EXPECT_EQ(lfr::lf::GlesRenderer::maps_needed(*context, GetParam()),
+            gles->samples_codec_natively() ? lfr::lf::PreparedMaps::depth_only
+                                           : lfr::lf::PreparedMaps::colour_and_depth);
   lfr::tools::RandomViews views(3);
   for (int v = 0; v < 3; ++v) {
     const lfr::lf::Pose pose = views.next(info, 2.0f);

@@ -14,19 +14,27 @@ LFR_DEFINE_NAMED_ENUM(Backend, LFR_TOOLS_BACKENDS)
 expected<RenderBackend, std::string> RenderBackend::open(
     const lf::LightFieldFile& lf, Backend backend, const lf::RenderSettings& settings,
     const lf::GlesRendererOptions& capacity, std::string_view who, std::ostream& notes) {
-  // One preparation (a block codec decoded once) for GLES and, should it fail, the CPU.
-  auto prepared = lf::PreparedLightField::create(lf, settings);
-  if (!prepared) {
-    return unexpected(std::string(lf::message(prepared.error())));
-  }
+  // One preparation (a block codec decoded once) for GLES and, should it fail, the CPU; for
+  // GLES only the depth where the driver samples the colour blocks (the CPU, should GLES then
+  // fail, prepares again with the colour).
   RenderBackend b;
+  std::shared_ptr<const lf::PreparedLightField> prepared;
   if (backend == Backend::gles) {
     auto context = lf::EglContext::create();
     if (!context) {
       b.fallback_ = std::string(lf::message(context.error()));
     } else {
       b.context_ = std::make_unique<lf::EglContext>(std::move(*context));
-      auto gles = lf::GlesRenderer::create(*b.context_, **prepared, capacity);
+      // (The warp's levels, where asked for, need the colour: GLES then refuses the warp.)
+      auto p = lf::PreparedLightField::create(
+          lf, settings,
+          settings.warp ? lf::PreparedMaps::colour_and_depth
+                        : lf::GlesRenderer::maps_needed(*b.context_, lf.info().codec));
+      if (!p) {
+        return unexpected(std::string(lf::message(p.error())));
+      }
+      prepared = std::move(*p);
+      auto gles = lf::GlesRenderer::create(*b.context_, *prepared, capacity);
       if (gles) {
         b.gl_ = b.context_->describe();
         b.gles_.emplace(std::move(*gles));
@@ -40,7 +48,14 @@ expected<RenderBackend, std::string> RenderBackend::open(
     }
     notes << who << ": GLES unavailable (" << b.fallback_ << "); rendering on the CPU\n";
   }
-  auto cpu = lf::CpuRenderer::create(std::move(*prepared));
+  if (!prepared || !prepared->has_colour()) {
+    auto p = lf::PreparedLightField::create(lf, settings);
+    if (!p) {
+      return unexpected(std::string(lf::message(p.error())));
+    }
+    prepared = std::move(*p);
+  }
+  auto cpu = lf::CpuRenderer::create(std::move(prepared));
   if (!cpu) {
     return unexpected(std::string(lf::message(cpu.error())));
   }

@@ -52,6 +52,14 @@ std::string program_source(std::string_view body, int mode) {
   return s;
 }
 
+// Whether the driver samples `codec`'s colour blocks as the file stores them: BC1 for
+// bc1_bc4 and BC2 = DXT3 for dxt3 where it has S3TC; ETC2 with punch-through alpha for
+// etc2_eac always, OpenGL ES 3.0 requiring it.
+bool samples_colour_blocks(const GlesExtensions& ext, Codec codec) noexcept {
+  return (codec == Codec::bc1_bc4 && ext.texture_compression_dxt1) ||
+         (codec == Codec::dxt3 && ext.texture_compression_s3tc) || codec == Codec::etc2_eac;
+}
+
 GlShaderFailure failure(Error e, std::string log = {}) {
   GlShaderFailure f;
   f.error = e;
@@ -201,12 +209,22 @@ struct GlesRenderer::State {
   void bind_light_field() const;
 };
 
+PreparedMaps GlesRenderer::maps_needed(const EglContext& context, Codec codec) noexcept {
+  // Colour blocks the driver samples go up as the file holds them: no decoded colour needed.
+  return samples_colour_blocks(context.info().extensions, codec) ? PreparedMaps::depth_only
+                                                                 : PreparedMaps::colour_and_depth;
+}
+
 expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& context,
                                                              const LightFieldFile& lf,
                                                              RenderSettings settings,
                                                              GlesRendererOptions options) {
   settings.warp = false;  // GLES refuses RenderMode::warp: its levels would go unused
-  auto prepared = PreparedLightField::create(lf, settings);
+  if (auto ok = context.check_thread(); !ok) {
+    return unexpected(failure(ok.error()));
+  }
+  auto prepared =
+      PreparedLightField::create(lf, settings, maps_needed(context, lf.info().codec));
   if (!prepared) {
     return unexpected(failure(prepared.error()));
   }
@@ -272,15 +290,13 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
 
   // Colour and depth, camera by camera, as prepared (a block codec decoded once there). The
-  // block codecs' colour blocks go up as they are stored where the driver samples them (BC1
-  // for bc1_bc4 and BC2 = DXT3 for dxt3 where it has S3TC; ETC2 with punch-through alpha for
-  // etc2_eac always, OpenGL ES 3.0 requiring it): a quarter or a third of the memory, and
-  // texel fetches decode them. Depth is always the decoded exact codes (agreement tests and
+  // block codecs' colour blocks go up as they are stored where the driver samples them
+  // (samples_colour_blocks): a quarter or a third of the memory, and texel fetches decode them. Depth is always the decoded exact codes (agreement tests and
   // the pyramid compare codes, and the codecs' depth is not a GL format).
-  const GlesExtensions& ext = context->info().extensions;
-  native_colour = (info.codec == Codec::bc1_bc4 && ext.texture_compression_dxt1) ||
-                  (info.codec == Codec::dxt3 && ext.texture_compression_s3tc) ||
-                  info.codec == Codec::etc2_eac;
+  native_colour = samples_colour_blocks(context->info().extensions, info.codec);
+  if (!native_colour && !prepared.has_colour()) {
+    return unexpected(failure(Error::invalid_argument, "the preparation has no colour maps"));
+  }
   const GLenum compressed = info.codec == Codec::dxt3       ? kCompressedRgbaDxt3
                             : info.codec == Codec::etc2_eac ? kCompressedRgb8PunchthroughAlpha1Etc2
                                                             : kCompressedRgbDxt1;

@@ -22,6 +22,10 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& /
   return unexpected(GlShaderFailure{Error::gl_unavailable, "", "built without GLES"});
 }
 
+PreparedMaps GlesRenderer::maps_needed(const EglContext& /*context*/, Codec /*codec*/) noexcept {
+  return PreparedMaps::colour_and_depth;
+}
+
 GlesRenderer::GlesRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
 GlesRenderer::GlesRenderer(GlesRenderer&&) noexcept = default;
 GlesRenderer& GlesRenderer::operator=(GlesRenderer&&) noexcept = default;

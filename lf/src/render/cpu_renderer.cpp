@@ -88,7 +88,7 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
 
 expected<CpuRenderer, Error> CpuRenderer::create(
     std::shared_ptr<const PreparedLightField> prepared) {
-  if (!prepared) {
+  if (!prepared || !prepared->has_colour()) {
     return unexpected(Error::invalid_argument);
   }
   CpuRenderer r(std::move(prepared));

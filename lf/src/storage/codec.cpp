@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "lfr/platform/byte_order.hpp"
+#include "storage/etc_tables.hpp"
 
 namespace lfr::lf {
 namespace {
@@ -139,10 +140,13 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
                  std::span<const std::byte> depth, std::span<std::uint8_t> rgb_out,
                  std::span<std::uint16_t> depth_out) noexcept {
   const std::uint32_t r = resolution;
+  const bool want_colour = !rgb_out.empty();
   if (c == Codec::raw) {
     // Little-endian uint16 depth codes copied as they are: a little-endian host's (asserted
     // in light_field_file.cpp, which also uses them in place).
-    std::memcpy(rgb_out.data(), colour.data(), colour.size());
+    if (want_colour) {
+      std::memcpy(rgb_out.data(), colour.data(), colour.size());
+    }
     std::memcpy(depth_out.data(), depth.data(), depth.size());
     return;
   }
@@ -159,24 +163,35 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
         const std::byte* block = colour.data() + b * 16;
         std::uint8_t alpha[16];
         decode_dxt3_alpha(block, alpha);
-        decode_bc1_block(block + 8, rgb);
+        if (want_colour) {
+          decode_bc1_block(block + 8, rgb);
+        }
         for (int i = 0; i < 16; ++i) {
           d[i] = widen_depth(alpha[i], kDepth4Empty, kDepth4MaxCode);
         }
       } else if (c == Codec::etc2_eac) {
         bool opaque[16];
         decode_etc2_a1_block(colour.data() + b * 8, rgb, opaque);
-        decode_eac_r11_block(depth.data() + b * 8, d);
-        for (int i = 0; i < 16; ++i) {
-          d[i] = opaque[i] ? widen_depth(d[i], kDepth11MaxCode + 1, kDepth11MaxCode) : kDepthEmpty;
+        // EAC's eight values widened once per block, not per texel.
+        const std::uint64_t w = get_be64(depth.data() + b * 8);
+        std::array<std::uint16_t, 8> wide = etc::eac_palette(w);
+        for (std::uint16_t& v : wide) {
+          v = widen_depth(v, kDepth11MaxCode + 1, kDepth11MaxCode);
+        }
+        for (unsigned i = 0; i < 16; ++i) {
+          d[i] = opaque[i] ? wide[etc::eac_entry(w, i)] : kDepthEmpty;
         }
       } else {
-        decode_bc1_block(colour.data() + b * 8, rgb);
+        if (want_colour) {
+          decode_bc1_block(colour.data() + b * 8, rgb);
+        }
         decode_bc4_depth(depth.data() + b * 8, d);
       }
       const std::size_t t0 = std::size_t{by} * 4 * r + std::size_t{bx} * 4;
       for (std::size_t row = 0; row < 4; ++row) {
-        std::memcpy(rgb_out.data() + (t0 + row * r) * 3, rgb[row * 4], 12);
+        if (want_colour) {
+          std::memcpy(rgb_out.data() + (t0 + row * r) * 3, rgb[row * 4], 12);
+        }
         std::memcpy(depth_out.data() + t0 + row * r, d + row * 4, 8);
       }
     }

@@ -56,10 +56,16 @@ class GlesRenderer {
                                                         RenderSettings settings = {},
                                                         GlesRendererOptions options = {});
   // From a light field prepared once (its maps decoded, pyramid and geometry built), which
-  // may also serve a CpuRenderer; read only during create(), as is its file.
+  // may also serve a CpuRenderer; read only during create(), as is its file. A depth_only
+  // preparation serves where the driver samples the codec's colour blocks (invalid_argument
+  // where it does not). The first overload prepares as maps_needed() says.
   static expected<GlesRenderer, GlShaderFailure> create(const EglContext& context,
                                                         const PreparedLightField& prepared,
                                                         GlesRendererOptions options = {});
+
+  // The maps a GLES renderer on `context` needs prepared for a light field of `codec`:
+  // depth_only where the driver samples the codec's colour blocks as the file holds them.
+  [[nodiscard]] static PreparedMaps maps_needed(const EglContext& context, Codec codec) noexcept;
 
   GlesRenderer(GlesRenderer&&) noexcept;
   GlesRenderer& operator=(GlesRenderer&&) noexcept;

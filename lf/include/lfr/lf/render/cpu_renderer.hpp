@@ -54,7 +54,8 @@ class CpuRenderer {
   static expected<CpuRenderer, Error> create(const LightFieldFile& lf,
                                              RenderSettings settings = {});
   // From a light field prepared once (and perhaps shared with other renderers); its
-  // settings are the renderer's.
+  // settings are the renderer's. invalid_argument for a preparation without colour
+  // (PreparedMaps::depth_only).
   static expected<CpuRenderer, Error> create(std::shared_ptr<const PreparedLightField> prepared);
 
   CpuRenderer(CpuRenderer&&) noexcept;

@@ -36,13 +36,21 @@ struct Bounds {
   [[nodiscard]] bool empty() const noexcept { return min.x > max.x; }
 };
 
+// Which maps a preparation decodes: a renderer that samples the file's colour blocks itself
+// (the GLES renderer, where the driver has the codec's format) needs only the depth codes,
+// and is spared the decoded colour (3 bytes a texel) and the time to make it.
+enum class PreparedMaps : std::uint8_t { colour_and_depth, depth_only };
+
 class PreparedLightField {
  public:
   // `lf` must outlive every renderer made from the result (raw maps are read in place).
   // invalid_argument for settings out of range (step, tolerance > 0; discard_factor >= 1;
-  // threads 1 to 256).
+  // threads 1 to 256). Block codecs are decoded on `settings.threads` threads. `depth_only`
+  // leaves a block-coded light field's colour undecoded (has_colour() false; raw maps always
+  // have theirs, in place); it is invalid_argument with settings.warp (the levels need colour).
   static expected<std::shared_ptr<const PreparedLightField>, Error> create(
-      const LightFieldFile& lf, const RenderSettings& settings = {});
+      const LightFieldFile& lf, const RenderSettings& settings = {},
+      PreparedMaps maps = PreparedMaps::colour_and_depth);
 
   PreparedLightField(const PreparedLightField&) = delete;
   PreparedLightField& operator=(const PreparedLightField&) = delete;
@@ -59,13 +67,15 @@ class PreparedLightField {
   [[nodiscard]] Bounds surface_bounds() const noexcept;
   // The maps' levels of detail, as RenderMode::warp reads them (empty unless settings().warp).
   [[nodiscard]] const WarpLevels& warp_levels() const noexcept { return warp_levels_; }
-  // Every camera's maps, camera after camera: RGB8 colour and uint16 depth codes.
+  // Every camera's maps, camera after camera: RGB8 colour and uint16 depth codes. The colour
+  // is null (its maps empty) where the preparation was made depth_only for a block codec.
+  [[nodiscard]] bool has_colour() const noexcept { return colour_ != nullptr; }
   [[nodiscard]] const std::uint8_t* colour() const noexcept { return colour_; }
   [[nodiscard]] const std::uint16_t* depth() const noexcept { return depth_; }
   [[nodiscard]] std::span<const std::uint8_t> colour_map(std::uint32_t cam) const noexcept;
   [[nodiscard]] std::span<const std::uint16_t> depth_map(std::uint32_t cam) const noexcept;
   // Whether the maps are the file's own bytes (raw, aligned) rather than a decoded copy.
-  [[nodiscard]] bool in_place() const noexcept { return colour_copy_.empty(); }
+  [[nodiscard]] bool in_place() const noexcept { return depth_copy_.empty(); }
 
  private:
   PreparedLightField(const LightFieldFile& lf, const RenderSettings& settings, Icosphere sphere);

@@ -48,7 +48,8 @@ inline constexpr std::uint8_t kDepth4MaxCode = 0x0E;
 inline constexpr std::uint16_t kDepth11MaxCode = 0x7FF;
 
 // Decoding one camera's maps to raw (RGB8 + uint16 depth codes), for renderers that cannot
-// sample the codec natively: done once at load, never per frame.
+// sample the codec natively: done once at load, never per frame. An empty `rgb_out` decodes
+// the depth alone (for a renderer that samples the colour blocks itself).
 void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> colour,
                  std::span<const std::byte> depth, std::span<std::uint8_t> rgb_out,
                  std::span<std::uint16_t> depth_out) noexcept;
