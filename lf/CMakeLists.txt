@@ -48,6 +48,7 @@ lfr_add_room(lf
 # program and the tests link it; the onboard module never does.
 set(lf_offline_sources
   src/offline/acquisition.cpp
+  src/offline/camera_workers.cpp
   src/offline/codec_encoder.cpp
   src/offline/etc_encoder.cpp
   src/offline/mesh.cpp

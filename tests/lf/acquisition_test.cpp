@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <thread>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -134,6 +137,28 @@ TEST(Acquisition, ThreadCountDoesNotChangeTheResult) {
   const auto two = lfr::lf::acquire(mesh, o).value();
   EXPECT_EQ(one.colour, two.colour);
   EXPECT_EQ(one.depth, two.depth);
+}
+
+// Progress comes on the caller's thread, camera counts rising to all of them.
+TEST(Acquisition, ReportsProgressOnTheCallingThreadUpToEveryCamera) {
+  const auto mesh = lfr::testing::sphere_mesh({0, 0, 0}, 0.2f, 3);
+  AcquisitionOptions o;
+  o.level = 1;
+  o.resolution = 16;
+  o.threads = 2;
+  std::vector<std::uint32_t> counts;
+  bool elsewhere = false;
+  const auto caller = std::this_thread::get_id();
+  o.progress = [&](std::uint32_t done, std::uint32_t total) {
+    elsewhere = elsewhere || std::this_thread::get_id() != caller || total != 42;
+    counts.push_back(done);
+  };
+  const auto lf = lfr::lf::acquire(mesh, o).value();
+  EXPECT_FALSE(elsewhere);
+  ASSERT_FALSE(counts.empty());
+  EXPECT_EQ(counts.back(), 42u);
+  EXPECT_TRUE(std::is_sorted(counts.begin(), counts.end()));
+  EXPECT_EQ(std::adjacent_find(counts.begin(), counts.end()), counts.end()) << "no repeats";
 }
 
 TEST(Acquisition, DepthNoiseHasTheRequestedSpread) {

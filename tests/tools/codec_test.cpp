@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "lfr/lf/offline/codec_encoder.hpp"
@@ -164,6 +166,32 @@ TEST(CodecEncoder, RefusesMapsThatDoNotHoldTheCamerasItIsTold) {
     EXPECT_EQ(lfr::lf::encode_maps(codec, m.r + 1, m.cameras, m.rgb, m.depth, 1).error(),
               Error::invalid_argument);
     EXPECT_EQ(lfr::lf::encode_maps(codec, 0, 0, {}, {}, 1).error(), Error::invalid_argument);
+  }
+}
+
+// Encoding on two threads gives the blocks one thread gives, and reports its progress on the
+// caller's thread up to every camera.
+TEST(CodecEncoder, ThreadsGiveTheSameBlocksAndProgressComesToEveryCamera) {
+  const Maps m;
+  for (const Codec codec : {Codec::raw, Codec::etc2_eac}) {
+    std::vector<std::uint32_t> counts;
+    bool elsewhere = false;
+    const auto caller = std::this_thread::get_id();
+    const auto two = lfr::lf::encode_maps(codec, m.r, m.cameras, m.rgb, m.depth, 2,
+                                          [&](std::uint32_t done, std::uint32_t total) {
+                                            elsewhere = elsewhere ||
+                                                        std::this_thread::get_id() != caller ||
+                                                        total != m.cameras;
+                                            counts.push_back(done);
+                                          })
+                         .value();
+    const auto one = lfr::lf::encode_maps(codec, m.r, m.cameras, m.rgb, m.depth, 1).value();
+    EXPECT_EQ(one.colour, two.colour) << lfr::lf::name(codec);
+    EXPECT_EQ(one.depth, two.depth);
+    EXPECT_FALSE(elsewhere);
+    ASSERT_FALSE(counts.empty());
+    EXPECT_EQ(counts.back(), m.cameras);
+    EXPECT_TRUE(std::is_sorted(counts.begin(), counts.end()));
   }
 }
 

@@ -77,8 +77,12 @@ int run_acquire(const AcquireArgs& a) {
   double encode_seconds = 0.0;
   if (a.codec != lf::Codec::raw) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto encoded = lf::encode_maps(a.codec, lf->info.resolution, lf->info.cameras, lf->colour,
-                                   lf->depth, a.threads);
+    ProgressBar encoding("encode " + options.name + " as " + std::string(lf::name(a.codec)),
+                         "cameras");
+    auto encoded = lf::encode_maps(
+        a.codec, lf->info.resolution, lf->info.cameras, lf->colour, lf->depth, a.threads,
+        [&encoding](std::uint32_t done, std::uint32_t total) { encoding.update(done, total); });
+    encoding.finish();
     if (!encoded) {
       std::cerr << "lfr acquire: cannot encode " << lf::name(a.codec) << ": "
                 << lf::message(encoded.error()) << '\n';

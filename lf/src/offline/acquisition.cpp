@@ -1,13 +1,10 @@
 #include "lfr/lf/offline/acquisition.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <numbers>
 #include <random>
-#include <thread>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -16,6 +13,7 @@
 #include "lfr/lf/geometry/icosphere.hpp"
 #include "lfr/lf/geometry/parabolic_map.hpp"
 #include "lfr/lf/offline/mesh_bvh.hpp"
+#include "offline/camera_workers.hpp"
 #include "render/colour_byte.hpp"
 
 namespace lfr::lf {
@@ -104,36 +102,16 @@ expected<AcquiredLightField, Error> acquire(const Mesh& mesh, const AcquisitionO
 
   const MeshBvh bvh(mesh);
   const ParabolicMap map(info.max_angle);
-  std::atomic<std::uint32_t> next{0};
-  std::atomic<std::uint32_t> done{0};
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned threads = std::min(options.threads == 0 ? hw : options.threads, info.cameras);
-  auto worker = [&] {
-    for (std::uint32_t cam = next++; cam < info.cameras; cam = next++) {
-      const CameraFrame frame =
-          make_camera_frame(sphere->vertices()[cam], info.centre, info.camera_radius);
-      acquire_camera(mesh, bvh, frame, map, info, options.depth_noise,
-                     options.seed * 1000003u + cam, out.colour.data() + cam * colour_bytes,
-                     out.depth.data() + cam * depth_bytes);
-      ++done;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) {
-    pool.emplace_back(worker);
-  }
-  std::uint32_t reported = 0;
-  while (reported < info.cameras) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    const std::uint32_t now = done.load();
-    if (now != reported && options.progress) {
-      options.progress(now, info.cameras);
-    }
-    reported = now;
-  }
-  for (auto& t : pool) {
-    t.join();
-  }
+  detail::for_each_camera(
+      info.cameras, options.threads,
+      [&](std::uint32_t cam) {
+        const CameraFrame frame =
+            make_camera_frame(sphere->vertices()[cam], info.centre, info.camera_radius);
+        acquire_camera(mesh, bvh, frame, map, info, options.depth_noise,
+                       options.seed * 1000003u + cam, out.colour.data() + cam * colour_bytes,
+                       out.depth.data() + cam * depth_bytes);
+      },
+      options.progress);
   return out;
 }
 

@@ -1,11 +1,9 @@
 #include "lfr/lf/offline/codec_encoder.hpp"
 
-#include <algorithm>
-#include <atomic>
-#include <thread>
-#include <vector>
+#include <functional>
 
 #include "offline/block_encoder.hpp"
+#include "offline/camera_workers.hpp"
 
 namespace lfr::lf {
 namespace {
@@ -29,7 +27,9 @@ bool can_encode(Codec codec) noexcept {
 
 expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
                                          std::uint32_t cameras, std::span<const std::byte> rgb,
-                                         std::span<const std::byte> depth, unsigned threads) {
+                                         std::span<const std::byte> depth, unsigned threads,
+                                         const std::function<void(std::uint32_t done,
+                                                                  std::uint32_t total)>& progress) {
   if (auto fits = check_raw_maps(resolution, cameras, rgb, depth); !fits) {
     return unexpected(fits.error());
   }
@@ -37,6 +37,9 @@ expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
   if (codec == Codec::raw) {
     out.colour.assign(rgb.begin(), rgb.end());
     out.depth.assign(depth.begin(), depth.end());
+    if (progress) {
+      progress(cameras, cameras);
+    }
     return out;
   }
   if (!can_encode(codec)) {
@@ -48,28 +51,20 @@ expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
   const std::size_t depth_bytes = depth_map_bytes(codec, resolution);
   out.colour.resize(colour_bytes * cameras);
   out.depth.resize(depth_bytes * cameras);
-  std::atomic<std::uint32_t> next{0};
-  auto worker = [&] {
-    for (std::uint32_t cam = next++; cam < cameras; cam = next++) {
-      const std::byte* cam_rgb = rgb.data() + cam * raw_colour;
-      const std::byte* cam_depth = depth.data() + cam * raw_depth;
-      std::byte* colour_out = out.colour.data() + cam * colour_bytes;
-      std::byte* depth_out = out.depth.data() + cam * depth_bytes;
-      if (codec == Codec::etc2_eac) {
-        encode_camera_etc(resolution, cam_rgb, cam_depth, colour_out, depth_out);
-      } else {
-        encode_camera_blocks(codec, resolution, cam_rgb, cam_depth, colour_out, depth_out);
-      }
-    }
-  };
-  const unsigned n = std::max(1u, threads == 0 ? std::thread::hardware_concurrency() : threads);
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < n; ++t) {
-    pool.emplace_back(worker);
-  }
-  for (auto& t : pool) {
-    t.join();
-  }
+  detail::for_each_camera(
+      cameras, threads,
+      [&](std::uint32_t cam) {
+        const std::byte* cam_rgb = rgb.data() + cam * raw_colour;
+        const std::byte* cam_depth = depth.data() + cam * raw_depth;
+        std::byte* colour_out = out.colour.data() + cam * colour_bytes;
+        std::byte* depth_out = out.depth.data() + cam * depth_bytes;
+        if (codec == Codec::etc2_eac) {
+          encode_camera_etc(resolution, cam_rgb, cam_depth, colour_out, depth_out);
+        } else {
+          encode_camera_blocks(codec, resolution, cam_rgb, cam_depth, colour_out, depth_out);
+        }
+      },
+      progress);
   return out;
 }
 

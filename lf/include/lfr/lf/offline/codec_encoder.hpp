@@ -4,6 +4,7 @@
 // libsquish, so the runtime does not depend on it.
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -25,11 +26,11 @@ struct EncodedMaps {
 // All cameras' maps, camera-major: `rgb` RGB8 and `depth` uint16 codes as acquired (raw).
 // Fails with unsupported_codec for an S3TC codec in a build without libsquish, and with
 // invalid_argument when the spans do not hold `cameras` raw maps of `resolution`.
-// `threads` 0 = one per core.
-[[nodiscard]] expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
-                                                       std::uint32_t cameras,
-                                                       std::span<const std::byte> rgb,
-                                                       std::span<const std::byte> depth,
-                                                       unsigned threads);
+// `threads` 0 = one per core. `progress` (if set) is called on the calling thread as cameras
+// are done (etc2_eac's search takes seconds a hundred cameras).
+[[nodiscard]] expected<EncodedMaps, Error> encode_maps(
+    Codec codec, std::uint32_t resolution, std::uint32_t cameras, std::span<const std::byte> rgb,
+    std::span<const std::byte> depth, unsigned threads,
+    const std::function<void(std::uint32_t done, std::uint32_t total)>& progress = {});
 
 }  // namespace lfr::lf
