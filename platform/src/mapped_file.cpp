@@ -48,6 +48,13 @@ MappedFile::~MappedFile() {
   unmap();
 }
 
+void MappedFile::release_resident() const noexcept {
+  if (data_ != nullptr) {
+    // A hint: where the kernel refuses, the pages simply stay.
+    (void)::madvise(const_cast<std::byte*>(data_), size_, MADV_DONTNEED);
+  }
+}
+
 void MappedFile::unmap() noexcept {
   if (data_ != nullptr) {
     ::munmap(const_cast<std::byte*>(data_), size_);

@@ -277,6 +277,7 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
   if (glGetError() != GL_NO_ERROR) {
     return unexpected(failure(Error::gl_limit, "a GL call failed while uploading"));
   }
+  prepared.file().release_resident();  // the colour blocks went up from the file's pages
   return GlesRenderer(std::move(state));
 }
 

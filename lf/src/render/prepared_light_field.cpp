@@ -79,6 +79,9 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
     }
     p->colour_ = colour_wanted ? p->colour_copy_.data() : nullptr;
     p->depth_ = p->depth_copy_.data();
+    if (colour_wanted) {
+      lf.release_resident();  // every map decoded: the file's pages are not read again
+    }
   }
   auto pyramid =
       DepthPyramid::create(std::span(p->depth_, texels * p->info_.cameras), res, p->info_.cameras);

@@ -321,6 +321,12 @@ expected<LightFieldFile, Error> LightFieldFile::open(const std::string& path) {
   return file;
 }
 
+void LightFieldFile::release_resident() const noexcept {
+  if (mapping_) {
+    mapping_->release_resident();
+  }
+}
+
 std::span<const std::byte> LightFieldFile::colour_map(std::uint32_t camera) const {
   LFR_ASSERT(camera < info_.cameras, "camera index out of range");
   const auto n = colour_map_bytes(info_.codec, info_.resolution);

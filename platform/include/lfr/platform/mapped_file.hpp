@@ -26,6 +26,11 @@ class MappedFile {
   [[nodiscard]] std::span<const std::byte> bytes() const noexcept { return {data_, size_}; }
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
 
+  // Gives the mapping's resident pages back (their bytes are not needed in memory for now):
+  // the mapping stays valid, and a later read faults the same bytes in again from the file
+  // (it is read-only and private, so no page can hold anything else).
+  void release_resident() const noexcept;
+
  private:
   MappedFile(const std::byte* data, std::size_t size) noexcept : data_(data), size_(size) {}
   void unmap() noexcept;

@@ -67,6 +67,10 @@ class LightFieldFile {
   [[nodiscard]] std::span<const std::byte> colour_map(std::uint32_t camera) const;
   [[nodiscard]] std::span<const std::byte> depth_map(std::uint32_t camera) const;
   [[nodiscard]] std::size_t file_bytes() const noexcept { return file_bytes_; }
+  // For a renderer that holds its own copy of the maps (decoded, or uploaded to the GPU): the
+  // file's pages are given back to the kernel. The spans stay valid (a later read brings the
+  // bytes back from the file); nothing for parsed bytes the caller holds.
+  void release_resident() const noexcept;
   // What tells this light field from every other: the header's CRC32C, which covers the
   // section table's, which covers every section's, so any change to the file changes it.
   // Databases trained from a light field record it (not its path) and refuse another.
