@@ -104,7 +104,10 @@ void BM_DecodeMaps(benchmark::State& state) {
   std::vector<std::uint8_t> rgb(k.pixels() * 3);
   std::vector<float> depth(k.pixels());
   const auto pose = lfr::lf::Pose::look_at({0.05f, 0.1f, -0.3f}, {0, 0, 0}, {0, 1, 0});
-  (void)rays.render(k, pose, {rgb, depth, {}});
+  if (!rays.render(k, pose, {rgb, depth, {}})) {
+    state.SkipWithError("the ball did not render");
+    return;
+  }
   std::vector<std::uint16_t> codes(k.pixels());
   for (std::size_t i = 0; i < codes.size(); ++i) {
     codes[i] = depth[i] > 0.0f ? static_cast<std::uint16_t>((depth[i] - 0.2f) / 0.2f * 60000.0f)

@@ -37,11 +37,12 @@ long resident_pages() {
   std::FILE* f = std::fopen("/proc/self/statm", "r");
   long size = 0;
   long resident = 0;
-  if (f != nullptr) {
-    (void)std::fscanf(f, "%ld %ld", &size, &resident);
-    std::fclose(f);
+  if (f == nullptr) {
+    return -1;
   }
-  return resident;
+  const int read = std::fscanf(f, "%ld %ld", &size, &resident);
+  std::fclose(f);
+  return read == 2 ? resident : -1;
 }
 
 // Released pages leave the process and come back, the same bytes, when read again.
@@ -70,6 +71,7 @@ TEST(MappedFile, ReleasedPagesLeaveTheProcessAndReadTheSameAgain) {
   const long touched = resident_pages();
   file.release_resident();
   const long released = resident_pages();
+  ASSERT_GT(released, 0) << "/proc/self/statm unreadable";
   const long page = ::sysconf(_SC_PAGESIZE);
   EXPECT_GE(touched - released, static_cast<long>(kBytes / 2) / page)
       << "at least half the file's pages left the process";

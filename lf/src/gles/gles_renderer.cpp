@@ -223,8 +223,7 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
   if (auto ok = context.check_thread(); !ok) {
     return unexpected(failure(ok.error()));
   }
-  auto prepared =
-      PreparedLightField::create(lf, settings, maps_needed(context, lf.info().codec));
+  auto prepared = PreparedLightField::create(lf, settings, maps_needed(context, lf.info().codec));
   if (!prepared) {
     return unexpected(failure(prepared.error()));
   }
@@ -292,8 +291,9 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
 
   // Colour and depth, camera by camera, as prepared (a block codec decoded once there). The
   // block codecs' colour blocks go up as they are stored where the driver samples them
-  // (samples_colour_blocks): a quarter or a third of the memory, and texel fetches decode them. Depth is always the decoded exact codes (agreement tests and
-  // the pyramid compare codes, and the codecs' depth is not a GL format).
+  // (samples_colour_blocks): a quarter or a third of the memory, and texel fetches decode them.
+  // Depth is always the decoded exact codes (agreement tests and the pyramid compare codes, and the
+  // codecs' depth is not a GL format).
   native_colour = samples_colour_blocks(context->info().extensions, info.codec);
   if (!native_colour && !prepared.has_colour()) {
     return unexpected(failure(Error::invalid_argument, "the preparation has no colour maps"));

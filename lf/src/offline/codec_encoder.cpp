@@ -25,11 +25,10 @@ bool can_encode(Codec codec) noexcept {
   return codec == Codec::raw || codec == Codec::etc2_eac || block_encoder_available();
 }
 
-expected<EncodedMaps, Error> encode_maps(Codec codec, std::uint32_t resolution,
-                                         std::uint32_t cameras, std::span<const std::byte> rgb,
-                                         std::span<const std::byte> depth, unsigned threads,
-                                         const std::function<void(std::uint32_t done,
-                                                                  std::uint32_t total)>& progress) {
+expected<EncodedMaps, Error> encode_maps(
+    Codec codec, std::uint32_t resolution, std::uint32_t cameras, std::span<const std::byte> rgb,
+    std::span<const std::byte> depth, unsigned threads,
+    const std::function<void(std::uint32_t done, std::uint32_t total)>& progress) {
   if (auto fits = check_raw_maps(resolution, cameras, rgb, depth); !fits) {
     return unexpected(fits.error());
   }

@@ -41,7 +41,8 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
     p->colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
     p->depth_ = reinterpret_cast<const std::uint16_t*>(depth.data());
   } else {
-    const bool colour_wanted = maps == PreparedMaps::colour_and_depth || p->info_.codec == Codec::raw;
+    const bool colour_wanted =
+        maps == PreparedMaps::colour_and_depth || p->info_.codec == Codec::raw;
     if (colour_wanted) {
       auto colour = LargeBuffer<std::uint8_t>::create(texels * 3 * p->info_.cameras);
       if (!colour) {

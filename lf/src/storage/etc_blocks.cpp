@@ -14,7 +14,6 @@ namespace lfr::lf {
 namespace {
 
 using etc::kDistance;
-using etc::kEac;
 using etc::kIntensity;
 
 constexpr unsigned bits(std::uint64_t w, unsigned high, unsigned count) noexcept {
