@@ -6,6 +6,8 @@ if(LFR_WITH_GLES)
     ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/proxy.vert
     ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/fullscreen.vert
     ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/light_field.frag
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/warp.vert
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/warp.frag
     ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/compare_rows.frag
     ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/compare_sum.frag)
   lfr_embed_text(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp NAMESPACE lfr::lf::shaders

@@ -13,6 +13,7 @@
 #include "lfr/lf/offline/mesh_renderer.hpp"
 #include "lfr/lf/render/prepared_light_field.hpp"
 #include "mesh_support.hpp"
+#include "view_parity.hpp"
 
 namespace {
 
@@ -227,6 +228,29 @@ TEST(CpuRenderer, WarpShowsWhatPaperShowsAcrossOcclusions) {
   // in front of the surface; the warp's is moved onto a camera's surface.
   EXPECT_LT(warp_depth_error / double(all_three), double(r) / 128.0) << "metres, mean";
   EXPECT_LT(warp_depth_error, paper_depth_error);
+}
+
+// A view from inside the bounding sphere, near the surface, sees texels wider than the
+// largest splat: where nothing was warped the warp searches, and shows what paper shows.
+TEST(CpuRenderer, WarpShowsWhatPaperShowsFromInsideTheBoundingSphere) {
+  auto mesh = lfr::testing::sphere_mesh({0.0f, 0.0f, 0.0f}, 0.08f, 4);
+  lfr::testing::append_mesh(mesh, lfr::testing::sphere_mesh({0.05f, -0.03f, 0.07f}, 0.04f, 3));
+  const auto spheres = lfr::testing::acquire_file(mesh, 2, 64);
+  const auto renderer = CpuRenderer::create(spheres->file()).value();
+  const glm::vec3 c = spheres->file().info().centre;
+  const float r = spheres->file().info().object_radius;
+  const lfr::lf::Intrinsics k{110.0f, 110.0f, 48.0f, 40.0f, 96, 80};
+  for (const glm::vec3& dir : {glm::vec3(-1.0f, 0.0f, 0.0f), glm::vec3(0.0f, -0.6f, 0.8f)}) {
+    const auto pose = lfr::lf::Pose::look_at(c + 0.9f * r * dir, c, {0.3f, 1, 0.1f});
+    Image paper(k.pixels());
+    Image warp(k.pixels());
+    ASSERT_TRUE(renderer.render(k, pose, RenderMode::paper, paper.buffers()));
+    ASSERT_TRUE(renderer.render(k, pose, RenderMode::warp, warp.buffers()));
+    const auto p = lfr::testing::view_parity(paper, warp);
+    EXPECT_GT(p.covered, k.pixels() / 2) << "the view is filled by the near sphere";
+    EXPECT_GE(p.iou, 0.99);
+    EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0);
+  }
 }
 
 // A view larger than the warp's band is rendered band after band: no seams, nothing lost.

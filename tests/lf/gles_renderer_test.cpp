@@ -1,8 +1,8 @@
 // The GLES renderer against the CPU reference (on llvmpipe in CI): the same view in every
-// mode agrees within the bounds (mean absolute colour difference <= 2/255 over the
-// covered pixels, coverage IoU >= 0.99, depth within 1 % of the object radius); batched
-// comparison on the GPU gives the CPU's dissimilarities; capacity, arguments and threads are
-// checked.
+// mode (the forward warp too) agrees within the bounds (mean absolute colour difference <=
+// 2/255 over the covered pixels, coverage IoU >= 0.99, depth within 1 % of the object radius);
+// batched comparison on the GPU gives the CPU's dissimilarities; capacity, arguments and threads
+// are checked.
 #include "lfr/lf/gles/gles_renderer.hpp"
 
 #include <gtest/gtest.h>
@@ -77,17 +77,25 @@ TEST_P(GlesParity, RendersWhatTheCpuRenders) {
     EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0);
     EXPECT_GE(p.iou, 0.99);
     EXPECT_LE(p.mean_depth_error, 0.01 * f.file.info().object_radius);
-    EXPECT_LE(p.depth_error_p99, 0.01 * f.file.info().object_radius);
+    // The warps' tails differ where an occluder's edge was warped over a pixel and is not
+    // confirmed there: the CPU confirms the surface behind that it warped too (two per camera),
+    // GLES (one warped surface per pixel) searches on from the edge; on the view across the two
+    // spheres they show different surfaces on about 1 % of the pixels.
+    EXPECT_LE(p.depth_error_p99,
+              (GetParam() == RenderMode::warp ? 0.25 : 0.01) * f.file.info().object_radius);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, GlesParity,
-                         ::testing::Values(RenderMode::naive, RenderMode::paper, RenderMode::fast),
+                         ::testing::Values(RenderMode::naive, RenderMode::paper, RenderMode::fast,
+                                           RenderMode::warp),
                          [](const auto& param) { return std::string(lfr::lf::name(param.param)); });
 
 // robust_score()'s sums from two renderers whose images differ by the parity bounds: per
 // pixel they agree to about those, and so do the terms.
-void expect_robust_sums_agree(const lfr::lf::Dissimilarity& g, const lfr::lf::Dissimilarity& c) {
+// `depth_slack` widens the depth terms' bounds (the warps, whose tails differ: GlesParity).
+void expect_robust_sums_agree(const lfr::lf::Dissimilarity& g, const lfr::lf::Dissimilarity& c,
+                              double depth_slack = 1.0) {
   const double n = static_cast<double>(std::max<std::uint64_t>(c.covered, 1));
   const auto count = [](std::uint64_t v) { return static_cast<double>(v); };
   EXPECT_NEAR(count(g.covered), count(c.covered), 0.01 * n);
@@ -99,10 +107,10 @@ void expect_robust_sums_agree(const lfr::lf::Dissimilarity& g, const lfr::lf::Di
   EXPECT_NEAR(g.sum_rr / n, c.sum_rr / n, 0.01);
   EXPECT_NEAR(g.sum_oo / n, c.sum_oo / n, 0.01);
   EXPECT_NEAR(g.sum_ro / n, c.sum_ro / n, 0.01);
-  EXPECT_NEAR(g.depth_robust / n, c.depth_robust / n, 0.01 * 4e-4);
+  EXPECT_NEAR(g.depth_robust / n, c.depth_robust / n, depth_slack * 0.01 * 4e-4);
   EXPECT_NEAR(g.appearance_term(), c.appearance_term(), 0.02);
   EXPECT_NEAR(g.silhouette_term(), c.silhouette_term(), 0.01);
-  EXPECT_NEAR(g.depth_term(), c.depth_term(), 0.01);
+  EXPECT_NEAR(g.depth_term(), c.depth_term(), depth_slack * 0.01);
 }
 
 TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
@@ -123,40 +131,42 @@ TEST(GlesRenderer, ComparesABatchOnTheGpuAsTheCpuDoes) {
     candidates.push_back(p);
   }
   candidates.push_back(v[1]);
-  for (const bool with_depth : {false, true}) {
-    for (const bool with_mask : {false, true}) {
-      lfr::lf::ObservedImage o{observed.rgb, {}, {}};
-      if (with_depth) {
-        o.depth = observed.depth;
-      }
-      if (with_mask) {
-        o.mask = observed.mask;
-      }
-      std::vector<lfr::lf::Dissimilarity> on_cpu(candidates.size());
-      std::vector<lfr::lf::Dissimilarity> on_gpu(candidates.size());
-      Image scratch(kView.pixels());
-      ASSERT_TRUE(cpu.render_and_compare(kView, candidates, RenderMode::fast, o, scratch.buffers(),
-                                         on_cpu));
-      ASSERT_TRUE(gles.render_and_compare(kView, candidates, RenderMode::fast, o, on_gpu));
-      for (std::size_t i = 0; i < candidates.size(); ++i) {
-        SCOPED_TRACE(testing::Message()
-                     << "candidate " << i << " depth " << with_depth << " mask " << with_mask);
-        const auto& c = on_cpu[i];
-        const auto& g = on_gpu[i];
-        // The images differ by the parity bounds, so the sums agree to about that.
-        const double n = static_cast<double>(std::max<std::uint64_t>(c.pixels, 1));
-        EXPECT_NEAR(static_cast<double>(g.pixels), static_cast<double>(c.pixels), 0.01 * n);
-        EXPECT_NEAR(g.intensity_ssd / n, c.intensity_ssd / n, 2e-3);
-        EXPECT_NEAR(static_cast<double>(g.depth_pixels), static_cast<double>(c.depth_pixels),
-                    0.01 * n);
-        EXPECT_NEAR(static_cast<double>(g.depth_missing), static_cast<double>(c.depth_missing),
-                    0.01 * n);
-        EXPECT_NEAR(g.depth_ssd / n, c.depth_ssd / n, 1e-5);
-        expect_robust_sums_agree(g, c);
-      }
-      // The ranking the optimiser sees: the candidate at the observed pose first.
-      for (std::size_t i = 1; i < candidates.size(); ++i) {
-        EXPECT_LT(on_gpu[0].score(), on_gpu[i].score()) << i;
+  for (const RenderMode mode : {RenderMode::fast, RenderMode::warp}) {
+    for (const bool with_depth : {false, true}) {
+      for (const bool with_mask : {false, true}) {
+        lfr::lf::ObservedImage o{observed.rgb, {}, {}};
+        if (with_depth) {
+          o.depth = observed.depth;
+        }
+        if (with_mask) {
+          o.mask = observed.mask;
+        }
+        std::vector<lfr::lf::Dissimilarity> on_cpu(candidates.size());
+        std::vector<lfr::lf::Dissimilarity> on_gpu(candidates.size());
+        Image scratch(kView.pixels());
+        ASSERT_TRUE(cpu.render_and_compare(kView, candidates, mode, o, scratch.buffers(), on_cpu));
+        ASSERT_TRUE(gles.render_and_compare(kView, candidates, mode, o, on_gpu));
+        for (std::size_t i = 0; i < candidates.size(); ++i) {
+          SCOPED_TRACE(testing::Message() << lfr::lf::name(mode) << " candidate " << i << " depth "
+                                          << with_depth << " mask " << with_mask);
+          const auto& c = on_cpu[i];
+          const auto& g = on_gpu[i];
+          // The images differ by the parity bounds, so the sums agree to about that.
+          const double n = static_cast<double>(std::max<std::uint64_t>(c.pixels, 1));
+          EXPECT_NEAR(static_cast<double>(g.pixels), static_cast<double>(c.pixels), 0.01 * n);
+          EXPECT_NEAR(g.intensity_ssd / n, c.intensity_ssd / n, 2e-3);
+          EXPECT_NEAR(static_cast<double>(g.depth_pixels), static_cast<double>(c.depth_pixels),
+                      0.01 * n);
+          EXPECT_NEAR(static_cast<double>(g.depth_missing), static_cast<double>(c.depth_missing),
+                      0.01 * n);
+          const double slack = mode == RenderMode::warp ? 4.0 : 1.0;
+          EXPECT_NEAR(g.depth_ssd / n, c.depth_ssd / n, slack * 1e-5);
+          expect_robust_sums_agree(g, c, slack);
+        }
+        // The ranking the optimiser sees: the candidate at the observed pose first.
+        for (std::size_t i = 1; i < candidates.size(); ++i) {
+          EXPECT_LT(on_gpu[0].score(), on_gpu[i].score()) << i;
+        }
       }
     }
   }
@@ -354,13 +364,14 @@ TEST(GlesRenderer, RefusesWhatIsBeyondItsCapacity) {
             Error::invalid_argument);
   EXPECT_TRUE(gles.render_and_compare(small, std::span(three).first(2), RenderMode::fast, o,
                                       std::span(d).first(2)));
-  // The forward warp is the CPU renderer's alone, and said so.
-  EXPECT_EQ(gles.render(small, pose, RenderMode::warp, ok.buffers()).error(),
-            Error::unsupported_mode);
-  EXPECT_EQ(gles.render_and_compare(small, std::span(three).first(2), RenderMode::warp, o,
-                                    std::span(d).first(2))
-                .error(),
-            Error::unsupported_mode);
+  // The forward warp within the same capacity: two candidates, not three.
+  EXPECT_TRUE(gles.render(small, pose, RenderMode::warp, ok.buffers()));
+  EXPECT_EQ(gles.render_and_compare(small, three, RenderMode::warp, o, d).error(),
+            Error::invalid_argument);
+  EXPECT_TRUE(gles.render_and_compare(small, std::span(three).first(2), RenderMode::warp, o,
+                                      std::span(d).first(2)));
+  EXPECT_EQ(gles.render(small, pose, static_cast<RenderMode>(4), ok.buffers()).error(),
+            Error::invalid_argument);
   lfr::lf::ObservedImage no_tau{ok.rgb, ok.depth, {}};
   no_tau.depth_truncation_m = 0.0f;
   EXPECT_EQ(gles.render_and_compare(small, std::span(three).first(2), RenderMode::fast, no_tau,

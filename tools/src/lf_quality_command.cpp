@@ -104,7 +104,7 @@ bool write_picture(RenderBackend& renderer, const lf::Intrinsics& k, const lf::P
     Image other(k.pixels());
     auto ok = renderer.render(k, pose, m, other.buffers());
     if (!ok && ok.error() == lf::Error::unsupported_mode) {
-      continue;  // not on this backend (GLES has no warp): left out of the row
+      continue;  // not on this backend: left out of the row
     }
     if (!ok) {
       std::cerr << "lfr lf-quality: the picture's " << lf::name(m)

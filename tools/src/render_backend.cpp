@@ -15,8 +15,8 @@ expected<RenderBackend, std::string> RenderBackend::open(
     const lf::LightFieldFile& lf, Backend backend, const lf::RenderSettings& settings,
     const lf::GlesRendererOptions& capacity, std::string_view who, std::ostream& notes) {
   // One preparation (a block codec decoded once) for GLES and, should it fail, the CPU; for
-  // GLES only the depth where the driver samples the colour blocks (the CPU, should GLES then
-  // fail, prepares again with the colour).
+  // GLES only the depth where the driver samples the colour blocks and never the warp's levels
+  // (the CPU, should GLES then fail, prepares again with what it needs).
   RenderBackend b;
   std::shared_ptr<const lf::PreparedLightField> prepared;
   if (backend == Backend::gles) {
@@ -25,11 +25,11 @@ expected<RenderBackend, std::string> RenderBackend::open(
       b.fallback_ = std::string(lf::message(context.error()));
     } else {
       b.context_ = std::make_unique<lf::EglContext>(std::move(*context));
-      // (The warp's levels, where asked for, need the colour: GLES then refuses the warp.)
+      // GLES warps its depth maps as they are: the CPU warp's levels are not made for it.
+      lf::RenderSettings for_gles = settings;
+      for_gles.warp = false;
       auto p = lf::PreparedLightField::create(
-          lf, settings,
-          settings.warp ? lf::PreparedMaps::colour_and_depth
-                        : lf::GlesRenderer::maps_needed(*b.context_, lf.info().codec));
+          lf, for_gles, lf::GlesRenderer::maps_needed(*b.context_, lf.info().codec));
       if (!p) {
         return unexpected(std::string(lf::message(p.error())));
       }
@@ -48,7 +48,7 @@ expected<RenderBackend, std::string> RenderBackend::open(
     }
     notes << who << ": GLES unavailable (" << b.fallback_ << "); rendering on the CPU\n";
   }
-  if (!prepared || !prepared->has_colour()) {
+  if (!prepared || !prepared->has_colour() || prepared->settings().warp != settings.warp) {
     auto p = lf::PreparedLightField::create(lf, settings);
     if (!p) {
       return unexpected(std::string(lf::message(p.error())));

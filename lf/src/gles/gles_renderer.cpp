@@ -41,12 +41,24 @@ constexpr GLenum kCompressedRgb8PunchthroughAlpha1Etc2 = 0x9276;
 // most draw buffers GLES 3.0 guarantees.
 constexpr std::size_t kSumTargets = 4;
 constexpr std::size_t kSumsPerCandidate = kSumTargets * 4;
+// RenderMode::warp: the cameras one instanced draw warps (warp.vert's u_cams), and the spacing
+// (pixels, at the object's centre) that the level of detail aims its mesh's vertices at: the
+// mesh only seeds the resolve, which finds the surface exactly, so it may be coarse (on
+// llvmpipe, whose vertex work is serial, 2 px cost 39 ms a 128x128 view, 4 px 17-19, 8 px 13.6,
+// 16 px 13.0, at the same PSNR; a GPU's vertex work is nearly free).
+constexpr int kWarpBatch = 64;
+constexpr float kWarpSpacing = 8.0f;
+// Depth per lateral distance of the steepest surface the warp's seeds allow for (CpuWarp's
+// kSteepestSlope): the search starts this far in front of a neighbour's warped surface.
+constexpr float kSteepestSlope = 3.0f;
+constexpr std::size_t kModes = 4;  // naive, paper, fast, warp
 
 std::string program_source(std::string_view body, int mode) {
   std::string s = "#version 300 es\n";
   if (mode >= 0) {
     s += "#define MODE " + std::to_string(mode) + "\n";
   }
+  s += "#define WARP_BATCH " + std::to_string(kWarpBatch) + "\n";
   s += "#define DATA_WIDTH " + std::to_string(kDataWidth) + "\n";
   s += body;
   return s;
@@ -134,15 +146,26 @@ float bits_float(std::uint32_t bits) noexcept {
 struct GlesRenderer::State {
   struct RayUniforms {
     GLint to_model, origin, rotation_z, translation_z, intrinsics, tile_origin;
-    GLint rotation, translation, view_size;  // the proxy's vertex shader
+    GLint rotation, translation, view_size;   // the proxy's vertex shader
+    GLint warp_range, tile_end, seed_margin;  // the warp's resolve
+  };
+  struct WarpUniforms {
+    GLint cams, stride, grid, rotation, translation, intrinsics, view_size, depth_range;
   };
 
   const EglContext* context = nullptr;
   LightFieldInfo info;
   GlesRendererOptions options;
-  bool native_colour = false;                   // colour sampled in its stored S3TC blocks
-  std::array<std::optional<GlProgram>, 3> ray;  // by RenderMode
-  std::array<RayUniforms, 3> ray_uniforms{};
+  bool native_colour = false;                        // colour sampled in its stored S3TC blocks
+  std::array<std::optional<GlProgram>, kModes> ray;  // by RenderMode
+  std::array<RayUniforms, kModes> ray_uniforms{};
+  std::optional<GlProgram> warp;  // RenderMode::warp's first pass (warp.vert)
+  WarpUniforms warp_uniforms{};
+  std::vector<glm::vec3> camera_positions;
+  std::vector<GLint> warp_cams;  // the cameras a view warps, sized at create
+  float longest_edge = 0.0f;     // metres: the icosphere's longest triangle edge
+  float discard = 0.0f;          // metres (RayCastGeometry's)
+  float texels_per_q = 0.0f;
   std::optional<GlProgram> rows;
   std::optional<GlProgram> sums;
   GLint rows_has_depth = -1;
@@ -158,8 +181,20 @@ struct GlesRenderer::State {
   // The proxy mesh.
   GLuint vao = 0, vertices = 0, indices = 0;
   GLsizei index_count = 0;
+  // The warp's grid meshes: no attributes (warp.vert reads the maps), one index range per
+  // stride 1, 2, 4, ... (its offset in bytes and its count).
+  GLuint warp_vao = 0, warp_indices = 0;
+  struct GridLevel {
+    std::uint32_t stride;
+    GLint grid;  // vertices per row
+    std::size_t offset;
+    GLsizei count;
+  };
+  std::vector<GridLevel> grid_levels;
   // Targets: the atlas of views, per-row sums, per-candidate sums; the observed image.
   GLuint atlas_colour = 0, atlas_depth = 0, atlas = 0;
+  // The warp's nearest surfaces, per pixel of the atlas (a depth target of its own).
+  GLuint warp_depth = 0, warp_fbo = 0;
   // The reductions' targets, as compare_rows.frag's outputs: sums, counts, moments, cross.
   std::array<GLuint, kSumTargets> row_targets{};
   std::array<GLuint, kSumTargets> cand_targets{};
@@ -183,18 +218,19 @@ struct GlesRenderer::State {
     if (context == nullptr || !context->check_thread()) {
       return;
     }
-    const std::array<GLuint, 14> textures{colour,      depth,        pyramid,        cameras,
-                                          normals,     triangles,    table,          atlas_colour,
-                                          atlas_depth, observed_rgb, observed_depth, observed_mask,
-                                          empty_depth, empty_mask};
+    const std::array<GLuint, 15> textures{colour,        depth,        pyramid,    cameras,
+                                          normals,       triangles,    table,      atlas_colour,
+                                          atlas_depth,   observed_rgb, warp_depth, observed_depth,
+                                          observed_mask, empty_depth,  empty_mask};
     glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
     glDeleteTextures(static_cast<GLsizei>(kSumTargets), row_targets.data());
     glDeleteTextures(static_cast<GLsizei>(kSumTargets), cand_targets.data());
-    const std::array<GLuint, 3> framebuffers{atlas, rows_fbo, sums_fbo};
-    glDeleteFramebuffers(3, framebuffers.data());
-    const std::array<GLuint, 4> buffers{vertices, indices, pbo[0], pbo[1]};
-    glDeleteBuffers(4, buffers.data());
-    glDeleteVertexArrays(1, &vao);
+    const std::array<GLuint, 4> framebuffers{atlas, rows_fbo, sums_fbo, warp_fbo};
+    glDeleteFramebuffers(4, framebuffers.data());
+    const std::array<GLuint, 5> buffers{vertices, indices, warp_indices, pbo[0], pbo[1]};
+    glDeleteBuffers(5, buffers.data());
+    const std::array<GLuint, 2> arrays{vao, warp_vao};
+    glDeleteVertexArrays(2, arrays.data());
   }
 
   expected<void, GlShaderFailure> build_programs(const detail::RayCastGeometry& g,
@@ -205,7 +241,10 @@ struct GlesRenderer::State {
   expected<void, GlShaderFailure> upload(const PreparedLightField& prepared);
   expected<void, GlShaderFailure> build_targets();
   void build_proxy();
+  void build_warp_grids();
   void draw(const Intrinsics& k, const Pose& pose, RenderMode mode, std::uint32_t tile);
+  [[nodiscard]] std::size_t choose_warp_cameras(const Pose& pose);
+  void warp_view(const Intrinsics& k, const Pose& pose, glm::vec2 range);
   void bind_light_field() const;
 };
 
@@ -219,7 +258,7 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
                                                              const LightFieldFile& lf,
                                                              RenderSettings settings,
                                                              GlesRendererOptions options) {
-  settings.warp = false;  // GLES refuses RenderMode::warp: its levels would go unused
+  settings.warp = false;  // the CPU warp's levels: GLES warps its depth maps as they are
   if (auto ok = context.check_thread(); !ok) {
     return unexpected(failure(ok.error()));
   }
@@ -273,6 +312,7 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
     return unexpected(ok.error());
   }
   s.build_proxy();
+  s.build_warp_grids();
   if (glGetError() != GL_NO_ERROR) {
     return unexpected(failure(Error::gl_limit, "a GL call failed while uploading"));
   }
@@ -365,8 +405,10 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
   // Cameras: position, then the columns of to_camera (as CpuRenderer builds them).
   std::vector<float> camera_data;
   camera_data.reserve(std::size_t{info.cameras} * 16);
+  camera_positions.reserve(info.cameras);
   for (const glm::vec3& v : sphere.vertices()) {
     const CameraFrame f = make_camera_frame(v, info.centre, info.camera_radius);
+    camera_positions.push_back(f.position);
     const std::array<glm::vec3, 4> items{f.position, f.to_camera[0], f.to_camera[1],
                                          f.to_camera[2]};
     for (const glm::vec3& q : items) {
@@ -377,6 +419,13 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
                          4 * sizeof(float));
 
   const auto tris = sphere.triangles();
+  for (const Triangle& t : tris) {
+    for (std::size_t e = 0; e < 3; ++e) {
+      longest_edge = std::max(
+          longest_edge, glm::length(camera_positions[t.v[e]] - camera_positions[t.v[(e + 1) % 3]]));
+    }
+  }
+  warp_cams.assign(info.cameras, 0);
   std::vector<float> normal_data;
   std::vector<std::uint32_t> triangle_data;
   normal_data.reserve(tris.size() * 12);
@@ -403,7 +452,7 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
 expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     const detail::RayCastGeometry& g, const Icosphere& sphere, const DepthPyramid& levels,
     const ParabolicMap& map, const RenderSettings& settings) {
-  for (int mode = 0; mode < 3; ++mode) {
+  for (int mode = 0; mode < static_cast<int>(kModes); ++mode) {
     auto p = GlProgram::create(*context, program_source(shaders::kProxyVert, -1),
                                program_source(shaders::kLightFieldFrag, mode));
     if (!p) {
@@ -413,8 +462,9 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     glUseProgram(id);
     auto u = [id](const char* name) { return glGetUniformLocation(id, name); };
     // Samplers: one unit each, in the order bind_light_field() binds them.
-    const std::array<const char*, 7> samplers{"u_colour",  "u_depth",     "u_pyramid", "u_cameras",
-                                              "u_normals", "u_triangles", "u_table"};
+    const std::array<const char*, 8> samplers{"u_colour",  "u_depth",     "u_pyramid",
+                                              "u_cameras", "u_normals",   "u_triangles",
+                                              "u_table",   "u_warp_depth"};
     for (std::size_t i = 0; i < samplers.size(); ++i) {
       glUniform1i(u(samplers[i]), static_cast<GLint>(i));
     }
@@ -443,10 +493,32 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     }
     glUniform1iv(u("u_pyramid_offset"), kMaxPyramidLevels, offsets.data());
     ray_uniforms[static_cast<std::size_t>(mode)] = {
-        u("u_to_model"),      u("u_origin"),      u("u_rotation_z"),
-        u("u_translation_z"), u("u_intrinsics"),  u("u_tile_origin"),
-        u("u_rotation"),      u("u_translation"), u("u_view_size")};
+        u("u_to_model"),   u("u_origin"),      u("u_rotation_z"), u("u_translation_z"),
+        u("u_intrinsics"), u("u_tile_origin"), u("u_rotation"),   u("u_translation"),
+        u("u_view_size"),  u("u_warp_range"),  u("u_tile_end"),   u("u_seed_margin")};
     ray[static_cast<std::size_t>(mode)].emplace(std::move(*p));
+  }
+  auto wp = GlProgram::create(*context, program_source(shaders::kWarpVert, -1),
+                              program_source(shaders::kWarpFrag, -1));
+  if (!wp) {
+    return unexpected(std::move(wp.error()));
+  }
+  warp.emplace(std::move(*wp));
+  discard = g.discard;
+  texels_per_q = g.texels_per_q;
+  glUseProgram(warp->id());
+  {
+    const GLuint id = warp->id();
+    auto u = [id](const char* name) { return glGetUniformLocation(id, name); };
+    glUniform1i(u("u_depth"), 1);  // bind_light_field()'s units
+    glUniform1i(u("u_cameras"), 3);
+    glUniform1i(u("u_resolution"), static_cast<GLint>(info.resolution));
+    glUniform1f(u("u_half_res"), g.half_res);
+    glUniform1f(u("u_texels_per_q"), g.texels_per_q);
+    glUniform1f(u("u_depth_near"), info.depth_near);
+    glUniform1f(u("u_depth_scale"), g.depth_scale);
+    warp_uniforms = {u("u_cams"),        u("u_stride"),     u("u_grid"),      u("u_rotation"),
+                     u("u_translation"), u("u_intrinsics"), u("u_view_size"), u("u_depth_range")};
   }
   auto r = GlProgram::create(*context, program_source(shaders::kFullscreenVert, -1),
                              program_source(shaders::kCompareRowsFrag, -1));
@@ -497,6 +569,21 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_targets() {
   for (std::size_t i = 0; i < kSumTargets; ++i) {
     row_targets[i] = target_texture(GL_RGBA32UI, batch, h);
     cand_targets[i] = target_texture(GL_RGBA32UI, batch, 1);
+  }
+  glGenTextures(1, &warp_depth);
+  glBindTexture(GL_TEXTURE_2D, warp_depth);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT32F, cols * w, tile_rows * h);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glGenFramebuffers(1, &warp_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, warp_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, warp_depth, 0);
+  const GLenum none = GL_NONE;
+  glDrawBuffers(1, &none);
+  const bool warp_complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (!warp_complete) {
+    return unexpected(failure(Error::gl_limit, "the warp's depth target is not complete"));
   }
   rows_fbo = framebuffer(row_targets);
   sums_fbo = framebuffer(cand_targets);
@@ -563,14 +650,41 @@ void GlesRenderer::State::build_proxy() {
   glBindVertexArray(0);
 }
 
+void GlesRenderer::State::build_warp_grids() {
+  // Strides up to an eighth of the map (warp_view's coarsest).
+  std::vector<std::uint32_t> index_data;
+  for (std::uint32_t stride = 1; stride <= std::max(info.resolution / 8, 1u); stride *= 2) {
+    const std::uint32_t g = (info.resolution - 1 + stride - 1) / stride + 1;
+    const std::size_t offset = index_data.size() * sizeof(std::uint32_t);
+    for (std::uint32_t y = 0; y + 1 < g; ++y) {
+      for (std::uint32_t x = 0; x + 1 < g; ++x) {
+        const std::uint32_t a = y * g + x;
+        index_data.insert(index_data.end(), {a, a + 1, a + g, a + 1, a + g + 1, a + g});
+      }
+    }
+    grid_levels.push_back(
+        {stride, static_cast<GLint>(g), offset,
+         static_cast<GLsizei>(index_data.size() - offset / sizeof(std::uint32_t))});
+  }
+  glGenVertexArrays(1, &warp_vao);
+  glBindVertexArray(warp_vao);
+  glGenBuffers(1, &warp_indices);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, warp_indices);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(index_data.size() * sizeof(std::uint32_t)),
+               index_data.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+}
+
 void GlesRenderer::State::bind_light_field() const {
-  const std::array<std::pair<GLenum, GLuint>, 7> units{{{GL_TEXTURE_2D_ARRAY, colour},
+  const std::array<std::pair<GLenum, GLuint>, 8> units{{{GL_TEXTURE_2D_ARRAY, colour},
                                                         {GL_TEXTURE_2D_ARRAY, depth},
                                                         {GL_TEXTURE_2D_ARRAY, pyramid},
                                                         {GL_TEXTURE_2D, cameras},
                                                         {GL_TEXTURE_2D, normals},
                                                         {GL_TEXTURE_2D, triangles},
-                                                        {GL_TEXTURE_2D, table}}};
+                                                        {GL_TEXTURE_2D, table},
+                                                        {GL_TEXTURE_2D, warp_depth}}};
   for (std::size_t i = 0; i < units.size(); ++i) {
     glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
     glBindTexture(units[i].first, units[i].second);
@@ -588,6 +702,22 @@ void GlesRenderer::State::draw(const Intrinsics& k, const Pose& pose, RenderMode
   const auto ty = static_cast<GLint>((tile / columns) * options.max_height);
   glViewport(tx, ty, w, h);
   glScissor(tx, ty, w, h);
+  if (mode == RenderMode::warp) {
+    // The object's view depths; a view at or inside the object warps what lies in front of
+    // its camera, from a hundredth of the radius on.
+    const float z_centre = (pose.rotation * info.centre + pose.translation).z;
+    const glm::vec2 range(std::max(z_centre - info.object_radius, 0.01f * info.object_radius),
+                          z_centre + 1.01f * info.object_radius);
+    warp_view(k, pose, range);
+    glBindFramebuffer(GL_FRAMEBUFFER, atlas);
+    glUseProgram(ray[m]->id());
+    glBindVertexArray(vao);
+    glUniform2f(u.warp_range, range.x, range.y);
+    glUniform2f(u.tile_end, static_cast<float>(tx + w), static_cast<float>(ty + h));
+    // From a neighbour's surface the pixel's may be nearer by the steepest slope across about
+    // a pixel and a half, and the search starts a discard distance in front of that.
+    glUniform1f(u.seed_margin, discard + kSteepestSlope * 1.5f * range.y / std::min(k.fx, k.fy));
+  }
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClear(GL_COLOR_BUFFER_BIT);
   const glm::mat3 to_model = glm::transpose(pose.rotation);
@@ -603,6 +733,83 @@ void GlesRenderer::State::draw(const Intrinsics& k, const Pose& pose, RenderMode
   glUniform3f(u.translation, pose.translation.x, pose.translation.y, pose.translation.z);
   glUniform2f(u.view_size, static_cast<float>(k.width), static_cast<float>(k.height));
   glDrawElements(GL_TRIANGLES, index_count, GL_UNSIGNED_SHORT, nullptr);
+}
+
+// The cameras whose triangles some pixel's ray may enter the camera sphere in: those within a
+// triangle's edge of the cap that the rays through the object's bounding sphere cross, on the
+// side the rays enter (every camera when the view is inside the camera sphere).
+std::size_t GlesRenderer::State::choose_warp_cameras(const Pose& pose) {
+  const glm::vec3 o = pose.camera_centre();
+  const glm::vec3 oc = o - info.centre;
+  const float l = glm::length(oc);
+  std::size_t n = 0;
+  if (l <= info.camera_radius) {
+    for (std::uint32_t c = 0; c < info.cameras; ++c) {
+      warp_cams[n++] = static_cast<GLint>(c);
+    }
+    return n;
+  }
+  const glm::vec3 axis = -oc / l;
+  const float cone = std::asin(std::min(info.object_radius / l, 1.0f));
+  for (std::uint32_t c = 0; c < info.cameras; ++c) {
+    const glm::vec3 q = camera_positions[c];
+    const glm::vec3 v = q - o;
+    const float lv = glm::length(v);
+    const float reach = std::min(longest_edge / lv, 1.0f);
+    const float angle = std::acos(std::clamp(glm::dot(v, axis) / lv, -1.0f, 1.0f));
+    const glm::vec3 normal = (q - info.centre) / info.camera_radius;
+    if (angle <= cone + std::asin(reach) && glm::dot(normal, v) <= lv * reach) {
+      warp_cams[n++] = static_cast<GLint>(c);
+    }
+  }
+  return n;
+}
+
+// The warp's first pass for one view into its tile of warp_fbo (the viewport and scissor set):
+// the chosen cameras' points, at the level of detail the view needs (warp.vert).
+void GlesRenderer::State::warp_view(const Intrinsics& k, const Pose& pose, glm::vec2 range) {
+  glBindFramebuffer(GL_FRAMEBUFFER, warp_fbo);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glClearDepthf(1.0f);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  const std::size_t n = choose_warp_cameras(pose);
+  // The coarsest stride whose vertices fall at most kWarpSpacing pixels apart at the object's
+  // centre (a map texel there spans 2 / texels_per_q radians); the finest when the view is at
+  // or inside the object.
+  const float z_centre = (pose.rotation * info.centre + pose.translation).z;
+  std::size_t level = 0;
+  if (z_centre > info.object_radius) {
+    const float spacing =
+        2.0f / texels_per_q * info.camera_radius * std::max(k.fx, k.fy) / z_centre;
+    while (level + 1 < grid_levels.size() &&
+           static_cast<float>(grid_levels[level + 1].stride) * spacing <= kWarpSpacing) {
+      ++level;
+    }
+  }
+  const GridLevel& grid = grid_levels[level];
+  const WarpUniforms& u = warp_uniforms;
+  glUseProgram(warp->id());
+  glBindVertexArray(warp_vao);
+  // A surface that faces the view winds counter-clockwise there (the grid's triangles turn as
+  // the map's texels do); one that faces away is behind another and is not drawn. The proxy's
+  // culling stays as it was set (GL_BACK).
+  glUniform1i(u.stride, static_cast<GLint>(grid.stride));
+  glUniform1i(u.grid, grid.grid);
+  glUniformMatrix3fv(u.rotation, 1, GL_FALSE, &pose.rotation[0][0]);
+  glUniform3f(u.translation, pose.translation.x, pose.translation.y, pose.translation.z);
+  glUniform4f(u.intrinsics, k.fx, k.fy, k.cx, k.cy);
+  glUniform2f(u.view_size, static_cast<float>(k.width), static_cast<float>(k.height));
+  glUniform2f(u.depth_range, range.x, range.y);
+  for (std::size_t first = 0; first < n; first += kWarpBatch) {
+    const auto count = static_cast<GLsizei>(std::min<std::size_t>(kWarpBatch, n - first));
+    glUniform1iv(u.cams, count, &warp_cams[first]);
+    // NOLINTNEXTLINE(performance-no-int-to-ptr): GL takes a buffer offset as a pointer
+    glDrawElementsInstanced(GL_TRIANGLES, grid.count, GL_UNSIGNED_INT,
+                            reinterpret_cast<const void*>(grid.offset), count);
+  }
+  glDisable(GL_DEPTH_TEST);
 }
 
 GlesRenderer::GlesRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -668,11 +875,8 @@ expected<void, Error> GlesRenderer::submit(const Intrinsics& k, const Pose& pose
   if (auto ok = s.context->check_thread(); !ok) {
     return ok;
   }
-  if (mode == RenderMode::warp) {
-    return unexpected(Error::unsupported_mode);  // the ray casters only, so far
-  }
   if (!k.valid() || k.width > s.options.max_width || k.height > s.options.max_height ||
-      static_cast<std::size_t>(mode) > 2 || s.in_flight == s.pbo.size()) {
+      static_cast<std::size_t>(mode) >= kModes || s.in_flight == s.pbo.size()) {
     return unexpected(Error::invalid_argument);
   }
   begin_views(s, s.ray[static_cast<std::size_t>(mode)]->id());
@@ -830,9 +1034,6 @@ expected<void, Error> GlesRenderer::render_and_compare(const Intrinsics& k,
   if (auto ok = s.context->check_thread(); !ok) {
     return ok;
   }
-  if (mode == RenderMode::warp) {
-    return unexpected(Error::unsupported_mode);
-  }
   const std::size_t n = k.pixels();
   const bool has_depth = !observed.depth.empty();
   const bool has_mask = !observed.mask.empty();
@@ -840,7 +1041,7 @@ expected<void, Error> GlesRenderer::render_and_compare(const Intrinsics& k,
       poses.size() != out.size() || poses.size() > s.options.max_batch ||
       observed.rgb.size() != n * 3 || (has_depth && observed.depth.size() != n) ||
       (has_depth && !(observed.depth_truncation_m > 0.0f)) ||
-      (has_mask && observed.mask.size() != n) || static_cast<std::size_t>(mode) > 2) {
+      (has_mask && observed.mask.size() != n) || static_cast<std::size_t>(mode) >= kModes) {
     return unexpected(Error::invalid_argument);
   }
   if (poses.empty()) {

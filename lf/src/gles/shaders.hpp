@@ -7,6 +7,8 @@ namespace lfr::lf::shaders {
 extern const char kProxyVert[];
 extern const char kFullscreenVert[];
 extern const char kLightFieldFrag[];
+extern const char kWarpVert[];
+extern const char kWarpFrag[];
 extern const char kCompareRowsFrag[];
 extern const char kCompareSumFrag[];
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -429,7 +431,7 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
       }
       std::array<float, 6> z{};
       const std::size_t n = candidates(i, z);
-      if (n == 0) {
+      if (n == 0 && !view.search_bare) {
         continue;
       }
       SphericalHit cams;
@@ -441,7 +443,18 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
                           (static_cast<float>(y) + 0.5f - k.cy) / k.fy, 1.0f);
       const float length = glm::length(ray);
       const glm::vec3 d = to_model * (ray / length);
+      if (n == 0) {
+        // Nothing warped here in a view so near that splats may leave gaps: the search.
+        CpuRenderer::Hit found = shader.trace(origin, d, RenderMode::fast, 0.0f);
+        if (found.found) {
+          found.point = settle(shader, px, found.point, d, nullptr);
+          write(out, k, pose, x, y, found);
+        }
+        continue;
+      }
       CpuRenderer::Hit hit{glm::vec3(0.0f), glm::vec3(0.0f), false};
+      // The samples at the point found, where they were probed there (settle() reuses them).
+      std::optional<std::array<CpuRenderer::Sample, 3>> settled;
       float tried = -kInfinity;
       for (std::size_t j = 0; j < n && !hit.found; ++j) {
         if (z[j] <= tried + discard_) {
@@ -469,6 +482,7 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
         }
         if (std::abs(correction) <= tolerance_) {
           hit = shader.shade(cams, point, true, probed.data());  // it agrees where it is
+          settled = probed;
           continue;
         }
         point += correction * d;
@@ -484,20 +498,67 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
           continue;
         }
       }
-      const std::size_t o = std::size_t{y} * k.width + x;
-      if (!out.rgb.empty()) {
-        out.rgb[o * 3 + 0] = to_u8(hit.colour.r);
-        out.rgb[o * 3 + 1] = to_u8(hit.colour.g);
-        out.rgb[o * 3 + 2] = to_u8(hit.colour.b);
-      }
-      if (!out.depth.empty()) {
-        out.depth[o] = (pose.rotation * hit.point + pose.translation).z;
-      }
-      if (!out.mask.empty()) {
-        out.mask[o] = 255;
-      }
+      hit.point = settle(shader, px, hit.point, d, settled ? settled->data() : nullptr);
+      write(out, k, pose, x, y, hit);
     }
   }
+}
+
+void CpuWarp::write(const ViewBuffers& out, const Intrinsics& k, const Pose& pose, std::uint32_t x,
+                    std::uint32_t y, const CpuRenderer::Hit& hit) noexcept {
+  const std::size_t o = std::size_t{y} * k.width + x;
+  if (!out.rgb.empty()) {
+    out.rgb[o * 3 + 0] = to_u8(hit.colour.r);
+    out.rgb[o * 3 + 1] = to_u8(hit.colour.g);
+    out.rgb[o * 3 + 2] = to_u8(hit.colour.b);
+  }
+  if (!out.depth.empty()) {
+    out.depth[o] = (pose.rotation * hit.point + pose.translation).z;
+  }
+  if (!out.mask.empty()) {
+    out.mask[o] = 255;
+  }
+}
+
+// The depth a surface found is given: where the ray meets the surface of the pixel's most
+// weighted camera that sees it (within the discard distance), two steps along the ray onto
+// that camera's surface. The depth then depends on the surface found, not on the warped depth
+// it was found from, nor on which of the tolerance's samples confirmed it (the GLES warp,
+// whose warped depths differ, settles the same way).
+glm::vec3 CpuWarp::settle(const CpuRenderer& shader, const Pixel& px, glm::vec3 x,
+                          const glm::vec3& d, const CpuRenderer::Sample* probed) const noexcept {
+  // The cameras by weight, heaviest first, ties in slot order (an insertion sort: no
+  // allocation, unlike std::stable_sort's buffer).
+  std::array<std::size_t, 3> order{0, 1, 2};
+  for (std::size_t i = 1; i < 3; ++i) {
+    for (std::size_t j = i; j > 0 && px.weights[order[j]] > px.weights[order[j - 1]]; --j) {
+      std::swap(order[j], order[j - 1]);
+    }
+  }
+  const auto correction = [&](std::uint16_t cam, const glm::vec3& at) {
+    const CpuRenderer::Projection p = shader.project(cam, at);
+    const float depth = p.covered ? shader.depth_at(cam, p.texel) : kInfinity;
+    return depth == kInfinity ? kInfinity : depth - p.distance;
+  };
+  for (const std::size_t s : order) {
+    if (!(px.weights[s] > 0.0f)) {
+      continue;
+    }
+    const float first = probed == nullptr ? correction(px.cams[s], x)
+                        : probed[s].covered && probed[s].depth != kInfinity
+                            ? probed[s].depth - probed[s].distance
+                            : kInfinity;
+    if (!(std::abs(first) <= discard_)) {
+      continue;  // this camera sees another surface here
+    }
+    x += first * d;
+    const float second = correction(px.cams[s], x);
+    if (std::abs(second) <= discard_) {
+      x += second * d;
+    }
+    return x;
+  }
+  return x;
 }
 
 void CpuWarp::render(const CpuRenderer& shader, const Intrinsics& k, const Pose& pose,
@@ -510,10 +571,21 @@ void CpuWarp::render(const CpuRenderer& shader, const Intrinsics& k, const Pose&
     return;
   }
   const std::uint32_t lanes = pool != nullptr ? static_cast<std::uint32_t>(pool->lanes()) : 1;
+  // The widest a finest texel can look: the map's centre (where its texels span the most),
+  // seen from its camera's farthest object point, at the object's nearest view depth.
+  const LightFieldInfo& info = lf_->info();
+  const WarpLevels& levels = lf_->warp_levels();
+  const std::uint32_t r0 = levels.resolution(0);
+  const float angle = levels.texels(0)[std::size_t{r0 / 2} * r0 + r0 / 2].angle;
+  const float z_near = (pose.rotation * info.centre + pose.translation).z - info.object_radius;
+  const bool search_bare = z_near <= kNearest || angle * (info.camera_radius + info.object_radius) *
+                                                         std::max(k.fx, k.fy) / z_near >
+                                                     kLargestSplat;
   const auto band_rows =
       static_cast<std::uint32_t>(std::max<std::size_t>(kBandPixels / rect.width(), 1));
   for (std::uint32_t y0 = rect.y0; y0 < rect.y1; y0 += band_rows) {
-    const View view{&k, &pose, {rect.x0, y0, rect.x1, std::min(y0 + band_rows, rect.y1)}};
+    const View view{
+        &k, &pose, {rect.x0, y0, rect.x1, std::min(y0 + band_rows, rect.y1)}, search_bare};
     auto locate = [&](std::size_t first, std::size_t) noexcept {
       locate_rows(view, static_cast<std::uint32_t>(first), lanes);
     };

@@ -90,6 +90,9 @@ class CpuWarp {
     const Intrinsics* k;
     const Pose* pose;
     Band band;
+    // The view is so near the object that its finest texels may span more than the largest
+    // splat: a pixel nothing was warped into gets the search from the ray's start.
+    bool search_bare;
   };
 
   // The level of detail camera `cam` warps at for this view.
@@ -105,6 +108,12 @@ class CpuWarp {
                     int& x1, int& y1) const noexcept;
   void resolve_rows(const View& view, const CpuRenderer& shader, const ViewBuffers& out,
                     std::uint32_t first, std::uint32_t stride) noexcept;
+  // `probed`: the pixel's cameras' samples at x, where they were probed there (or null).
+  [[nodiscard]] glm::vec3 settle(const CpuRenderer& shader, const Pixel& px, glm::vec3 x,
+                                 const glm::vec3& d,
+                                 const CpuRenderer::Sample* probed) const noexcept;
+  static void write(const ViewBuffers& out, const Intrinsics& k, const Pose& pose, std::uint32_t x,
+                    std::uint32_t y, const CpuRenderer::Hit& hit) noexcept;
   [[nodiscard]] bool object_rect(const Intrinsics& k, const Pose& pose, Band& rect) const noexcept;
 
   const PreparedLightField* lf_;

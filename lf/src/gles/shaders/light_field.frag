@@ -1,6 +1,8 @@
 // The light-field ray caster, one fragment per pixel: the same steps as lf::CpuRenderer's
 // trace() (cpu_renderer.cpp), so that both backends render the same image. The host prepends
-// the #version line and MODE (0 naive, 1 paper, 2 fast).
+// the #version line and MODE (0 naive, 1 paper, 2 fast, 3 warp: the resolve after warp.vert's
+// pass, CpuWarp's confirmation of the warped surface, else fast's search from just in front of
+// it).
 //
 // Data textures are laid out W texels wide (DATA_WIDTH, also from the host): item i sits at
 // (i % W, i / W).
@@ -19,6 +21,7 @@ uniform sampler2D u_cameras;        // per camera: position, then the columns of
 uniform sampler2D u_normals;        // per triangle: its three edge-plane normals
 uniform usampler2D u_triangles;     // per triangle: its three camera ids
 uniform usampler2D u_table;         // the cube-map cells' offsets, then their candidates
+uniform sampler2D u_warp_depth;     // warp: the nearest warped surface per pixel (1: none)
 
 uniform mat3 u_to_model;     // transpose of the pose's rotation
 uniform vec3 u_origin;       // camera centre, model frame
@@ -45,6 +48,9 @@ uniform int u_table_n;
 uniform int u_table_cells;     // 6 n^2; candidates start after the cells + 1 offsets
 uniform int u_pyramid_levels;
 uniform int u_pyramid_offset[16];  // x offset of each level in u_pyramid
+uniform vec2 u_warp_range;         // warp: the view depths window depth 0 and 1 stand for
+uniform vec2 u_tile_end;           // warp: one past the view's last pixel in the target
+uniform float u_seed_margin;       // warp: how far in front of the warped surface to search
 
 layout(location = 0) out vec4 o_colour;  // rgb, and alpha = coverage mask
 layout(location = 1) out vec4 o_depth;   // the bytes of the float camera-frame z
@@ -240,7 +246,7 @@ float g_t_end = 0.0;
 float ray_t(int i) { return min(g_t0 + float(i) * u_step, g_t_end); }
 vec3 ray_point(int i) { return g_origin + ray_t(i) * g_direction; }
 
-#if MODE == 2
+#if MODE >= 2
 // std::bit_width (findMSB is GLSL ES 3.10, not 3.00).
 int bit_width(int x) {
   int bits = 0;
@@ -354,6 +360,88 @@ int first_agreement(int k, int begin, int end) {
 }
 #endif
 
+#if MODE == 3
+// The warped surface along this pixel's ray (ray parameter t): the pixel's own, and the
+// nearest of its 3x3 neighbourhood (a point cloud leaves pinholes); negative where none.
+float g_seed_own = -1.0;
+float g_seed_near = -1.0;
+
+// CpuWarp's confirmation of a warped surface at x: moved along the ray onto the surface of
+// the camera that sees one nearest there, it must agree within the tolerance and shade.
+bool confirm(vec3 x, vec3 d, out vec3 colour, out vec3 point) {
+  float correction = kInfinity;
+  int nearest = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (cam_weight[k] <= 0.0) {
+      continue;
+    }
+    Projection p = project(k, x);
+    if (!p.covered) {
+      continue;
+    }
+    vec3 rgb;
+    float weight;
+    float depth = footprint(k, p.texel, false, rgb, weight);
+    if (depth < kInfinity && abs(depth - p.distance) < abs(correction)) {
+      correction = depth - p.distance;
+      nearest = k;
+    }
+  }
+  if (!(abs(correction) <= 10.0 * u_discard)) {  // CpuWarp's kLargestCorrection
+    return false;
+  }
+  if (abs(correction) <= u_tolerance) {
+    // It agrees where it is: shaded there, its depth the nearest camera's surface.
+    point = x + correction * d;
+    return shade(x, true, colour);
+  }
+  x += correction * d;
+  if (!agrees(nearest, project(nearest, x))) {
+    return false;
+  }
+  point = x;
+  return shade(x, true, colour);
+}
+
+// CpuWarp::settle: the depth of the surface found is where the ray meets the surface of the
+// pixel's most weighted camera that sees it, two steps along the ray onto it.
+vec3 settle(vec3 x, vec3 d) {
+  // The cameras by weight, heaviest first, ties in slot order (as CpuWarp::settle).
+  int order[3];
+  order[0] = 0;
+  order[1] = 1;
+  order[2] = 2;
+  for (int i = 1; i < 3; ++i) {
+    for (int j = i; j > 0 && cam_weight[order[j]] > cam_weight[order[j - 1]]; --j) {
+      int t = order[j];
+      order[j] = order[j - 1];
+      order[j - 1] = t;
+    }
+  }
+  for (int n = 0; n < 3; ++n) {
+    int k = order[n];
+    if (cam_weight[k] <= 0.0) {
+      continue;
+    }
+    vec3 rgb;
+    float weight;
+    Projection p = project(k, x);
+    float depth = p.covered ? footprint(k, p.texel, false, rgb, weight) : kInfinity;
+    if (!(depth < kInfinity && abs(depth - p.distance) <= u_discard)) {
+      continue;
+    }
+    x += (depth - p.distance) * d;
+    p = project(k, x);
+    depth = p.covered ? footprint(k, p.texel, false, rgb, weight) : kInfinity;
+    if (depth < kInfinity && abs(depth - p.distance) <= u_discard) {
+      x += (depth - p.distance) * d;
+    }
+    return x;
+  }
+  return x;
+}
+#endif
+
 // CpuRenderer::trace: whether the ray meets the object, and there its colour and point.
 bool trace(vec3 o, vec3 d, out vec3 colour, out vec3 point) {
   colour = vec3(0.0);
@@ -374,6 +462,16 @@ bool trace(vec3 o, vec3 d, out vec3 colour, out vec3 point) {
   float disc_cam = b * b - (oc2 - u_camera_radius * u_camera_radius);
   float t_cam = -b - sqrt(max(disc_cam, 0.0));
   locate(oc + t_cam * d);
+#if MODE == 3
+  if (g_seed_near < 0.0) {
+    return false;  // no camera's surface came here: as CpuWarp, nothing to show
+  }
+  if (g_seed_own >= 0.0 && confirm(o + g_seed_own * d, d, colour, point)) {
+    return true;
+  }
+  colour = vec3(0.0);
+  point = vec3(0.0);
+#endif
 #if MODE == 0
   point = o + t_enter * d;
   return shade(point, false, colour);
@@ -413,6 +511,10 @@ bool trace(vec3 o, vec3 d, out vec3 colour, out vec3 point) {
   return false;
 #else
   int begin = box_first;
+#if MODE == 3
+  // CpuWarp's fallback: the search from in front of the nearest warped surface on.
+  begin = max(begin, int(floor((g_seed_near - u_seed_margin - t_enter) / u_step)));
+#endif
   while (begin <= box_last) {
     int first = box_last + 1;
     for (int k = 0; k < 3; ++k) {
@@ -440,9 +542,33 @@ void main() {
   vec3 d_cam = vec3((pixel.x - u_intrinsics.z) / u_intrinsics.x,
                     (pixel.y - u_intrinsics.w) / u_intrinsics.y, 1.0);
   vec3 d = normalize(u_to_model * d_cam);
+#if MODE == 3
+  // Window depth back to view depth, then to the ray's parameter (t = z |d_cam|).
+  ivec2 centre = ivec2(gl_FragCoord.xy);
+  ivec2 lo = ivec2(u_tile_origin);
+  ivec2 hi = ivec2(u_tile_end) - 1;
+  float per_z = length(d_cam);
+  float own = texelFetch(u_warp_depth, centre, 0).r;
+  float nearest = own;
+  for (int j = -1; j <= 1; ++j) {
+    for (int i = -1; i <= 1; ++i) {
+      ivec2 at_pixel = clamp(centre + ivec2(i, j), lo, hi);
+      nearest = min(nearest, texelFetch(u_warp_depth, at_pixel, 0).r);
+    }
+  }
+  // Window depth d = (1/z_lo - 1/z) / (1/z_lo - 1/z_hi) (warp.vert).
+  float span = 1.0 / u_warp_range.x - 1.0 / u_warp_range.y;
+  g_seed_own = own < 1.0 ? per_z / (1.0 / u_warp_range.x - own * span) : -1.0;
+  g_seed_near = nearest < 1.0 ? per_z / (1.0 / u_warp_range.x - nearest * span) : -1.0;
+#endif
   vec3 colour;
   vec3 point;
   bool found = trace(u_origin, d, colour, point);
+#if MODE == 3
+  if (found) {
+    point = settle(point, d);
+  }
+#endif
   float z = found ? dot(u_rotation_z, point) + u_translation_z : 0.0;
   uint bits = floatBitsToUint(z);
   o_colour = vec4(clamp(colour, 0.0, 1.0), found ? 1.0 : 0.0);

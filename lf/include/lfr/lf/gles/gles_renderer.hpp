@@ -1,9 +1,12 @@
 #pragma once
-// The light-field renderer on OpenGL ES 3 (headless, through lf::EglContext): the same three
-// ray-casting modes as lf::CpuRenderer (naive, paper, fast; `warp` is refused with
-// unsupported_mode: it is the CPU's alone so far), computed per pixel by a fragment shader that
-// follows the CPU's trace step for step (lf/src/gles/shaders/light_field.frag), so that the two
-// render the same image.
+// The light-field renderer on OpenGL ES 3 (headless, through lf::EglContext): the same modes
+// as lf::CpuRenderer. The three ray casters (naive, paper, fast) are computed per pixel by a
+// fragment shader that follows the CPU's trace step for step
+// (lf/src/gles/shaders/light_field.frag), so that the two render the same image. `warp` first
+// draws each camera whose triangles the view's rays may cross as a grid mesh displaced by its
+// depth map (shaders/warp.vert, depth-tested: per pixel the nearest surface), then resolves
+// each pixel as lf::CpuRenderer's warp does: the warped surface moved onto the nearest
+// camera's and confirmed, else fast's search from just in front of it.
 //
 // At create() the light field goes to the GPU once: colour as a texture array in its stored
 // S3TC blocks where the driver samples them (else decoded once to RGB8), depth codes as an

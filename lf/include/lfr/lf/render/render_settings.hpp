@@ -17,7 +17,8 @@ struct RenderSettings {
   // Whether RenderMode::warp is prepared: its levels of detail (a third more than the raw
   // maps in memory, and their making at create()) and the CPU renderer's warp scratch. A
   // renderer prepared without it refuses warp (unsupported_mode); one that never warps,
-  // such as GLES's or the trainer's, is smaller and starts sooner without.
+  // such as GLES's (which warps its depth maps as they are) or the trainer's, is smaller and
+  // starts sooner without.
   bool warp = true;
 };
 
