@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The forward warp's figures for bench/RESULTS.md (issue 17): quality against the mesh on
 # every sample model (paper, fast and warp), and speed against fast at four sizes, 642 and
-# 2562 cameras, one and two threads. One JSON line per measurement on stdout; light fields
-# go to a scratch folder (kept, so that a second run skips the acquisitions).
+# 2562 cameras, one and two threads; 3: the GLES warp (quality on every model, speed beside
+# GLES fast and the CPU warp in the same rounds). One JSON line per measurement on stdout;
+# light fields go to a scratch folder (kept, so that a second run skips the acquisitions).
 #   bash bench/warp_sweep.sh [scratch-dir] > warp_sweep.jsonl
-# SECTIONS="1 2" runs only those parts (default: both).
+# SECTIONS="1 2" runs only those parts (default: 1 and 2; 3 needs GLES).
 set -euo pipefail
 cd "$(dirname "$(readlink -f "$0")")/.."
 lfr=${LFR:-build/release/tools/lfr}
@@ -41,6 +42,28 @@ if want 2; then
           [ "$size" = 256x256 ] && [ "$mode" = fast ] && views=200
           $lfr bench render --lf "$work/$lf.lf" --mode $mode --size $size --threads $threads --views $views --json | tag "$lf" speed
         done
+      done
+    done
+  done
+fi
+
+# 3. GLES: the warp's quality on every model, then its speed beside GLES fast and the CPU warp
+# (one thread), in the same rounds.
+if want 3; then
+  for m in $models; do
+    name=${m%%/*}
+    acquire "$m" 642 "$work/$name.lf"
+    for mode in fast warp; do
+      $lfr lf-quality --model "$data/$m" --lf "$work/$name.lf" --views 20 --mode "$mode" --backend gles --json 2>/dev/null | tag "$name" gles-quality
+    done
+  done
+  # (642 cameras only: llvmpipe's 2,048 array-texture layers hold no 2,562-camera light field,
+  # and the GLES renderer refuses it with gl_limit.)
+  for lf in duck; do
+    for size in 32x32 64x64 128x128 256x256; do
+      for run in "gles fast" "gles warp" "cpu warp"; do
+        set -- $run
+        $lfr bench render --lf "$work/$lf.lf" --backend "$1" --mode "$2" --size $size --views 300 --json | tag "$lf" gles-speed
       done
     done
   done

@@ -390,13 +390,20 @@ bool confirm(vec3 x, vec3 d, out vec3 colour, out vec3 point) {
   if (!(abs(correction) <= 10.0 * u_discard)) {  // CpuWarp's kLargestCorrection
     return false;
   }
-  if (abs(correction) <= u_tolerance) {
-    // It agrees where it is: shaded there, its depth the nearest camera's surface.
-    point = x + correction * d;
-    return shade(x, true, colour);
+  // Moved onto that camera's surface until it agrees (CpuWarp moves once; a surface the view
+  // sees slanted may need more, and each is cheaper than the search).
+  for (int step = 0; step < 3 && abs(correction) > u_tolerance; ++step) {
+    x += correction * d;
+    Projection p = project(nearest, x);
+    vec3 rgb;
+    float weight;
+    float depth = p.covered ? footprint(nearest, p.texel, false, rgb, weight) : kInfinity;
+    if (!(depth < kInfinity)) {
+      return false;
+    }
+    correction = depth - p.distance;
   }
-  x += correction * d;
-  if (!agrees(nearest, project(nearest, x))) {
+  if (abs(correction) > u_tolerance) {
     return false;
   }
   point = x;
