@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "lfr/lf/render/depth_pyramid.hpp"
 #include "lfr/lf/storage/codec.hpp"
 #include "render/colour_byte.hpp"
 #include "render/ray_cast_geometry.hpp"
@@ -33,6 +34,8 @@ constexpr float kLayerDepth = 4.0f;
 constexpr float kLargestCorrection = 10.0f;
 // Nearest view depth a texel may have (metres): nothing behind or at the camera is drawn.
 constexpr float kNearest = 1e-4f;
+// Texels per side of the blocks the warp culls as a whole (at least: a row has at most 64).
+constexpr std::uint32_t kCullBlock = 8;
 // Smallest barycentric weight at which a direction is taken to be inside the last pixel's
 // triangle without asking the icosphere (its own test allows for rounding on the edges).
 constexpr float kClearlyInside = 1e-4f;
@@ -325,7 +328,18 @@ void CpuWarp::warp_camera(const View& view, std::uint16_t cam, RowMemory& memory
   const float v_lo = static_cast<float>(rect.y0) - kLargestSplat;
   const float v_hi = static_cast<float>(rect.y1) + 1.0f + kLargestSplat;
   std::fill_n(memory.row.begin(), res, -2);
+  // Blocks of block x block texels, culled as a whole where none of their points can land in
+  // the rectangle (bit b of `lands`: block column b of the current block row may).
+  const int block = static_cast<int>(std::max<std::uint32_t>(kCullBlock, (res + 63) / 64));
+  const glm::vec4 bounds(u_lo, u_hi, v_lo, v_hi);
+  std::uint64_t lands = 0;
+  int block_row = -1;
   for (int y = ty0; y <= ty1; ++y) {
+    if (y / block != block_row) {
+      block_row = y / block;
+      lands = blocks_landing(view, cam, level, block, block_row, tx0 / block, tx1 / block, o, m,
+                             bounds);
+    }
     const WarpLevels::Span span = rows[static_cast<std::size_t>(y)];
     const int first = std::max(static_cast<int>(span.first), tx0);
     const int last = std::min(static_cast<int>(span.last), tx1 + 1);
@@ -334,6 +348,11 @@ void CpuWarp::warp_camera(const View& view, std::uint16_t cam, RowMemory& memory
     float left_v = 0.0f;
     float left_dist = 0.0f;
     for (int x = first; x < last; ++x) {
+      if (((lands >> static_cast<unsigned>(x / block)) & 1u) == 0) {
+        have_left = false;  // the rest of this block lands nowhere it is used
+        x = (x / block + 1) * block - 1;
+        continue;
+      }
       const std::size_t t = static_cast<std::size_t>(y) * res + static_cast<std::size_t>(x);
       const auto xi = static_cast<std::size_t>(x);
       const std::uint16_t code = depth[t];
@@ -383,6 +402,64 @@ void CpuWarp::warp_camera(const View& view, std::uint16_t cam, RowMemory& memory
       splat(view, cam, rect, u, v, radius, p.z);
     }
   }
+}
+
+// Which blocks of block row `by` (columns bx0 .. bx1) of camera `cam`'s level `level` may
+// land in `bounds` (u_lo, u_hi, v_lo, v_hi, view pixels of the band): a block's points lie
+// between its corner texels' directions and between the nearest and farthest depth the
+// pyramid holds under it, so the projections of those eight points bound where they land
+// (a pixel wider for the arcs between the corners).
+std::uint64_t CpuWarp::blocks_landing(const View& view, std::uint16_t cam, std::uint32_t level,
+                                      int block, int by, int bx0, int bx1, const glm::vec3& o,
+                                      const glm::mat3& m, const glm::vec4& bounds) const noexcept {
+  const WarpLevels& levels = lf_->warp_levels();
+  const DepthPyramid& pyramid = lf_->pyramid();
+  const auto res = static_cast<int>(levels.resolution(level));
+  const int full = static_cast<int>(lf_->info().resolution);
+  const int scale = 1 << level;
+  const auto texels = levels.texels(level);
+  const Intrinsics& k = *view.k;
+  const float cx = k.cx - static_cast<float>(view.band.x0);
+  const float cy = k.cy - static_cast<float>(view.band.y0);
+  std::uint64_t lands = 0;
+  const int y0 = by * block;
+  const int y1 = std::min(y0 + block, res) - 1;
+  for (int bx = bx0; bx <= bx1; ++bx) {
+    const int x0 = bx * block;
+    const int x1 = std::min(x0 + block, res) - 1;
+    const DepthPyramid::Range r =
+        pyramid.bounds(cam, x0 * scale, y0 * scale, std::min((x1 + 1) * scale, full) - 1,
+                       std::min((y1 + 1) * scale, full) - 1);
+    if (r.empty()) {
+      continue;
+    }
+    const std::array<float, 2> dist{
+        depth_near_ + (static_cast<float>(r.min) - 0.5f) * depth_scale_,
+        depth_near_ + (static_cast<float>(r.max) + 0.5f) * depth_scale_};
+    glm::vec2 lo(kInfinity);
+    glm::vec2 hi(-kInfinity);
+    bool behind = false;
+    for (int corner = 0; corner < 8 && !behind; ++corner) {
+      const int tx = (corner & 1) != 0 ? x1 : x0;
+      const int ty = (corner & 2) != 0 ? y1 : y0;
+      const glm::vec3& dir = texels[static_cast<std::size_t>(ty) * static_cast<std::size_t>(res) +
+                                    static_cast<std::size_t>(tx)]
+                                 .direction;
+      const glm::vec3 p = o + m * (dist[(corner & 4) != 0 ? 1 : 0] * dir);
+      if (p.z <= kNearest) {
+        behind = true;  // no bound: it may land anywhere
+        break;
+      }
+      const glm::vec2 uv(k.fx * p.x / p.z + cx, k.fy * p.y / p.z + cy);
+      lo = glm::min(lo, uv);
+      hi = glm::max(hi, uv);
+    }
+    if (behind || (hi.x + 1.0f >= bounds.x && lo.x - 1.0f <= bounds.y && hi.y + 1.0f >= bounds.z &&
+                   lo.y - 1.0f <= bounds.w)) {
+      lands |= std::uint64_t{1} << static_cast<unsigned>(bx);
+    }
+  }
+  return lands;
 }
 
 // The surfaces a pixel's cameras warped into it, nearest first: candidates for the shading.

@@ -31,6 +31,7 @@
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "lfr/lf/geometry/camera_frame.hpp"
 #include "lfr/lf/geometry/view.hpp"
@@ -108,6 +109,10 @@ class CpuWarp {
                     int& x1, int& y1) const noexcept;
   void resolve_rows(const View& view, const CpuRenderer& shader, const ViewBuffers& out,
                     std::uint32_t first, std::uint32_t stride) noexcept;
+  [[nodiscard]] std::uint64_t blocks_landing(const View& view, std::uint16_t cam,
+                                             std::uint32_t level, int block, int by, int bx0,
+                                             int bx1, const glm::vec3& o, const glm::mat3& m,
+                                             const glm::vec4& bounds) const noexcept;
   // `probed`: the pixel's cameras' samples at x, where they were probed there (or null).
   [[nodiscard]] glm::vec3 settle(const CpuRenderer& shader, const Pixel& px, glm::vec3 x,
                                  const glm::vec3& d,
