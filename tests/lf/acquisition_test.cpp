@@ -125,11 +125,21 @@ TEST(Acquisition, ColoursComeFromTheSurface) {
   }
 }
 
-TEST(Acquisition, ThreadCountDoesNotChangeTheResult) {
-  const auto mesh = lfr::testing::sphere_mesh({0, 0, 0}, 0.2f, 3);
+// A small acquisition of a small ball: 42 cameras of 16x16 texels.
+lfr::lf::Mesh small_ball() {
+  return lfr::testing::sphere_mesh({0, 0, 0}, 0.2f, 3);
+}
+
+AcquisitionOptions small_acquisition_options() {
   AcquisitionOptions o;
   o.level = 1;
   o.resolution = 16;
+  return o;
+}
+
+TEST(Acquisition, ThreadCountDoesNotChangeTheResult) {
+  const auto mesh = small_ball();
+  AcquisitionOptions o = small_acquisition_options();
   o.depth_noise = 0.01f;
   o.threads = 1;
   const auto one = lfr::lf::acquire(mesh, o).value();
@@ -141,10 +151,8 @@ TEST(Acquisition, ThreadCountDoesNotChangeTheResult) {
 
 // Progress comes on the caller's thread, camera counts rising to all of them.
 TEST(Acquisition, ReportsProgressOnTheCallingThreadUpToEveryCamera) {
-  const auto mesh = lfr::testing::sphere_mesh({0, 0, 0}, 0.2f, 3);
-  AcquisitionOptions o;
-  o.level = 1;
-  o.resolution = 16;
+  const auto mesh = small_ball();
+  AcquisitionOptions o = small_acquisition_options();
   o.threads = 2;
   std::vector<std::uint32_t> counts;
   bool elsewhere = false;

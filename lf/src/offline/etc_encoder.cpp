@@ -478,6 +478,7 @@ void encode_eac_r11_block(const std::uint16_t values[16], const bool used[16], s
   // nearest index into `pick`; it stops once past the best so far.
   long best = kNever;
   const auto cost = [&](unsigned base, unsigned mult, unsigned table, unsigned pick[16]) {
+    const std::array<std::uint16_t, 8> palette = etc::eac_values(base, mult, table);
     long e = 0;
     for (unsigned t = 0; t < 16 && e < best; ++t) {
       pick[t] = 0;
@@ -486,7 +487,7 @@ void encode_eac_r11_block(const std::uint16_t values[16], const bool used[16], s
       }
       long nearest = kNever;
       for (unsigned i = 0; i < 8; ++i) {
-        const long d = long(etc::r11_value(base, mult, etc::kEac[table][i])) - long(values[t]);
+        const long d = long(palette[i]) - long(values[t]);
         if (d * d < nearest) {
           nearest = d * d;
           pick[t] = i;

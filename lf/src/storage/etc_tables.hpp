@@ -54,17 +54,20 @@ inline constexpr std::array<std::array<int, 8>, 16> kEac{{{-3, -6, -9, -15, 2, 5
   return (t % 4) * 4 + t / 4;
 }
 
-// An EAC R11 block (its 64 bits, big-endian as read) as the eight values its 3-bit indices
-// choose from, and row-major texel t's index: decoders make the values once per block.
-[[nodiscard]] constexpr std::array<std::uint16_t, 8> eac_palette(std::uint64_t w) noexcept {
-  const auto base = static_cast<unsigned>(w >> 56);
-  const auto multiplier = static_cast<unsigned>((w >> 52) & 0xF);
-  const auto table = static_cast<std::size_t>((w >> 48) & 0xF);
+// The eight values an EAC R11 base, multiplier and table give (the encoder scores its
+// candidates against them); a block's (its 64 bits, big-endian as read), which its 3-bit
+// indices choose from, and row-major texel t's index: decoders make the values once per block.
+[[nodiscard]] constexpr std::array<std::uint16_t, 8> eac_values(unsigned base, unsigned multiplier,
+                                                                std::size_t table) noexcept {
   std::array<std::uint16_t, 8> values{};
   for (std::size_t i = 0; i < 8; ++i) {
     values[i] = r11_value(base, multiplier, kEac[table][i]);
   }
   return values;
+}
+[[nodiscard]] constexpr std::array<std::uint16_t, 8> eac_palette(std::uint64_t w) noexcept {
+  return eac_values(static_cast<unsigned>(w >> 56), static_cast<unsigned>((w >> 52) & 0xF),
+                    static_cast<std::size_t>((w >> 48) & 0xF));
 }
 [[nodiscard]] constexpr unsigned eac_entry(std::uint64_t w, unsigned t) noexcept {
   return static_cast<unsigned>((w >> (45 - 3 * index_bit(t))) & 7);
