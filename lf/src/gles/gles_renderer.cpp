@@ -241,7 +241,7 @@ struct GlesRenderer::State {
   expected<void, GlShaderFailure> upload(const PreparedLightField& prepared);
   expected<void, GlShaderFailure> build_targets();
   void build_proxy();
-  void build_warp_grids();
+  void build_warp_grids(const Icosphere& sphere);
   void draw(const Intrinsics& k, const Pose& pose, RenderMode mode, std::uint32_t tile);
   [[nodiscard]] std::size_t choose_warp_cameras(const Pose& pose);
   void warp_view(const Intrinsics& k, const Pose& pose, glm::vec2 range);
@@ -312,7 +312,7 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
     return unexpected(ok.error());
   }
   s.build_proxy();
-  s.build_warp_grids();
+  s.build_warp_grids(prepared.sphere());
   if (glGetError() != GL_NO_ERROR) {
     return unexpected(failure(Error::gl_limit, "a GL call failed while uploading"));
   }
@@ -405,10 +405,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
   // Cameras: position, then the columns of to_camera (as CpuRenderer builds them).
   std::vector<float> camera_data;
   camera_data.reserve(std::size_t{info.cameras} * 16);
-  camera_positions.reserve(info.cameras);
   for (const glm::vec3& v : sphere.vertices()) {
     const CameraFrame f = make_camera_frame(v, info.centre, info.camera_radius);
-    camera_positions.push_back(f.position);
     const std::array<glm::vec3, 4> items{f.position, f.to_camera[0], f.to_camera[1],
                                          f.to_camera[2]};
     for (const glm::vec3& q : items) {
@@ -419,13 +417,6 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
                          4 * sizeof(float));
 
   const auto tris = sphere.triangles();
-  for (const Triangle& t : tris) {
-    for (std::size_t e = 0; e < 3; ++e) {
-      longest_edge = std::max(
-          longest_edge, glm::length(camera_positions[t.v[e]] - camera_positions[t.v[(e + 1) % 3]]));
-    }
-  }
-  warp_cams.assign(info.cameras, 0);
   std::vector<float> normal_data;
   std::vector<std::uint32_t> triangle_data;
   normal_data.reserve(tris.size() * 12);
@@ -650,7 +641,19 @@ void GlesRenderer::State::build_proxy() {
   glBindVertexArray(0);
 }
 
-void GlesRenderer::State::build_warp_grids() {
+void GlesRenderer::State::build_warp_grids(const Icosphere& sphere) {
+  // The cameras' positions and the longest triangle edge, for choose_warp_cameras().
+  camera_positions.reserve(info.cameras);
+  for (const glm::vec3& v : sphere.vertices()) {
+    camera_positions.push_back(make_camera_frame(v, info.centre, info.camera_radius).position);
+  }
+  for (const Triangle& t : sphere.triangles()) {
+    for (std::size_t e = 0; e < 3; ++e) {
+      longest_edge = std::max(
+          longest_edge, glm::length(camera_positions[t.v[e]] - camera_positions[t.v[(e + 1) % 3]]));
+    }
+  }
+  warp_cams.assign(info.cameras, 0);
   // Strides up to an eighth of the map (warp_view's coarsest).
   std::vector<std::uint32_t> index_data;
   for (std::uint32_t stride = 1; stride <= std::max(info.resolution / 8, 1u); stride *= 2) {
@@ -766,7 +769,7 @@ std::size_t GlesRenderer::State::choose_warp_cameras(const Pose& pose) {
 }
 
 // The warp's first pass for one view into its tile of warp_fbo (the viewport and scissor set):
-// the chosen cameras' points, at the level of detail the view needs (warp.vert).
+// the chosen cameras' grid meshes, at the level of detail the view needs (warp.vert).
 void GlesRenderer::State::warp_view(const Intrinsics& k, const Pose& pose, glm::vec2 range) {
   glBindFramebuffer(GL_FRAMEBUFFER, warp_fbo);
   glEnable(GL_DEPTH_TEST);
@@ -806,8 +809,8 @@ void GlesRenderer::State::warp_view(const Intrinsics& k, const Pose& pose, glm::
     const auto count = static_cast<GLsizei>(std::min<std::size_t>(kWarpBatch, n - first));
     glUniform1iv(u.cams, count, &warp_cams[first]);
     // NOLINTNEXTLINE(performance-no-int-to-ptr): GL takes a buffer offset as a pointer
-    glDrawElementsInstanced(GL_TRIANGLES, grid.count, GL_UNSIGNED_INT,
-                            reinterpret_cast<const void*>(grid.offset), count);
+    const void* offset = reinterpret_cast<const void*>(grid.offset);
+    glDrawElementsInstanced(GL_TRIANGLES, grid.count, GL_UNSIGNED_INT, offset, count);
   }
   glDisable(GL_DEPTH_TEST);
 }

@@ -559,7 +559,9 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
         }
         if (std::abs(correction) <= tolerance_) {
           hit = shader.shade(cams, point, true, probed.data());  // it agrees where it is
-          settled = probed;
+          if (hit.found) {
+            settled = probed;
+          }
           continue;
         }
         point += correction * d;
