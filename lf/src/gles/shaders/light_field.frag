@@ -362,7 +362,7 @@ int first_agreement(int k, int begin, int end) {
 
 #if MODE == 3
 // The warped surface along this pixel's ray (ray parameter t): the pixel's own, and the
-// nearest of its 3x3 neighbourhood (a point cloud leaves pinholes); negative where none.
+// nearest of its 3x3 neighbourhood (for pinholes between the meshes); negative where none.
 float g_seed_own = -1.0;
 float g_seed_near = -1.0;
 

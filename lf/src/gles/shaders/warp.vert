@@ -1,13 +1,14 @@
 // RenderMode::warp's first pass: the cameras' depth maps forward-warped into the view. Each
 // camera's map is a grid mesh, a vertex every u_stride texels (the level of detail that puts
-// neighbouring vertices about two pixels apart in this view), displaced to the 3D point its
-// depth gives, and depth-tested: each pixel keeps the nearest surface any drawn camera shows
-// there. The resolve (light_field.frag, MODE 3) confirms that surface, or starts the ray
-// casters' search just in front of it. Triangles across a depth edge stay (a sheet between
-// the two surfaces is in front of whatever the ray meets behind it, so the search still finds
-// it); an empty texel takes its nearest neighbour's depth, so that the mesh reaches the
-// silhouette, and a triangle with a vertex none of whose neighbours has a depth is not drawn.
-// Instance i draws camera u_cams[i]. (The host prepends the #version line and DATA_WIDTH.)
+// neighbouring vertices at most kWarpSpacing pixels apart in this view: gles_renderer.cpp),
+// displaced to the 3D point its depth gives, and depth-tested: each pixel keeps the nearest
+// surface any drawn camera shows there. The resolve (light_field.frag, MODE 3) confirms that
+// surface, or starts the ray casters' search just in front of it. Triangles across a depth
+// edge stay (a sheet between the two surfaces is in front of whatever the ray meets behind
+// it, so the search still finds it); an empty texel takes its nearest neighbour's depth, so
+// that the mesh reaches the silhouette, and a triangle with a vertex none of whose neighbours
+// has a depth is not drawn. Instance i draws camera u_cams[i]. (The host prepends the
+// #version line and DATA_WIDTH.)
 
 precision highp float;
 precision highp int;
