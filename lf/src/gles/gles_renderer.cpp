@@ -96,6 +96,17 @@ GLuint data_texture(GLenum internal, GLenum format, GLenum type, const void* dat
   return t;
 }
 
+// An element buffer holding `data`, bound to the vertex array bound now.
+template <typename Index>
+GLuint element_buffer(std::span<const Index> data) {
+  GLuint b = 0;
+  glGenBuffers(1, &b);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size_bytes()), data.data(),
+               GL_STATIC_DRAW);
+  return b;
+}
+
 GLuint target_texture(GLenum internal, GLsizei w, GLsizei h) {
   GLuint t = 0;
   glGenTextures(1, &t);
@@ -241,7 +252,7 @@ struct GlesRenderer::State {
   expected<void, GlShaderFailure> upload(const PreparedLightField& prepared);
   expected<void, GlShaderFailure> build_targets();
   void build_proxy();
-  void build_warp_grids(const Icosphere& sphere);
+  void build_warp_grids(const Icosphere& sphere, const detail::RayCastGeometry& g);
   void draw(const Intrinsics& k, const Pose& pose, RenderMode mode, std::uint32_t tile);
   [[nodiscard]] std::size_t choose_warp_cameras(const Pose& pose);
   void warp_view(const Intrinsics& k, const Pose& pose, glm::vec2 range);
@@ -312,7 +323,7 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
     return unexpected(ok.error());
   }
   s.build_proxy();
-  s.build_warp_grids(prepared.sphere());
+  s.build_warp_grids(prepared.sphere(), prepared.geometry());
   if (glGetError() != GL_NO_ERROR) {
     return unexpected(failure(Error::gl_limit, "a GL call failed while uploading"));
   }
@@ -633,19 +644,17 @@ void GlesRenderer::State::build_proxy() {
                positions.data(), GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  glGenBuffers(1, &indices);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(index_data.size() * sizeof(std::uint16_t)),
-               index_data.data(), GL_STATIC_DRAW);
+  indices = element_buffer(std::span<const std::uint16_t>(index_data));
   glBindVertexArray(0);
 }
 
-void GlesRenderer::State::build_warp_grids(const Icosphere& sphere) {
-  // The cameras' positions and the longest triangle edge, for choose_warp_cameras().
+void GlesRenderer::State::build_warp_grids(const Icosphere& sphere,
+                                           const detail::RayCastGeometry& geometry) {
+  // The cameras' positions (the ray-cast geometry's frames) and the longest triangle edge,
+  // for choose_warp_cameras().
   camera_positions.reserve(info.cameras);
-  for (const glm::vec3& v : sphere.vertices()) {
-    camera_positions.push_back(make_camera_frame(v, info.centre, info.camera_radius).position);
+  for (const CameraFrame& f : geometry.cameras) {
+    camera_positions.push_back(f.position);
   }
   for (const Triangle& t : sphere.triangles()) {
     for (std::size_t e = 0; e < 3; ++e) {
@@ -671,11 +680,7 @@ void GlesRenderer::State::build_warp_grids(const Icosphere& sphere) {
   }
   glGenVertexArrays(1, &warp_vao);
   glBindVertexArray(warp_vao);
-  glGenBuffers(1, &warp_indices);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, warp_indices);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(index_data.size() * sizeof(std::uint32_t)),
-               index_data.data(), GL_STATIC_DRAW);
+  warp_indices = element_buffer(std::span<const std::uint32_t>(index_data));
   glBindVertexArray(0);
 }
 
