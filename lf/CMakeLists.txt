@@ -9,7 +9,8 @@ if(LFR_WITH_GLES)
     ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/warp.vert
     ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/warp.frag
     ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/compare_rows.frag
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/compare_sum.frag)
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/compare_sum.frag
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/gles/shaders/depth_code.glsl)
   lfr_embed_text(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp NAMESPACE lfr::lf::shaders
                  FILES ${lf_shaders})
   list(APPEND lf_gl_sources src/gles/egl_context.cpp src/gles/gl_program.cpp

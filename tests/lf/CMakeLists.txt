@@ -2,6 +2,7 @@ lfr_add_test(lfr_lf_tests
   SOURCES
     named_enums_test.cpp
     acquisition_test.cpp
+    block_texels_test.cpp
     cpu_renderer_test.cpp
     depth_pyramid_test.cpp
     egl_context_test.cpp

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/render/cpu_renderer.hpp"
 #include "lfr/lf/render/view_comparison.hpp"
 #include "lfr/testing/gl_fixture.hpp"
@@ -90,6 +91,56 @@ INSTANTIATE_TEST_SUITE_P(Modes, GlesParity,
                          ::testing::Values(RenderMode::naive, RenderMode::paper, RenderMode::fast,
                                            RenderMode::warp),
                          [](const auto& param) { return std::string(lfr::lf::name(param.param)); });
+
+// bc1_bc4's depth kept in its BC4 blocks on the GPU (an RG32UI texel a block, decoded in the
+// shader: a quarter of the codes' memory) gives the codes the CPU decodes, to the last bit:
+// every mode renders what the decoded codes render, and the view shows what the CPU renders
+// from the same file.
+TEST(GlesRenderer, SamplesBc4DepthBlocksAsTheDecodedCodes) {
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  if (!lfr::lf::can_encode(lfr::lf::Codec::bc1_bc4)) {
+    GTEST_SKIP() << "this build has no bc1_bc4 encoder";
+  }
+  const auto lf = lfr::testing::acquire_file(two_spheres(), 2, 64, lfr::lf::Codec::bc1_bc4);
+  // Both of BC4's palettes are read: six values between the endpoints (a0 > a1), and four with
+  // 0 and 255 (the empty code) beside them.
+  std::array<std::size_t, 2> palettes{};
+  const auto depth_blocks = lf->file().depth();
+  for (std::size_t b = 0; b + 8 <= depth_blocks.size(); b += 8) {
+    if (depth_blocks[b] != depth_blocks[b + 1]) {  // not one value
+      ++palettes[depth_blocks[b] > depth_blocks[b + 1] ? 0 : 1];
+    }
+  }
+  EXPECT_GT(palettes[0], 1000u);
+  EXPECT_GT(palettes[1], 1000u) << palettes[0];
+  lfr::lf::GlesRendererOptions codes;
+  codes.depth_blocks = false;
+  auto native = GlesRenderer::create(*gl.context, lf->file());
+  auto decoded = GlesRenderer::create(*gl.context, lf->file(), {}, codes);
+  ASSERT_TRUE(native && decoded);
+  EXPECT_TRUE(native->samples_depth_natively());
+  EXPECT_FALSE(decoded->samples_depth_natively());
+  const auto cpu = CpuRenderer::create(lf->file()).value();
+  for (const RenderMode mode : lfr::lf::kAllRenderModes) {
+    for (const Pose& pose : views()) {
+      Image a(kView.pixels());
+      Image b(kView.pixels());
+      Image c(kView.pixels());
+      ASSERT_TRUE(native->render(kView, pose, mode, a.buffers()));
+      ASSERT_TRUE(decoded->render(kView, pose, mode, b.buffers()));
+      EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(mode);
+      EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(mode);
+      EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(mode);
+      ASSERT_TRUE(cpu.render(kView, pose, mode, c.buffers()));
+      const auto p = lfr::testing::view_parity(c, a);
+      EXPECT_GT(p.covered, 500u);
+      EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0) << lfr::lf::name(mode);
+      EXPECT_GE(p.iou, 0.99) << lfr::lf::name(mode);
+      EXPECT_LE(p.mean_depth_error, 0.01 * lf->file().info().object_radius) << lfr::lf::name(mode);
+    }
+  }
+}
 
 // robust_score()'s sums from two renderers whose images differ by the parity bounds: per
 // pixel they agree to about those, and so do the terms.

@@ -171,6 +171,54 @@ TEST_P(PreparedCodec, DecodesTheSameMapsOnThreadsAndDepthAlone) {
       << "the warp's levels (prepared by default) need the colour";
 }
 
+// bc1_bc4 kept as the file's blocks holds no decoded copy (1 byte a texel in memory) and the
+// CPU renders from it what it renders from the decoded maps, to the last bit, in every mode
+// but the warp (whose levels need the decoded maps: refused); other codecs are decoded.
+TEST_P(PreparedCodec, KeepsBc1Bc4BlocksAndRendersWhatTheDecodedMapsRender) {
+  if (!lfr::lf::can_encode(GetParam())) {
+    GTEST_SKIP() << "this build has no " << lfr::lf::name(GetParam()) << " encoder";
+  }
+  const auto lf = lfr::testing::acquire_file(sphere(), 2, 32, GetParam());
+  lfr::lf::RenderSettings no_warp;
+  no_warp.warp = false;
+  EXPECT_EQ(CpuRenderer::maps_needed(no_warp), lfr::lf::PreparedMaps::blocks);
+  const auto blocks =
+      PreparedLightField::create(lf->file(), no_warp, lfr::lf::PreparedMaps::blocks).value();
+  const auto decoded = PreparedLightField::create(lf->file(), no_warp).value();
+  EXPECT_EQ(blocks->blocks(), GetParam() == Codec::bc1_bc4);
+  if (GetParam() == Codec::bc1_bc4) {
+    EXPECT_EQ(blocks->colour(), nullptr);
+    EXPECT_EQ(blocks->depth(), nullptr);
+    EXPECT_TRUE(blocks->in_place());
+    EXPECT_EQ(blocks->depth_blocks(), lf->file().depth().data());
+    EXPECT_TRUE(blocks->depth_map(0).empty());
+  }
+  for (std::size_t a = 0; a < 3; ++a) {
+    EXPECT_EQ(blocks->surface_bounds().min[a], decoded->surface_bounds().min[a]);
+    EXPECT_EQ(blocks->surface_bounds().max[a], decoded->surface_bounds().max[a]);
+  }
+  const auto from_blocks = CpuRenderer::create(blocks).value();
+  const auto from_decoded = CpuRenderer::create(decoded).value();
+  const auto& info = lf->file().info();
+  const lfr::lf::Intrinsics k{60.0f, 60.0f, 24.0f, 20.0f, 48, 40};
+  for (const glm::vec3 at : {glm::vec3(0.0f, 0.0f, -2.0f), glm::vec3(1.2f, -0.6f, 1.1f)}) {
+    const lfr::lf::Pose pose =
+        lfr::lf::Pose::look_at(info.centre + at * info.camera_radius, info.centre, {0, 1, 0});
+    for (const RenderMode mode : {RenderMode::naive, RenderMode::paper, RenderMode::fast}) {
+      lfr::testing::Image a(k.pixels());
+      lfr::testing::Image b(k.pixels());
+      ASSERT_TRUE(from_blocks.render(k, pose, mode, a.buffers()));
+      ASSERT_TRUE(from_decoded.render(k, pose, mode, b.buffers()));
+      EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(mode);
+      EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(mode);
+      EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(mode);
+    }
+  }
+  EXPECT_EQ(PreparedLightField::create(lf->file(), {}, lfr::lf::PreparedMaps::blocks).error(),
+            lfr::lf::Error::invalid_argument)
+      << "the warp's levels need the decoded maps";
+}
+
 INSTANTIATE_TEST_SUITE_P(Codecs, PreparedCodec, ::testing::ValuesIn(lfr::lf::kAllCodecs),
                          [](const auto& p) { return std::string(lfr::lf::name(p.param)); });
 

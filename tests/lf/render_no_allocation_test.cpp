@@ -1,11 +1,13 @@
 // The light-field renderer allocates nothing per frame (runtime rule: no heap after start).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "lfr/lf/offline/acquisition.hpp"
+#include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/offline/mesh_rasteriser.hpp"
 #include "lfr/lf/render/cpu_renderer.hpp"
 #include "lfr/testing/allocation_guard.hpp"
@@ -63,6 +65,38 @@ TEST(CpuRendererRealTime, HundredFramesInEveryModeAllocateNothing) {
     }
   }
   EXPECT_EQ(batch_guard.allocations(), 0u);
+}
+
+// bc1_bc4 sampled in its blocks (PreparedMaps::blocks) allocates nothing per frame either.
+TEST(CpuRendererRealTime, FramesFromBlocksAllocateNothing) {
+  if (!lfr::lf::can_encode(lfr::lf::Codec::bc1_bc4)) {
+    GTEST_SKIP() << "this build has no bc1_bc4 encoder";
+  }
+  const auto mesh = lfr::testing::sphere_mesh({0, 0, 0}, 0.1f, 3);
+  const auto acquired = lfr::testing::acquire_file(mesh, 2, 32, lfr::lf::Codec::bc1_bc4);
+  lfr::lf::RenderSettings settings;
+  settings.warp = false;
+  const auto renderer = lfr::lf::CpuRenderer::create(acquired->file(), settings).value();
+  const lfr::lf::Intrinsics k{40.0f, 40.0f, 16.0f, 16.0f, 32, 32};
+  std::vector<std::uint8_t> rgb(k.pixels() * 3);
+  std::vector<float> depth(k.pixels());
+  std::vector<std::uint8_t> mask(k.pixels());
+  const auto pose = lfr::lf::Pose::look_at({0.1f, 0.1f, -0.4f}, {0, 0, 0}, {0, 1, 0});
+  const std::array modes{lfr::lf::RenderMode::naive, lfr::lf::RenderMode::paper,
+                         lfr::lf::RenderMode::fast};
+  for (auto mode : modes) {  // init, as above
+    ASSERT_TRUE(renderer.render(k, pose, mode, {rgb, depth, mask}));
+  }
+  lfr::testing::AllocationGuard guard;
+  std::size_t covered = 0;
+  for (int frame = 0; frame < 20; ++frame) {
+    for (auto mode : modes) {
+      ASSERT_TRUE(renderer.render(k, pose, mode, {rgb, depth, mask}));
+      covered += mask[16 * 32 + 16] != 0 ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(guard.allocations(), 0u);
+  EXPECT_EQ(covered, 60u);
 }
 
 TEST(MeshRasteriserRealTime, FramesAllocateNothing) {

@@ -37,5 +37,8 @@ lfr_add_test(lfr_alloc_guard_tests
     ../hal/camera_no_allocation_test.cpp
     ../hal/tof_no_allocation_test.cpp
   LIBS lfr::platform lfr::hal_sim lfr::lf_offline lfr::recog lfr::recog_offline lfr::alloc_guard
-  LABEL platform)
+  LABEL platform
+  # libsquish (the fixtures' block encoder) runs on OpenMP, whose team's threads can make their
+  # first allocations late on a loaded machine, inside a guard's window: one thread for it.
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 target_include_directories(lfr_alloc_guard_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../lf)

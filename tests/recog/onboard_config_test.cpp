@@ -48,6 +48,22 @@ TEST(OnboardConfig, TheMinimalFileTakesTheDefaultsAndResolvesPaths) {
   EXPECT_EQ(c.pipeline.workers, defaults.workers);
   EXPECT_EQ(c.pipeline.latency_budget, defaults.latency_budget);
   EXPECT_EQ(c.recogniser.levels, lfr::recog::RecogniserConfig{}.levels);
+  EXPECT_FALSE(c.in_blocks);
+}
+
+// The minimal file with `in_blocks = <value>` in [objects] (on line 5).
+std::string with_in_blocks(const char* value) {
+  return std::string("\n[objects]\ndatabase = \"objects.lfm\"\nlight_fields = [\"duck.lf\"]\n") +
+         "in_blocks = " + value +
+         "\n[camera]\nwidth = 640\nheight = 480\nfx = 525\nfy = 525\ncx = 319.5\ncy = 239.5\n";
+}
+
+TEST(OnboardConfig, LightFieldsInTheirBlocksAreAsked) {
+  EXPECT_TRUE(
+      parse_onboard_config(with_in_blocks("true"), "onboard.toml", "/cfg").value().in_blocks);
+  EXPECT_FALSE(
+      parse_onboard_config(with_in_blocks("false"), "onboard.toml", "/cfg").value().in_blocks);
+  EXPECT_EQ(error_of(with_in_blocks("1")), "onboard.toml:5: objects.in_blocks: true or false");
 }
 
 TEST(OnboardConfig, EveryKeyReachesItsSetting) {

@@ -28,7 +28,8 @@ struct BenchRenderArgs {
   unsigned views = 300;
   float distance = 2.0f;
   std::uint64_t seed = 1;
-  unsigned batch = 0;  // 0: single views; K: batches of K candidates compared with a view
+  unsigned batch = 0;         // 0: single views; K: batches of K candidates compared with a view
+  bool decoded_maps = false;  // bc1_bc4 decoded at start, not sampled in its blocks
   bool json = false;
 };
 
@@ -91,9 +92,9 @@ int run_bench_render(const BenchRenderArgs& a) {
   lf::RenderSettings settings;
   settings.threads = a.threads;
   settings.warp = a.mode == lf::RenderMode::warp;  // its levels of detail are made only for it
-  auto opened =
-      open_light_field(a.lf, a.backend, settings,
-                       {a.size.width, a.size.height, std::max(a.batch, 1u)}, "lfr bench render");
+  lf::GlesRendererOptions capacity{a.size.width, a.size.height, std::max(a.batch, 1u)};
+  capacity.depth_blocks = !a.decoded_maps;
+  auto opened = open_light_field(a.lf, a.backend, settings, capacity, "lfr bench render");
   if (!opened) {
     return 1;
   }
@@ -137,7 +138,9 @@ int run_bench_render(const BenchRenderArgs& a) {
                                 {"open_s", opened->open_s},
                                 {"create_s", opened->create_s},
                                 {"resident_mb_before", opened->resident_mb_before},
-                                {"resident_mb_after", opened->resident_mb_after}};
+                                {"resident_mb_after", opened->resident_mb_after},
+                                {"resident_mb_gl_context", renderer.gl_context_mb()},
+                                {"resident_mb_light_field", opened->light_field_mb()}};
     std::cout << j.dump() << '\n';
   } else {
     std::cout << lf::name(a.mode) << " " << size << " on " << renderer.name();
@@ -154,8 +157,9 @@ int run_bench_render(const BenchRenderArgs& a) {
               << (a.batch > 0 ? " per batch\n" : "\n");
     std::cout << "start: opened in " << opened->open_s << " s, renderer created in "
               << opened->create_s << " s; resident " << opened->resident_mb_before << " -> "
-              << opened->resident_mb_after << " MB (" << lf::name(info.codec) << " file " << file_mb
-              << " MB)\n";
+              << opened->resident_mb_after << " MB: " << opened->light_field_mb()
+              << " MB for the light field (" << lf::name(info.codec) << " file " << file_mb
+              << " MB), " << renderer.gl_context_mb() << " MB for the GL context\n";
   }
   return 0;
 }
@@ -185,6 +189,10 @@ Command add_bench_render_command(CLI::App& bench) {
                    "Render K candidates per call and compare each with a view (0: single views)")
       ->check(CLI::Range(0u, 100u))
       ->capture_default_str();
+  render->add_flag(
+      "--decoded-maps", args->decoded_maps,
+      "Decode bc1_bc4's maps at start instead of sampling its blocks where they are stored "
+      "(5 bytes a texel in memory, not 1; GLES: the depth codes uploaded)");
   render->add_flag("--json", args->json, "Print one JSON object");
   return {render, [args] { return run_bench_render(*args); }};
 }

@@ -20,7 +20,9 @@ expected<RenderBackend, std::string> RenderBackend::open(
   RenderBackend b;
   std::shared_ptr<const lf::PreparedLightField> prepared;
   if (backend == Backend::gles) {
+    const double before_context = resident_mb();
     auto context = lf::EglContext::create();
+    b.gl_context_mb_ = resident_mb() - before_context;
     if (!context) {
       b.fallback_ = std::string(lf::message(context.error()));
     } else {
@@ -48,8 +50,13 @@ expected<RenderBackend, std::string> RenderBackend::open(
     }
     notes << who << ": GLES unavailable (" << b.fallback_ << "); rendering on the CPU\n";
   }
-  if (!prepared || !prepared->has_colour() || prepared->settings().warp != settings.warp) {
-    auto p = lf::PreparedLightField::create(lf, settings);
+  if (!prepared || !(prepared->has_colour() || prepared->blocks()) ||
+      prepared->settings().warp != settings.warp || !capacity.depth_blocks) {
+    // capacity.depth_blocks false: the maps decoded on the CPU as well (--decoded-maps).
+    auto p = lf::PreparedLightField::create(lf, settings,
+                                            capacity.depth_blocks
+                                                ? lf::CpuRenderer::maps_needed(settings)
+                                                : lf::PreparedMaps::colour_and_depth);
     if (!p) {
       return unexpected(std::string(lf::message(p.error())));
     }

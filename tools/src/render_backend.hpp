@@ -33,8 +33,9 @@ LFR_DECLARE_NAMED_ENUM(Backend, std::uint8_t, LFR_TOOLS_BACKENDS);
 
 class RenderBackend {
  public:
-  // The view and batch capacity matter to GLES only. A GLES fallback's reason goes to
-  // `notes`, prefixed with `who` ("lfr render").
+  // The view and batch capacity matter to GLES only; `capacity.depth_blocks` false keeps the
+  // maps decoded in memory on either backend. A GLES fallback's reason goes to `notes`,
+  // prefixed with `who` ("lfr render").
   static expected<RenderBackend, std::string> open(const lf::LightFieldFile& lf, Backend backend,
                                                    const lf::RenderSettings& settings,
                                                    const lf::GlesRendererOptions& capacity,
@@ -54,6 +55,9 @@ class RenderBackend {
   [[nodiscard]] const std::string& gl() const noexcept { return gl_; }
   // Why GLES was asked for and not used, or "".
   [[nodiscard]] const std::string& fallback() const noexcept { return fallback_; }
+  // Resident memory the EGL context took when it was created (the GL stack's libraries, the
+  // driver's state: the process's, shared by every light field it loads), 0 on the CPU.
+  [[nodiscard]] double gl_context_mb() const noexcept { return gl_context_mb_; }
 
  private:
   RenderBackend() = default;
@@ -62,6 +66,7 @@ class RenderBackend {
   std::optional<lf::GlesRenderer> gles_;
   std::string gl_;
   std::string fallback_;
+  double gl_context_mb_ = 0.0;
   // The CPU's scratch view for render_and_compare, sized on first use.
   std::vector<std::uint8_t> rgb_;
   std::vector<float> depth_;
@@ -76,11 +81,15 @@ struct OpenedLightField {
   RenderBackend renderer;
   // What starting cost: opening the file (checksums included), then creating the renderer
   // (its preparation, and on GLES the context and the upload); resident memory before the
-  // file was opened and after the renderer was made.
+  // file was opened and after the renderer was made, and what of it the EGL context took.
   double open_s = 0.0;
   double create_s = 0.0;
   double resident_mb_before = 0.0;
   double resident_mb_after = 0.0;
+  // What loading the light field added: after - before - the GL context (a process's cost).
+  [[nodiscard]] double light_field_mb() const noexcept {
+    return resident_mb_after - resident_mb_before - renderer.gl_context_mb();
+  }
 };
 [[nodiscard]] std::optional<OpenedLightField> open_light_field(
     const std::string& path, Backend backend, const lf::RenderSettings& settings,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -29,7 +30,7 @@ namespace {
 
 // Data textures are this many texels wide (GLES 3.0 guarantees 2048).
 constexpr int kDataWidth = 1024;
-constexpr int kMaxPyramidLevels = 16;  // u_pyramid_offset's length in the shader
+constexpr int kMaxPyramidLevels = 16;  // u_pyramid_origin's length in the shader
 // The proxy: a level-1 icosphere (80 faces), scaled so that its faces clear the sphere.
 constexpr int kProxyLevel = 1;
 // EXT_texture_compression_s3tc's formats (not in the core GLES 3 header).
@@ -53,15 +54,45 @@ constexpr float kWarpSpacing = 8.0f;
 constexpr float kSteepestSlope = 3.0f;
 constexpr std::size_t kModes = 4;  // naive, paper, fast, warp
 
-std::string program_source(std::string_view body, int mode) {
+// A shader's source: the #version line, its defines, `prelude` (shared functions), its body.
+std::string program_source(std::string_view body, int mode, std::string_view prelude = {}) {
   std::string s = "#version 300 es\n";
   if (mode >= 0) {
     s += "#define MODE " + std::to_string(mode) + "\n";
   }
   s += "#define WARP_BATCH " + std::to_string(kWarpBatch) + "\n";
   s += "#define DATA_WIDTH " + std::to_string(kDataWidth) + "\n";
+  s += prelude;
   s += body;
   return s;
+}
+
+// What the shaders that read depth maps (the ray caster, the warp) are given: how to read a
+// code from the depth texture the host uploaded.
+std::string depth_prelude(bool bc4_blocks) {
+  return std::string("#define DEPTH_BC4 ") + (bc4_blocks ? "1\n" : "0\n") + shaders::kDepthCodeGlsl;
+}
+
+// Where each level of a camera's pyramid sits in its layer of the pyramid texture: level 0 at
+// the origin, the coarser ones in a column beside it (a quarter less texture than all side by
+// side: 15.8 MB, not 21, for 642 maps of 256x256), and the layer's size.
+struct PyramidLayout {
+  std::array<GLint, std::size_t{2} * kMaxPyramidLevels> origins{};  // x, y per level
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+};
+PyramidLayout pyramid_layout(const DepthPyramid& levels) {
+  PyramidLayout p;
+  const std::uint32_t first = levels.level_cells(0);
+  p.width = first + (levels.level_count() > 1 ? levels.level_cells(1) : 0);
+  std::uint32_t y = 0;
+  for (std::size_t l = 1; l < levels.level_count(); ++l) {
+    p.origins[2 * l] = static_cast<GLint>(first);
+    p.origins[2 * l + 1] = static_cast<GLint>(y);
+    y += levels.level_cells(l);
+  }
+  p.height = std::max(first, y);
+  return p;
 }
 
 // Whether the driver samples `codec`'s colour blocks as the file stores them: BC1 for
@@ -168,6 +199,7 @@ struct GlesRenderer::State {
   LightFieldInfo info;
   GlesRendererOptions options;
   bool native_colour = false;                        // colour sampled in its stored S3TC blocks
+  bool native_depth = false;                         // depth sampled in its stored BC4 blocks
   std::array<std::optional<GlProgram>, kModes> ray;  // by RenderMode
   std::array<RayUniforms, kModes> ray_uniforms{};
   std::optional<GlProgram> warp;  // RenderMode::warp's first pass (warp.vert)
@@ -250,6 +282,7 @@ struct GlesRenderer::State {
                                                  const ParabolicMap& map,
                                                  const RenderSettings& settings);
   expected<void, GlShaderFailure> upload(const PreparedLightField& prepared);
+  expected<void, GlShaderFailure> upload_maps(const PreparedLightField& prepared);  // upload()'s
   expected<void, GlShaderFailure> build_targets();
   void build_proxy();
   void build_warp_grids(const Icosphere& sphere, const detail::RayCastGeometry& g);
@@ -331,21 +364,23 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
   return GlesRenderer(std::move(state));
 }
 
-expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightField& prepared) {
+expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
+    const PreparedLightField& prepared) {
   const LightFieldFile& lf = prepared.file();
-  const Icosphere& sphere = prepared.sphere();
-  const DepthPyramid& levels = prepared.pyramid();
-  const std::uint32_t res = info.resolution;
-  const auto r = static_cast<GLsizei>(res);
+  const auto r = static_cast<GLsizei>(info.resolution);
   const auto cams = static_cast<GLsizei>(info.cameras);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-
   // Colour and depth, camera by camera, as prepared (a block codec decoded once there). The
   // block codecs' colour blocks go up as they are stored where the driver samples them
   // (samples_colour_blocks): a quarter or a third of the memory, and texel fetches decode them.
-  // Depth is always the decoded exact codes (agreement tests and the pyramid compare codes, and the
-  // codecs' depth is not a GL format).
+  // Depth goes up as the exact codes the CPU decodes (agreement tests and the pyramid compare
+  // codes): bc1_bc4's BC4 blocks as they are stored, one block an RG32UI texel that
+  // depth_code.glsl decodes, else the decoded codes (EAC's coverage is the colour's alpha and
+  // dxt3's depth shares its colour blocks: both decoded for now).
   native_colour = samples_colour_blocks(context->info().extensions, info.codec);
+  native_depth = options.depth_blocks && info.codec == Codec::bc1_bc4;
+  if (!native_depth && prepared.depth() == nullptr) {
+    return unexpected(failure(Error::invalid_argument, "the preparation has no decoded depth"));
+  }
   if (!native_colour && !prepared.has_colour()) {
     return unexpected(failure(Error::invalid_argument, "the preparation has no colour maps"));
   }
@@ -357,7 +392,12 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
   glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_colour ? compressed : GL_RGB8, r, r, cams);
   glGenTextures(1, &depth);
   glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
-  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R16UI, r, r, cams);
+  const GLsizei blocks_across = r / 4;
+  if (native_depth) {
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32UI, blocks_across, blocks_across, cams);
+  } else {
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R16UI, r, r, cams);
+  }
   for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
     const void* colour_data = prepared.colour_map(cam).data();
     const void* depth_data = prepared.depth_map(cam).data();
@@ -372,43 +412,67 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
                       colour_data);
     }
     glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RED_INTEGER, GL_UNSIGNED_SHORT,
-                    depth_data);
+    if (native_depth) {  // a block's 8 bytes as two little-endian words
+      static_assert(std::endian::native == std::endian::little);
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, blocks_across, blocks_across, 1,
+                      GL_RG_INTEGER, GL_UNSIGNED_INT, lf.depth_map(cam).data());
+    } else {
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RED_INTEGER,
+                      GL_UNSIGNED_SHORT, depth_data);
+    }
   }
   for (const GLuint t : {colour, depth}) {
     glBindTexture(GL_TEXTURE_2D_ARRAY, t);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
+  return {};
+}
 
-  // The pyramid: each camera's levels side by side in one layer.
-  std::uint32_t width = 0;
-  for (std::size_t l = 0; l < levels.level_count(); ++l) {
-    width += levels.level_cells(l);
+expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightField& prepared) {
+  const Icosphere& sphere = prepared.sphere();
+  const DepthPyramid& levels = prepared.pyramid();
+  const auto cams = static_cast<GLsizei>(info.cameras);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (auto ok = upload_maps(prepared); !ok) {
+    return ok;
   }
-  const std::uint32_t height = levels.level_cells(0);
+
+  // The pyramid: each camera's levels in one layer (pyramid_layout).
+  const PyramidLayout layout = pyramid_layout(levels);
+  const std::uint32_t width = layout.width;
+  const std::uint32_t height = layout.height;
+  // With bc1_bc4's blocks every code is an 8-bit one widened: the cells go up as those (RG8UI,
+  // half the texture; depth_code.glsl widens them back).
   std::vector<std::uint16_t> cells(std::size_t{width} * height * 2, 0);
+  std::vector<std::uint8_t> narrow(native_depth ? cells.size() : 0);
   glGenTextures(1, &pyramid);
   glBindTexture(GL_TEXTURE_2D_ARRAY, pyramid);
-  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG16UI, static_cast<GLsizei>(width),
-                 static_cast<GLsizei>(height), cams);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_depth ? GL_RG8UI : GL_RG16UI,
+                 static_cast<GLsizei>(width), static_cast<GLsizei>(height), cams);
   for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
-    std::uint32_t x0 = 0;
     for (std::size_t l = 0; l < levels.level_count(); ++l) {
       const std::uint32_t n = levels.level_cells(l);
+      const auto x0 = static_cast<std::size_t>(layout.origins[2 * l]);
+      const auto y0 = static_cast<std::size_t>(layout.origins[2 * l + 1]);
       for (std::uint32_t cy = 0; cy < n; ++cy) {
         for (std::uint32_t cx = 0; cx < n; ++cx) {
           const DepthPyramid::Range c = levels.cell(cam, l, cx, cy);
-          const std::size_t at = (std::size_t{cy} * width + x0 + cx) * 2;
+          const std::size_t at = ((y0 + cy) * width + x0 + cx) * 2;
           cells[at] = c.min;
           cells[at + 1] = c.max;
         }
       }
-      x0 += n;
+    }
+    for (std::size_t i = 0; i < narrow.size(); ++i) {  // the widening undone, exactly
+      narrow[i] = cells[i] == kDepthEmpty
+                      ? kDepth8Empty
+                      : static_cast<std::uint8_t>((cells[i] * 254u + 32767u) / 65534u);
     }
     glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, static_cast<GLint>(cam),
                     static_cast<GLsizei>(width), static_cast<GLsizei>(height), 1, GL_RG_INTEGER,
-                    GL_UNSIGNED_SHORT, cells.data());
+                    native_depth ? GL_UNSIGNED_BYTE : GL_UNSIGNED_SHORT,
+                    native_depth ? static_cast<const void*>(narrow.data()) : cells.data());
   }
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -454,9 +518,10 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
 expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     const detail::RayCastGeometry& g, const Icosphere& sphere, const DepthPyramid& levels,
     const ParabolicMap& map, const RenderSettings& settings) {
+  const std::string depth_reader = depth_prelude(native_depth);
   for (int mode = 0; mode < static_cast<int>(kModes); ++mode) {
     auto p = GlProgram::create(*context, program_source(shaders::kProxyVert, -1),
-                               program_source(shaders::kLightFieldFrag, mode));
+                               program_source(shaders::kLightFieldFrag, mode, depth_reader));
     if (!p) {
       return unexpected(std::move(p.error()));
     }
@@ -487,20 +552,14 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     glUniform1i(u("u_table_n"), static_cast<GLint>(sphere.table_resolution()));
     glUniform1i(u("u_table_cells"), static_cast<GLint>(sphere.table_offsets().size() - 1));
     glUniform1i(u("u_pyramid_levels"), static_cast<GLint>(levels.level_count()));
-    std::array<GLint, kMaxPyramidLevels> offsets{};
-    GLint x = 0;
-    for (std::size_t l = 0; l < levels.level_count(); ++l) {
-      offsets[l] = x;
-      x += static_cast<GLint>(levels.level_cells(l));
-    }
-    glUniform1iv(u("u_pyramid_offset"), kMaxPyramidLevels, offsets.data());
+    glUniform2iv(u("u_pyramid_origin"), kMaxPyramidLevels, pyramid_layout(levels).origins.data());
     ray_uniforms[static_cast<std::size_t>(mode)] = {
         u("u_to_model"),   u("u_origin"),      u("u_rotation_z"), u("u_translation_z"),
         u("u_intrinsics"), u("u_tile_origin"), u("u_rotation"),   u("u_translation"),
         u("u_view_size"),  u("u_warp_range"),  u("u_tile_end"),   u("u_seed_margin")};
     ray[static_cast<std::size_t>(mode)].emplace(std::move(*p));
   }
-  auto wp = GlProgram::create(*context, program_source(shaders::kWarpVert, -1),
+  auto wp = GlProgram::create(*context, program_source(shaders::kWarpVert, -1, depth_reader),
                               program_source(shaders::kWarpFrag, -1));
   if (!wp) {
     return unexpected(std::move(wp.error()));
@@ -833,6 +892,9 @@ const GlesRendererOptions& GlesRenderer::options() const noexcept {
 }
 bool GlesRenderer::samples_codec_natively() const noexcept {
   return state_->native_colour;
+}
+bool GlesRenderer::samples_depth_natively() const noexcept {
+  return state_->native_depth;
 }
 
 namespace {

@@ -40,6 +40,9 @@ const GlesRendererOptions& GlesRenderer::options() const noexcept {
 bool GlesRenderer::samples_codec_natively() const noexcept {
   return false;
 }
+bool GlesRenderer::samples_depth_natively() const noexcept {
+  return false;
+}
 
 expected<void, Error> GlesRenderer::render(const Intrinsics& /*k*/, const Pose& /*pose*/,
                                            RenderMode /*mode*/,

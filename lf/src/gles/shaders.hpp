@@ -11,5 +11,6 @@ extern const char kWarpVert[];
 extern const char kWarpFrag[];
 extern const char kCompareRowsFrag[];
 extern const char kCompareSumFrag[];
+extern const char kDepthCodeGlsl[];
 
 }  // namespace lfr::lf::shaders

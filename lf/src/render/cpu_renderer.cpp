@@ -9,6 +9,7 @@
 #include <glm/matrix.hpp>
 
 #include "lfr/lf/geometry/camera_frame.hpp"
+#include "lfr/lf/storage/block_texels.hpp"
 #include "render/colour_byte.hpp"
 #include "render/cpu_warp.hpp"
 #include "render/ray_cast_geometry.hpp"
@@ -24,13 +25,53 @@ constexpr std::uint32_t kShortestStretch = 8;
 // Slack in depth codes for rounding differences between a bound and a sample.
 constexpr float kCodeSlack = 0.5f;
 
-// Bilinear footprint: calls f(texel index, weight) for each of the (up to) four texels around
-// the continuous position `texel` that lie in the map and see the object (depth code not
-// empty); returns the weights' sum, which is 1 inside the object and falls off across its
+// A camera's maps as the samplers read them: decoded codes and RGB8 in memory, or bc1_bc4's
+// blocks decoded texel by texel where the file holds them (PreparedMaps::blocks).
+struct DecodedMaps {
+  const std::uint16_t* depth;
+  const std::uint8_t* colour;
+  std::uint32_t resolution;
+  [[nodiscard]] std::uint16_t code(std::uint32_t tx, std::uint32_t ty) const noexcept {
+    return depth[std::size_t{ty} * resolution + tx];
+  }
+  [[nodiscard]] glm::vec3 rgb(std::uint32_t tx, std::uint32_t ty) const noexcept {
+    const std::uint8_t* c = colour + (std::size_t{ty} * resolution + tx) * 3;
+    return {c[0], c[1], c[2]};
+  }
+};
+struct BlockMaps {
+  const std::byte* depth;
+  const std::byte* colour;
+  std::uint32_t blocks_across;
+  [[nodiscard]] std::uint16_t code(std::uint32_t tx, std::uint32_t ty) const noexcept {
+    return bc4_depth_texel(block_of(depth, blocks_across, 8, tx, ty), texel_in_block(tx, ty));
+  }
+  [[nodiscard]] glm::vec3 rgb(std::uint32_t tx, std::uint32_t ty) const noexcept {
+    std::uint8_t c[3];
+    bc1_texel(block_of(colour, blocks_across, 8, tx, ty), texel_in_block(tx, ty), c);
+    return {c[0], c[1], c[2]};
+  }
+};
+
+// Camera `cam`'s maps among every camera's, map after map.
+DecodedMaps decoded_maps(const std::uint16_t* depth, const std::uint8_t* colour,
+                         std::uint32_t resolution, std::uint32_t cam) noexcept {
+  const std::size_t base = std::size_t{cam} * resolution * resolution;
+  return {depth + base, colour + base * 3, resolution};
+}
+BlockMaps block_maps(const std::byte* depth, const std::byte* colour, std::uint32_t resolution,
+                     std::uint32_t cam) noexcept {
+  const std::size_t base = std::size_t{cam} * resolution * resolution / 2;  // 8 bytes a block
+  return {depth + base, colour + base, resolution / 4};
+}
+
+// Bilinear footprint: calls f(tx, ty, depth code, weight) for each of the (up to) four texels
+// around the continuous position `texel` that lie in the map and see the object (depth code
+// not empty); returns the weights' sum, which is 1 inside the object and falls off across its
 // silhouette.
-template <class F>
-float for_each_object_texel(const std::uint16_t* depth_map, std::uint32_t resolution,
-                            const glm::vec2& texel, F&& f) noexcept {
+template <class Maps, class F>
+float for_each_object_texel(const Maps& maps, std::uint32_t resolution, const glm::vec2& texel,
+                            F&& f) noexcept {
   const float x = texel.x - 0.5f;
   const float y = texel.y - 0.5f;
   const float fx = std::floor(x);
@@ -48,17 +89,40 @@ float for_each_object_texel(const std::uint16_t* depth_map, std::uint32_t resolu
       if (tx < 0 || ty < 0 || tx >= r || ty >= r) {
         continue;
       }
-      const std::size_t t =
-          static_cast<std::size_t>(ty) * resolution + static_cast<std::size_t>(tx);
-      if (depth_map[t] == kDepthEmpty) {
+      const auto ux = static_cast<std::uint32_t>(tx);
+      const auto uy = static_cast<std::uint32_t>(ty);
+      const std::uint16_t code = maps.code(ux, uy);
+      if (code == kDepthEmpty) {
         continue;
       }
       const float w = (i == 0 ? 1.0f - ax : ax) * (j == 0 ? 1.0f - ay : ay);
-      f(t, w);
+      f(ux, uy, code, w);
       weight += w;
     }
   }
   return weight;
+}
+
+// The bilinear depth code's sum and weight (depth_at's), from either kind of maps.
+template <class Maps>
+float depth_code_sum(const Maps& maps, std::uint32_t resolution, const glm::vec2& texel,
+                     float& sum) noexcept {
+  return for_each_object_texel(maps, resolution, texel,
+                               [&](std::uint32_t, std::uint32_t, std::uint16_t code, float w) {
+                                 sum += w * static_cast<float>(code);
+                               });
+}
+
+// The bilinear depth code's and colour's sums and weight (probe's), from either kind of maps.
+template <class Maps>
+float depth_and_colour_sums(const Maps& maps, std::uint32_t resolution, const glm::vec2& texel,
+                            float& code_sum, glm::vec3& colour_sum) noexcept {
+  return for_each_object_texel(
+      maps, resolution, texel,
+      [&](std::uint32_t tx, std::uint32_t ty, std::uint16_t code, float w) {
+        code_sum += w * static_cast<float>(code);
+        colour_sum += w * maps.rgb(tx, ty);
+      });
 }
 
 }  // namespace
@@ -71,6 +135,8 @@ CpuRenderer::CpuRenderer(std::shared_ptr<const PreparedLightField> prepared)
       map_(prepared_->map()),
       colour_(prepared_->colour()),
       depth_(prepared_->depth()),
+      colour_blocks_(prepared_->colour_blocks()),
+      depth_blocks_(prepared_->depth_blocks()),
       pyramid_(&prepared_->pyramid()) {}
 
 CpuRenderer::CpuRenderer(CpuRenderer&&) noexcept = default;
@@ -79,7 +145,7 @@ CpuRenderer::~CpuRenderer() = default;
 
 expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
                                                  RenderSettings settings) {
-  auto prepared = PreparedLightField::create(lf, settings);
+  auto prepared = PreparedLightField::create(lf, settings, maps_needed(settings));
   if (!prepared) {
     return unexpected(prepared.error());
   }
@@ -88,7 +154,7 @@ expected<CpuRenderer, Error> CpuRenderer::create(const LightFieldFile& lf,
 
 expected<CpuRenderer, Error> CpuRenderer::create(
     std::shared_ptr<const PreparedLightField> prepared) {
-  if (!prepared || !prepared->has_colour()) {
+  if (!prepared || !(prepared->has_colour() || prepared->blocks())) {
     return unexpected(Error::invalid_argument);
   }
   CpuRenderer r(std::move(prepared));
@@ -119,10 +185,11 @@ expected<CpuRenderer, Error> CpuRenderer::create(
 }
 
 float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept {
-  const std::uint16_t* map = depth_ + std::size_t{cam} * res_ * res_;
   float sum = 0.0f;
-  const float weight = for_each_object_texel(
-      map, res_, texel, [&](std::size_t t, float w) { sum += w * static_cast<float>(map[t]); });
+  const float weight =
+      depth_ != nullptr
+          ? depth_code_sum(decoded_maps(depth_, colour_, res_, cam), res_, texel, sum)
+          : depth_code_sum(block_maps(depth_blocks_, colour_blocks_, res_, cam), res_, texel, sum);
   // Less than half the bilinear footprint on the object: outside its silhouette (the
   // silhouette then sits where the map's coverage crosses one half, as in the acquisition).
   if (weight < 0.5f) {
@@ -153,15 +220,14 @@ CpuRenderer::Sample CpuRenderer::probe(std::uint32_t cam, const glm::vec3& x) co
   if (!p.covered) {
     return s;
   }
-  const std::size_t base = std::size_t{cam} * res_ * res_;
-  const std::uint16_t* depth = depth_ + base;
-  const std::uint8_t* colour = colour_ + base * 3;
   float code = 0.0f;
   glm::vec3 sum(0.0f);
-  const float weight = for_each_object_texel(depth, res_, p.texel, [&](std::size_t t, float w) {
-    code += w * static_cast<float>(depth[t]);
-    sum += w * glm::vec3(colour[t * 3], colour[t * 3 + 1], colour[t * 3 + 2]);
-  });
+  const float weight =
+      depth_ != nullptr
+          ? depth_and_colour_sums(decoded_maps(depth_, colour_, res_, cam), res_, p.texel, code,
+                                  sum)
+          : depth_and_colour_sums(block_maps(depth_blocks_, colour_blocks_, res_, cam), res_,
+                                  p.texel, code, sum);
   if (weight >= 0.5f) {
     s.depth = info_.depth_near + (code / weight) * depth_scale_;
   }

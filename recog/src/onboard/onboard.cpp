@@ -59,11 +59,15 @@ expected<std::unique_ptr<Onboard>, std::string> Onboard::create(const OnboardCon
   // renderer serves one frame at a time), so the workers never wait for each other.
   // The warp's levels of detail only where the recogniser renders that way (a third more
   // memory per light field otherwise unused).
+  // Block-coded maps stay in their blocks where the configuration asks (the warp's levels are
+  // made from decoded maps: it always decodes).
   lf::RenderSettings settings;
   settings.warp = config.recogniser.render_mode == lf::RenderMode::warp;
+  const lf::PreparedMaps maps = config.in_blocks ? lf::CpuRenderer::maps_needed(settings)
+                                                 : lf::PreparedMaps::colour_and_depth;
   std::vector<std::shared_ptr<const lf::PreparedLightField>> prepared;
   for (const lf::LightFieldFile& f : o->files_) {
-    auto p = lf::PreparedLightField::create(f, settings);
+    auto p = lf::PreparedLightField::create(f, settings, maps);
     if (!p) {
       return unexpected("cannot prepare light field " + hex(f.identity()) + ": " +
                         std::string(lf::message(p.error())));

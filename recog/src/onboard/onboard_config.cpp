@@ -40,6 +40,7 @@ void read_objects(Section& s, OnboardConfig& c) {
     }
     return v && !v->empty();
   });
+  s.boolean("in_blocks", c.in_blocks);
   s.finish();
 }
 

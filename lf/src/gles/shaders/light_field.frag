@@ -15,8 +15,8 @@ precision highp sampler2DArray;
 precision highp usampler2DArray;
 
 uniform sampler2DArray u_colour;    // RGB8, one layer per camera
-uniform usampler2DArray u_depth;    // R16UI codes, 0xFFFF empty
-uniform usampler2DArray u_pyramid;  // RG16UI min/max per cell, the levels side by side (fast)
+// u_depth and depth_code(): depth_code.glsl, inserted by the host before this
+uniform usampler2DArray u_pyramid;  // min/max per cell (RG16UI; RG8UI with DEPTH_BC4), a layer a camera
 uniform sampler2D u_cameras;        // per camera: position, then the columns of to_camera
 uniform sampler2D u_normals;        // per triangle: its three edge-plane normals
 uniform usampler2D u_triangles;     // per triangle: its three camera ids
@@ -47,7 +47,7 @@ uniform vec3 u_box_max;
 uniform int u_table_n;
 uniform int u_table_cells;     // 6 n^2; candidates start after the cells + 1 offsets
 uniform int u_pyramid_levels;
-uniform int u_pyramid_offset[16];  // x offset of each level in u_pyramid
+uniform ivec2 u_pyramid_origin[16];  // where each level starts in its layer of u_pyramid
 uniform vec2 u_warp_range;         // warp: the view depths window depth 0 and 1 stand for
 uniform vec2 u_tile_end;           // warp: one past the view's last pixel in the target
 uniform float u_seed_margin;       // warp: how far in front of the warped surface to search
@@ -110,7 +110,7 @@ float footprint(int k, vec2 texel, bool colour, out vec3 rgb, out float weight) 
       if (tx < 0 || ty < 0 || tx >= u_resolution || ty >= u_resolution) {
         continue;
       }
-      uint code = texelFetch(u_depth, ivec3(tx, ty, layer), 0).r;
+      uint code = depth_code(ivec3(tx, ty, layer));
       if (code == kDepthEmpty) {
         continue;
       }
@@ -275,15 +275,19 @@ uvec2 bounds(int k, int x0, int y0, int x1, int y1) {
   level = min(level, kFirstLevel + u_pyramid_levels - 1);
   // At most two cells a side at this level: the four corners' cells (some the same cell,
   // which min/max do not mind), fetched without a loop.
-  int offset = u_pyramid_offset[level - kFirstLevel];
+  ivec2 origin = u_pyramid_origin[level - kFirstLevel];
   int layer = cam_id[k];
-  ivec2 c0 = ivec2(x0, y0) >> level;
-  ivec2 c1 = ivec2(x1, y1) >> level;
-  uvec2 a = texelFetch(u_pyramid, ivec3(offset + c0.x, c0.y, layer), 0).rg;
-  uvec2 b = texelFetch(u_pyramid, ivec3(offset + c1.x, c0.y, layer), 0).rg;
-  uvec2 c = texelFetch(u_pyramid, ivec3(offset + c0.x, c1.y, layer), 0).rg;
-  uvec2 d = texelFetch(u_pyramid, ivec3(offset + c1.x, c1.y, layer), 0).rg;
-  return uvec2(min(min(a.x, b.x), min(c.x, d.x)), max(max(a.y, b.y), max(c.y, d.y)));
+  ivec2 c0 = origin + (ivec2(x0, y0) >> level);
+  ivec2 c1 = origin + (ivec2(x1, y1) >> level);
+  uvec2 a = texelFetch(u_pyramid, ivec3(c0.x, c0.y, layer), 0).rg;
+  uvec2 b = texelFetch(u_pyramid, ivec3(c1.x, c0.y, layer), 0).rg;
+  uvec2 c = texelFetch(u_pyramid, ivec3(c0.x, c1.y, layer), 0).rg;
+  uvec2 d = texelFetch(u_pyramid, ivec3(c1.x, c1.y, layer), 0).rg;
+  uvec2 r = uvec2(min(min(a.x, b.x), min(c.x, d.x)), max(max(a.y, b.y), max(c.y, d.y)));
+#if DEPTH_BC4
+  r = uvec2(widen_code8(r.x), widen_code8(r.y));  // 8-bit codes (widening keeps the order)
+#endif
+  return r;
 }
 
 // CpuRenderer::clear_until.

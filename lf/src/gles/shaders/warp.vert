@@ -15,7 +15,7 @@ precision highp int;
 precision highp usampler2DArray;
 precision highp sampler2D;
 
-uniform usampler2DArray u_depth;  // R16UI codes, 0xFFFF empty (unit 1, as the ray caster's)
+// u_depth (unit 1, as the ray caster's) and depth_code(): depth_code.glsl, from the host
 uniform sampler2D u_cameras;      // per camera: position, then the columns of to_camera
 
 uniform int u_cams[WARP_BATCH];  // the cameras drawn, by instance
@@ -42,7 +42,7 @@ uint code_at(int tx, int ty, int cam) {
   if (tx < 0 || ty < 0 || tx >= u_resolution || ty >= u_resolution) {
     return kDepthEmpty;
   }
-  return texelFetch(u_depth, ivec3(tx, ty, cam), 0).r;
+  return depth_code(ivec3(tx, ty, cam));
 }
 
 void main() {

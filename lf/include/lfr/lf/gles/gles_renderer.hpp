@@ -45,6 +45,10 @@ struct GlesRendererOptions {
   std::uint32_t max_width = 640;
   std::uint32_t max_height = 480;
   std::uint32_t max_batch = 16;
+  // Depth kept in the file's own blocks on the GPU and decoded per fetch in the shader
+  // (bc1_bc4's BC4: a quarter of the decoded codes' memory, the same codes to the last bit);
+  // false uploads the decoded codes instead (faster on llvmpipe, whose texel fetches are slow).
+  bool depth_blocks = true;
 };
 
 class GlesRenderer {
@@ -99,6 +103,9 @@ class GlesRenderer {
   // Whether the colour maps are sampled in their stored block codec (S3TC where the driver
   // has it) rather than decoded at create().
   [[nodiscard]] bool samples_codec_natively() const noexcept;
+  // Whether the depth maps are sampled in their stored blocks (GlesRendererOptions::depth_blocks)
+  // rather than as the decoded codes.
+  [[nodiscard]] bool samples_depth_natively() const noexcept;
 
   struct State;  // GL objects, kept out of this header
 

@@ -50,13 +50,19 @@ class CpuWarp;
 
 class CpuRenderer {
  public:
-  // `lf` must outlive the renderer (its maps are read in place).
+  // `lf` must outlive the renderer (its maps are read in place). Prepared as maps_needed() says.
   static expected<CpuRenderer, Error> create(const LightFieldFile& lf,
                                              RenderSettings settings = {});
   // From a light field prepared once (and perhaps shared with other renderers); its
   // settings are the renderer's. invalid_argument for a preparation without colour
   // (PreparedMaps::depth_only).
   static expected<CpuRenderer, Error> create(std::shared_ptr<const PreparedLightField> prepared);
+  // The maps a CPU renderer with `settings` is prepared with: bc1_bc4's blocks sampled where
+  // the file holds them (PreparedMaps::blocks: 1 byte a texel in memory, not 5), except for the
+  // warp, whose levels of detail are made from decoded maps.
+  [[nodiscard]] static PreparedMaps maps_needed(const RenderSettings& settings) noexcept {
+    return settings.warp ? PreparedMaps::colour_and_depth : PreparedMaps::blocks;
+  }
 
   CpuRenderer(CpuRenderer&&) noexcept;
   CpuRenderer& operator=(CpuRenderer&&) noexcept;
@@ -157,8 +163,10 @@ class CpuRenderer {
   RenderSettings settings_;
   const Icosphere* sphere_;
   ParabolicMap map_;
-  const std::uint8_t* colour_;
+  const std::uint8_t* colour_;  // decoded maps; null where the preparation keeps blocks
   const std::uint16_t* depth_;
+  const std::byte* colour_blocks_;  // PreparedMaps::blocks: bc1_bc4 as the file holds it
+  const std::byte* depth_blocks_;
   const DepthPyramid* pyramid_;
   std::vector<Camera> cameras_;
   std::uint32_t res_ = 0;

@@ -38,8 +38,11 @@ struct Bounds {
 
 // Which maps a preparation decodes: a renderer that samples the file's colour blocks itself
 // (the GLES renderer, where the driver has the codec's format) needs only the depth codes,
-// and is spared the decoded colour (3 bytes a texel) and the time to make it.
-enum class PreparedMaps : std::uint8_t { colour_and_depth, depth_only };
+// and is spared the decoded colour (3 bytes a texel) and the time to make it. `blocks` keeps
+// bc1_bc4's maps where the file holds them, 1 byte a texel against the decoded 5, for a
+// renderer that decodes the texels it fetches (CpuRenderer outside the warp; GLES); other
+// codecs are decoded as colour_and_depth.
+enum class PreparedMaps : std::uint8_t { colour_and_depth, depth_only, blocks };
 
 class PreparedLightField {
  public:
@@ -47,7 +50,9 @@ class PreparedLightField {
   // invalid_argument for settings out of range (step, tolerance > 0; discard_factor >= 1;
   // threads 1 to 256). Block codecs are decoded on `settings.threads` threads. `depth_only`
   // leaves a block-coded light field's colour undecoded (has_colour() false; raw maps always
-  // have theirs, in place); it is invalid_argument with settings.warp (the levels need colour).
+  // have theirs, in place); it and `blocks` are invalid_argument with settings.warp (the levels
+  // need the decoded maps). Depth is decoded for the pyramid and the geometry either way; kept
+  // as blocks, the decoded copy is let go once they are made.
   static expected<std::shared_ptr<const PreparedLightField>, Error> create(
       const LightFieldFile& lf, const RenderSettings& settings = {},
       PreparedMaps maps = PreparedMaps::colour_and_depth);
@@ -68,14 +73,20 @@ class PreparedLightField {
   // The maps' levels of detail, as RenderMode::warp reads them (empty unless settings().warp).
   [[nodiscard]] const WarpLevels& warp_levels() const noexcept { return warp_levels_; }
   // Every camera's maps, camera after camera: RGB8 colour and uint16 depth codes. The colour
-  // is null (its maps empty) where the preparation was made depth_only for a block codec.
+  // is null (its maps empty) where the preparation was made depth_only for a block codec, and
+  // both are where it keeps blocks().
   [[nodiscard]] bool has_colour() const noexcept { return colour_ != nullptr; }
   [[nodiscard]] const std::uint8_t* colour() const noexcept { return colour_; }
   [[nodiscard]] const std::uint16_t* depth() const noexcept { return depth_; }
   [[nodiscard]] std::span<const std::uint8_t> colour_map(std::uint32_t cam) const noexcept;
   [[nodiscard]] std::span<const std::uint16_t> depth_map(std::uint32_t cam) const noexcept;
-  // Whether the maps are the file's own bytes (raw, aligned) rather than a decoded copy.
+  // Whether the maps are the file's own bytes (raw, aligned, or blocks) rather than a decoded copy.
   [[nodiscard]] bool in_place() const noexcept { return depth_copy_.empty(); }
+  // Whether the maps are bc1_bc4 blocks as the file holds them (PreparedMaps::blocks): then
+  // colour() and depth() are null, and a renderer reads texels through block_texels.hpp.
+  [[nodiscard]] bool blocks() const noexcept { return depth_blocks_ != nullptr; }
+  [[nodiscard]] const std::byte* colour_blocks() const noexcept { return colour_blocks_; }
+  [[nodiscard]] const std::byte* depth_blocks() const noexcept { return depth_blocks_; }
 
  private:
   PreparedLightField(const LightFieldFile& lf, const RenderSettings& settings, Icosphere sphere);
@@ -87,6 +98,8 @@ class PreparedLightField {
   ParabolicMap map_;
   const std::uint8_t* colour_ = nullptr;
   const std::uint16_t* depth_ = nullptr;
+  const std::byte* colour_blocks_ = nullptr;  // PreparedMaps::blocks: the file's sections
+  const std::byte* depth_blocks_ = nullptr;
   // Decoded maps, for block codecs (and a misaligned raw section); empty when used in place.
   LargeBuffer<std::uint8_t> colour_copy_;
   LargeBuffer<std::uint16_t> depth_copy_;

@@ -10,6 +10,9 @@
 //   [objects]
 //   database = "objects.lfm"
 //   light_fields = ["duck.lf", "spot.lf"]
+//   in_blocks = false             # bc1_bc4 light fields sampled in their blocks where the
+//                                 # file holds them: 1 byte a texel in memory, not 5, for
+//                                 # slower views (lf::PreparedMaps::blocks); not with the warp
 //   [camera]                      # the frames' size and pinhole intrinsics, pixels
 //   width = 640
 //   height = 480
@@ -65,6 +68,7 @@ namespace lfr::recog {
 struct OnboardConfig {
   std::string database;                   // resolved against the file's folder
   std::vector<std::string> light_fields;  // likewise
+  bool in_blocks = false;                 // PreparedMaps::blocks where the codec allows it
   lf::Intrinsics camera;
   PipelineConfig pipeline;      // max_width and max_height are the camera's
   RecogniserConfig recogniser;  // likewise

@@ -1,0 +1,41 @@
+// A camera's depth code at a texel, exactly as the CPU's decoder gives it (storage/codec.cpp),
+// from the depth texture the host uploaded: R16UI codes (0xFFFF empty), or, with DEPTH_BC4 1,
+// the file's own BC4 blocks as RG32UI, one block a texel (a quarter of R16UI's memory),
+// decoded here. Not as RGTC1: GL leaves the precision of BC4's interpolated values to the
+// driver (llvmpipe's differ from the integer decoder's by one in ~18 % of random texels), and
+// the pyramid, the agreement tests and parity with the CPU need the exact codes. The host
+// defines DEPTH_BC4 and inserts this before the shader's body, so every name carries its
+// precision.
+
+#if DEPTH_BC4
+uniform highp usampler2DArray u_depth;
+
+// An 8-bit depth code widened to the uint16 scale as the codec widens it (255: empty): the
+// pyramid, too, holds 8-bit codes with the blocks (RG8UI, half of RG16UI).
+highp uint widen_code8(highp uint c) {
+  // (c * 65534 + 127) / 254, exactly for c <= 254.
+  highp uint wide = c * 258u + (c >= 64u ? 1u : 0u) + (c >= 191u ? 1u : 0u);
+  return c == 255u ? 65535u : wide;
+}
+
+highp uint depth_code(highp ivec3 texel) {
+  // The block's 8 bytes, little-endian: the endpoints a0 and a1, then 16 3-bit indices.
+  highp uvec2 b = texelFetch(u_depth, ivec3(texel.xy >> 2, texel.z), 0).rg;
+  highp int bit = 16 + 3 * (((texel.y & 3) << 2) | (texel.x & 3));
+  highp uint k = (bit < 32 ? (b.x >> bit) | (b.y << (32 - bit)) : b.y >> (bit - 32)) & 7u;
+  highp uint a0 = b.x & 255u;
+  highp uint a1 = (b.x >> 8) & 255u;
+  // Without branches (the lanes of a SIMD group take different ones): index 0 is a0, 1 is a1,
+  // k >= 2 weighs them (d + 1 - k) : (k - 1) over d = 7, or d = 5 with 6 and 7 meaning 0 and 255.
+  bool seven = a0 > a1;
+  highp uint w1 = k == 0u ? 0u : (k == 1u ? (seven ? 7u : 5u) : k - 1u);
+  highp uint sum = ((seven ? 7u : 5u) - w1) * a0 + w1 * a1;
+  // sum <= 1785: / 7 and / 5 as 16-bit reciprocals, exact over that range (no 32-bit divide).
+  highp uint c = seven ? (sum * 9363u) >> 16 : (k < 6u ? (sum * 13108u) >> 16 : (k == 6u ? 0u : 255u));
+  return widen_code8(c);
+}
+#else
+uniform highp usampler2DArray u_depth;
+
+highp uint depth_code(highp ivec3 texel) { return texelFetch(u_depth, texel, 0).r; }
+#endif
