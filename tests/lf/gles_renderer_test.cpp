@@ -435,6 +435,43 @@ TEST(GlesRenderer, RefusesWhatIsBeyondItsCapacity) {
             Error::invalid_argument);
 }
 
+TEST(GlesRenderer, BuildsOnlyTheModesAskedForAndRendersThemAsAll) {
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  const auto& f = fixture();
+  auto all = GlesRenderer::create(*gl.context, f.file).value();
+  lfr::lf::GlesRendererOptions options;
+  options.modes = lfr::lf::mode_bit(RenderMode::fast) | lfr::lf::mode_bit(RenderMode::warp);
+  auto two = GlesRenderer::create(*gl.context, f.file, {}, options).value();
+  const Pose pose = views()[1];
+  for (const RenderMode m : {RenderMode::fast, RenderMode::warp}) {
+    Image a(kView.pixels());
+    Image b(kView.pixels());
+    ASSERT_TRUE(all.render(kView, pose, m, a.buffers()));
+    ASSERT_TRUE(two.render(kView, pose, m, b.buffers()));
+    EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(m);
+    EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(m);
+  }
+  // The modes left out are refused, as a mode the renderer does not have.
+  Image v(kView.pixels());
+  const std::array<Pose, 1> one{pose};
+  std::array<lfr::lf::Dissimilarity, 1> d{};
+  const lfr::lf::ObservedImage o{v.rgb, {}, {}};
+  for (const RenderMode m : {RenderMode::naive, RenderMode::paper}) {
+    EXPECT_EQ(two.render(kView, pose, m, v.buffers()).error(), Error::unsupported_mode);
+    EXPECT_EQ(two.submit(kView, pose, m).error(), Error::unsupported_mode);
+    EXPECT_EQ(two.render_and_compare(kView, one, m, o, d).error(), Error::unsupported_mode);
+  }
+  EXPECT_TRUE(two.render_and_compare(kView, one, RenderMode::fast, o, d));
+  // No mode, or a bit that is none, is no renderer.
+  for (const std::uint32_t modes : {0u, lfr::lf::kAllModeBits + 1}) {
+    lfr::lf::GlesRendererOptions bad;
+    bad.modes = modes;
+    EXPECT_EQ(GlesRenderer::create(*gl.context, f.file, {}, bad).error().error,
+              Error::invalid_argument);
+  }
+}
+
 TEST(GlesRenderer, PipelinedViewsComeBackInOrderAsRendered) {
   // Two views in flight: each collected image is the one render() gives for its pose.
   lfr::testing::GlFixture gl;

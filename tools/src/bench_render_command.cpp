@@ -94,6 +94,7 @@ int run_bench_render(const BenchRenderArgs& a) {
   settings.warp = a.mode == lf::RenderMode::warp;  // its levels of detail are made only for it
   lf::GlesRendererOptions capacity{a.size.width, a.size.height, std::max(a.batch, 1u)};
   capacity.depth_blocks = !a.decoded_maps;
+  capacity.modes = lf::mode_bit(a.mode);  // the one program it times (the others' cost memory)
   auto opened = open_light_field(a.lf, a.backend, settings, capacity, "lfr bench render");
   if (!opened) {
     return 1;

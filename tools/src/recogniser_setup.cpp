@@ -27,7 +27,7 @@ expected<void, recog::Error> BackendSynthesiser::compare(
   if (poses.size() > max_batch_) {
     return unexpected(recog::Error::capacity_exceeded);
   }
-  if (!opened_.renderer.render_and_compare(k, poses, lf::RenderMode::fast, observed, out)) {
+  if (!opened_.renderer.render_and_compare(k, poses, mode_, observed, out)) {
     return unexpected(recog::Error::invalid_input);
   }
   return {};
@@ -36,7 +36,7 @@ expected<void, recog::Error> BackendSynthesiser::compare(
 expected<void, recog::Error> BackendSynthesiser::render(const lf::Intrinsics& k,
                                                         const lf::Pose& pose,
                                                         const lf::ViewBuffers& out) noexcept {
-  if (!opened_.renderer.render(k, pose, lf::RenderMode::fast, out)) {
+  if (!opened_.renderer.render(k, pose, mode_, out)) {
     return unexpected(recog::Error::invalid_input);
   }
   return {};
@@ -70,6 +70,7 @@ expected<LoadedRecogniser, std::string> load_recogniser(
   capacity.max_width = 256;
   capacity.max_height = 256;
   capacity.max_batch = kBatch;
+  capacity.modes = lf::mode_bit(config.render_mode);
   for (const std::string& path : light_fields) {
     auto opened = open_light_field(path, backend, settings, capacity, who);
     if (!opened) {
@@ -84,7 +85,8 @@ expected<LoadedRecogniser, std::string> load_recogniser(
       return unexpected(std::string(who) + ": " + path + " (light field " + hex(id) +
                         ") is not one the database was trained from");
     }
-    out.synthesisers[c] = std::make_unique<BackendSynthesiser>(std::move(*opened), kBatch);
+    out.synthesisers[c] =
+        std::make_unique<BackendSynthesiser>(std::move(*opened), kBatch, config.render_mode);
   }
   std::vector<recog::ViewSynthesiser*> synths;
   for (std::size_t c = 0; c < objects.size(); ++c) {

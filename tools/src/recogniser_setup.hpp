@@ -23,8 +23,10 @@ namespace lfr::tools {
 // A ViewSynthesiser over a RenderBackend (CPU or GLES, after any fallback).
 class BackendSynthesiser final : public recog::ViewSynthesiser {
  public:
-  BackendSynthesiser(OpenedLightField opened, std::size_t max_batch)
-      : opened_(std::move(opened)), max_batch_(max_batch) {}
+  // Renders its candidates in `mode` (the recogniser's RecogniserConfig::render_mode, as
+  // recog::Onboard's synthesisers do).
+  BackendSynthesiser(OpenedLightField opened, std::size_t max_batch, lf::RenderMode mode)
+      : opened_(std::move(opened)), max_batch_(max_batch), mode_(mode) {}
   [[nodiscard]] const lf::LightFieldInfo& info() const noexcept override {
     return opened_.file->info();
   }
@@ -39,6 +41,7 @@ class BackendSynthesiser final : public recog::ViewSynthesiser {
  private:
   OpenedLightField opened_;
   std::size_t max_batch_;
+  lf::RenderMode mode_;
 };
 
 struct LoadedRecogniser {

@@ -28,8 +28,9 @@ struct RenderArgs {
 int run_render(const RenderArgs& a) {
   lf::RenderSettings settings;
   settings.warp = a.mode == lf::RenderMode::warp;  // its levels of detail are made only for it
-  auto opened =
-      open_light_field(a.lf, a.backend, settings, {a.size.width, a.size.height, 1}, "lfr render");
+  lf::GlesRendererOptions capacity{a.size.width, a.size.height, 1};
+  capacity.modes = lf::mode_bit(a.mode);  // the one program it renders with
+  auto opened = open_light_field(a.lf, a.backend, settings, capacity, "lfr render");
   if (!opened) {
     return 1;
   }

@@ -320,7 +320,8 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
     return unexpected(failure(ok.error()));
   }
   if (options.max_width == 0 || options.max_height == 0 || options.max_batch == 0 ||
-      options.max_width > 16384 || options.max_height > 16384 || options.max_batch > 4096) {
+      options.max_width > 16384 || options.max_height > 16384 || options.max_batch > 4096 ||
+      options.modes == 0 || (options.modes & ~kAllModeBits) != 0) {
     return unexpected(failure(Error::invalid_argument));
   }
   auto state = std::make_unique<State>();
@@ -356,7 +357,9 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
     return unexpected(ok.error());
   }
   s.build_proxy();
-  s.build_warp_grids(prepared.sphere(), prepared.geometry());
+  if ((options.modes & mode_bit(RenderMode::warp)) != 0) {
+    s.build_warp_grids(prepared.sphere(), prepared.geometry());  // 2 MB of grid indices
+  }
   if (glGetError() != GL_NO_ERROR) {
     return unexpected(failure(Error::gl_limit, "a GL call failed while uploading"));
   }
@@ -520,6 +523,9 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     const ParabolicMap& map, const RenderSettings& settings) {
   const std::string depth_reader = depth_prelude(native_depth);
   for (int mode = 0; mode < static_cast<int>(kModes); ++mode) {
+    if ((options.modes & mode_bit(static_cast<RenderMode>(mode))) == 0) {
+      continue;  // not asked for: neither compiled nor kept
+    }
     auto p = GlProgram::create(*context, program_source(shaders::kProxyVert, -1),
                                program_source(shaders::kLightFieldFrag, mode, depth_reader));
     if (!p) {
@@ -559,16 +565,16 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
         u("u_view_size"),  u("u_warp_range"),  u("u_tile_end"),   u("u_seed_margin")};
     ray[static_cast<std::size_t>(mode)].emplace(std::move(*p));
   }
-  auto wp = GlProgram::create(*context, program_source(shaders::kWarpVert, -1, depth_reader),
-                              program_source(shaders::kWarpFrag, -1));
-  if (!wp) {
-    return unexpected(std::move(wp.error()));
-  }
-  warp.emplace(std::move(*wp));
   discard = g.discard;
   texels_per_q = g.texels_per_q;
-  glUseProgram(warp->id());
-  {
+  if ((options.modes & mode_bit(RenderMode::warp)) != 0) {
+    auto wp = GlProgram::create(*context, program_source(shaders::kWarpVert, -1, depth_reader),
+                                program_source(shaders::kWarpFrag, -1));
+    if (!wp) {
+      return unexpected(std::move(wp.error()));
+    }
+    warp.emplace(std::move(*wp));
+    glUseProgram(warp->id());
     const GLuint id = warp->id();
     auto u = [id](const char* name) { return glGetUniformLocation(id, name); };
     glUniform1i(u("u_depth"), 1);  // bind_light_field()'s units
@@ -949,6 +955,9 @@ expected<void, Error> GlesRenderer::submit(const Intrinsics& k, const Pose& pose
       static_cast<std::size_t>(mode) >= kModes || s.in_flight == s.pbo.size()) {
     return unexpected(Error::invalid_argument);
   }
+  if (!s.ray[static_cast<std::size_t>(mode)]) {
+    return unexpected(Error::unsupported_mode);
+  }
   begin_views(s, s.ray[static_cast<std::size_t>(mode)]->id());
   s.draw(k, pose, mode, 0);
   end_views();
@@ -1113,6 +1122,9 @@ expected<void, Error> GlesRenderer::render_and_compare(const Intrinsics& k,
       (has_depth && !(observed.depth_truncation_m > 0.0f)) ||
       (has_mask && observed.mask.size() != n) || static_cast<std::size_t>(mode) >= kModes) {
     return unexpected(Error::invalid_argument);
+  }
+  if (!s.ray[static_cast<std::size_t>(mode)]) {
+    return unexpected(Error::unsupported_mode);
   }
   if (poses.empty()) {
     return {};

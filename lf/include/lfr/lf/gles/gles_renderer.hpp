@@ -40,6 +40,18 @@
 
 namespace lfr::lf {
 
+// A set of render modes, one bit each (mode_bit()).
+[[nodiscard]] constexpr std::uint32_t mode_bit(RenderMode m) noexcept {
+  return std::uint32_t{1} << static_cast<unsigned>(m);
+}
+inline constexpr std::uint32_t kAllModeBits = [] {
+  std::uint32_t bits = 0;
+  for (const RenderMode m : kAllRenderModes) {
+    bits |= mode_bit(m);
+  }
+  return bits;
+}();
+
 // Capacity, fixed at create(): the largest view, and the most candidates in one batch.
 struct GlesRendererOptions {
   std::uint32_t max_width = 640;
@@ -49,6 +61,12 @@ struct GlesRendererOptions {
   // (bc1_bc4's BC4: a quarter of the decoded codes' memory, the same codes to the last bit);
   // false uploads the decoded codes instead (faster on llvmpipe, whose texel fetches are slow).
   bool depth_blocks = true;
+  // The modes whose programs create() builds (mode_bit()s, at least one): each mode is a
+  // program of its own (warp two, and its grids' indices), and a software rasteriser keeps
+  // their compiled code (llvmpipe: fast's 10 MB, the other three's 8 MB and warp's grids 2 MB,
+  // against the bc1_bc4 duck's 50 MB of textures). A mode left out is refused
+  // (unsupported_mode).
+  std::uint32_t modes = kAllModeBits;
 };
 
 class GlesRenderer {
@@ -57,7 +75,8 @@ class GlesRenderer {
   // only read during create(). The failure's
   // error: shader_failed (its stage and the driver's log filled in) when a program does not
   // build; gl_limit when the driver's limits are below what the light field or the capacity
-  // needs; invalid_argument for bad settings or options; wrong_thread off the context's thread.
+  // needs; invalid_argument for bad settings or options (no mode, or one that is not one);
+  // wrong_thread off the context's thread.
   static expected<GlesRenderer, GlShaderFailure> create(const EglContext& context,
                                                         const LightFieldFile& lf,
                                                         RenderSettings settings = {},
@@ -82,7 +101,8 @@ class GlesRenderer {
 
   // One view into caller-owned buffers (any may be empty), as CpuRenderer::render.
   // invalid_argument for a view beyond the capacity, buffers of the wrong size, or while
-  // submitted views wait to be collected.
+  // submitted views wait to be collected; unsupported_mode for a mode not built
+  // (GlesRendererOptions::modes).
   expected<void, Error> render(const Intrinsics& k, const Pose& pose, RenderMode mode,
                                const ViewBuffers& out) noexcept;
   // The same, pipelined: submit() draws a view and starts its readback into one of two pixel
