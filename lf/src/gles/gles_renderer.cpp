@@ -522,6 +522,7 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     const detail::RayCastGeometry& g, const Icosphere& sphere, const DepthPyramid& levels,
     const ParabolicMap& map, const RenderSettings& settings) {
   const std::string depth_reader = depth_prelude(native_depth);
+  const PyramidLayout layout = pyramid_layout(levels);
   for (int mode = 0; mode < static_cast<int>(kModes); ++mode) {
     if ((options.modes & mode_bit(static_cast<RenderMode>(mode))) == 0) {
       continue;  // not asked for: neither compiled nor kept
@@ -558,7 +559,7 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     glUniform1i(u("u_table_n"), static_cast<GLint>(sphere.table_resolution()));
     glUniform1i(u("u_table_cells"), static_cast<GLint>(sphere.table_offsets().size() - 1));
     glUniform1i(u("u_pyramid_levels"), static_cast<GLint>(levels.level_count()));
-    glUniform2iv(u("u_pyramid_origin"), kMaxPyramidLevels, pyramid_layout(levels).origins.data());
+    glUniform2iv(u("u_pyramid_origin"), kMaxPyramidLevels, layout.origins.data());
     ray_uniforms[static_cast<std::size_t>(mode)] = {
         u("u_to_model"),   u("u_origin"),      u("u_rotation_z"), u("u_translation_z"),
         u("u_intrinsics"), u("u_tile_origin"), u("u_rotation"),   u("u_translation"),

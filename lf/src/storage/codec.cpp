@@ -3,8 +3,9 @@
 #include <array>
 #include <cstring>
 
+#include "lfr/lf/storage/block_texels.hpp"
 #include "lfr/platform/byte_order.hpp"
-#include "storage/etc_tables.hpp"
+#include "lfr/lf/storage/etc_tables.hpp"
 
 namespace lfr::lf {
 namespace {
@@ -52,15 +53,9 @@ std::uint64_t depth_map_bytes(Codec c, std::uint32_t resolution) noexcept {
 void decode_bc1_block(const std::byte* block, std::uint8_t rgb[16][3]) noexcept {
   const std::uint16_t c0 = get_le16(block);
   const std::uint16_t c1 = get_le16(block + 2);
-  std::array<std::array<int, 3>, 4> palette{};
-  auto expand = [](std::uint16_t c) {
-    const int r = (c >> 11) & 31;
-    const int g = (c >> 5) & 63;
-    const int b = c & 31;
-    return std::array<int, 3>{(r << 3) | (r >> 2), (g << 2) | (g >> 4), (b << 3) | (b >> 2)};
-  };
-  palette[0] = expand(c0);
-  palette[1] = expand(c1);
+  std::array<std::array<unsigned, 3>, 4> palette{};
+  palette[0] = expand565(c0);
+  palette[1] = expand565(c1);
   for (std::size_t k = 0; k < 3; ++k) {
     if (c0 > c1) {
       palette[2][k] = (2 * palette[0][k] + palette[1][k]) / 3;

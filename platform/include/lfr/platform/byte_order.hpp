@@ -2,9 +2,12 @@
 // Fixed-width fields of file and wire formats, read and written byte by byte: no alignment
 // needed, and the same bytes on every host, whatever its own byte order. Big-endian (network
 // order) for GVCP/GVSP, little-endian for the .lf and .lfm files and the ToF frame protocol.
-// Compilers turn these loops into single loads and stores (plus a swap where the orders
-// differ), so nothing is gained by memcpy of host-order values, and a big-endian port loses
-// nothing. ByteReader and ByteWriter (byte_io.hpp) put a bounded cursor on top.
+// On a little-endian host a field is read at run time as one memcpy (and a byte swap where it
+// is big-endian): GCC 12 does not fold the byte loops into single loads (measured where the
+// CPU renderer reads a block-coded map's words per texel, lfr/lf/storage/block_texels.hpp and
+// etc_texels.hpp); constant evaluation and big-endian hosts take the byte loops, which give
+// the same values.
+// ByteReader and ByteWriter (byte_io.hpp) put a bounded cursor on top.
 //
 // Every function takes a pointer to any one-byte type (std::byte, std::uint8_t, char), so the
 // formats' spans of either kind need no casts at the call site. The caller guarantees that
@@ -14,6 +17,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -57,6 +61,13 @@ using UnsignedOf = std::conditional_t<
 
 template <std::unsigned_integral U, ByteLike B>
 [[nodiscard]] constexpr U load_le(const B* p) noexcept {
+  if constexpr (std::endian::native == std::endian::little) {
+    if (!std::is_constant_evaluated()) {
+      U host = 0;
+      std::memcpy(&host, p, sizeof host);
+      return host;
+    }
+  }
   std::uint64_t v = 0;
   for (std::size_t i = 0; i < sizeof(U); ++i) {
     v |= std::uint64_t{byte_at(p, i)} << (8 * i);
@@ -64,8 +75,29 @@ template <std::unsigned_integral U, ByteLike B>
   return static_cast<U>(v);
 }
 
+// U's bytes in the other order (GCC and Clang make each one instruction).
+template <std::unsigned_integral U>
+[[nodiscard]] constexpr U byte_swapped(U v) noexcept {
+  if constexpr (sizeof(U) == 1) {
+    return v;
+  } else if constexpr (sizeof(U) == 2) {
+    return __builtin_bswap16(v);
+  } else if constexpr (sizeof(U) == 4) {
+    return __builtin_bswap32(v);
+  } else {
+    return __builtin_bswap64(v);
+  }
+}
+
 template <std::unsigned_integral U, ByteLike B>
 [[nodiscard]] constexpr U load_be(const B* p) noexcept {
+  if constexpr (std::endian::native == std::endian::little) {
+    if (!std::is_constant_evaluated()) {
+      U host = 0;
+      std::memcpy(&host, p, sizeof host);
+      return byte_swapped(host);
+    }
+  }
   std::uint64_t v = 0;
   for (std::size_t i = 0; i < sizeof(U); ++i) {
     v = (v << 8) | byte_at(p, i);

@@ -4,32 +4,23 @@
 // Each gives exactly what decode_maps() writes for that texel. Texel i of a block is row
 // i / 4, column i % 4. Inline: they sit in the renderers' innermost loops.
 
-#include <bit>
+#include <array>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 
 #include "lfr/lf/storage/codec.hpp"
+#include "lfr/platform/byte_order.hpp"
 
 namespace lfr::lf {
 
-namespace detail {
-// A little-endian word in one load (byte_order.hpp's portable loop of byte loads is not
-// folded into one by GCC, and these run per texel fetched).
-template <class U>
-[[nodiscard]] inline U load_le_word(const std::byte* p) noexcept {
-  U v;
-  std::memcpy(&v, p, sizeof v);
-  if constexpr (std::endian::native == std::endian::big) {
-    U r = 0;
-    for (std::size_t b = 0; b < sizeof v; ++b) {
-      r = static_cast<U>((r << 8) | ((v >> (8 * b)) & 0xFFu));
-    }
-    return r;
-  }
-  return v;
+// A BC1 endpoint's 5:6:5 colour widened to 8 bits a channel (each channel's top bits repeated
+// below it), as BC1 decoders widen it.
+[[nodiscard]] constexpr std::array<unsigned, 3> expand565(unsigned c) noexcept {
+  const unsigned r = (c >> 11) & 31u;
+  const unsigned g = (c >> 5) & 63u;
+  const unsigned b = c & 31u;
+  return {(r << 3) | (r >> 2), (g << 2) | (g >> 4), (b << 3) | (b >> 2)};
 }
-}  // namespace detail
 
 // The block holding texel (tx, ty) of a map of `blocks_across` blocks a row, each `bytes` long,
 // and the texel's index in it.
@@ -52,7 +43,7 @@ template <class U>
 class Bc4Block {
  public:
   explicit Bc4Block(const std::byte* block) noexcept
-      : bits_(detail::load_le_word<std::uint64_t>(block)),
+      : bits_(get_le64(block)),
         a0_(static_cast<unsigned>(bits_ & 255u)),
         a1_(static_cast<unsigned>((bits_ >> 8) & 255u)),
         seven_(a0_ > a1_),
@@ -92,19 +83,15 @@ inline void bc1_texel(const std::byte* block, unsigned i, std::uint8_t rgb[3]) n
   // Per mode (four colours: c0 > c1) and entry, the endpoints' weights over 3 or 2.
   static constexpr unsigned kW0[2][4] = {{2, 0, 1, 0}, {3, 0, 2, 1}};
   static constexpr unsigned kW1[2][4] = {{0, 2, 1, 0}, {0, 3, 1, 2}};
-  const auto ends = detail::load_le_word<std::uint32_t>(block);
+  const auto ends = get_le32(block);
   const unsigned c0 = ends & 0xFFFFu;
   const unsigned c1 = ends >> 16;
-  const unsigned k = (detail::load_le_word<std::uint32_t>(block + 4) >> (2 * i)) & 3u;
+  const unsigned k = (get_le32(block + 4) >> (2 * i)) & 3u;
   const unsigned four = c0 > c1 ? 1u : 0u;
   const unsigned w0 = kW0[four][k];
   const unsigned w1 = kW1[four][k];
-  const unsigned e0[3] = {(((c0 >> 11) & 31u) << 3) | ((c0 >> 13) & 7u),
-                          (((c0 >> 5) & 63u) << 2) | ((c0 >> 9) & 3u),
-                          ((c0 & 31u) << 3) | ((c0 >> 2) & 7u)};
-  const unsigned e1[3] = {(((c1 >> 11) & 31u) << 3) | ((c1 >> 13) & 7u),
-                          (((c1 >> 5) & 63u) << 2) | ((c1 >> 9) & 3u),
-                          ((c1 & 31u) << 3) | ((c1 >> 2) & 7u)};
+  const std::array<unsigned, 3> e0 = expand565(c0);
+  const std::array<unsigned, 3> e1 = expand565(c1);
   for (std::size_t ch = 0; ch < 3; ++ch) {
     const unsigned sum = w0 * e0[ch] + w1 * e1[ch];
     rgb[ch] = static_cast<std::uint8_t>(four != 0 ? (sum * 43691u) >> 17 : sum >> 1);
