@@ -174,7 +174,7 @@ TEST_P(PreparedCodec, DecodesTheSameMapsOnThreadsAndDepthAlone) {
 // bc1_bc4 kept as the file's blocks holds no decoded copy (1 byte a texel in memory) and the
 // CPU renders from it what it renders from the decoded maps, to the last bit, in every mode
 // but the warp (whose levels need the decoded maps: refused); other codecs are decoded.
-TEST_P(PreparedCodec, KeepsBc1Bc4BlocksAndRendersWhatTheDecodedMapsRender) {
+TEST_P(PreparedCodec, KeepsItsBlocksAndRendersWhatTheDecodedMapsRender) {
   if (!lfr::lf::can_encode(GetParam())) {
     GTEST_SKIP() << "this build has no " << lfr::lf::name(GetParam()) << " encoder";
   }
@@ -185,8 +185,9 @@ TEST_P(PreparedCodec, KeepsBc1Bc4BlocksAndRendersWhatTheDecodedMapsRender) {
   const auto blocks =
       PreparedLightField::create(lf->file(), no_warp, lfr::lf::PreparedMaps::blocks).value();
   const auto decoded = PreparedLightField::create(lf->file(), no_warp).value();
-  EXPECT_EQ(blocks->blocks(), GetParam() == Codec::bc1_bc4);
-  if (GetParam() == Codec::bc1_bc4) {
+  const bool kept = GetParam() == Codec::bc1_bc4 || GetParam() == Codec::etc2_eac;
+  EXPECT_EQ(blocks->blocks(), kept);
+  if (kept) {
     EXPECT_EQ(blocks->colour(), nullptr);
     EXPECT_EQ(blocks->depth(), nullptr);
     EXPECT_TRUE(blocks->in_place());

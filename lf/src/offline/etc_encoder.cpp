@@ -10,7 +10,7 @@
 #include "lfr/lf/storage/codec.hpp"
 #include "lfr/platform/byte_order.hpp"
 #include "offline/block_encoder.hpp"
-#include "storage/etc_tables.hpp"
+#include "lfr/lf/storage/etc_tables.hpp"
 
 namespace lfr::lf {
 namespace {

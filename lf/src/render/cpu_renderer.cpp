@@ -13,6 +13,7 @@
 #include "render/colour_byte.hpp"
 #include "render/cpu_warp.hpp"
 #include "render/ray_cast_geometry.hpp"
+#include "lfr/lf/storage/etc_texels.hpp"
 
 namespace lfr::lf {
 namespace {
@@ -25,8 +26,8 @@ constexpr std::uint32_t kShortestStretch = 8;
 // Slack in depth codes for rounding differences between a bound and a sample.
 constexpr float kCodeSlack = 0.5f;
 
-// A camera's maps as the samplers read them: decoded codes and RGB8 in memory, or bc1_bc4's
-// blocks decoded texel by texel where the file holds them (PreparedMaps::blocks).
+// A camera's maps as the samplers read them: decoded codes and RGB8 in memory, or bc1_bc4's or
+// etc2_eac's blocks decoded texel by texel where the file holds them (PreparedMaps::blocks).
 struct DecodedMaps {
   const std::uint16_t* depth;
   const std::uint8_t* colour;
@@ -53,14 +54,35 @@ struct BlockMaps {
   }
 };
 
+// etc2_eac: EAC R11 depth, its coverage the ETC2 colour block's punch-through alpha.
+struct EtcMaps {
+  const std::byte* depth;
+  const std::byte* colour;
+  std::uint32_t blocks_across;
+  [[nodiscard]] std::uint16_t code(std::uint32_t tx, std::uint32_t ty) const noexcept {
+    const unsigned x = tx & 3u;
+    const unsigned y = ty & 3u;
+    if (!etc::texel_opaque(get_be64(block_of(colour, blocks_across, 8, tx, ty)), x, y)) {
+      return kDepthEmpty;
+    }
+    return etc::eac_depth_texel(get_be64(block_of(depth, blocks_across, 8, tx, ty)), x, y);
+  }
+  [[nodiscard]] glm::vec3 rgb(std::uint32_t tx, std::uint32_t ty) const noexcept {
+    std::uint8_t c[3];
+    etc::texel_colour(get_be64(block_of(colour, blocks_across, 8, tx, ty)), tx & 3u, ty & 3u, c);
+    return {c[0], c[1], c[2]};
+  }
+};
+
 // Camera `cam`'s maps among every camera's, map after map.
 DecodedMaps decoded_maps(const std::uint16_t* depth, const std::uint8_t* colour,
                          std::uint32_t resolution, std::uint32_t cam) noexcept {
   const std::size_t base = std::size_t{cam} * resolution * resolution;
   return {depth + base, colour + base * 3, resolution};
 }
-BlockMaps block_maps(const std::byte* depth, const std::byte* colour, std::uint32_t resolution,
-                     std::uint32_t cam) noexcept {
+template <class Maps>
+Maps block_maps(const std::byte* depth, const std::byte* colour, std::uint32_t resolution,
+                std::uint32_t cam) noexcept {
   const std::size_t base = std::size_t{cam} * resolution * resolution / 2;  // 8 bytes a block
   return {depth + base, colour + base, resolution / 4};
 }
@@ -137,6 +159,7 @@ CpuRenderer::CpuRenderer(std::shared_ptr<const PreparedLightField> prepared)
       depth_(prepared_->depth()),
       colour_blocks_(prepared_->colour_blocks()),
       depth_blocks_(prepared_->depth_blocks()),
+      etc_blocks_(info_.codec == Codec::etc2_eac),
       pyramid_(&prepared_->pyramid()) {}
 
 CpuRenderer::CpuRenderer(CpuRenderer&&) noexcept = default;
@@ -184,12 +207,21 @@ expected<CpuRenderer, Error> CpuRenderer::create(
   return r;
 }
 
+template <class F>
+float CpuRenderer::with_maps(std::uint32_t cam, F&& f) const noexcept {
+  if (depth_ != nullptr) {
+    return f(decoded_maps(depth_, colour_, res_, cam));
+  }
+  if (etc_blocks_) {
+    return f(block_maps<EtcMaps>(depth_blocks_, colour_blocks_, res_, cam));
+  }
+  return f(block_maps<BlockMaps>(depth_blocks_, colour_blocks_, res_, cam));
+}
+
 float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept {
   float sum = 0.0f;
-  const float weight =
-      depth_ != nullptr
-          ? depth_code_sum(decoded_maps(depth_, colour_, res_, cam), res_, texel, sum)
-          : depth_code_sum(block_maps(depth_blocks_, colour_blocks_, res_, cam), res_, texel, sum);
+  const float weight = with_maps(
+      cam, [&](const auto& maps) noexcept { return depth_code_sum(maps, res_, texel, sum); });
   // Less than half the bilinear footprint on the object: outside its silhouette (the
   // silhouette then sits where the map's coverage crosses one half, as in the acquisition).
   if (weight < 0.5f) {
@@ -222,12 +254,9 @@ CpuRenderer::Sample CpuRenderer::probe(std::uint32_t cam, const glm::vec3& x) co
   }
   float code = 0.0f;
   glm::vec3 sum(0.0f);
-  const float weight =
-      depth_ != nullptr
-          ? depth_and_colour_sums(decoded_maps(depth_, colour_, res_, cam), res_, p.texel, code,
-                                  sum)
-          : depth_and_colour_sums(block_maps(depth_blocks_, colour_blocks_, res_, cam), res_,
-                                  p.texel, code, sum);
+  const float weight = with_maps(cam, [&](const auto& maps) noexcept {
+    return depth_and_colour_sums(maps, res_, p.texel, code, sum);
+  });
   if (weight >= 0.5f) {
     s.depth = info_.depth_near + (code / weight) * depth_scale_;
   }

@@ -76,7 +76,8 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
       reinterpret_cast<std::uintptr_t>(depth.data()) % alignof(std::uint16_t) == 0) {
     p->colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
     p->depth_ = reinterpret_cast<const std::uint16_t*>(depth.data());
-  } else if (maps == PreparedMaps::blocks && p->info_.codec == Codec::bc1_bc4) {
+  } else if (maps == PreparedMaps::blocks &&
+             (p->info_.codec == Codec::bc1_bc4 || p->info_.codec == Codec::etc2_eac)) {
     auto codes = LargeBuffer<std::uint16_t>::create(all_texels);
     if (!codes) {
       return unexpected(Error::out_of_memory);

@@ -57,9 +57,9 @@ class CpuRenderer {
   // settings are the renderer's. invalid_argument for a preparation without colour
   // (PreparedMaps::depth_only).
   static expected<CpuRenderer, Error> create(std::shared_ptr<const PreparedLightField> prepared);
-  // The maps a CPU renderer with `settings` is prepared with: bc1_bc4's blocks sampled where
-  // the file holds them (PreparedMaps::blocks: 1 byte a texel in memory, not 5), except for the
-  // warp, whose levels of detail are made from decoded maps.
+  // The maps a CPU renderer with `settings` is prepared with: bc1_bc4's and etc2_eac's blocks
+  // sampled where the file holds them (PreparedMaps::blocks: 1 byte a texel in memory, not 5),
+  // except for the warp, whose levels of detail are made from decoded maps.
   [[nodiscard]] static PreparedMaps maps_needed(const RenderSettings& settings) noexcept {
     return settings.warp ? PreparedMaps::colour_and_depth : PreparedMaps::blocks;
   }
@@ -143,6 +143,10 @@ class CpuRenderer {
   [[nodiscard]] Projection project(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] float depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept;
+  // f(maps) over camera cam's maps of whichever kind the preparation holds (cpu_renderer.cpp's
+  // DecodedMaps, BlockMaps or EtcMaps).
+  template <class F>
+  float with_maps(std::uint32_t cam, F&& f) const noexcept;
   // `probed`, when given, holds the three cameras' probes at x (those of zero weight unused).
   [[nodiscard]] Hit shade(const SphericalHit& cams, const glm::vec3& x, bool check_depth,
                           const Sample* probed = nullptr) const noexcept;
@@ -165,8 +169,9 @@ class CpuRenderer {
   ParabolicMap map_;
   const std::uint8_t* colour_;  // decoded maps; null where the preparation keeps blocks
   const std::uint16_t* depth_;
-  const std::byte* colour_blocks_;  // PreparedMaps::blocks: bc1_bc4 as the file holds it
+  const std::byte* colour_blocks_;  // PreparedMaps::blocks: as the file holds them
   const std::byte* depth_blocks_;
+  bool etc_blocks_;  // the blocks are etc2_eac's (else bc1_bc4's)
   const DepthPyramid* pyramid_;
   std::vector<Camera> cameras_;
   std::uint32_t res_ = 0;

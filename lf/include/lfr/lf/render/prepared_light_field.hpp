@@ -39,9 +39,9 @@ struct Bounds {
 // Which maps a preparation decodes: a renderer that samples the file's colour blocks itself
 // (the GLES renderer, where the driver has the codec's format) needs only the depth codes,
 // and is spared the decoded colour (3 bytes a texel) and the time to make it. `blocks` keeps
-// bc1_bc4's maps where the file holds them, 1 byte a texel against the decoded 5, for a
-// renderer that decodes the texels it fetches (CpuRenderer outside the warp; GLES); other
-// codecs are decoded as colour_and_depth.
+// bc1_bc4's and etc2_eac's maps where the file holds them, 1 byte a texel against the decoded
+// 5, for a renderer that decodes the texels it fetches (CpuRenderer outside the warp; GLES
+// reads bc1_bc4's); raw is read in place and dxt3 decoded as colour_and_depth.
 enum class PreparedMaps : std::uint8_t { colour_and_depth, depth_only, blocks };
 
 class PreparedLightField {
@@ -82,8 +82,9 @@ class PreparedLightField {
   [[nodiscard]] std::span<const std::uint16_t> depth_map(std::uint32_t cam) const noexcept;
   // Whether the maps are the file's own bytes (raw, aligned, or blocks) rather than a decoded copy.
   [[nodiscard]] bool in_place() const noexcept { return depth_copy_.empty(); }
-  // Whether the maps are bc1_bc4 blocks as the file holds them (PreparedMaps::blocks): then
-  // colour() and depth() are null, and a renderer reads texels through block_texels.hpp.
+  // Whether the maps are blocks as the file holds them (PreparedMaps::blocks; bc1_bc4 or
+  // etc2_eac, info().codec says which): then colour() and depth() are null, and a renderer
+  // reads texels through block_texels.hpp (bc1_bc4) or etc_texels.hpp (etc2_eac).
   [[nodiscard]] bool blocks() const noexcept { return depth_blocks_ != nullptr; }
   [[nodiscard]] const std::byte* colour_blocks() const noexcept { return colour_blocks_; }
   [[nodiscard]] const std::byte* depth_blocks() const noexcept { return depth_blocks_; }

@@ -1,7 +1,7 @@
 #pragma once
-// ETC2's and EAC's tables and the R11 value rule, shared by the decoder (etc_blocks.cpp) and
-// lfr's encoder (offline/etc_encoder.cpp), so that the encoder searches exactly what the
-// decoder reads. Internal; inline so that the encoder's inner loops see through them.
+// ETC2's and EAC's tables and the R11 value rule, shared by the decoders (etc_blocks.cpp,
+// etc_texels.hpp) and lfr's encoder (offline/etc_encoder.cpp), so that the encoder searches
+// exactly what the decoders read. Inline so that the inner loops see through them.
 
 #include <algorithm>
 #include <array>

@@ -10,7 +10,7 @@
 //   [objects]
 //   database = "objects.lfm"
 //   light_fields = ["duck.lf", "spot.lf"]
-//   in_blocks = false             # bc1_bc4 light fields sampled in their blocks where the
+//   in_blocks = false             # bc1_bc4, etc2_eac maps sampled in their blocks where the
 //                                 # file holds them: 1 byte a texel in memory, not 5, for
 //                                 # slower views (lf::PreparedMaps::blocks); not with the warp
 //   [camera]                      # the frames' size and pinhole intrinsics, pixels
