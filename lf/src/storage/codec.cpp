@@ -5,7 +5,7 @@
 
 #include "lfr/lf/storage/block_texels.hpp"
 #include "lfr/platform/byte_order.hpp"
-#include "lfr/lf/storage/etc_tables.hpp"
+#include "lfr/lf/storage/etc_texels.hpp"
 
 namespace lfr::lf {
 namespace {
@@ -166,7 +166,11 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
         }
       } else if (c == Codec::etc2_eac) {
         bool opaque[16];
-        decode_etc2_a1_block(colour.data() + b * 8, rgb, opaque);
+        if (want_colour) {
+          decode_etc2_a1_block(colour.data() + b * 8, rgb, opaque);
+        } else {  // depth alone needs only the colour block's coverage
+          etc::block_opacity(get_be64(colour.data() + b * 8), opaque);
+        }
         // EAC's eight values widened once per block, not per texel.
         const std::uint64_t w = get_be64(depth.data() + b * 8);
         std::array<std::uint16_t, 8> wide = etc::eac_palette(w);

@@ -148,6 +148,15 @@ struct Plane {
   return ((bits(w, 33, 1) ^ 1u) & index_two & (planar ^ 1u)) == 0;
 }
 
+// Every texel's opacity (row-major texel t is (t % 4, t / 4)), the block's mode found once:
+// what a decoder of depth alone needs of the colour block.
+inline void block_opacity(std::uint64_t w, bool opaque[16]) noexcept {
+  const Header h = header(w);
+  for (unsigned t = 0; t < 16; ++t) {
+    opaque[t] = !transparent_index(h, pixel_index(w, t % 4, t / 4));
+  }
+}
+
 // Texel (x, y)'s colour into rgb, and whether it is opaque; a transparent texel is black, as
 // decode_etc2_a1_block() gives it.
 inline bool texel_colour(std::uint64_t w, unsigned x, unsigned y, std::uint8_t rgb[3]) noexcept {
