@@ -8,9 +8,9 @@
 #include <limits>
 
 #include "lfr/lf/storage/codec.hpp"
+#include "lfr/lf/storage/etc_texels.hpp"
 #include "lfr/platform/byte_order.hpp"
 #include "offline/block_encoder.hpp"
-#include "lfr/lf/storage/etc_tables.hpp"
 
 namespace lfr::lf {
 namespace {
@@ -60,7 +60,7 @@ struct Half {
 };
 
 int extend5(int level) {
-  return (level << 3) | (level >> 2);
+  return etc::extend5(static_cast<unsigned>(level));
 }
 
 // The nearest 5-bit level to an 8-bit value.
@@ -76,12 +76,6 @@ int nearest_level(float v) {
     }
   }
   return best;
-}
-
-// The modifier of pixel index i: in a block that is not opaque, index 0 is the base itself
-// (and index 2 transparent).
-int modifier(unsigned table, unsigned i, bool opaque) {
-  return !opaque && i == 0 ? 0 : etc::kIntensity[table][i];
 }
 
 // Error of one half at base `level` with `table`, each texel's best index written to `index`
@@ -108,7 +102,7 @@ long half_error(const std::uint8_t rgb[16][3], const bool used[16], bool opaque,
       if (!opaque && i == kTransparent) {
         continue;
       }
-      const int m = modifier(table, i, opaque);
+      const int m = etc::modifier(table, i, opaque);
       long d = 0;
       for (std::size_t k = 0; k < 3; ++k) {
         const long c = clamp255(base[k] + m) - int{rgb[t][k]};
@@ -121,7 +115,7 @@ long half_error(const std::uint8_t rgb[16][3], const bool used[16], bool opaque,
     }
     index[t] = pick;
     e += best;
-    mods += modifier(table, pick, opaque);
+    mods += etc::modifier(table, pick, opaque);
     ++n;
   }
   if (mean_mod != nullptr) {

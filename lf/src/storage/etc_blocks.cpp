@@ -7,8 +7,8 @@
 #include <cstdint>
 
 #include "lfr/lf/storage/codec.hpp"
-#include "lfr/platform/byte_order.hpp"
 #include "lfr/lf/storage/etc_texels.hpp"
+#include "lfr/platform/byte_order.hpp"
 
 namespace lfr::lf {
 namespace {
@@ -97,14 +97,12 @@ void decode_etc2_a1_block(const std::byte* block, std::uint8_t rgb[16][3],
       return;
     case Mode::differential:
       // Two half blocks, each a base colour and a table of modifiers added to all three
-      // channels; where the block is not opaque, index 0 is the base itself.
+      // channels.
       for (unsigned half = 0; half < 2; ++half) {
         const Rgb base = etc::half_base(h, half);
         std::array<Rgb, 4> colours{};
-        for (std::size_t i = 0; i < 4; ++i) {
-          const int modifier =
-              !h.opaque && i == 0 ? 0 : etc::kIntensity[etc::half_table(w, half)][i];
-          colours[i] = etc::shifted(base, modifier);
+        for (unsigned i = 0; i < 4; ++i) {
+          colours[i] = etc::shifted(base, etc::modifier(etc::half_table(w, half), i, h.opaque));
         }
         set_entries(h, 4 * half, colours, p);
       }

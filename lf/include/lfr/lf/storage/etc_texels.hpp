@@ -127,6 +127,11 @@ struct Plane {
 [[nodiscard]] constexpr unsigned half_table(std::uint64_t w, unsigned half) noexcept {
   return half == 0 ? bits(w, 39, 3) : bits(w, 36, 3);
 }
+// The modifier that pixel index `index` adds with `table`: in a block that is not opaque,
+// index 0 is the base itself (and index 2 transparent).
+[[nodiscard]] constexpr int modifier(unsigned table, unsigned index, bool opaque) noexcept {
+  return !opaque && index == 0 ? 0 : kIntensity[table][index];
+}
 
 // Whether a block that is not opaque leaves pixel index `index` transparent: index 2 in every
 // mode but planar (always opaque).
@@ -185,9 +190,7 @@ inline bool texel_colour(std::uint64_t w, unsigned x, unsigned y, std::uint8_t r
     }
     case Mode::differential: {
       const unsigned half = half_of(w, x, y);
-      // Where the block is not opaque, index 0 is the base itself.
-      const int modifier = !h.opaque && index == 0 ? 0 : kIntensity[half_table(w, half)][index];
-      c = shifted(half_base(h, half), modifier);
+      c = shifted(half_base(h, half), modifier(half_table(w, half), index, h.opaque));
       break;
     }
   }
