@@ -172,9 +172,8 @@ int run_quality(const QualityArgs& a) {
     return 1;
   }
   // Views are framed at --size, the capacity the GLES backend is made for.
-  lf::GlesRendererOptions capacity{a.size.width, a.size.height, 1};
-  capacity.modes = lf::mode_bit(a.mode);
-  auto opened = open_light_field(a.lf, a.backend, {}, capacity, "lfr lf-quality");
+  auto opened =
+      open_light_field(a.lf, a.backend, {}, {a.size.width, a.size.height, 1}, "lfr lf-quality");
   if (!opened) {
     return 1;
   }

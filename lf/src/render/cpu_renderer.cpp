@@ -10,10 +10,10 @@
 
 #include "lfr/lf/geometry/camera_frame.hpp"
 #include "lfr/lf/storage/block_texels.hpp"
+#include "lfr/lf/storage/etc_texels.hpp"
 #include "render/colour_byte.hpp"
 #include "render/cpu_warp.hpp"
 #include "render/ray_cast_geometry.hpp"
-#include "lfr/lf/storage/etc_texels.hpp"
 
 namespace lfr::lf {
 namespace {

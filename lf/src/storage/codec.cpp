@@ -4,8 +4,8 @@
 #include <cstring>
 
 #include "lfr/lf/storage/block_texels.hpp"
-#include "lfr/platform/byte_order.hpp"
 #include "lfr/lf/storage/etc_texels.hpp"
+#include "lfr/platform/byte_order.hpp"
 
 namespace lfr::lf {
 namespace {

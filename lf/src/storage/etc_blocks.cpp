@@ -104,7 +104,7 @@ void decode_etc2_a1_block(const std::byte* block, std::uint8_t rgb[16][3],
         for (unsigned i = 0; i < 4; ++i) {
           colours[i] = etc::shifted(base, etc::modifier(etc::half_table(w, half), i, h.opaque));
         }
-        set_entries(h, 4 * half, colours, p);
+        set_entries(h, std::size_t{4} * half, colours, p);
       }
       break;
   }
