@@ -75,15 +75,19 @@ std::string depth_prelude(bool bc4_blocks) {
 
 // Where each level of a camera's pyramid sits in its layer of the pyramid texture: level 0 at
 // the origin, the coarser ones in a column beside it (a quarter less texture than all side by
-// side: 15.8 MB, not 21, for 642 maps of 256x256), and the layer's size.
+// side: 15.8 MB, not 21, for 642 maps of 256x256), and the layer's size. With bc1_bc4's depth
+// blocks on the GPU level 0 is left out (its cells are the blocks: depth_code.glsl's
+// bc4_range) and the column is the layer: 2.6 MB of 8-bit cells, not 7.9.
 struct PyramidLayout {
   std::array<GLint, std::size_t{2} * kMaxPyramidLevels> origins{};  // x, y per level
   std::uint32_t width = 0;
   std::uint32_t height = 0;
+  std::size_t first_level = 0;  // the first level in the texture
 };
-PyramidLayout pyramid_layout(const DepthPyramid& levels) {
+PyramidLayout pyramid_layout(const DepthPyramid& levels, bool finest_in_blocks) {
   PyramidLayout p;
-  const std::uint32_t first = levels.level_cells(0);
+  p.first_level = finest_in_blocks ? 1 : 0;
+  const std::uint32_t first = finest_in_blocks ? 0 : levels.level_cells(0);
   p.width = first + (levels.level_count() > 1 ? levels.level_cells(1) : 0);
   std::uint32_t y = 0;
   for (std::size_t l = 1; l < levels.level_count(); ++l) {
@@ -91,7 +95,9 @@ PyramidLayout pyramid_layout(const DepthPyramid& levels) {
     p.origins[2 * l + 1] = static_cast<GLint>(y);
     y += levels.level_cells(l);
   }
-  p.height = std::max(first, y);
+  // At least one cell: a map of one block has no level in the texture.
+  p.width = std::max(p.width, 1u);
+  p.height = std::max({first, y, 1u});
   return p;
 }
 
@@ -442,7 +448,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
   }
 
   // The pyramid: each camera's levels in one layer (pyramid_layout).
-  const PyramidLayout layout = pyramid_layout(levels);
+  static_assert(DepthPyramid::kFirstLevel == 2, "the finest cells are BC4 blocks");
+  const PyramidLayout layout = pyramid_layout(levels, native_depth);
   const std::uint32_t width = layout.width;
   const std::uint32_t height = layout.height;
   // With bc1_bc4's blocks every code is an 8-bit one widened: the cells go up as those (RG8UI,
@@ -454,7 +461,7 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
   glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_depth ? GL_RG8UI : GL_RG16UI,
                  static_cast<GLsizei>(width), static_cast<GLsizei>(height), cams);
   for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
-    for (std::size_t l = 0; l < levels.level_count(); ++l) {
+    for (std::size_t l = layout.first_level; l < levels.level_count(); ++l) {
       const std::uint32_t n = levels.level_cells(l);
       const auto x0 = static_cast<std::size_t>(layout.origins[2 * l]);
       const auto y0 = static_cast<std::size_t>(layout.origins[2 * l + 1]);
@@ -522,7 +529,7 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     const detail::RayCastGeometry& g, const Icosphere& sphere, const DepthPyramid& levels,
     const ParabolicMap& map, const RenderSettings& settings) {
   const std::string depth_reader = depth_prelude(native_depth);
-  const PyramidLayout layout = pyramid_layout(levels);
+  const PyramidLayout layout = pyramid_layout(levels, native_depth);
   for (int mode = 0; mode < static_cast<int>(kModes); ++mode) {
     if ((options.modes & mode_bit(static_cast<RenderMode>(mode))) == 0) {
       continue;  // not asked for: neither compiled nor kept

@@ -18,22 +18,54 @@ highp uint widen_code8(highp uint c) {
   return c == 255u ? 65535u : wide;
 }
 
+// Bc4Block::entry: palette entry k of a block with endpoints a0, a1, as an 8-bit code (255:
+// empty). Without branches (the lanes of a SIMD group take different ones): entry 0 is a0, 1 is
+// a1, k >= 2 weighs them (d + 1 - k) : (k - 1) over d = 7, or d = 5 with 6 and 7 meaning 0 and
+// 255.
+highp uint bc4_entry(highp uint a0, highp uint a1, highp uint k) {
+  bool seven = a0 > a1;
+  highp uint w1 = k == 0u ? 0u : (k == 1u ? (seven ? 7u : 5u) : k - 1u);
+  highp uint sum = ((seven ? 7u : 5u) - w1) * a0 + w1 * a1;
+  // sum <= 1785: / 7 and / 5 as 16-bit reciprocals, exact over that range (no 32-bit divide).
+  return seven ? (sum * 9363u) >> 16 : (k < 6u ? (sum * 13108u) >> 16 : (k == 6u ? 0u : 255u));
+}
+
 highp uint depth_code(highp ivec3 texel) {
   // The block's 8 bytes, little-endian: the endpoints a0 and a1, then 16 3-bit indices.
   highp uvec2 b = texelFetch(u_depth, ivec3(texel.xy >> 2, texel.z), 0).rg;
   highp int bit = 16 + 3 * (((texel.y & 3) << 2) | (texel.x & 3));
   highp uint k = (bit < 32 ? (b.x >> bit) | (b.y << (32 - bit)) : b.y >> (bit - 32)) & 7u;
+  return widen_code8(bc4_entry(b.x & 255u, (b.x >> 8) & 255u, k));
+}
+
+// Bc4Block::bounds: a range that holds every non-empty 8-bit code of the block at `block` (x > y:
+// every texel empty), from its endpoints: the palette lies between them, but for the five-value
+// mode's 0 and an endpoint of 255 (empty), whose neighbouring entry then bounds the rest. The
+// pyramid's finest cells (a block each) are these, or all but, so they are not uploaded.
+highp uvec2 bc4_bounds(highp ivec3 block) {
+  highp uvec2 b = texelFetch(u_depth, block, 0).rg;
   highp uint a0 = b.x & 255u;
   highp uint a1 = (b.x >> 8) & 255u;
-  // Without branches (the lanes of a SIMD group take different ones): index 0 is a0, 1 is a1,
-  // k >= 2 weighs them (d + 1 - k) : (k - 1) over d = 7, or d = 5 with 6 and 7 meaning 0 and 255.
+  // The 16 indices in two words: 0..9 (30 bits) and 10..15 (18 bits); kLow is bit 0 of each.
+  highp uint lo = (b.x >> 16) | ((b.y & 0x3FFFu) << 16);
+  highp uint hi = b.y >> 14;
+  const highp uint kLow = 0x09249249u;
   bool seven = a0 > a1;
-  highp uint w1 = k == 0u ? 0u : (k == 1u ? (seven ? 7u : 5u) : k - 1u);
-  highp uint sum = ((seven ? 7u : 5u) - w1) * a0 + w1 * a1;
-  // sum <= 1785: / 7 and / 5 as 16-bit reciprocals, exact over that range (no 32-bit divide).
-  highp uint c = seven ? (sum * 9363u) >> 16 : (k < 6u ? (sum * 13108u) >> 16 : (k == 6u ? 0u : 255u));
-  return widen_code8(c);
+  // Seven values from a0 down to a1; five from a0 up to a1, 6 meaning 0 and 7 empty: an index
+  // is 6 where, XORed with 1, its three bits are all set; all are 7 where the words are all ones.
+  highp uint x = lo ^ kLow;
+  highp uint y = hi ^ kLow;
+  bool zero =
+      !seven && ((x & (x >> 1) & (x >> 2) & kLow) | (y & (y >> 1) & (y >> 2) & 0x9249u)) != 0u;
+  bool empty = !seven && ((lo == 0x3FFFFFFFu && hi == 0x3FFFFu) || (a0 == 255u && !zero));
+  highp uint low = seven ? a1 : a0;
+  highp uint high = seven ? a0 : a1;
+  // An endpoint of 255 is empty: the entry beside it bounds the others.
+  high = high == 255u ? bc4_entry(a0, a1, seven ? 2u : 5u) : high;
+  high = !seven && a0 == 255u ? 0u : high;
+  return empty ? uvec2(255u, 0u) : uvec2(zero ? 0u : low, high);
 }
+
 #else
 uniform highp usampler2DArray u_depth;
 

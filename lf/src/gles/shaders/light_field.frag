@@ -16,7 +16,7 @@ precision highp usampler2DArray;
 
 uniform sampler2DArray u_colour;    // RGB8, one layer per camera
 // u_depth and depth_code(): depth_code.glsl, inserted by the host before this
-uniform usampler2DArray u_pyramid;  // min/max per cell (RG16UI; RG8UI with DEPTH_BC4), a layer a camera
+uniform usampler2DArray u_pyramid;  // min/max per cell (RG16UI; with DEPTH_BC4 RG8UI, from level 1), a layer a camera
 uniform sampler2D u_cameras;        // per camera: position, then the columns of to_camera
 uniform sampler2D u_normals;        // per triangle: its three edge-plane normals
 uniform usampler2D u_triangles;     // per triangle: its three camera ids
@@ -275,8 +275,20 @@ uvec2 bounds(int k, int x0, int y0, int x1, int y1) {
   level = min(level, kFirstLevel + u_pyramid_levels - 1);
   // At most two cells a side at this level: the four corners' cells (some the same cell,
   // which min/max do not mind), fetched without a loop.
-  ivec2 origin = u_pyramid_origin[level - kFirstLevel];
   int layer = cam_id[k];
+#if DEPTH_BC4
+  if (level == kFirstLevel) {  // the finest cells are the depth blocks themselves
+    ivec2 b0 = ivec2(x0, y0) >> level;
+    ivec2 b1 = ivec2(x1, y1) >> level;
+    uvec2 e = bc4_bounds(ivec3(b0.x, b0.y, layer));
+    uvec2 f = bc4_bounds(ivec3(b1.x, b0.y, layer));
+    uvec2 g = bc4_bounds(ivec3(b0.x, b1.y, layer));
+    uvec2 h = bc4_bounds(ivec3(b1.x, b1.y, layer));
+    return uvec2(widen_code8(min(min(e.x, f.x), min(g.x, h.x))),
+                 widen_code8(max(max(e.y, f.y), max(g.y, h.y))));
+  }
+#endif
+  ivec2 origin = u_pyramid_origin[level - kFirstLevel];
   ivec2 c0 = origin + (ivec2(x0, y0) >> level);
   ivec2 c1 = origin + (ivec2(x1, y1) >> level);
   uvec2 a = texelFetch(u_pyramid, ivec3(c0.x, c0.y, layer), 0).rg;

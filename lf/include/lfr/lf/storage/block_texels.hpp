@@ -50,18 +50,52 @@ class Bc4Block {
         d_(seven_ ? 7u : 5u),
         reciprocal_(seven_ ? 9363u : 13108u) {}
 
-  [[nodiscard]] std::uint16_t code(unsigned i) const noexcept {
-    const auto k = static_cast<unsigned>((bits_ >> (16 + 3 * i)) & 7u);
+  // Palette entry k (0..7) as an 8-bit code (kDepth8Empty: empty).
+  [[nodiscard]] unsigned entry(unsigned k) const noexcept {
     // Entry 0 is a0, 1 is a1, k >= 2 weighs them (d + 1 - k) : (k - 1) over d = 7 (a0 > a1),
     // or over d = 5 with entries 6 and 7 meaning 0 and 255.
     const unsigned w1 = k == 0 ? 0u : (k == 1 ? d_ : k - 1);
     const unsigned sum = (d_ - w1) * a0_ + w1 * a1_;
     const unsigned mixed = (sum * reciprocal_) >> 16;
-    const unsigned c = !seven_ && k >= 6 ? (k == 6 ? 0u : 255u) : mixed;
+    return !seven_ && k >= 6 ? (k == 6 ? 0u : 255u) : mixed;
+  }
+
+  [[nodiscard]] std::uint16_t code(unsigned i) const noexcept {
+    const unsigned c = entry(static_cast<unsigned>((bits_ >> (16 + 3 * i)) & 7u));
     // The codec's widening, (c * kDepthMaxCode + 127) / 254, for c <= 254.
     static_assert(kDepthMaxCode == 65534 && kDepth8MaxCode == 254);
     const unsigned wide = c * 258u + (c >= 64u ? 1u : 0u) + (c >= 191u ? 1u : 0u);
     return static_cast<std::uint16_t>(c == kDepth8Empty ? unsigned{kDepthEmpty} : wide);
+  }
+
+  // A range that holds every non-empty 8-bit code of the block (min > max: every texel empty),
+  // from its endpoints without decoding its texels: the palette lies between them, but for the
+  // five-value mode's 0 and an endpoint of 255 (empty), whose neighbouring entry then bounds
+  // the rest. The encoder's endpoints are its blocks' extreme codes but where its fit moved one
+  // a few codes past them, so this is DepthPyramid's finest cell (4x4 texels, one block),
+  // narrowed, or all but: a renderer that keeps the blocks needs no finest level of its own.
+  // depth_code.glsl's bc4_bounds() is this.
+  struct Range {
+    unsigned min;
+    unsigned max;
+  };
+  [[nodiscard]] Range bounds() const noexcept {
+    const std::uint64_t indices = bits_ >> 16;  // 16 3-bit indices
+    // Bit 0 of each index: an index is 6 where, XORed with 1, its three bits are all set.
+    constexpr std::uint64_t kLow = 0x249249249249u;
+    const std::uint64_t x = indices ^ kLow;
+    const bool zero = !seven_ && (x & (x >> 1) & (x >> 2) & kLow) != 0;
+    const bool empty =
+        !seven_ && (indices == 0xFFFFFFFFFFFFu || (a0_ == kDepth8Empty && !zero));  // all 7, or 255
+    if (empty) {
+      return {255u, 0u};
+    }
+    const unsigned low = seven_ ? a1_ : a0_;
+    unsigned high = seven_ ? a0_ : a1_;
+    if (high == kDepth8Empty) {
+      high = !seven_ && a0_ == kDepth8Empty ? 0u : entry(seven_ ? 2u : 5u);
+    }
+    return {zero ? 0u : low, high};
   }
 
  private:
