@@ -11,6 +11,7 @@
 
 #include "lfr/lf/render/depth_pyramid.hpp"
 #include "lfr/lf/storage/codec.hpp"
+#include "lfr/platform/float4.hpp"
 #include "render/colour_byte.hpp"
 #include "render/ray_cast_geometry.hpp"
 
@@ -61,10 +62,15 @@ CpuWarp::CpuWarp(const PreparedLightField& lf, std::size_t lanes)
   involved_.reserve(lf.info().cameras);
   const std::size_t res = lf.info().resolution;
   for (RowMemory& m : memory_) {
-    m.u.resize(res);
-    m.v.resize(res);
-    m.dist.resize(res);
-    m.row.resize(res);
+    for (ProjectedRow& r : m.rows) {
+      r.u.resize(res + 1);
+      r.v.resize(res + 1);
+      r.dist.resize(res + 1);
+      r.row.resize(res + 1);
+    }
+    for (auto* v : {&m.z, &m.step, &m.jump, &m.radius}) {
+      v->resize(res);
+    }
   }
 }
 
@@ -327,80 +333,166 @@ void CpuWarp::warp_camera(const View& view, std::uint16_t cam, RowMemory& memory
   const float u_hi = static_cast<float>(rect.x1) + 1.0f + kLargestSplat;
   const float v_lo = static_cast<float>(rect.y0) - kLargestSplat;
   const float v_hi = static_cast<float>(rect.y1) + 1.0f + kLargestSplat;
-  std::fill_n(memory.row.begin(), res, -2);
+  for (ProjectedRow& r : memory.rows) {
+    std::fill_n(r.row.begin(), res + 1, -2);
+  }
   // Blocks of block x block texels, culled as a whole where none of their points can land in
   // the rectangle (bit b of `lands`: block column b of the current block row may).
   const int block = static_cast<int>(std::max<std::uint32_t>(kCullBlock, (res + 63) / 64));
   const glm::vec4 bounds(u_lo, u_hi, v_lo, v_hi);
   std::uint64_t lands = 0;
   int block_row = -1;
+  RowProjection rp{nullptr, nullptr, o, m, k.fx, k.fy, cx, cy, focal};
   for (int y = ty0; y <= ty1; ++y) {
     if (y / block != block_row) {
       block_row = y / block;
       lands = blocks_landing(view, cam, level, block, block_row, tx0 / block, tx1 / block, o, m,
                              bounds);
     }
+    ProjectedRow& cur = memory.rows[static_cast<std::size_t>(y) & 1u];
+    const ProjectedRow& prev = memory.rows[(static_cast<std::size_t>(y) & 1u) ^ 1u];
+    const std::size_t row_start = static_cast<std::size_t>(y) * res;
+    rp.depth = depth.data() + row_start;
+    rp.texels = texels.data() + row_start;
     const WarpLevels::Span span = rows[static_cast<std::size_t>(y)];
     const int first = std::max(static_cast<int>(span.first), tx0);
     const int last = std::min(static_cast<int>(span.last), tx1 + 1);
-    bool have_left = false;
-    float left_u = 0.0f;
-    float left_v = 0.0f;
-    float left_dist = 0.0f;
-    for (int x = first; x < last; ++x) {
+    // Runs of the blocks that may land where they are used (a texel beside a culled block has
+    // no neighbour there: the culled texels are not projected).
+    for (int x = first; x < last;) {
       if (((lands >> static_cast<unsigned>(x / block)) & 1u) == 0) {
-        have_left = false;  // the rest of this block lands nowhere it is used
-        x = (x / block + 1) * block - 1;
+        x = (x / block + 1) * block;
         continue;
       }
-      const std::size_t t = static_cast<std::size_t>(y) * res + static_cast<std::size_t>(x);
-      const auto xi = static_cast<std::size_t>(x);
-      const std::uint16_t code = depth[t];
-      if (code == kDepthEmpty) {
-        have_left = false;
-        continue;
+      int end = (x / block + 1) * block;
+      while (end < last && ((lands >> static_cast<unsigned>(end / block)) & 1u) != 0) {
+        end += block;
       }
-      const float dist = depth_near_ + static_cast<float>(code) * depth_scale_;
-      const WarpLevels::Texel& tx = texels[t];
-      const glm::vec3 p = o + m * (dist * tx.direction);
-      if (p.z <= kNearest) {
-        have_left = false;
-        continue;
+      end = std::min(end, last);
+      project_texels(rp, y, x, end, cur, memory);
+      reach_texels(y, x, end, cur, prev, memory);
+      for (int t = x; t < end; ++t) {
+        const auto i = static_cast<std::size_t>(t);
+        if (cur.row[i + 1] != y) {
+          continue;  // empty, or behind the view
+        }
+        const float u = cur.u[i + 1];
+        const float v = cur.v[i + 1];
+        if (u < u_lo || u > u_hi || v < v_lo || v > v_hi) {
+          continue;  // lands outside the pixels that use this camera
+        }
+        splat(view, cam, rect, u, v, memory.radius[i], memory.z[i]);
       }
-      const float inv_z = 1.0f / p.z;
-      const float u = k.fx * p.x * inv_z + cx;
-      const float v = k.fy * p.y * inv_z + cy;
-      // The splat reaches the neighbours on its surface already drawn (left, above), so the
-      // gap to each is covered whatever the surface's slant: every point of the cell between
-      // this texel and its left, upper and upper-left neighbours lies within the longest of
-      // the cell's sides and diagonals of a corner. A texel seen face on spans `step` pixels:
-      // a lone texel, or one where the surface turns away and its texels crowd together,
-      // still reaches that far.
-      const float jump = kSteepestSlope * dist * tx.angle + tolerance_;
-      const bool left = have_left && std::abs(dist - left_dist) <= jump;
-      const bool up = memory.row[xi] == y - 1 && std::abs(dist - memory.dist[xi]) <= jump;
-      const glm::vec2 dl = left ? glm::vec2(u - left_u, v - left_v) : glm::vec2(0.0f);
-      const glm::vec2 du = up ? glm::vec2(u - memory.u[xi], v - memory.v[xi]) : glm::vec2(0.0f);
-      const auto chebyshev = [](const glm::vec2& d) {
-        return std::max(std::abs(d.x), std::abs(d.y));
-      };
-      const float step = tx.angle * dist * focal * inv_z;
-      const float reach =
-          std::max({step, chebyshev(dl), chebyshev(du), chebyshev(dl + du), chebyshev(dl - du)});
-      const float radius = std::clamp(reach, 1.0f, kLargestSplat);
-      have_left = true;
-      left_u = u;
-      left_v = v;
-      left_dist = dist;
-      memory.u[xi] = u;
-      memory.v[xi] = v;
-      memory.dist[xi] = dist;
-      memory.row[xi] = y;
-      if (u < u_lo || u > u_hi || v < v_lo || v > v_hi) {
-        continue;  // lands outside the pixels that use this camera
-      }
-      splat(view, cam, rect, u, v, radius, p.z);
+      x = end;
     }
+  }
+}
+
+// One texel's projection: where it lands, at what view depth, its footprint there.
+void CpuWarp::project_texel(const RowProjection& rp, std::int32_t y, int x, ProjectedRow& cur,
+                            RowMemory& memory) const noexcept {
+  const auto i = static_cast<std::size_t>(x);
+  const std::uint16_t code = rp.depth[i];
+  const float dist = depth_near_ + static_cast<float>(code) * depth_scale_;
+  const WarpLevels::Texel& tx = rp.texels[i];
+  const glm::vec3 p = rp.o + rp.m * (dist * tx.direction);
+  const bool seen = code != kDepthEmpty && p.z > kNearest;
+  const float inv_z = 1.0f / (seen ? p.z : 1.0f);  // what is not seen is not used
+  cur.u[i + 1] = rp.fx * p.x * inv_z + rp.cx;
+  cur.v[i + 1] = rp.fy * p.y * inv_z + rp.cy;
+  cur.dist[i + 1] = dist;
+  cur.row[i + 1] = seen ? y : -2;
+  memory.z[i] = p.z;
+  memory.step[i] = tx.angle * dist * rp.focal * inv_z;
+  memory.jump[i] = kSteepestSlope * dist * tx.angle + tolerance_;
+}
+
+// project_texel() four texels a step: the same arithmetic in the same order, lane by lane.
+void CpuWarp::project_texels(const RowProjection& rp, std::int32_t y, int x0, int x1,
+                             ProjectedRow& cur, RowMemory& memory) const noexcept {
+  int x = x0;
+  const glm::mat3& m = rp.m;
+  for (; x + kLanes <= x1; x += kLanes) {
+    const auto i = static_cast<std::size_t>(x);
+    const std::uint16_t* c = rp.depth + i;
+    const WarpLevels::Texel* t = rp.texels + i;
+    const i32x4 code{c[0], c[1], c[2], c[3]};
+    const f32x4 dist = depth_near_ + __builtin_convertvector(code, f32x4) * depth_scale_;
+    const f32x4 dx =
+        f32x4{t[0].direction.x, t[1].direction.x, t[2].direction.x, t[3].direction.x} * dist;
+    const f32x4 dy =
+        f32x4{t[0].direction.y, t[1].direction.y, t[2].direction.y, t[3].direction.y} * dist;
+    const f32x4 dz =
+        f32x4{t[0].direction.z, t[1].direction.z, t[2].direction.z, t[3].direction.z} * dist;
+    const f32x4 angle{t[0].angle, t[1].angle, t[2].angle, t[3].angle};
+    // glm's m * v: column by column, then o + it.
+    const f32x4 px = rp.o.x + (m[0].x * dx + m[1].x * dy + m[2].x * dz);
+    const f32x4 py = rp.o.y + (m[0].y * dx + m[1].y * dy + m[2].y * dz);
+    const f32x4 pz = rp.o.z + (m[0].z * dx + m[1].z * dy + m[2].z * dz);
+    const i32x4 seen = (code != i32x4{} + kDepthEmpty) & (pz > kNearest);
+    const f32x4 inv_z = 1.0f / (seen != 0 ? pz : splat4(1.0f));
+    store4(cur.u.data() + i + 1, rp.fx * px * inv_z + rp.cx);
+    store4(cur.v.data() + i + 1, rp.fy * py * inv_z + rp.cy);
+    store4(cur.dist.data() + i + 1, dist);
+    store4(cur.row.data() + i + 1, seen != 0 ? i32x4{} + y : i32x4{} - 2);
+    store4(memory.z.data() + i, pz);
+    store4(memory.step.data() + i, angle * dist * rp.focal * inv_z);
+    store4(memory.jump.data() + i, kSteepestSlope * dist * angle + tolerance_);
+  }
+  for (; x < x1; ++x) {
+    project_texel(rp, y, x, cur, memory);
+  }
+}
+
+// The splat reaches the neighbours on its surface already drawn (left, above), so the gap to
+// each is covered whatever the surface's slant: every point of the cell between this texel and
+// its left, upper and upper-left neighbours lies within the longest of the cell's sides and
+// diagonals of a corner. A texel seen face on spans `step` pixels: a lone texel, or one where
+// the surface turns away and its texels crowd together, still reaches that far.
+void CpuWarp::reach_texel(std::int32_t y, int x, const ProjectedRow& cur, const ProjectedRow& prev,
+                          RowMemory& memory) const noexcept {
+  const auto i = static_cast<std::size_t>(x);
+  const float dist = cur.dist[i + 1];
+  const float jump = memory.jump[i];
+  const float u = cur.u[i + 1];
+  const float v = cur.v[i + 1];
+  const bool left = cur.row[i] == y && std::abs(dist - cur.dist[i]) <= jump;
+  const bool up = prev.row[i + 1] == y - 1 && std::abs(dist - prev.dist[i + 1]) <= jump;
+  const glm::vec2 dl = left ? glm::vec2(u - cur.u[i], v - cur.v[i]) : glm::vec2(0.0f);
+  const glm::vec2 du = up ? glm::vec2(u - prev.u[i + 1], v - prev.v[i + 1]) : glm::vec2(0.0f);
+  const auto chebyshev = [](const glm::vec2& d) { return std::max(std::abs(d.x), std::abs(d.y)); };
+  const float reach = std::max(
+      {memory.step[i], chebyshev(dl), chebyshev(du), chebyshev(dl + du), chebyshev(dl - du)});
+  memory.radius[i] = std::clamp(reach, 1.0f, kLargestSplat);
+}
+
+// reach_texel() four texels a step.
+void CpuWarp::reach_texels(std::int32_t y, int x0, int x1, const ProjectedRow& cur,
+                           const ProjectedRow& prev, RowMemory& memory) const noexcept {
+  int x = x0;
+  for (; x + kLanes <= x1; x += kLanes) {
+    const auto i = static_cast<std::size_t>(x);
+    const f32x4 dist = load4(cur.dist.data() + i + 1);
+    const f32x4 jump = load4(memory.jump.data() + i);
+    const f32x4 u = load4(cur.u.data() + i + 1);
+    const f32x4 v = load4(cur.v.data() + i + 1);
+    const i32x4 left =
+        (load4(cur.row.data() + i) == y) & (abs4(dist - load4(cur.dist.data() + i)) <= jump);
+    const i32x4 up = (load4(prev.row.data() + i + 1) == y - 1) &
+                     (abs4(dist - load4(prev.dist.data() + i + 1)) <= jump);
+    const f32x4 zero{};
+    const f32x4 dlx = left != 0 ? u - load4(cur.u.data() + i) : zero;
+    const f32x4 dly = left != 0 ? v - load4(cur.v.data() + i) : zero;
+    const f32x4 dux = up != 0 ? u - load4(prev.u.data() + i + 1) : zero;
+    const f32x4 duy = up != 0 ? v - load4(prev.v.data() + i + 1) : zero;
+    const auto chebyshev = [](f32x4 a, f32x4 b) { return max4(abs4(a), abs4(b)); };
+    const f32x4 reach =
+        max4(max4(max4(load4(memory.step.data() + i), chebyshev(dlx, dly)), chebyshev(dux, duy)),
+             max4(chebyshev(dlx + dux, dly + duy), chebyshev(dlx - dux, dly - duy)));
+    store4(memory.radius.data() + i, min4(max4(reach, splat4(1.0f)), splat4(kLargestSplat)));
+  }
+  for (; x < x1; ++x) {
+    reach_texel(y, x, cur, prev, memory);
   }
 }
 

@@ -82,10 +82,28 @@ class CpuWarp {
     std::uint32_t x0, y0, x1, y1;  // pixels [x0, x1) x [y0, y1) of the view
     [[nodiscard]] std::uint32_t width() const noexcept { return x1 - x0; }
   };
-  // The previous row's projected texels (per lane): where each landed and at what distance.
-  struct RowMemory {
+  // Projected texels of two rows of a level (per lane), the one being warped and the one
+  // before it, swapped row by row: where each landed, at what distance, and which row
+  // projected it there (a texel the row did not project keeps an older row's). Entry x + 1 is
+  // texel x (entry 0 stands left of texel 0, never projected), so that a texel's left
+  // neighbour is read as a vector too.
+  struct ProjectedRow {
     std::vector<float> u, v, dist;
-    std::vector<std::int32_t> row;  // the level row the entry belongs to
+    std::vector<std::int32_t> row;
+  };
+  struct RowMemory {
+    std::array<ProjectedRow, 2> rows;
+    // The row being warped, entry x for texel x: view depth, the texel's footprint (pixels),
+    // the depth step that still counts as its surface, the splat's radius.
+    std::vector<float> z, step, jump, radius;
+  };
+  // What a row's texels are projected with.
+  struct RowProjection {
+    const std::uint16_t* depth;       // the level's row
+    const WarpLevels::Texel* texels;  // the level's row
+    glm::vec3 o;
+    glm::mat3 m;
+    float fx, fy, cx, cy, focal;
   };
   struct View {
     const Intrinsics* k;
@@ -101,6 +119,17 @@ class CpuWarp {
                                         std::uint32_t cam) const noexcept;
   void locate_rows(const View& view, std::uint32_t first, std::uint32_t stride) noexcept;
   void warp_camera(const View& view, std::uint16_t cam, RowMemory& memory) noexcept;
+  // Texels [x0, x1) of row y: projected into `cur`, and their splats' radii (reaching the
+  // neighbours on their surface: left in `cur`, above in `prev`) into memory's current row.
+  // Four texels a step, the scalar twin for the rest.
+  void project_texels(const RowProjection& rp, std::int32_t y, int x0, int x1, ProjectedRow& cur,
+                      RowMemory& memory) const noexcept;
+  void project_texel(const RowProjection& rp, std::int32_t y, int x, ProjectedRow& cur,
+                     RowMemory& memory) const noexcept;
+  void reach_texels(std::int32_t y, int x0, int x1, const ProjectedRow& cur,
+                    const ProjectedRow& prev, RowMemory& memory) const noexcept;
+  void reach_texel(std::int32_t y, int x, const ProjectedRow& cur, const ProjectedRow& prev,
+                   RowMemory& memory) const noexcept;
   void splat(const View& view, std::uint16_t cam, const Rect& rect, float u, float v, float radius,
              float z) noexcept;
   [[nodiscard]] std::size_t candidates(std::size_t pixel, std::array<float, 6>& z) const noexcept;

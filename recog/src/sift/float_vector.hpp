@@ -1,52 +1,21 @@
 #pragma once
-// Four floats as one value, written with GCC's vector extensions so that the same source
-// becomes SSE on x86-64 (the baseline ISA) and NEON on aarch64: the width both have. Loads and
-// stores go through the unaligned variant: image rows start anywhere.
+// SIFT's four-float helpers: platform's f32x4 (SSE on x86-64, NEON on aarch64) and an atan2.
 
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 #include <numbers>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#elif defined(__ARM_NEON)
-#include <arm_neon.h>
-#endif
+#include "lfr/platform/float4.hpp"
 
 namespace lfr::recog::detail {
 
-using f32x4 = float __attribute__((vector_size(16)));
-using i32x4 = std::int32_t __attribute__((vector_size(16)));
-using f32x4_unaligned = float __attribute__((vector_size(16), aligned(4)));
-
-inline constexpr int kLanes = 4;
-
-inline f32x4 load4(const float* p) noexcept {
-  return *reinterpret_cast<const f32x4_unaligned*>(p);
-}
-
-inline void store4(float* p, f32x4 v) noexcept {
-  *reinterpret_cast<f32x4_unaligned*>(p) = v;
-}
-
-inline f32x4 splat4(float v) noexcept {
-  return f32x4{v, v, v, v};
-}
-
-inline f32x4 sqrt4(f32x4 v) noexcept {
-#if defined(__SSE2__)
-  return _mm_sqrt_ps(v);
-#elif defined(__ARM_NEON) && defined(__aarch64__)
-  return vsqrtq_f32(v);
-#else
-  return f32x4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
-#endif
-}
-
-inline f32x4 abs4(f32x4 v) noexcept {
-  return v < 0.0f ? -v : v;
-}
+using lfr::abs4;
+using lfr::f32x4;
+using lfr::i32x4;
+using lfr::kLanes;
+using lfr::load4;
+using lfr::splat4;
+using lfr::sqrt4;
+using lfr::store4;
 
 // atan2(y, x) in [0, 2pi), to about 1e-5 rad (OpenCV's fastAtan2 polynomial), lane by lane
 // with selects instead of branches. fast_atan2 below is the same arithmetic for one value.
