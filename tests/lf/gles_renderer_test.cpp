@@ -92,36 +92,20 @@ INSTANTIATE_TEST_SUITE_P(Modes, GlesParity,
                                            RenderMode::warp),
                          [](const auto& param) { return std::string(lfr::lf::name(param.param)); });
 
-// bc1_bc4's depth kept in its BC4 blocks on the GPU (an RG32UI texel a block, decoded in the
-// shader: a quarter of the codes' memory) gives the codes the CPU decodes, to the last bit:
-// every mode renders what the decoded codes render, and the view shows what the CPU renders
-// from the same file.
-TEST(GlesRenderer, SamplesBc4DepthBlocksAsTheDecodedCodes) {
-  lfr::testing::GlFixture gl;
-  LFR_NEED_GL(gl);
-  if (!lfr::lf::can_encode(lfr::lf::Codec::bc1_bc4)) {
-    GTEST_SKIP() << "this build has no bc1_bc4 encoder";
-  }
-  const auto lf = lfr::testing::acquire_file(two_spheres(), 2, 64, lfr::lf::Codec::bc1_bc4);
-  // Both of BC4's palettes are read: six values between the endpoints (a0 > a1), and four with
-  // 0 and 255 (the empty code) beside them.
-  std::array<std::size_t, 2> palettes{};
-  const auto depth_blocks = lf->file().depth();
-  for (std::size_t b = 0; b + 8 <= depth_blocks.size(); b += 8) {
-    if (depth_blocks[b] != depth_blocks[b + 1]) {  // not one value
-      ++palettes[depth_blocks[b] > depth_blocks[b + 1] ? 0 : 1];
-    }
-  }
-  EXPECT_GT(palettes[0], 1000u);
-  EXPECT_GT(palettes[1], 1000u) << palettes[0];
+// Depth kept in its blocks on the GPU (an RG32UI texel a block, decoded in the shader: a
+// quarter of the codes' memory) gives the codes the CPU decodes, to the last bit: every mode
+// renders what the decoded codes render, and the view shows what the CPU renders from the same
+// file.
+void expect_blocks_render_as_the_decoded_codes(const lfr::lf::EglContext& context,
+                                               const lfr::lf::LightFieldFile& file) {
   lfr::lf::GlesRendererOptions codes;
   codes.depth_blocks = false;
-  auto native = GlesRenderer::create(*gl.context, lf->file());
-  auto decoded = GlesRenderer::create(*gl.context, lf->file(), {}, codes);
+  auto native = GlesRenderer::create(context, file);
+  auto decoded = GlesRenderer::create(context, file, {}, codes);
   ASSERT_TRUE(native && decoded);
   EXPECT_TRUE(native->samples_depth_natively());
   EXPECT_FALSE(decoded->samples_depth_natively());
-  const auto cpu = CpuRenderer::create(lf->file()).value();
+  const auto cpu = CpuRenderer::create(file).value();
   for (const RenderMode mode : lfr::lf::kAllRenderModes) {
     for (const Pose& pose : views()) {
       Image a(kView.pixels());
@@ -137,9 +121,47 @@ TEST(GlesRenderer, SamplesBc4DepthBlocksAsTheDecodedCodes) {
       EXPECT_GT(p.covered, 500u);
       EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0) << lfr::lf::name(mode);
       EXPECT_GE(p.iou, 0.99) << lfr::lf::name(mode);
-      EXPECT_LE(p.mean_depth_error, 0.01 * lf->file().info().object_radius) << lfr::lf::name(mode);
+      EXPECT_LE(p.mean_depth_error, 0.01 * file.info().object_radius) << lfr::lf::name(mode);
     }
   }
+}
+
+// bc1_bc4's BC4 blocks, both of whose palettes are read: six values between the endpoints
+// (a0 > a1), and four with 0 and 255 (the empty code) beside them. The pyramid's finest
+// cells come from the blocks (bc4_bounds), not uploaded.
+TEST(GlesRenderer, SamplesBc4DepthBlocksAsTheDecodedCodes) {
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  if (!lfr::lf::can_encode(lfr::lf::Codec::bc1_bc4)) {
+    GTEST_SKIP() << "this build has no bc1_bc4 encoder";
+  }
+  const auto lf = lfr::testing::acquire_file(two_spheres(), 2, 64, lfr::lf::Codec::bc1_bc4);
+  std::array<std::size_t, 2> palettes{};
+  const auto depth_blocks = lf->file().depth();
+  for (std::size_t b = 0; b + 8 <= depth_blocks.size(); b += 8) {
+    if (depth_blocks[b] != depth_blocks[b + 1]) {  // not one value
+      ++palettes[depth_blocks[b] > depth_blocks[b + 1] ? 0 : 1];
+    }
+  }
+  EXPECT_GT(palettes[0], 1000u);
+  EXPECT_GT(palettes[1], 1000u) << palettes[0];
+  expect_blocks_render_as_the_decoded_codes(*gl.context, lf->file());
+}
+
+// etc2_eac's EAC R11 blocks, their coverage the ETC2 colour's punch-through alpha sampled as
+// stored; blocks of the finest multiplier (0: steps of 1) and coarser ones are both read.
+TEST(GlesRenderer, SamplesEacDepthBlocksAsTheDecodedCodes) {
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  const auto lf = lfr::testing::acquire_file(two_spheres(), 2, 64, lfr::lf::Codec::etc2_eac);
+  std::array<std::size_t, 2> multipliers{};  // 0, others
+  const auto depth_blocks = lf->file().depth();
+  for (std::size_t b = 0; b + 8 <= depth_blocks.size(); b += 8) {
+    ++multipliers[(std::to_integer<unsigned>(depth_blocks[b + 1]) >> 4) == 0 ? 0 : 1];
+  }
+  EXPECT_GT(multipliers[0], 100u) << multipliers[1];
+  EXPECT_GT(multipliers[1], 100u) << multipliers[0];
+  expect_blocks_render_as_the_decoded_codes(*gl.context, lf->file());
 }
 
 // robust_score()'s sums from two renderers whose images differ by the parity bounds: per

@@ -23,6 +23,7 @@
 #include "lfr/lf/geometry/parabolic_map.hpp"
 #include "lfr/lf/render/depth_pyramid.hpp"
 #include "lfr/lf/storage/codec.hpp"
+#include "lfr/platform/byte_order.hpp"
 #include "render/ray_cast_geometry.hpp"
 
 namespace lfr::lf {
@@ -69,15 +70,18 @@ std::string program_source(std::string_view body, int mode, std::string_view pre
 
 // What the shaders that read depth maps (the ray caster, the warp) are given: how to read a
 // code from the depth texture the host uploaded.
-std::string depth_prelude(bool bc4_blocks) {
-  return std::string("#define DEPTH_BC4 ") + (bc4_blocks ? "1\n" : "0\n") + shaders::kDepthCodeGlsl;
+// `blocks`: the codec whose depth blocks went up (raw: the decoded codes did).
+std::string depth_prelude(Codec blocks) {
+  return std::string("#define DEPTH_BC4 ") + (blocks == Codec::bc1_bc4 ? "1\n" : "0\n") +
+         "#define DEPTH_EAC " + (blocks == Codec::etc2_eac ? "1\n" : "0\n") +
+         shaders::kDepthCodeGlsl;
 }
 
 // Where each level of a camera's pyramid sits in its layer of the pyramid texture: level 0 at
 // the origin, the coarser ones in a column beside it (a quarter less texture than all side by
 // side: 15.8 MB, not 21, for 642 maps of 256x256), and the layer's size. With bc1_bc4's depth
 // blocks on the GPU level 0 is left out (its cells are the blocks: depth_code.glsl's
-// bc4_range) and the column is the layer: 2.6 MB of 8-bit cells, not 7.9.
+// bc4_bounds) and the column is the layer: 2.6 MB of 8-bit cells, not 7.9.
 struct PyramidLayout {
   std::array<GLint, std::size_t{2} * kMaxPyramidLevels> origins{};  // x, y per level
   std::uint32_t width = 0;
@@ -99,6 +103,28 @@ PyramidLayout pyramid_layout(const DepthPyramid& levels, bool finest_in_blocks) 
   p.width = std::max(p.width, 1u);
   p.height = std::max({first, y, 1u});
   return p;
+}
+
+// A pyramid cell's bound (a uint16 depth code) as the 8-bit code whose widening (the codec's,
+// depth_code.glsl's widen_code8) still bounds it: for a minimum the largest whose widening is
+// at most the code, for a maximum the smallest at least it. Exact for codes that are 8-bit
+// ones widened (bc1_bc4's); the empty cell (kDepthEmpty, 0) stays empty (kDepth8Empty, 0).
+std::uint8_t narrow_bound(std::uint16_t code, bool maximum) noexcept {
+  if (code == kDepthEmpty) {
+    return kDepth8Empty;
+  }
+  const auto widen = [](unsigned c) { return (c * unsigned{kDepthMaxCode} + 127u) / 254u; };
+  unsigned c = (code * 254u + 32767u) / unsigned{kDepthMaxCode};  // the nearest
+  if (maximum) {
+    while (widen(c) < code) {
+      ++c;
+    }
+  } else {
+    while (c > 0 && widen(c) > code) {
+      --c;
+    }
+  }
+  return static_cast<std::uint8_t>(c);
 }
 
 // Whether the driver samples `codec`'s colour blocks as the file stores them: BC1 for
@@ -204,8 +230,9 @@ struct GlesRenderer::State {
   const EglContext* context = nullptr;
   LightFieldInfo info;
   GlesRendererOptions options;
-  bool native_colour = false;                        // colour sampled in its stored S3TC blocks
-  bool native_depth = false;                         // depth sampled in its stored BC4 blocks
+  bool native_colour = false;  // colour sampled in its stored S3TC blocks
+  bool native_depth = false;   // depth sampled in its stored blocks (BC4 or EAC R11: info.codec)
+  bool bc4_depth = false;      // native_depth, and they are BC4 (8-bit codes)
   std::array<std::optional<GlProgram>, kModes> ray;  // by RenderMode
   std::array<RayUniforms, kModes> ray_uniforms{};
   std::optional<GlProgram> warp;  // RenderMode::warp's first pass (warp.vert)
@@ -382,11 +409,13 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
   // block codecs' colour blocks go up as they are stored where the driver samples them
   // (samples_colour_blocks): a quarter or a third of the memory, and texel fetches decode them.
   // Depth goes up as the exact codes the CPU decodes (agreement tests and the pyramid compare
-  // codes): bc1_bc4's BC4 blocks as they are stored, one block an RG32UI texel that
-  // depth_code.glsl decodes, else the decoded codes (EAC's coverage is the colour's alpha and
-  // dxt3's depth shares its colour blocks: both decoded for now).
+  // codes): bc1_bc4's BC4 blocks and etc2_eac's EAC R11 blocks as they are stored, one block an
+  // RG32UI texel that depth_code.glsl decodes (EAC's coverage from the ETC2 colour's alpha,
+  // sampled as stored), else the decoded codes (dxt3's depth shares its colour blocks).
   native_colour = samples_colour_blocks(context->info().extensions, info.codec);
-  native_depth = options.depth_blocks && info.codec == Codec::bc1_bc4;
+  bc4_depth = options.depth_blocks && info.codec == Codec::bc1_bc4;
+  native_depth =
+      bc4_depth || (options.depth_blocks && info.codec == Codec::etc2_eac && native_colour);
   if (!native_depth && prepared.depth() == nullptr) {
     return unexpected(failure(Error::invalid_argument, "the preparation has no decoded depth"));
   }
@@ -407,6 +436,10 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
   } else {
     glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R16UI, r, r, cams);
   }
+  // EAC's blocks are big-endian 64-bit words: they go up as (high half, low half).
+  const std::size_t map_blocks = std::size_t{info.resolution / 4} * (info.resolution / 4);
+  std::vector<std::uint32_t> eac_words(
+      info.codec == Codec::etc2_eac && native_depth ? 2 * map_blocks : 0);
   for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
     const void* colour_data = prepared.colour_map(cam).data();
     const void* depth_data = prepared.depth_map(cam).data();
@@ -421,10 +454,20 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
                       colour_data);
     }
     glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
-    if (native_depth) {  // a block's 8 bytes as two little-endian words
+    if (native_depth) {
+      const void* words = lf.depth_map(cam).data();  // BC4: 8 bytes as two little-endian words
       static_assert(std::endian::native == std::endian::little);
+      if (!eac_words.empty()) {
+        const std::byte* eac = lf.depth_map(cam).data();
+        for (std::size_t b = 0; b < map_blocks; ++b) {
+          const std::uint64_t w = get_be64(eac + b * 8);
+          eac_words[2 * b] = static_cast<std::uint32_t>(w >> 32);
+          eac_words[2 * b + 1] = static_cast<std::uint32_t>(w);
+        }
+        words = eac_words.data();
+      }
       glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, blocks_across, blocks_across, 1,
-                      GL_RG_INTEGER, GL_UNSIGNED_INT, lf.depth_map(cam).data());
+                      GL_RG_INTEGER, GL_UNSIGNED_INT, words);
     } else {
       glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RED_INTEGER,
                       GL_UNSIGNED_SHORT, depth_data);
@@ -449,11 +492,12 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
 
   // The pyramid: each camera's levels in one layer (pyramid_layout).
   static_assert(DepthPyramid::kFirstLevel == 2, "the finest cells are BC4 blocks");
-  const PyramidLayout layout = pyramid_layout(levels, native_depth);
+  const PyramidLayout layout = pyramid_layout(levels, bc4_depth);
   const std::uint32_t width = layout.width;
   const std::uint32_t height = layout.height;
-  // With bc1_bc4's blocks every code is an 8-bit one widened: the cells go up as those (RG8UI,
-  // half the texture; depth_code.glsl widens them back).
+  // With depth blocks the cells go up as 8-bit codes (RG8UI, half the texture; depth_code.glsl
+  // widens them back): bc1_bc4's exactly (each is an 8-bit code widened), etc2_eac's 11-bit
+  // ones rounded outwards (narrow_bound()), at most 1/254 of the depth range looser.
   std::vector<std::uint16_t> cells(std::size_t{width} * height * 2, 0);
   std::vector<std::uint8_t> narrow(native_depth ? cells.size() : 0);
   glGenTextures(1, &pyramid);
@@ -474,10 +518,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
         }
       }
     }
-    for (std::size_t i = 0; i < narrow.size(); ++i) {  // the widening undone, exactly
-      narrow[i] = cells[i] == kDepthEmpty
-                      ? kDepth8Empty
-                      : static_cast<std::uint8_t>((cells[i] * 254u + 32767u) / 65534u);
+    for (std::size_t i = 0; i < narrow.size(); ++i) {  // minimum, maximum, minimum, ...
+      narrow[i] = narrow_bound(cells[i], i % 2 == 1);
     }
     glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, static_cast<GLint>(cam),
                     static_cast<GLsizei>(width), static_cast<GLsizei>(height), 1, GL_RG_INTEGER,
@@ -528,8 +570,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
 expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     const detail::RayCastGeometry& g, const Icosphere& sphere, const DepthPyramid& levels,
     const ParabolicMap& map, const RenderSettings& settings) {
-  const std::string depth_reader = depth_prelude(native_depth);
-  const PyramidLayout layout = pyramid_layout(levels, native_depth);
+  const std::string depth_reader = depth_prelude(native_depth ? info.codec : Codec::raw);
+  const PyramidLayout layout = pyramid_layout(levels, bc4_depth);
   for (int mode = 0; mode < static_cast<int>(kModes); ++mode) {
     if ((options.modes & mode_bit(static_cast<RenderMode>(mode))) == 0) {
       continue;  // not asked for: neither compiled nor kept
@@ -585,7 +627,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     glUseProgram(warp->id());
     const GLuint id = warp->id();
     auto u = [id](const char* name) { return glGetUniformLocation(id, name); };
-    glUniform1i(u("u_depth"), 1);  // bind_light_field()'s units
+    glUniform1i(u("u_colour"), 0);  // bind_light_field()'s units (the colour for EAC's coverage)
+    glUniform1i(u("u_depth"), 1);
     glUniform1i(u("u_cameras"), 3);
     glUniform1i(u("u_resolution"), static_cast<GLint>(info.resolution));
     glUniform1f(u("u_half_res"), g.half_res);

@@ -1,14 +1,15 @@
 // A camera's depth code at a texel, exactly as the CPU's decoder gives it (storage/codec.cpp),
-// from the depth texture the host uploaded: R16UI codes (0xFFFF empty), or, with DEPTH_BC4 1,
-// the file's own BC4 blocks as RG32UI, one block a texel (a quarter of R16UI's memory),
-// decoded here. Not as RGTC1: GL leaves the precision of BC4's interpolated values to the
-// driver (llvmpipe's differ from the integer decoder's by one in ~18 % of random texels), and
-// the pyramid, the agreement tests and parity with the CPU need the exact codes. The host
-// defines DEPTH_BC4 and inserts this before the shader's body, so every name carries its
-// precision.
+// from the depth texture the host uploaded: R16UI codes (0xFFFF empty), or the file's own
+// blocks, one block an RG32UI texel (a quarter of R16UI's memory), decoded here: with
+// DEPTH_BC4 1 bc1_bc4's BC4, with DEPTH_EAC 1 etc2_eac's EAC R11, whose coverage is the ETC2
+// colour's punch-through alpha. Not as RGTC1 or EAC textures: GL leaves the precision of BC4's
+// interpolated values to the driver (llvmpipe's differ from the integer decoder's by one in
+// ~18 % of random texels), and the pyramid, the agreement tests and parity with the CPU need
+// the exact codes. The host defines DEPTH_BC4 and DEPTH_EAC and inserts this before the
+// shader's body, so every name carries its precision.
 
-#if DEPTH_BC4
-uniform highp usampler2DArray u_depth;
+// The colour maps (one layer a camera), declared here for the depth of etc2_eac.
+uniform highp sampler2DArray u_colour;
 
 // An 8-bit depth code widened to the uint16 scale as the codec widens it (255: empty): the
 // pyramid, too, holds 8-bit codes with the blocks (RG8UI, half of RG16UI).
@@ -17,6 +18,9 @@ highp uint widen_code8(highp uint c) {
   highp uint wide = c * 258u + (c >= 64u ? 1u : 0u) + (c >= 191u ? 1u : 0u);
   return c == 255u ? 65535u : wide;
 }
+
+#if DEPTH_BC4
+uniform highp usampler2DArray u_depth;
 
 // Bc4Block::entry: palette entry k of a block with endpoints a0, a1, as an 8-bit code (255:
 // empty). Without branches (the lanes of a SIMD group take different ones): entry 0 is a0, 1 is
@@ -66,6 +70,34 @@ highp uvec2 bc4_bounds(highp ivec3 block) {
   return empty ? uvec2(255u, 0u) : uvec2(zero ? 0u : low, high);
 }
 
+#elif DEPTH_EAC
+// A block's big-endian 64-bit word as (bits 63..32, bits 31..0): base 8 bits, multiplier 4,
+// table 4, then 16 3-bit indices, texel (x, y)'s at bit 45 - 3 (4 x + y).
+uniform highp usampler2DArray u_depth;
+
+// EAC's modifier tables (etc_tables.hpp's kEac): each is -m0..-m3 then m0 - 1..m3 - 1, so a
+// table is its four magnitudes, four bits each (a table of 16 entries, not 128, for a
+// software rasteriser that looks each up lane by lane).
+const highp uint kEacMagnitudes[16] = uint[16](0xF963u, 0xDA73u, 0xD852u, 0xD642u, 0xC863u, 0xB973u,
+                                              0xB874u, 0xB853u, 0xA862u, 0xA852u, 0xA842u, 0xA752u,
+                                              0xA743u, 0xA321u, 0x9864u, 0x9753u);
+
+// etc::eac_depth_texel, then empty where the colour is transparent (etc::texel_opaque).
+highp uint depth_code(highp ivec3 texel) {
+  highp uvec2 w = texelFetch(u_depth, ivec3(texel.xy >> 2, texel.z), 0).rg;
+  bool opaque = texelFetch(u_colour, texel, 0).a >= 0.5;
+  highp int bit = 45 - 3 * (((texel.x & 3) << 2) | (texel.y & 3));
+  // The index's three bits: in the high word, the low one, or (bit 30) across the two.
+  highp uint k = (bit >= 32 ? w.x >> (bit - 32) : (w.y >> bit) | (bit == 30 ? w.x << 2 : 0u)) & 7u;
+  highp int m = int((kEacMagnitudes[(w.x >> 16) & 15u] >> ((k & 3u) * 4u)) & 15u);
+  highp int modifier = k < 4u ? -m : m - 1;
+  highp int multiplier = int((w.x >> 20) & 15u);
+  highp int step = multiplier == 0 ? modifier : modifier * multiplier * 8;
+  highp uint v = uint(clamp(int(w.x >> 24) * 8 + 4 + step, 0, 2047));
+  // The codec's widening to the uint16 scale, (v * 65534 + 1023) / 2047 = 32 v + (30 v +
+  // 1023) / 2047, that division as a 17-bit reciprocal (exact for v <= 2047; no 32-bit divide).
+  return opaque ? 32u * v + (((30u * v + 1023u) * 65569u) >> 27) : 65535u;
+}
 #else
 uniform highp usampler2DArray u_depth;
 

@@ -14,9 +14,9 @@ precision highp usampler2D;
 precision highp sampler2DArray;
 precision highp usampler2DArray;
 
-uniform sampler2DArray u_colour;    // RGB8, one layer per camera
-// u_depth and depth_code(): depth_code.glsl, inserted by the host before this
-uniform usampler2DArray u_pyramid;  // min/max per cell (RG16UI; with DEPTH_BC4 RG8UI, from level 1), a layer a camera
+// u_colour (one layer a camera), u_depth and depth_code(): depth_code.glsl, inserted by the
+// host before this
+uniform usampler2DArray u_pyramid;  // min/max per cell (RG16UI; with depth blocks RG8UI, BC4 from level 1), a layer a camera
 uniform sampler2D u_cameras;        // per camera: position, then the columns of to_camera
 uniform sampler2D u_normals;        // per triangle: its three edge-plane normals
 uniform usampler2D u_triangles;     // per triangle: its three camera ids
@@ -296,7 +296,7 @@ uvec2 bounds(int k, int x0, int y0, int x1, int y1) {
   uvec2 c = texelFetch(u_pyramid, ivec3(c0.x, c1.y, layer), 0).rg;
   uvec2 d = texelFetch(u_pyramid, ivec3(c1.x, c1.y, layer), 0).rg;
   uvec2 r = uvec2(min(min(a.x, b.x), min(c.x, d.x)), max(max(a.y, b.y), max(c.y, d.y)));
-#if DEPTH_BC4
+#if DEPTH_BC4 || DEPTH_EAC
   r = uvec2(widen_code8(r.x), widen_code8(r.y));  // 8-bit codes (widening keeps the order)
 #endif
   return r;

@@ -58,8 +58,9 @@ struct GlesRendererOptions {
   std::uint32_t max_height = 480;
   std::uint32_t max_batch = 16;
   // Depth kept in the file's own blocks on the GPU and decoded per fetch in the shader
-  // (bc1_bc4's BC4: a quarter of the decoded codes' memory, the same codes to the last bit);
-  // false uploads the decoded codes instead (faster on llvmpipe, whose texel fetches are slow).
+  // (bc1_bc4's BC4, etc2_eac's EAC R11 with the ETC2 colour's alpha for its coverage: a
+  // quarter of the decoded codes' memory, the same codes to the last bit); false uploads the
+  // decoded codes instead (faster on llvmpipe, whose texel fetches are slow).
   bool depth_blocks = true;
   // The modes whose programs create() builds (mode_bit()s, at least one): each mode is a
   // program of its own (warp two, and its grids' indices), and a software rasteriser keeps
