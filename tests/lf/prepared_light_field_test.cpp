@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include <glm/common.hpp>
@@ -16,6 +17,7 @@
 
 #include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/render/cpu_renderer.hpp"
+#include "lfr/lf/render/depth_pyramid.hpp"
 #include "mesh_support.hpp"
 
 namespace {
@@ -169,6 +171,57 @@ TEST_P(PreparedCodec, DecodesTheSameMapsOnThreadsAndDepthAlone) {
   EXPECT_EQ(PreparedLightField::create(lf->file(), {}, lfr::lf::PreparedMaps::depth_only).error(),
             lfr::lf::Error::invalid_argument)
       << "the warp's levels (prepared by default) need the colour";
+}
+
+// The pyramid and the surface's box are made camera by camera (a block codec's maps decoded
+// one at a time into a scratch map where they stay blocks): however the maps are kept and on
+// however many threads, they are what the whole decoded depth gives at once.
+TEST_P(PreparedCodec, MakesTheSamePyramidAndBoxHoweverItsMapsAreKept) {
+  if (!lfr::lf::can_encode(GetParam())) {
+    GTEST_SKIP() << "this build has no " << lfr::lf::name(GetParam()) << " encoder";
+  }
+  const auto lf = lfr::testing::acquire_file(sphere(), 2, 32, GetParam());
+  const lfr::lf::LightFieldInfo& info = lf->file().info();
+  const auto whole = PreparedLightField::create(lf->file()).value();
+  const auto reference =
+      lfr::lf::DepthPyramid::create(
+          std::span(whole->depth(), std::size_t{info.resolution} * info.resolution * info.cameras),
+          info.resolution, info.cameras)
+          .value();
+  const bool blocks = GetParam() == Codec::bc1_bc4 || GetParam() == Codec::etc2_eac;
+  for (const auto maps : {lfr::lf::PreparedMaps::colour_and_depth,
+                          lfr::lf::PreparedMaps::depth_only, lfr::lf::PreparedMaps::blocks}) {
+    for (const unsigned threads : {1u, 3u}) {
+      lfr::lf::RenderSettings s;
+      s.threads = threads;
+      s.warp = maps == lfr::lf::PreparedMaps::colour_and_depth;
+      const auto p = PreparedLightField::create(lf->file(), s, maps).value();
+      EXPECT_EQ(p->blocks(), blocks && maps == lfr::lf::PreparedMaps::blocks);
+      const lfr::lf::DepthPyramid& got = p->pyramid();
+      ASSERT_EQ(got.level_count(), reference.level_count());
+      for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
+        for (std::size_t l = 0; l < got.level_count(); ++l) {
+          for (std::uint32_t cy = 0; cy < got.level_cells(l); ++cy) {
+            for (std::uint32_t cx = 0; cx < got.level_cells(l); ++cx) {
+              const auto a = got.cell(cam, l, cx, cy);
+              const auto b = reference.cell(cam, l, cx, cy);
+              ASSERT_TRUE(a.min == b.min && a.max == b.max)
+                  << "camera " << cam << " level " << l << " cell " << cx << ", " << cy;
+            }
+          }
+        }
+      }
+      // (The one-thread decoded preparation's box is every object texel's points: the test
+      // SurfaceBoundsAreExactlyEveryObjectTexelsPoints.)
+      const lfr::lf::Bounds box = p->surface_bounds();
+      const lfr::lf::Bounds want = whole->surface_bounds();
+      ASSERT_FALSE(want.empty());
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_EQ(box.min[a], want.min[a]) << threads << " threads, axis " << a;
+        EXPECT_EQ(box.max[a], want.max[a]) << threads << " threads, axis " << a;
+      }
+    }
+  }
 }
 
 // bc1_bc4 kept as the file's blocks holds no decoded copy (1 byte a texel in memory) and the

@@ -82,10 +82,20 @@ TEST_P(GlesCodecParity, BlockCodecsRenderAsTheCpuDecodesThem) {
             GetParam() == lfr::lf::Codec::dxt3       ? ext.texture_compression_s3tc
             : GetParam() == lfr::lf::Codec::etc2_eac ? true  // OpenGL ES 3.0 requires ETC2
                                                      : ext.texture_compression_dxt1);
-  // Rendered from a preparation of the depth alone where the colour blocks are sampled.
+  // Rendered from a preparation of the depth alone where the colour blocks are sampled, and
+  // of nothing decoded where the depth blocks go up too (bc1_bc4's and etc2_eac's).
+  const bool depth_blocks =
+      GetParam() == lfr::lf::Codec::bc1_bc4 || GetParam() == lfr::lf::Codec::etc2_eac;
+  lfr::lf::GlesRendererOptions codes;
+  codes.depth_blocks = false;
   EXPECT_EQ(lfr::lf::GlesRenderer::maps_needed(*context, GetParam()),
+            !gles->samples_codec_natively() ? lfr::lf::PreparedMaps::colour_and_depth
+            : depth_blocks                  ? lfr::lf::PreparedMaps::blocks
+                                            : lfr::lf::PreparedMaps::depth_only);
+  EXPECT_EQ(lfr::lf::GlesRenderer::maps_needed(*context, GetParam(), codes),
             gles->samples_codec_natively() ? lfr::lf::PreparedMaps::depth_only
                                            : lfr::lf::PreparedMaps::colour_and_depth);
+  EXPECT_EQ(gles->samples_depth_natively(), depth_blocks && gles->samples_codec_natively());
   lfr::tools::RandomViews views(3);
   for (int v = 0; v < 3; ++v) {
     const lfr::lf::Pose pose = views.next(info, 2.0f);

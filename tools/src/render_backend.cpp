@@ -31,7 +31,7 @@ expected<RenderBackend, std::string> RenderBackend::open(
       lf::RenderSettings for_gles = settings;
       for_gles.warp = false;
       auto p = lf::PreparedLightField::create(
-          lf, for_gles, lf::GlesRenderer::maps_needed(*b.context_, lf.info().codec));
+          lf, for_gles, lf::GlesRenderer::maps_needed(*b.context_, lf.info().codec, capacity));
       if (!p) {
         return unexpected(std::string(lf::message(p.error())));
       }

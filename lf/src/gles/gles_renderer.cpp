@@ -325,10 +325,16 @@ struct GlesRenderer::State {
   void bind_light_field() const;
 };
 
-PreparedMaps GlesRenderer::maps_needed(const EglContext& context, Codec codec) noexcept {
-  // Colour blocks the driver samples go up as the file holds them: no decoded colour needed.
-  return samples_colour_blocks(context.info().extensions, codec) ? PreparedMaps::depth_only
-                                                                 : PreparedMaps::colour_and_depth;
+PreparedMaps GlesRenderer::maps_needed(const EglContext& context, Codec codec,
+                                       const GlesRendererOptions& options) noexcept {
+  // Colour blocks the driver samples go up as the file holds them: no decoded colour needed;
+  // depth blocks that depth_code.glsl decodes (upload_maps()) no decoded depth either.
+  if (!samples_colour_blocks(context.info().extensions, codec)) {
+    return PreparedMaps::colour_and_depth;
+  }
+  return options.depth_blocks && (codec == Codec::bc1_bc4 || codec == Codec::etc2_eac)
+             ? PreparedMaps::blocks
+             : PreparedMaps::depth_only;
 }
 
 expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& context,
@@ -339,7 +345,8 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
   if (auto ok = context.check_thread(); !ok) {
     return unexpected(failure(ok.error()));
   }
-  auto prepared = PreparedLightField::create(lf, settings, maps_needed(context, lf.info().codec));
+  auto prepared =
+      PreparedLightField::create(lf, settings, maps_needed(context, lf.info().codec, options));
   if (!prepared) {
     return unexpected(failure(prepared.error()));
   }

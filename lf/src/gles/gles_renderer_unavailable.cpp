@@ -22,7 +22,8 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& /
   return unexpected(GlShaderFailure{Error::gl_unavailable, "", "built without GLES"});
 }
 
-PreparedMaps GlesRenderer::maps_needed(const EglContext& /*context*/, Codec /*codec*/) noexcept {
+PreparedMaps GlesRenderer::maps_needed(const EglContext& /*context*/, Codec /*codec*/,
+                                       const GlesRendererOptions& /*options*/) noexcept {
   return PreparedMaps::colour_and_depth;
 }
 

@@ -60,10 +60,8 @@ void merge_columns(const std::uint16_t* codes, std::uint16_t* lo, std::uint16_t*
 
 }  // namespace
 
-expected<DepthPyramid, Error> DepthPyramid::create(std::span<const std::uint16_t> depth,
-                                                   std::uint32_t resolution, std::uint32_t maps) {
-  const std::size_t texels = std::size_t{resolution} * resolution;
-  if (resolution < 1 || resolution > 8192 || depth.size() != texels * maps) {
+expected<DepthPyramid, Error> DepthPyramid::create(std::uint32_t resolution, std::uint32_t maps) {
+  if (resolution < 1 || resolution > 8192) {
     return unexpected(Error::invalid_argument);
   }
   DepthPyramid p;
@@ -78,41 +76,54 @@ expected<DepthPyramid, Error> DepthPyramid::create(std::span<const std::uint16_t
     }
   }
   p.cells_.assign(std::size_t{p.per_map_} * maps, kEmpty);
-  const std::uint32_t first = 1U << kFirstLevel;
-  std::vector<std::uint16_t> column_lo(resolution);
-  std::vector<std::uint16_t> column_hi(resolution);
+  return p;
+}
+
+expected<DepthPyramid, Error> DepthPyramid::create(std::span<const std::uint16_t> depth,
+                                                   std::uint32_t resolution, std::uint32_t maps) {
+  const std::size_t texels = std::size_t{resolution} * resolution;
+  auto p = create(resolution, maps);
+  if (!p || depth.size() != texels * maps) {
+    return unexpected(Error::invalid_argument);
+  }
+  std::vector<std::uint16_t> columns(std::size_t{2} * resolution);
   for (std::uint32_t m = 0; m < maps; ++m) {
-    const std::uint16_t* map = depth.data() + m * texels;
-    Range* block = p.cells_.data() + std::size_t{m} * p.per_map_;
-    const Level& l0 = p.levels_[0];
-    // A band of `first` rows at a time: their texels merged column by column first (eight
-    // at a time), then each cell's columns.
-    for (std::uint32_t y0 = 0; y0 < resolution; y0 += first) {
-      std::fill(column_lo.begin(), column_lo.end(), kDepthEmpty);
-      std::fill(column_hi.begin(), column_hi.end(), std::uint16_t{0});
-      for (std::uint32_t y = y0; y < std::min(y0 + first, resolution); ++y) {
-        const std::uint16_t* codes = map + std::size_t{y} * resolution;
-        std::uint16_t* lo = column_lo.data();
-        std::uint16_t* hi = column_hi.data();
-        merge_columns(codes, lo, hi, resolution);
-      }
-      Range* row = block + l0.offset + std::size_t{y0 / first} * l0.cells;
-      for (std::uint32_t x = 0; x < resolution; ++x) {
-        row[x / first] = merge(row[x / first], {column_lo[x], column_hi[x]});
-      }
+    p->fill_map(m, depth.subspan(m * texels, texels), columns);
+  }
+  return p;
+}
+
+void DepthPyramid::fill_map(std::uint32_t m, std::span<const std::uint16_t> map,
+                            std::span<std::uint16_t> columns) noexcept {
+  const std::uint32_t resolution = resolution_;
+  const std::uint32_t first = 1U << kFirstLevel;
+  std::uint16_t* column_lo = columns.data();
+  std::uint16_t* column_hi = columns.data() + resolution;
+  Range* block = cells_.data() + std::size_t{m} * per_map_;
+  const Level& l0 = levels_[0];
+  // A band of `first` rows at a time: their texels merged column by column first (eight at a
+  // time), then each cell's columns.
+  for (std::uint32_t y0 = 0; y0 < resolution; y0 += first) {
+    std::fill_n(column_lo, resolution, kDepthEmpty);
+    std::fill_n(column_hi, resolution, std::uint16_t{0});
+    for (std::uint32_t y = y0; y < std::min(y0 + first, resolution); ++y) {
+      merge_columns(map.data() + std::size_t{y} * resolution, column_lo, column_hi, resolution);
     }
-    for (std::size_t li = 1; li < p.levels_.size(); ++li) {
-      const Level& fine = p.levels_[li - 1];
-      const Level& coarse = p.levels_[li];
-      for (std::uint32_t y = 0; y < fine.cells; ++y) {
-        for (std::uint32_t x = 0; x < fine.cells; ++x) {
-          Range& c = block[coarse.offset + (y / 2) * coarse.cells + x / 2];
-          c = merge(c, block[fine.offset + y * fine.cells + x]);
-        }
+    Range* row = block + l0.offset + std::size_t{y0 / first} * l0.cells;
+    for (std::uint32_t x = 0; x < resolution; ++x) {
+      row[x / first] = merge(row[x / first], {column_lo[x], column_hi[x]});
+    }
+  }
+  for (std::size_t li = 1; li < levels_.size(); ++li) {
+    const Level& fine = levels_[li - 1];
+    const Level& coarse = levels_[li];
+    for (std::uint32_t y = 0; y < fine.cells; ++y) {
+      for (std::uint32_t x = 0; x < fine.cells; ++x) {
+        Range& c = block[coarse.offset + (y / 2) * coarse.cells + x / 2];
+        c = merge(c, block[fine.offset + y * fine.cells + x]);
       }
     }
   }
-  return p;
 }
 
 DepthPyramid::Range DepthPyramid::bounds(std::uint32_t map, int x0, int y0, int x1,

@@ -1,9 +1,11 @@
 #include "lfr/lf/render/prepared_light_field.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <utility>
+#include <vector>
 
 #include "lfr/lf/storage/codec.hpp"
 #include "lfr/platform/worker_pool.hpp"
@@ -23,32 +25,25 @@ PreparedLightField::~PreparedLightField() = default;
 
 namespace {
 
-// Every camera's maps decoded into `rgb` (may be empty: depth alone) and `codes`, camera by
-// camera on `threads` threads where there are more than one. Decoding (and the first touch of
-// the copy's pages) is most of a block-coded light field's start. (A pool that cannot start
-// leaves it to this thread alone.)
-void decode_all(const LightFieldFile& lf, unsigned threads, std::span<std::uint8_t> rgb,
-                std::span<std::uint16_t> codes) {
-  const LightFieldInfo& info = lf.info();
-  const std::size_t texels = std::size_t{info.resolution} * info.resolution;
-  auto decode = [&](std::size_t cam, std::size_t /*lane*/) noexcept {
-    const auto c = static_cast<std::uint32_t>(cam);
-    decode_maps(info.codec, info.resolution, lf.colour_map(c), lf.depth_map(c),
-                rgb.empty() ? rgb : rgb.subspan(cam * texels * 3, texels * 3),
-                codes.subspan(cam * texels, texels));
-  };
+// Runs body(camera, lane) for every camera, on `threads` threads (lanes 0 .. threads - 1)
+// where there are more than one (a pool that cannot start leaves it to this thread alone).
+template <class Body>
+void for_each_camera(std::uint32_t cameras, unsigned threads, Body&& body) {
   std::unique_ptr<WorkerPool> pool;
   if (threads > 1) {
-    if (auto started = WorkerPool::create(threads, "lfr-decode")) {
+    if (auto started = WorkerPool::create(threads, "lfr-prepare")) {
       pool = std::move(*started);
     }
   }
+  auto task = [&](std::size_t cam, std::size_t lane) noexcept {
+    body(static_cast<std::uint32_t>(cam), lane);
+  };
   if (pool) {
-    pool->run(info.cameras, decode);
-  } else {
-    for (std::size_t cam = 0; cam < info.cameras; ++cam) {
-      decode(cam, 0);
-    }
+    pool->run(cameras, task);
+    return;
+  }
+  for (std::size_t cam = 0; cam < cameras; ++cam) {
+    task(cam, 0);
   }
 }
 
@@ -67,27 +62,26 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
   }
   // make_shared cannot reach the private constructor.
   std::shared_ptr<PreparedLightField> p(new PreparedLightField(lf, settings, std::move(*sphere)));
-  const std::uint32_t res = p->info_.resolution;
-  const std::size_t all_texels = std::size_t{res} * res * p->info_.cameras;
+  const LightFieldInfo& info = p->info_;
+  const std::uint32_t res = info.resolution;
+  const std::size_t texels = std::size_t{res} * res;
+  const std::size_t all_texels = texels * info.cameras;
   const auto depth = lf.depth();
-  // Depth decoded only for the pyramid and the geometry, when the maps stay blocks.
-  LargeBuffer<std::uint16_t> depth_for_start;
-  if (p->info_.codec == Codec::raw &&
+  // Maps kept in their blocks are decoded camera by camera into a lane's scratch map, only
+  // for the pyramid and the geometry; decoded maps are decoded into their copies.
+  bool scratch = false;
+  bool colour_wanted = false;
+  if (info.codec == Codec::raw &&
       reinterpret_cast<std::uintptr_t>(depth.data()) % alignof(std::uint16_t) == 0) {
     p->colour_ = reinterpret_cast<const std::uint8_t*>(lf.colour().data());
     p->depth_ = reinterpret_cast<const std::uint16_t*>(depth.data());
   } else if (maps == PreparedMaps::blocks &&
-             (p->info_.codec == Codec::bc1_bc4 || p->info_.codec == Codec::etc2_eac)) {
-    auto codes = LargeBuffer<std::uint16_t>::create(all_texels);
-    if (!codes) {
-      return unexpected(Error::out_of_memory);
-    }
-    depth_for_start = std::move(*codes);
-    decode_all(lf, settings.threads, {}, depth_for_start.span());
+             (info.codec == Codec::bc1_bc4 || info.codec == Codec::etc2_eac)) {
+    scratch = true;
     p->colour_blocks_ = lf.colour().data();
     p->depth_blocks_ = depth.data();
   } else {
-    const bool colour_wanted = maps != PreparedMaps::depth_only || p->info_.codec == Codec::raw;
+    colour_wanted = maps != PreparedMaps::depth_only || info.codec == Codec::raw;
     if (colour_wanted) {
       auto colour = LargeBuffer<std::uint8_t>::create(all_texels * 3);
       if (!colour) {
@@ -100,25 +94,53 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
       return unexpected(Error::out_of_memory);
     }
     p->depth_copy_ = std::move(*depth_codes);
-    decode_all(lf, settings.threads,
-               colour_wanted ? p->colour_copy_.span() : std::span<std::uint8_t>{},
-               p->depth_copy_.span());
     p->colour_ = colour_wanted ? p->colour_copy_.data() : nullptr;
     p->depth_ = p->depth_copy_.data();
-    if (colour_wanted) {
-      lf.release_resident();  // every map decoded: the file's pages are not read again
-    }
   }
-  const std::uint16_t* codes = p->depth_ != nullptr ? p->depth_ : depth_for_start.data();
-  auto pyramid = DepthPyramid::create(std::span(codes, all_texels), res, p->info_.cameras);
+  auto pyramid = DepthPyramid::create(res, info.cameras);
   if (!pyramid) {
     return unexpected(pyramid.error());
   }
   p->pyramid_ = std::move(*pyramid);
-  p->geometry_ = std::make_unique<const detail::RayCastGeometry>(
-      detail::ray_cast_geometry(p->info_, p->sphere_, p->map_, codes, p->pyramid_, settings));
+  detail::RayCastGeometry geometry = detail::ray_cast_frame(info, p->sphere_, p->map_, settings);
+  const detail::SurfaceBox surface(info, p->map_, p->pyramid_);
+  // Per lane: its bounds of the surface, the pyramid's scratch columns, and with blocks a
+  // decoded map.
+  const std::size_t lanes = std::max<unsigned>(settings.threads, 1);
+  std::vector<detail::SurfaceBox::Bounds> bounds(lanes);
+  std::vector<std::uint16_t> columns(lanes * 2 * res);
+  std::vector<std::uint16_t> decoded(scratch ? lanes * texels : 0);
+  const bool decode = info.codec != Codec::raw || p->depth_copy_.data() != nullptr;
+  // Camera by camera: its maps decoded (a block codec's), its pyramid cells, its part of the
+  // surface's box. Decoding (and the first touch of a copy's pages) is most of a block-coded
+  // light field's start.
+  for_each_camera(info.cameras, settings.threads, [&](std::uint32_t cam, std::size_t lane) {
+    std::span<std::uint16_t> codes =
+        scratch ? std::span(decoded).subspan(lane * texels, texels)
+                : std::span(p->depth_copy_.data() != nullptr ? p->depth_copy_.data() + cam * texels
+                                                             : nullptr,
+                            texels);
+    if (decode) {
+      decode_maps(info.codec, res, lf.colour_map(cam), lf.depth_map(cam),
+                  colour_wanted ? p->colour_copy_.span().subspan(cam * texels * 3, texels * 3)
+                                : std::span<std::uint8_t>{},
+                  codes);
+    }
+    const std::uint16_t* map = decode ? codes.data() : p->depth_ + cam * texels;
+    p->pyramid_.fill_map(cam, std::span(map, texels),
+                         std::span(columns).subspan(lane * 2 * res, 2 * res));
+    surface.grow(geometry, cam, map, p->pyramid_, bounds[lane]);
+  });
+  for (std::size_t l = 1; l < lanes; ++l) {
+    bounds[0].merge(bounds[l]);
+  }
+  detail::set_surface_box(geometry, info, p->map_, bounds[0]);
+  p->geometry_ = std::make_unique<const detail::RayCastGeometry>(std::move(geometry));
+  if (colour_wanted) {
+    lf.release_resident();  // every map decoded: the file's pages are not read again
+  }
   if (settings.warp) {
-    p->warp_levels_ = WarpLevels(p->map_, res, p->info_.cameras, p->colour_, p->depth_,
+    p->warp_levels_ = WarpLevels(p->map_, res, info.cameras, p->colour_, p->depth_,
                                  p->geometry_->tolerance / p->geometry_->depth_scale);
   }
   return std::shared_ptr<const PreparedLightField>(std::move(p));

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
+#include <glm/common.hpp>
 #include <glm/vec3.hpp>
 
 #include "lfr/lf/geometry/camera_frame.hpp"
@@ -55,7 +57,50 @@ inline bool clip_to_box(const glm::vec3& o, const glm::vec3& d, const glm::vec3&
   return t_in <= t_out;
 }
 
-// `depth`: every camera's map of depth codes, map after map; `pyramid` made from them.
+// The geometry but its boxes (cameras, scales, tolerances): what needs no depth.
+[[nodiscard]] RayCastGeometry ray_cast_frame(const LightFieldInfo& info, const Icosphere& sphere,
+                                             const ParabolicMap& map,
+                                             const RenderSettings& settings);
+
+// The bounds of every object texel's surface point, grown camera by camera (in any order, on
+// any thread with a Bounds of its own) from each camera's codes and its pyramid cells.
+class SurfaceBox {
+ public:
+  struct Bounds {
+    glm::vec3 lo{std::numeric_limits<float>::infinity()};
+    glm::vec3 hi{-std::numeric_limits<float>::infinity()};
+    void merge(const Bounds& b) noexcept {
+      lo = glm::min(lo, b.lo);
+      hi = glm::max(hi, b.hi);
+    }
+  };
+  // `info` must outlive this; `pyramid` only gives its shape here.
+  SurfaceBox(const LightFieldInfo& info, const ParabolicMap& map, const DepthPyramid& pyramid);
+  // Grows `box` by map `cam`'s `codes` (resolution^2), `pyramid`'s cells of it made from them.
+  void grow(const RayCastGeometry& g, std::uint32_t cam, const std::uint16_t* codes,
+            const DepthPyramid& pyramid, Bounds& box) const noexcept;
+
+ private:
+  // The directions of a pyramid cell's texels (the same in every camera's frame): each is
+  // within `spread` of the centre's `mid`.
+  struct CellCone {
+    glm::vec3 mid;
+    float cos_spread;
+    float sin_spread;
+  };
+  const LightFieldInfo* info_;
+  bool has_level_;
+  std::uint32_t cells_;                // per side at the level tested
+  std::vector<glm::vec3> directions_;  // every texel's, in the camera's frame
+  std::vector<CellCone> cones_;
+};
+
+// The surface box found, and the box the ray casters clip to (widened).
+void set_surface_box(RayCastGeometry& g, const LightFieldInfo& info, const ParabolicMap& map,
+                     const SurfaceBox::Bounds& box) noexcept;
+
+// All of it at once. `depth`: every camera's map of depth codes, map after map; `pyramid`
+// made from them.
 [[nodiscard]] RayCastGeometry ray_cast_geometry(const LightFieldInfo& info, const Icosphere& sphere,
                                                 const ParabolicMap& map, const std::uint16_t* depth,
                                                 const DepthPyramid& pyramid,

@@ -83,16 +83,19 @@ class GlesRenderer {
                                                         RenderSettings settings = {},
                                                         GlesRendererOptions options = {});
   // From a light field prepared once (its maps decoded, pyramid and geometry built), which
-  // may also serve a CpuRenderer; read only during create(), as is its file. A depth_only
-  // preparation serves where the driver samples the codec's colour blocks (invalid_argument
-  // where it does not). The first overload prepares as maps_needed() says.
+  // may also serve a CpuRenderer; read only during create(), as is its file. A depth_only or
+  // blocks preparation serves where the driver samples the codec's colour blocks, blocks only
+  // with options.depth_blocks (invalid_argument where not). The first overload prepares as
+  // maps_needed() says.
   static expected<GlesRenderer, GlShaderFailure> create(const EglContext& context,
                                                         const PreparedLightField& prepared,
                                                         GlesRendererOptions options = {});
 
-  // The maps a GLES renderer on `context` needs prepared for a light field of `codec`:
-  // depth_only where the driver samples the codec's colour blocks as the file holds them.
-  [[nodiscard]] static PreparedMaps maps_needed(const EglContext& context, Codec codec) noexcept;
+  // The maps a GLES renderer on `context` with `options` needs prepared for a light field of
+  // `codec`: depth_only where the driver samples the codec's colour blocks as the file holds
+  // them, and blocks (nothing kept decoded) where the depth blocks go up too.
+  [[nodiscard]] static PreparedMaps maps_needed(const EglContext& context, Codec codec,
+                                                const GlesRendererOptions& options = {}) noexcept;
 
   GlesRenderer(GlesRenderer&&) noexcept;
   GlesRenderer& operator=(GlesRenderer&&) noexcept;

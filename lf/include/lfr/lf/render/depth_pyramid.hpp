@@ -30,6 +30,13 @@ class DepthPyramid {
   // `depth`: `maps` square maps of `resolution`^2 codes each, map after map.
   static expected<DepthPyramid, Error> create(std::span<const std::uint16_t> depth,
                                               std::uint32_t resolution, std::uint32_t maps);
+  // Every cell empty, for fill_map() to make map by map: a light field whose maps are decoded
+  // one at a time (kept in their blocks) never holds all of them decoded.
+  static expected<DepthPyramid, Error> create(std::uint32_t resolution, std::uint32_t maps);
+  // Map `m`'s cells from its `resolution`^2 codes (`columns`: scratch of 2 x resolution).
+  // Different maps may be filled on different threads at once.
+  void fill_map(std::uint32_t m, std::span<const std::uint16_t> map,
+                std::span<std::uint16_t> columns) noexcept;
 
   // A range that contains every non-empty code of map `map` in the texel rectangle
   // [x0, x1] x [y0, y1] (inclusive; clamped to the map, which may leave it empty). It may be
