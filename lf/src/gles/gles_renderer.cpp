@@ -230,7 +230,7 @@ struct GlesRenderer::State {
   const EglContext* context = nullptr;
   LightFieldInfo info;
   GlesRendererOptions options;
-  bool native_colour = false;  // colour sampled in its stored S3TC blocks
+  bool native_colour = false;  // colour sampled in its stored blocks (S3TC, ETC2)
   bool native_depth = false;   // depth sampled in its stored blocks (BC4 or EAC R11: info.codec)
   bool bc4_depth = false;      // native_depth, and they are BC4 (8-bit codes)
   std::array<std::optional<GlProgram>, kModes> ray;  // by RenderMode

@@ -110,25 +110,22 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
   std::vector<detail::SurfaceBox::Bounds> bounds(lanes);
   std::vector<std::uint16_t> columns(lanes * 2 * res);
   std::vector<std::uint16_t> decoded(scratch ? lanes * texels : 0);
-  const bool decode = info.codec != Codec::raw || p->depth_copy_.data() != nullptr;
-  // Camera by camera: its maps decoded (a block codec's), its pyramid cells, its part of the
-  // surface's box. Decoding (and the first touch of a copy's pages) is most of a block-coded
-  // light field's start.
+  // Camera by camera: its maps decoded (a block codec's, or raw maps the file holds
+  // misaligned), its pyramid cells, its part of the surface's box. Decoding (and the first
+  // touch of a copy's pages) is most of a block-coded light field's start.
   for_each_camera(info.cameras, settings.threads, [&](std::uint32_t cam, std::size_t lane) {
-    std::span<std::uint16_t> codes =
-        scratch ? std::span(decoded).subspan(lane * texels, texels)
-                : std::span(p->depth_copy_.data() != nullptr ? p->depth_copy_.data() + cam * texels
-                                                             : nullptr,
-                            texels);
-    if (decode) {
+    std::uint16_t* out = scratch                            ? decoded.data() + lane * texels
+                         : p->depth_copy_.data() != nullptr ? p->depth_copy_.data() + cam * texels
+                                                            : nullptr;
+    if (out != nullptr) {
       decode_maps(info.codec, res, lf.colour_map(cam), lf.depth_map(cam),
                   colour_wanted ? p->colour_copy_.span().subspan(cam * texels * 3, texels * 3)
                                 : std::span<std::uint8_t>{},
-                  codes);
+                  std::span(out, texels));
     }
-    const std::uint16_t* map = decode ? codes.data() : p->depth_ + cam * texels;
+    const std::uint16_t* map = out != nullptr ? out : p->depth_ + cam * texels;
     p->pyramid_.fill_map(cam, std::span(map, texels),
-                         std::span(columns).subspan(lane * 2 * res, 2 * res));
+                         std::span(columns).subspan(lane * 2 * res, std::size_t{2} * res));
     surface.grow(geometry, cam, map, p->pyramid_, bounds[lane]);
   });
   for (std::size_t l = 1; l < lanes; ++l) {
