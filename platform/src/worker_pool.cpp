@@ -30,6 +30,12 @@ expected<std::unique_ptr<WorkerPool>, Error> WorkerPool::create(std::size_t lane
       return unexpected(Error::system_error);  // the destructor joins those started
     }
   }
+  // Every worker started and waiting before the pool is handed out: a thread's start (the
+  // runtime's first allocations for it among others) belongs to init, not to the first batch,
+  // which on a loaded machine might otherwise still overlap it.
+  std::unique_lock lock(pool->mutex_);
+  pool->ready_.wait(lock, [&] { return pool->started_ == pool->workers_.size(); });
+  lock.unlock();
   return pool;
 }
 
@@ -56,6 +62,11 @@ void WorkerPool::drain(std::size_t lane) noexcept {
 
 void WorkerPool::work(std::size_t lane) noexcept {
   std::uint64_t seen = 0;
+  {
+    const std::lock_guard lock(mutex_);
+    ++started_;
+  }
+  ready_.notify_one();
   for (;;) {
     {
       std::unique_lock lock(mutex_);

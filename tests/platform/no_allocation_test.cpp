@@ -1,6 +1,7 @@
 // The real-time building blocks, in steady state, never touch the heap.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <thread>
@@ -16,6 +17,7 @@
 #include "lfr/platform/simulated_clock.hpp"
 #include "lfr/platform/spsc_queue.hpp"
 #include "lfr/platform/steady_clock.hpp"
+#include "lfr/platform/worker_pool.hpp"
 #include "lfr/testing/allocation_guard.hpp"
 
 namespace {
@@ -74,6 +76,23 @@ TEST(RealTimeBlocks, ThousandFramesAllocateNothingAfterInit) {
   EXPECT_EQ(processed.value(), 1000u);
   EXPECT_EQ(summary.count, 1000u);
   EXPECT_EQ(log.written(), 10u);
+}
+
+// A pool's threads have started when create() returns: their batches, from the first on,
+// allocate nothing, even where the machine is loaded and the threads start late (a pool made
+// and used at once, many times over, as SIFT's and the renderers' are).
+TEST(RealTimeBlocks, WorkerPoolBatchesAllocateNothingFromTheFirst) {
+  for (int round = 0; round < 20; ++round) {
+    auto pool = lfr::WorkerPool::create(8, "lfr-test").value();
+    std::array<std::uint64_t, 64> sums{};
+    auto body = [&](std::size_t i, std::size_t /*lane*/) noexcept { sums[i] += i; };
+    const lfr::testing::AllocationGuard guard;
+    for (int batch = 0; batch < 10; ++batch) {
+      pool->run(sums.size(), body);
+    }
+    EXPECT_EQ(guard.allocations(), 0u) << "round " << round;
+    EXPECT_EQ(sums[63], 630u);
+  }
 }
 
 }  // namespace

@@ -34,10 +34,10 @@ class WorkerPool {
 
   static constexpr std::size_t kMaxLanes = 64;
 
-  // `lanes` threads in all, the caller included (so lanes - 1 are started); 1 starts none
-  // and runs every task on the caller. Worker threads are named "<name>-<lane>" (at most 15
-  // characters in all, as Linux allows). Fails with invalid_argument for 0 or more than
-  // kMaxLanes lanes, system_error when a thread cannot be started.
+  // `lanes` threads in all, the caller included (so lanes - 1 are started, and have started
+  // when it returns); 1 starts none and runs every task on the caller. Worker threads are named
+  // "<name>-<lane>" (at most 15 characters in all, as Linux allows). Fails with invalid_argument
+  // for 0 or more than kMaxLanes lanes, system_error when a thread cannot be started.
   static expected<std::unique_ptr<WorkerPool>, Error> create(std::size_t lanes,
                                                              std::string_view name = "lfr-worker");
 
@@ -66,11 +66,13 @@ class WorkerPool {
   std::vector<std::thread> workers_;
   std::mutex batch_;  // held by the run() whose batch is running
   std::mutex mutex_;
-  std::condition_variable wake_;  // a new batch, or stop
-  std::condition_variable done_;  // every worker finished the batch
-  std::uint64_t generation_ = 0;  // batches started; guarded by mutex_
-  std::size_t finished_ = 0;      // workers done with the current batch; guarded by mutex_
-  bool stop_ = false;             // guarded by mutex_
+  std::condition_variable wake_;   // a new batch, or stop
+  std::condition_variable done_;   // every worker finished the batch
+  std::condition_variable ready_;  // a worker started
+  std::size_t started_ = 0;        // workers started; guarded by mutex_
+  std::uint64_t generation_ = 0;   // batches started; guarded by mutex_
+  std::size_t finished_ = 0;       // workers done with the current batch; guarded by mutex_
+  bool stop_ = false;              // guarded by mutex_
   // The current batch: written under mutex_ before generation_ moves on, read by workers
   // after they saw it move, so the lock orders both.
   Task task_ = nullptr;
