@@ -232,7 +232,6 @@ struct GlesRenderer::State {
   GlesRendererOptions options;
   bool native_colour = false;  // colour sampled in its stored blocks (S3TC, ETC2)
   bool native_depth = false;   // depth sampled in its stored blocks (BC4 or EAC R11: info.codec)
-  bool bc4_depth = false;      // native_depth, and they are BC4 (8-bit codes)
   std::array<std::optional<GlProgram>, kModes> ray;  // by RenderMode
   std::array<RayUniforms, kModes> ray_uniforms{};
   std::optional<GlProgram> warp;  // RenderMode::warp's first pass (warp.vert)
@@ -323,6 +322,10 @@ struct GlesRenderer::State {
   [[nodiscard]] std::size_t choose_warp_cameras(const Pose& pose);
   void warp_view(const Intrinsics& k, const Pose& pose, glm::vec2 range);
   void bind_light_field() const;
+  // The depth blocks on the GPU are BC4's (8-bit codes; the pyramid's finest cells are them).
+  [[nodiscard]] bool bc4_depth() const noexcept {
+    return native_depth && info.codec == Codec::bc1_bc4;
+  }
 };
 
 PreparedMaps GlesRenderer::maps_needed(const EglContext& context, Codec codec,
@@ -420,9 +423,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
   // RG32UI texel that depth_code.glsl decodes (EAC's coverage from the ETC2 colour's alpha,
   // sampled as stored), else the decoded codes (dxt3's depth shares its colour blocks).
   native_colour = samples_colour_blocks(context->info().extensions, info.codec);
-  bc4_depth = options.depth_blocks && info.codec == Codec::bc1_bc4;
-  native_depth =
-      bc4_depth || (options.depth_blocks && info.codec == Codec::etc2_eac && native_colour);
+  native_depth = options.depth_blocks &&
+                 (info.codec == Codec::bc1_bc4 || (info.codec == Codec::etc2_eac && native_colour));
   if (!native_depth && prepared.depth() == nullptr) {
     return unexpected(failure(Error::invalid_argument, "the preparation has no decoded depth"));
   }
@@ -499,7 +501,7 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
 
   // The pyramid: each camera's levels in one layer (pyramid_layout).
   static_assert(DepthPyramid::kFirstLevel == 2, "the finest cells are BC4 blocks");
-  const PyramidLayout layout = pyramid_layout(levels, bc4_depth);
+  const PyramidLayout layout = pyramid_layout(levels, bc4_depth());
   const std::uint32_t width = layout.width;
   const std::uint32_t height = layout.height;
   // With depth blocks the cells go up as 8-bit codes (RG8UI, half the texture; depth_code.glsl
@@ -578,7 +580,7 @@ expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     const detail::RayCastGeometry& g, const Icosphere& sphere, const DepthPyramid& levels,
     const ParabolicMap& map, const RenderSettings& settings) {
   const std::string depth_reader = depth_prelude(native_depth ? info.codec : Codec::raw);
-  const PyramidLayout layout = pyramid_layout(levels, bc4_depth);
+  const PyramidLayout layout = pyramid_layout(levels, bc4_depth());
   for (int mode = 0; mode < static_cast<int>(kModes); ++mode) {
     if ((options.modes & mode_bit(static_cast<RenderMode>(mode))) == 0) {
       continue;  // not asked for: neither compiled nor kept

@@ -167,18 +167,4 @@ void set_surface_box(RayCastGeometry& g, const LightFieldInfo& info, const Parab
   g.box_max = box.hi + widen;
 }
 
-RayCastGeometry ray_cast_geometry(const LightFieldInfo& info, const Icosphere& sphere,
-                                  const ParabolicMap& map, const std::uint16_t* depth,
-                                  const DepthPyramid& pyramid, const RenderSettings& settings) {
-  RayCastGeometry g = ray_cast_frame(info, sphere, map, settings);
-  const SurfaceBox finder(info, map, pyramid);
-  SurfaceBox::Bounds box;
-  const std::size_t texels = std::size_t{info.resolution} * info.resolution;
-  for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
-    finder.grow(g, cam, depth + cam * texels, pyramid, box);
-  }
-  set_surface_box(g, info, map, box);
-  return g;
-}
-
 }  // namespace lfr::lf::detail

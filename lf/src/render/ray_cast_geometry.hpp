@@ -99,11 +99,4 @@ class SurfaceBox {
 void set_surface_box(RayCastGeometry& g, const LightFieldInfo& info, const ParabolicMap& map,
                      const SurfaceBox::Bounds& box) noexcept;
 
-// All of it at once. `depth`: every camera's map of depth codes, map after map; `pyramid`
-// made from them.
-[[nodiscard]] RayCastGeometry ray_cast_geometry(const LightFieldInfo& info, const Icosphere& sphere,
-                                                const ParabolicMap& map, const std::uint16_t* depth,
-                                                const DepthPyramid& pyramid,
-                                                const RenderSettings& settings);
-
 }  // namespace lfr::lf::detail
