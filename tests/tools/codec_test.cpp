@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -153,6 +154,51 @@ TEST_P(CodecRoundTrip, DecodesCloseToTheRawMapsAndKeepsCoverage) {
 INSTANTIATE_TEST_SUITE_P(Codecs, CodecRoundTrip,
                          ::testing::Values(Codec::raw, Codec::dxt3, Codec::bc1_bc4,
                                            Codec::etc2_eac));
+
+// Blocks of two hues that no brightness step joins (a silhouette's blocks, where the surface's
+// edge turns darker and redder than its inside): the differential mode's modifiers move all
+// three channels together and cannot hold both; the T and H modes can, in blocks that are part
+// empty too (their index 2 transparent). Both hues are exact 4-bit levels, so the two-colour
+// modes hold them nearly exactly.
+TEST(Etc2Encoder, KeepsTwoHuesInOneBlockWhetherOpaqueOrPartEmpty) {
+  constexpr std::uint32_t r = 8;  // four blocks: left two opaque, right two part empty
+  const std::array<std::array<int, 3>, 2> hues{{{238, 204, 34}, {136, 34, 17}}};
+  std::vector<std::byte> rgb(std::size_t{r} * r * 3);
+  std::vector<std::byte> depth(std::size_t{r} * r * 2);
+  for (std::uint32_t y = 0; y < r; ++y) {
+    for (std::uint32_t x = 0; x < r; ++x) {
+      const std::size_t t = std::size_t{y} * r + x;
+      const bool empty = x >= 4 && (x + y) % 3 == 0;
+      const std::uint16_t code = empty ? lfr::lf::kDepthEmpty : std::uint16_t(20000 + 10 * t);
+      std::memcpy(depth.data() + t * 2, &code, 2);
+      for (std::size_t k = 0; k < 3; ++k) {
+        rgb[t * 3 + k] = static_cast<std::byte>(empty ? 0 : hues[(x + y) % 2][k]);
+      }
+    }
+  }
+  const auto enc = lfr::lf::encode_maps(Codec::etc2_eac, r, 1, rgb, depth, 1).value();
+  std::vector<std::uint8_t> out(std::size_t{r} * r * 3);
+  std::vector<std::uint16_t> codes(std::size_t{r} * r);
+  lfr::lf::decode_maps(Codec::etc2_eac, r, enc.colour, enc.depth, out, codes);
+  for (std::uint32_t half = 0; half < 2; ++half) {  // opaque blocks, then those part empty
+    double error = 0.0;
+    int n = 0;
+    for (std::uint32_t y = 0; y < r; ++y) {
+      for (std::uint32_t x = half * 4; x < half * 4 + 4; ++x) {
+        const std::size_t t = std::size_t{y} * r + x;
+        ASSERT_EQ(codes[t] == lfr::lf::kDepthEmpty, x >= 4 && (x + y) % 3 == 0) << "coverage";
+        if (codes[t] == lfr::lf::kDepthEmpty) {
+          continue;
+        }
+        for (std::size_t k = 0; k < 3; ++k) {
+          error += std::abs(double(out[t * 3 + k]) - double(std::to_integer<int>(rgb[t * 3 + k])));
+          ++n;
+        }
+      }
+    }
+    EXPECT_LT(error / n, 2.0) << (half == 0 ? "opaque blocks" : "blocks part empty");
+  }
+}
 
 TEST(CodecEncoder, RefusesMapsThatDoNotHoldTheCamerasItIsTold) {
   const Maps m;

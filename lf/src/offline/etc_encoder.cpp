@@ -19,6 +19,8 @@ using etc::index_bit;
 using Rgb = std::array<int, 3>;
 constexpr long kNever = std::numeric_limits<long>::max();
 constexpr unsigned kTransparent = 2;  // the pixel index a block that is not opaque keeps clear
+// Squared RGB error of a block (16 texels, 3 channels) 3 levels RMS from its texels.
+constexpr long kTwoColourWorth = 16L * 3 * 3 * 3;
 
 int clamp255(int v) {
   return std::clamp(v, 0, 255);
@@ -282,72 +284,34 @@ Plane fit_plane(const std::uint8_t rgb[16][3]) {
   return p;
 }
 
-// H mode (opaque blocks): two base colours of 4 bits, each texel one of c1 +- d, c2 +- d.
-// The texels split in two about their mean along the channel of widest spread, each side's
-// mean a base, every distance tried; the distance's lowest bit is the order of the two
-// colours, so each candidate is packed with the colours in the order its distance needs.
-void pack_h_candidates(const std::uint8_t rgb[16][3],
-                       const std::function<void(const std::byte*)>& consider) {
-  std::array<float, 3> mean{};
+// The T and H modes: two base colours of 4 bits and a distance d. T paints c1, c2 + d, c2,
+// c2 - d; H paints c1 + d, c1 - d, c2 + d, c2 - d; in a block that is not opaque index 2 is
+// transparent in both. They hold two colours of different hue, which the differential
+// mode's modifiers (all three channels moved together) cannot: a silhouette's block, where
+// the surface's edge turns darker and redder than its inside, is the common case.
+enum class TwoColourMode : std::uint8_t { t, h };
+struct TwoColours {
+  Rgb c1{};  // 4-bit levels
+  Rgb c2{};
+  unsigned d = 0;  // index into etc::kDistance
+};
+
+int colour_value(const Rgb& c) {
+  return (c[0] << 8) | (c[1] << 4) | c[2];
+}
+
+// `w` with each used texel's pixel index the nearest of the paint colours it may take (never
+// the transparent index 2 in a block that is not opaque) and each unused texel index 2.
+std::uint64_t with_indices(std::uint64_t w, const std::array<Rgb, 4>& paint,
+                           const std::uint8_t rgb[16][3], const bool used[16], bool opaque) {
   for (unsigned t = 0; t < 16; ++t) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      mean[k] += static_cast<float>(rgb[t][k]) / 16.0f;
-    }
-  }
-  std::size_t axis = 0;
-  std::array<float, 3> spread{};
-  for (unsigned t = 0; t < 16; ++t) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      spread[k] += std::abs(static_cast<float>(rgb[t][k]) - mean[k]);
-    }
-  }
-  for (std::size_t k = 1; k < 3; ++k) {
-    axis = spread[k] > spread[axis] ? k : axis;
-  }
-  std::array<std::array<float, 3>, 2> side{};
-  std::array<int, 2> count{};
-  for (unsigned t = 0; t < 16; ++t) {
-    const std::size_t s = static_cast<float>(rgb[t][axis]) > mean[axis] ? 1 : 0;
-    ++count[s];
-    for (std::size_t k = 0; k < 3; ++k) {
-      side[s][k] += static_cast<float>(rgb[t][k]);
-    }
-  }
-  if (count[0] == 0 || count[1] == 0) {
-    return;
-  }
-  std::array<Rgb, 2> level{};
-  for (std::size_t s = 0; s < 2; ++s) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      level[s][k] = std::clamp(
-          static_cast<int>(std::lround(side[s][k] / static_cast<float>(count[s]) / 17.0f)), 0, 15);
-    }
-  }
-  std::byte block[8];
-  for (unsigned d = 0; d < 8; ++d) {
-    // The colours' order gives the distance's lowest bit: swap them where it must differ.
-    const auto value = [](const Rgb& c) { return (c[0] << 8) | (c[1] << 4) | c[2]; };
-    const bool first_larger = value(level[0]) >= value(level[1]);
-    const Rgb& c1 = first_larger == ((d & 1) != 0) ? level[0] : level[1];
-    const Rgb& c2 = &c1 == &level[0] ? level[1] : level[0];
-    if (value(c1) == value(c2) && (d & 1) == 0) {
-      continue;  // equal colours read as order 1 whichever comes first
-    }
-    const int dist = etc::kDistance[d];
-    const std::array<Rgb, 4> paint{{{c1[0] * 17 + dist, c1[1] * 17 + dist, c1[2] * 17 + dist},
-                                    {c1[0] * 17 - dist, c1[1] * 17 - dist, c1[2] * 17 - dist},
-                                    {c2[0] * 17 + dist, c2[1] * 17 + dist, c2[2] * 17 + dist},
-                                    {c2[0] * 17 - dist, c2[1] * 17 - dist, c2[2] * 17 - dist}}};
-    std::uint64_t w = std::uint64_t(c1[0]) << 59 | std::uint64_t(c1[1] >> 1) << 56 |
-                      std::uint64_t(c1[1] & 1) << 52 | std::uint64_t(c1[2] >> 3) << 51 |
-                      std::uint64_t(c1[2] & 7) << 47 | std::uint64_t(c2[0]) << 43 |
-                      std::uint64_t(c2[1]) << 39 | std::uint64_t(c2[2]) << 35 |
-                      std::uint64_t(d >> 2) << 34 | std::uint64_t(1) << 33 |
-                      std::uint64_t((d >> 1) & 1) << 32;
-    for (unsigned t = 0; t < 16; ++t) {
+    unsigned pick = kTransparent;
+    if (used[t]) {
       long nearest = kNever;
-      unsigned pick = 0;
       for (unsigned i = 0; i < 4; ++i) {
+        if (!opaque && i == kTransparent) {
+          continue;
+        }
         long e = 0;
         for (std::size_t k = 0; k < 3; ++k) {
           const long c = clamp255(paint[i][k]) - int{rgb[t][k]};
@@ -358,22 +322,218 @@ void pack_h_candidates(const std::uint8_t rgb[16][3],
           pick = i;
         }
       }
-      w |= std::uint64_t(pick >> 1) << (16 + index_bit(t)) | std::uint64_t(pick & 1)
-                                                                 << index_bit(t);
     }
-    // Bits 63, 55..53 and 50 carry nothing in H mode: set so that the block reads as H (red
-    // in range, green out of it).
-    constexpr std::array<unsigned, 5> kFree{63, 55, 54, 53, 50};
-    for (unsigned pattern = 0; pattern < 32; ++pattern) {
-      std::uint64_t candidate = w;
-      for (std::size_t b = 0; b < kFree.size(); ++b) {
-        candidate |= std::uint64_t((pattern >> b) & 1) << kFree[b];
+    w |= std::uint64_t(pick >> 1) << (16 + index_bit(t)) | std::uint64_t(pick & 1) << index_bit(t);
+  }
+  return w;
+}
+
+// The free bits of a T or H word set so that the differential reading overflows the channel
+// that selects the mode (T: red; H: green with red in range); 0 where no setting does.
+std::uint64_t read_as(std::uint64_t w, TwoColourMode mode) {
+  constexpr std::array<unsigned, 4> kFreeT{63, 62, 61, 58};
+  constexpr std::array<unsigned, 5> kFreeH{63, 55, 54, 53, 50};
+  const unsigned* free = mode == TwoColourMode::t ? kFreeT.data() : kFreeH.data();
+  const std::size_t n = mode == TwoColourMode::t ? kFreeT.size() : kFreeH.size();
+  for (unsigned pattern = 0; pattern < (1u << n); ++pattern) {
+    std::uint64_t candidate = w;
+    for (std::size_t b = 0; b < n; ++b) {
+      candidate |= std::uint64_t((pattern >> b) & 1) << free[b];
+    }
+    const auto o = overflows(candidate);
+    if (mode == TwoColourMode::t ? o[0] : (!o[0] && o[1])) {
+      return candidate;
+    }
+  }
+  return 0;
+}
+
+// The block of `c` in `mode`, its indices chosen for the texels; 0 where H cannot hold it
+// (H keeps d's lowest bit as the order of the two colours: equal colours read as odd).
+std::uint64_t two_colour_block(TwoColourMode mode, const TwoColours& c,
+                               const std::uint8_t rgb[16][3], const bool used[16], bool opaque) {
+  const std::uint64_t opacity = std::uint64_t(opaque ? 1 : 0) << 33;
+  std::uint64_t w = 0;
+  if (mode == TwoColourMode::t) {
+    const Rgb& a = c.c1;
+    const Rgb& b = c.c2;
+    w = std::uint64_t(a[0] >> 2) << 59 | std::uint64_t(a[0] & 3) << 56 | std::uint64_t(a[1]) << 52 |
+        std::uint64_t(a[2]) << 48 | std::uint64_t(b[0]) << 44 | std::uint64_t(b[1]) << 40 |
+        std::uint64_t(b[2]) << 36 | std::uint64_t(c.d >> 1) << 34 | opacity |
+        std::uint64_t(c.d & 1) << 32;
+  } else {
+    const bool odd = (c.d & 1) != 0;
+    if (colour_value(c.c1) == colour_value(c.c2) && !odd) {
+      return 0;
+    }
+    // The first colour the larger exactly when d is odd (H's paint is symmetric in the two).
+    const bool keep = (colour_value(c.c1) >= colour_value(c.c2)) == odd;
+    const Rgb& a = keep ? c.c1 : c.c2;
+    const Rgb& b = keep ? c.c2 : c.c1;
+    w = std::uint64_t(a[0]) << 59 | std::uint64_t(a[1] >> 1) << 56 | std::uint64_t(a[1] & 1) << 52 |
+        std::uint64_t(a[2] >> 3) << 51 | std::uint64_t(a[2] & 7) << 47 | std::uint64_t(b[0]) << 43 |
+        std::uint64_t(b[1]) << 39 | std::uint64_t(b[2]) << 35 | std::uint64_t(c.d >> 2) << 34 |
+        opacity | std::uint64_t((c.d >> 1) & 1) << 32;
+  }
+  w = read_as(w, mode);
+  if (w == 0) {
+    return 0;
+  }
+  const std::array<Rgb, 4> paint = mode == TwoColourMode::t ? etc::t_colours(w) : etc::h_colours(w);
+  return with_indices(w, paint, rgb, used, opaque);
+}
+
+int level4(float v) {
+  return std::clamp(static_cast<int>(std::lround(v / 17.0f)), 0, 15);
+}
+
+// Two clusters of the used texels' colours, as their means' 4-bit levels: split about the
+// mean along red, green, blue and brightness, each split then refined by two rounds of
+// 2-means. Returns how many of `out` it filled.
+std::size_t colour_clusters(const std::uint8_t rgb[16][3], const bool used[16],
+                            std::array<std::array<Rgb, 2>, 4>& out) {
+  using Mean = std::array<float, 3>;
+  Mean mean{};
+  int n = 0;
+  for (unsigned t = 0; t < 16; ++t) {
+    if (used[t]) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        mean[k] += static_cast<float>(rgb[t][k]);
       }
-      if (overflows(candidate) == std::array<bool, 3>{false, true, false} ||
-          overflows(candidate) == std::array<bool, 3>{false, true, true}) {
-        put_be64(block, candidate);
-        consider(block);
-        break;
+      ++n;
+    }
+  }
+  if (n < 2) {
+    return 0;
+  }
+  for (float& m : mean) {
+    m /= static_cast<float>(n);
+  }
+  const auto along = [&](unsigned t, std::size_t axis) {
+    return axis < 3 ? static_cast<float>(rgb[t][axis]) - mean[axis]
+                    : static_cast<float>(rgb[t][0] + rgb[t][1] + rgb[t][2]) -
+                          (mean[0] + mean[1] + mean[2]);
+  };
+  std::size_t found = 0;
+  for (std::size_t axis = 0; axis < 4; ++axis) {
+    std::array<bool, 16> side{};
+    for (unsigned t = 0; t < 16; ++t) {
+      side[t] = used[t] && along(t, axis) > 0.0f;
+    }
+    std::array<Mean, 2> centre{};
+    bool split = true;
+    for (int round = 0; round < 3 && split; ++round) {
+      std::array<Mean, 2> sum{};
+      std::array<int, 2> count{};
+      for (unsigned t = 0; t < 16; ++t) {
+        if (used[t]) {
+          const std::size_t s = side[t] ? 1 : 0;
+          ++count[s];
+          for (std::size_t k = 0; k < 3; ++k) {
+            sum[s][k] += static_cast<float>(rgb[t][k]);
+          }
+        }
+      }
+      split = count[0] > 0 && count[1] > 0;
+      for (std::size_t s = 0; s < 2 && split; ++s) {
+        for (std::size_t k = 0; k < 3; ++k) {
+          centre[s][k] = sum[s][k] / static_cast<float>(count[s]);
+        }
+      }
+      for (unsigned t = 0; t < 16 && split; ++t) {  // each texel to the nearer centre
+        float d0 = 0.0f;
+        float d1 = 0.0f;
+        for (std::size_t k = 0; k < 3; ++k) {
+          const auto c = static_cast<float>(rgb[t][k]);
+          d0 += (c - centre[0][k]) * (c - centre[0][k]);
+          d1 += (c - centre[1][k]) * (c - centre[1][k]);
+        }
+        side[t] = used[t] && d1 < d0;
+      }
+    }
+    if (split) {
+      for (std::size_t s = 0; s < 2; ++s) {
+        out[found][s] = {level4(centre[s][0]), level4(centre[s][1]), level4(centre[s][2])};
+      }
+      ++found;
+    }
+  }
+  return found;
+}
+
+// The T and H blocks worth judging: every distance for each pair of clusters (T with either
+// cluster as the lone colour), then from the best of each mode the base colours' levels a
+// step up or down, one channel at a time, while that decodes closer. `judge` decodes a block
+// and returns its error.
+void two_colour_candidates(const std::uint8_t rgb[16][3], const bool used[16], bool opaque,
+                           const std::function<long(std::uint64_t)>& judge) {
+  std::array<std::array<Rgb, 2>, 4> clusters{};
+  const std::size_t pairs = colour_clusters(rgb, used, clusters);
+  for (const TwoColourMode mode : {TwoColourMode::t, TwoColourMode::h}) {
+    TwoColours best;
+    long best_error = kNever;
+    const auto attempt = [&](const TwoColours& c) {
+      const std::uint64_t w = two_colour_block(mode, c, rgb, used, opaque);
+      const long e = w == 0 ? kNever : judge(w);
+      if (e < best_error) {
+        best_error = e;
+        best = c;
+      }
+      return e;
+    };
+    for (std::size_t p = 0; p < pairs; ++p) {
+      for (unsigned d = 0; d < 8; ++d) {
+        attempt({clusters[p][0], clusters[p][1], d});
+        if (mode == TwoColourMode::t) {
+          attempt({clusters[p][1], clusters[p][0], d});
+        }
+      }
+    }
+    if (best_error == kNever) {
+      continue;
+    }
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int param = 0; param < 8; ++param) {
+        for (const int step : {1, -1}) {
+          TwoColours trial = best;
+          if (param < 6) {
+            int& level = (param < 3 ? trial.c1 : trial.c2)[static_cast<std::size_t>(param % 3)];
+            level = std::clamp(level + step, 0, 15);
+          } else {
+            trial.d = static_cast<unsigned>(std::clamp(static_cast<int>(trial.d) + step, 0, 7));
+          }
+          const long before = best_error;
+          if (attempt(trial) < before) {
+            break;
+          }
+        }
+      }
+    }
+  }
+}
+
+// Planar: the least-squares plane, then each corner's channels a level up or down while that
+// decodes closer (rounding each on its own is not the best rounding of the nine).
+template <class Consider>
+void fit_planar(const std::uint8_t rgb[16][3], std::byte candidate[8], Consider& consider) {
+  Plane plane = fit_plane(rgb);
+  put_be64(candidate, planar_word(plane));
+  long planar = consider();
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int param = 0; param < 9; ++param) {
+      auto& corner = param / 3 == 0 ? plane.o : param / 3 == 1 ? plane.h : plane.v;
+      const auto k = static_cast<std::size_t>(param % 3);
+      const int top = k == 1 ? 127 : 63;
+      for (const int step : {1, -1}) {
+        Plane trial = plane;
+        auto& level = (param / 3 == 0 ? trial.o : param / 3 == 1 ? trial.h : trial.v)[k];
+        level = std::clamp(corner[k] + step, 0, top);
+        put_be64(candidate, planar_word(trial));
+        const long e = consider();
+        if (e < planar) {
+          planar = e;
+          plane = trial;
+        }
       }
     }
   }
@@ -396,6 +556,7 @@ void encode_etc2_block(const std::uint8_t rgb[16][3], const bool used[16], std::
       best = e;
       std::memcpy(out, candidate, 8);
     }
+    return e;
   };
   for (const bool flip : {false, true}) {
     // The second half's base within -4..3 levels of the first's (where the two fits are
@@ -423,38 +584,18 @@ void encode_etc2_block(const std::uint8_t rgb[16][3], const bool used[16], std::
     pack_halves(rgb, used, opaque, flip, h1, h2, candidate);
     consider();
   }
-  if (!opaque) {
-    return;  // planar and H blocks are opaque
+  if (opaque) {  // planar blocks are opaque
+    fit_planar(rgb, candidate, consider);
   }
-  // Planar: the least-squares plane, then each corner's channels a level up or down while
-  // that decodes closer (rounding each on its own is not the best rounding of the nine).
-  Plane plane = fit_plane(rgb);
-  put_be64(candidate, planar_word(plane));
-  long planar = decoded_error(candidate, rgb, used);
-  consider();
-  for (int pass = 0; pass < 2; ++pass) {
-    for (int param = 0; param < 9; ++param) {
-      auto& corner = param / 3 == 0 ? plane.o : param / 3 == 1 ? plane.h : plane.v;
-      const auto k = static_cast<std::size_t>(param % 3);
-      const int top = k == 1 ? 127 : 63;
-      for (const int step : {1, -1}) {
-        Plane trial = plane;
-        auto& level = (param / 3 == 0 ? trial.o : param / 3 == 1 ? trial.h : trial.v)[k];
-        level = std::clamp(corner[k] + step, 0, top);
-        put_be64(candidate, planar_word(trial));
-        const long e = decoded_error(candidate, rgb, used);
-        if (e < planar) {
-          planar = e;
-          plane = trial;
-          consider();
-        }
-      }
-    }
+  // T and H are searched only where the other modes left a block more than 3 levels (RMS) per
+  // channel away: they double the encoding's time, and gain nothing measurable on blocks
+  // already that close (banana: 0.04 dB over the map, half the time).
+  if (best > kTwoColourWorth) {
+    two_colour_candidates(rgb, used, opaque, [&](std::uint64_t w) {
+      put_be64(candidate, w);
+      return consider();
+    });
   }
-  pack_h_candidates(rgb, [&](const std::byte* block) {
-    std::memcpy(candidate, block, 8);
-    consider();
-  });
 }
 
 void encode_eac_r11_block(const std::uint16_t values[16], const bool used[16], std::byte out[8]) {

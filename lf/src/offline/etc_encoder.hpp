@@ -10,8 +10,8 @@
 namespace lfr::lf {
 
 // One 4x4 block of RGB8 texels, row-major, into ETC2 RGB8 with punch-through alpha: the
-// texels with `used` set opaque and as close as its differential and planar modes allow, the
-// others (the background the depth map marks empty) transparent.
+// texels with `used` set opaque and as close as its modes (differential, planar, T and H) allow,
+// the others (the background the depth map marks empty) transparent.
 void encode_etc2_block(const std::uint8_t rgb[16][3], const bool used[16], std::byte out[8]);
 
 // One 4x4 block of 11-bit values (0..2047), row-major, into EAC R11, as close as the block's
