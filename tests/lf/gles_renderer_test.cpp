@@ -17,6 +17,8 @@
 #include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/render/cpu_renderer.hpp"
 #include "lfr/lf/render/view_comparison.hpp"
+#include "lfr/lf/storage/etc_texels.hpp"
+#include "lfr/platform/byte_order.hpp"
 #include "lfr/testing/gl_fixture.hpp"
 #include "lfr/testing/gl_required.hpp"
 #include "mesh_support.hpp"
@@ -162,6 +164,48 @@ TEST(GlesRenderer, SamplesEacDepthBlocksAsTheDecodedCodes) {
   EXPECT_GT(multipliers[0], 100u) << multipliers[1];
   EXPECT_GT(multipliers[1], 100u) << multipliers[0];
   expect_blocks_render_as_the_decoded_codes(*gl.context, lf->file());
+}
+
+// etc2_eac's ETC2 colour blocks decoded in the shader (GlesRendererOptions::
+// colour_blocks_in_shader, integer texels) against the driver's own ETC2 sampling, which
+// EtcBlocksOnGl checks exactly against lfr's decoder: the same images to the bit, in every
+// mode (the pyramid's finest cells then come from the EAC blocks too). The light field holds
+// blocks of every ETC2 mode, opaque and not, so that a misread field shows.
+TEST(GlesRenderer, DecodesEtc2ColourBlocksInTheShaderAsTheDriverSamplesThem) {
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  const auto lf = lfr::testing::acquire_file(two_spheres(), 2, 64, lfr::lf::Codec::etc2_eac);
+  std::array<std::size_t, 4> modes{};  // differential, T, H, planar
+  std::array<std::size_t, 2> opacity{};
+  const auto colour_blocks = lf->file().colour();
+  for (std::size_t b = 0; b + 8 <= colour_blocks.size(); b += 8) {
+    const lfr::lf::etc::Header h = lfr::lf::etc::header(lfr::get_be64(colour_blocks.data() + b));
+    ++modes[static_cast<std::size_t>(h.mode)];
+    ++opacity[h.opaque ? 1 : 0];
+  }
+  for (const std::size_t n : modes) {
+    EXPECT_GT(n, 20u) << modes[0] << " " << modes[1] << " " << modes[2] << " " << modes[3];
+  }
+  EXPECT_GT(opacity[0], 100u);
+  lfr::lf::GlesRendererOptions in_shader;
+  in_shader.colour_blocks_in_shader = true;
+  auto driver = GlesRenderer::create(*gl.context, lf->file());
+  auto shader = GlesRenderer::create(*gl.context, lf->file(), {}, in_shader);
+  ASSERT_TRUE(driver && shader);
+  EXPECT_TRUE(shader->samples_codec_natively());
+  EXPECT_TRUE(shader->samples_depth_natively());
+  for (const RenderMode mode : lfr::lf::kAllRenderModes) {
+    for (const Pose& pose : views()) {
+      Image a(kView.pixels());
+      Image b(kView.pixels());
+      ASSERT_TRUE(driver->render(kView, pose, mode, a.buffers()));
+      ASSERT_TRUE(shader->render(kView, pose, mode, b.buffers()));
+      EXPECT_GT(std::count(a.mask.begin(), a.mask.end(), std::uint8_t{255}), 500);
+      EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(mode);
+      EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(mode);
+      EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(mode);
+    }
+  }
 }
 
 // robust_score()'s sums from two renderers whose images differ by the parity bounds: per

@@ -30,6 +30,7 @@ struct BenchRenderArgs {
   std::uint64_t seed = 1;
   unsigned batch = 0;         // 0: single views; K: batches of K candidates compared with a view
   bool decoded_maps = false;  // bc1_bc4 decoded at start, not sampled in its blocks
+  bool colour_in_shader = false;  // GLES: etc2_eac's ETC2 blocks decoded in the shader
   bool json = false;
 };
 
@@ -94,6 +95,7 @@ int run_bench_render(const BenchRenderArgs& a) {
   settings.warp = a.mode == lf::RenderMode::warp;  // its levels of detail are made only for it
   lf::GlesRendererOptions capacity{a.size.width, a.size.height, std::max(a.batch, 1u)};
   capacity.depth_blocks = !a.decoded_maps;
+  capacity.colour_blocks_in_shader = a.colour_in_shader;
   capacity.modes = lf::mode_bit(a.mode);  // the one program it times (the others' cost memory)
   auto opened = open_light_field(a.lf, a.backend, settings, capacity, "lfr bench render");
   if (!opened) {
@@ -135,6 +137,8 @@ int run_bench_render(const BenchRenderArgs& a) {
                                 {"cameras", info.cameras},
                                 {"resolution", info.resolution},
                                 {"codec", lf::name(info.codec)},
+                                {"decoded_maps", a.decoded_maps},
+                                {"colour_in_shader", a.colour_in_shader},
                                 {"file_mb", file_mb},
                                 {"open_s", opened->open_s},
                                 {"create_s", opened->create_s},
@@ -194,6 +198,10 @@ Command add_bench_render_command(CLI::App& bench) {
       "--decoded-maps", args->decoded_maps,
       "Decode bc1_bc4's maps at start instead of sampling its blocks where they are stored "
       "(5 bytes a texel in memory, not 1; GLES: the depth codes uploaded)");
+  render->add_flag("--colour-in-shader", args->colour_in_shader,
+                   "GLES: decode etc2_eac's ETC2 colour blocks in the shader instead of sampling "
+                   "them as the driver's ETC2 (a quarter of the memory where the driver expands "
+                   "ETC2 to RGBA8, as llvmpipe and desktop GPUs do)");
   render->add_flag("--json", args->json, "Print one JSON object");
   return {render, [args] { return run_bench_render(*args); }};
 }

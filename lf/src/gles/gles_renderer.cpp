@@ -70,18 +70,20 @@ std::string program_source(std::string_view body, int mode, std::string_view pre
 
 // What the shaders that read depth maps (the ray caster, the warp) are given: how to read a
 // code from the depth texture the host uploaded.
-// `blocks`: the codec whose depth blocks went up (raw: the decoded codes did).
-std::string depth_prelude(Codec blocks) {
+// `blocks`: the codec whose depth blocks went up (raw: the decoded codes did); `etc2_colour`:
+// ETC2's colour blocks went up as integer texels, decoded in the shader.
+std::string depth_prelude(Codec blocks, bool etc2_colour) {
   return std::string("#define DEPTH_BC4 ") + (blocks == Codec::bc1_bc4 ? "1\n" : "0\n") +
          "#define DEPTH_EAC " + (blocks == Codec::etc2_eac ? "1\n" : "0\n") +
-         shaders::kDepthCodeGlsl;
+         "#define COLOUR_ETC2 " + (etc2_colour ? "1\n" : "0\n") + shaders::kDepthCodeGlsl;
 }
 
 // Where each level of a camera's pyramid sits in its layer of the pyramid texture: level 0 at
 // the origin, the coarser ones in a column beside it (a quarter less texture than all side by
-// side: 15.8 MB, not 21, for 642 maps of 256x256), and the layer's size. With bc1_bc4's depth
-// blocks on the GPU level 0 is left out (its cells are the blocks: depth_code.glsl's
-// bc4_bounds) and the column is the layer: 2.6 MB of 8-bit cells, not 7.9.
+// side: 15.8 MB, not 21, for 642 maps of 256x256), and the layer's size. Where the shader
+// bounds the depth blocks itself (finest_in_blocks(): bc1_bc4's, etc2_eac's with its colour
+// blocks in the shader) level 0 is left out (its cells are the blocks: depth_code.glsl's
+// block_bounds) and the column is the layer: 2.6 MB of 8-bit cells, not 7.9.
 struct PyramidLayout {
   std::array<GLint, std::size_t{2} * kMaxPyramidLevels> origins{};  // x, y per level
   std::uint32_t width = 0;
@@ -231,6 +233,7 @@ struct GlesRenderer::State {
   LightFieldInfo info;
   GlesRendererOptions options;
   bool native_colour = false;  // colour sampled in its stored blocks (S3TC, ETC2)
+  bool shader_colour = false;  // ... ETC2's decoded in the shader (colour_blocks_in_shader)
   bool native_depth = false;   // depth sampled in its stored blocks (BC4 or EAC R11: info.codec)
   std::array<std::optional<GlProgram>, kModes> ray;  // by RenderMode
   std::array<RayUniforms, kModes> ray_uniforms{};
@@ -322,9 +325,11 @@ struct GlesRenderer::State {
   [[nodiscard]] std::size_t choose_warp_cameras(const Pose& pose);
   void warp_view(const Intrinsics& k, const Pose& pose, glm::vec2 range);
   void bind_light_field() const;
-  // The depth blocks on the GPU are BC4's (8-bit codes; the pyramid's finest cells are them).
-  [[nodiscard]] bool bc4_depth() const noexcept {
-    return native_depth && info.codec == Codec::bc1_bc4;
+  // The pyramid's finest cells are the depth blocks on the GPU (depth_code.glsl's
+  // block_bounds): BC4's, or EAC's where the ETC2 colour blocks, which say which blocks are
+  // empty, are read in the shader too.
+  [[nodiscard]] bool finest_in_blocks() const noexcept {
+    return native_depth && (info.codec == Codec::bc1_bc4 || shader_colour);
   }
 };
 
@@ -422,6 +427,7 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
   // codes): bc1_bc4's BC4 blocks and etc2_eac's EAC R11 blocks as they are stored, one block an
   // RG32UI texel that depth_code.glsl decodes (EAC's coverage from the ETC2 colour's alpha,
   // sampled as stored), else the decoded codes (dxt3's depth shares its colour blocks).
+  shader_colour = options.colour_blocks_in_shader && info.codec == Codec::etc2_eac;
   native_colour = samples_colour_blocks(context->info().extensions, info.codec);
   native_depth = options.depth_blocks &&
                  (info.codec == Codec::bc1_bc4 || (info.codec == Codec::etc2_eac && native_colour));
@@ -434,27 +440,42 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
   const GLenum compressed = info.codec == Codec::dxt3       ? kCompressedRgbaDxt3
                             : info.codec == Codec::etc2_eac ? kCompressedRgb8PunchthroughAlpha1Etc2
                                                             : kCompressedRgbDxt1;
+  const GLsizei blocks_across = r / 4;
   glGenTextures(1, &colour);
   glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
-  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_colour ? compressed : GL_RGB8, r, r, cams);
+  if (shader_colour) {
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32UI, blocks_across, blocks_across, cams);
+  } else {
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_colour ? compressed : GL_RGB8, r, r, cams);
+  }
   glGenTextures(1, &depth);
   glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
-  const GLsizei blocks_across = r / 4;
   if (native_depth) {
     glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32UI, blocks_across, blocks_across, cams);
   } else {
     glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R16UI, r, r, cams);
   }
-  // EAC's blocks are big-endian 64-bit words: they go up as (high half, low half).
+  // ETC2's and EAC's blocks are big-endian 64-bit words: they go up as (high half, low half).
   const std::size_t map_blocks = std::size_t{info.resolution / 4} * (info.resolution / 4);
-  std::vector<std::uint32_t> eac_words(
-      info.codec == Codec::etc2_eac && native_depth ? 2 * map_blocks : 0);
+  std::vector<std::uint32_t> etc_words(
+      info.codec == Codec::etc2_eac && (native_depth || shader_colour) ? 2 * map_blocks : 0);
+  const auto as_words = [&](std::span<const std::byte> blocks) {
+    for (std::size_t b = 0; b < map_blocks; ++b) {
+      const std::uint64_t w = get_be64(blocks.data() + b * 8);
+      etc_words[2 * b] = static_cast<std::uint32_t>(w >> 32);
+      etc_words[2 * b + 1] = static_cast<std::uint32_t>(w);
+    }
+    return static_cast<const void*>(etc_words.data());
+  };
   for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
     const void* colour_data = prepared.colour_map(cam).data();
     const void* depth_data = prepared.depth_map(cam).data();
     const auto layer = static_cast<GLint>(cam);
     glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
-    if (native_colour) {
+    if (shader_colour) {
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, blocks_across, blocks_across, 1,
+                      GL_RG_INTEGER, GL_UNSIGNED_INT, as_words(lf.colour_map(cam)));
+    } else if (native_colour) {
       const auto blocks = lf.colour_map(cam);
       glCompressedTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, compressed,
                                 static_cast<GLsizei>(blocks.size()), blocks.data());
@@ -464,17 +485,10 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
     }
     glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
     if (native_depth) {
-      const void* words = lf.depth_map(cam).data();  // BC4: 8 bytes as two little-endian words
+      // BC4: 8 bytes as two little-endian words; EAC: the word's halves.
       static_assert(std::endian::native == std::endian::little);
-      if (!eac_words.empty()) {
-        const std::byte* eac = lf.depth_map(cam).data();
-        for (std::size_t b = 0; b < map_blocks; ++b) {
-          const std::uint64_t w = get_be64(eac + b * 8);
-          eac_words[2 * b] = static_cast<std::uint32_t>(w >> 32);
-          eac_words[2 * b + 1] = static_cast<std::uint32_t>(w);
-        }
-        words = eac_words.data();
-      }
+      const void* words =
+          info.codec == Codec::etc2_eac ? as_words(lf.depth_map(cam)) : lf.depth_map(cam).data();
       glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, blocks_across, blocks_across, 1,
                       GL_RG_INTEGER, GL_UNSIGNED_INT, words);
     } else {
@@ -500,8 +514,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
   }
 
   // The pyramid: each camera's levels in one layer (pyramid_layout).
-  static_assert(DepthPyramid::kFirstLevel == 2, "the finest cells are BC4 blocks");
-  const PyramidLayout layout = pyramid_layout(levels, bc4_depth());
+  static_assert(DepthPyramid::kFirstLevel == 2, "the finest cells are 4x4 blocks");
+  const PyramidLayout layout = pyramid_layout(levels, finest_in_blocks());
   const std::uint32_t width = layout.width;
   const std::uint32_t height = layout.height;
   // With depth blocks the cells go up as 8-bit codes (RG8UI, half the texture; depth_code.glsl
@@ -579,8 +593,9 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
 expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     const detail::RayCastGeometry& g, const Icosphere& sphere, const DepthPyramid& levels,
     const ParabolicMap& map, const RenderSettings& settings) {
-  const std::string depth_reader = depth_prelude(native_depth ? info.codec : Codec::raw);
-  const PyramidLayout layout = pyramid_layout(levels, bc4_depth());
+  const std::string depth_reader =
+      depth_prelude(native_depth ? info.codec : Codec::raw, shader_colour);
+  const PyramidLayout layout = pyramid_layout(levels, finest_in_blocks());
   for (int mode = 0; mode < static_cast<int>(kModes); ++mode) {
     if ((options.modes & mode_bit(static_cast<RenderMode>(mode))) == 0) {
       continue;  // not asked for: neither compiled nor kept

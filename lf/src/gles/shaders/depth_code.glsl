@@ -8,8 +8,138 @@
 // the exact codes. The host defines DEPTH_BC4 and DEPTH_EAC and inserts this before the
 // shader's body, so every name carries its precision.
 
-// The colour maps (one layer a camera), declared here for the depth of etc2_eac.
+// The colour maps (one layer a camera), declared here for the depth of etc2_eac: as the driver
+// samples them (RGB8, or the file's blocks where it has the format), or with COLOUR_ETC2 1
+// etc2_eac's ETC2 blocks, one block an RG32UI texel (its big-endian word's high and low
+// halves), decoded here as etc::texel_colour decodes them: a driver without ETC2 in its
+// hardware (llvmpipe, desktop GPUs) would expand the blocks to RGBA8 at upload, four times
+// their memory. colour_texel(): the texel's colour and its opacity (1: on the object).
+#if COLOUR_ETC2
+uniform highp usampler2DArray u_colour;
+
+// etc_tables.hpp's kIntensity (table t's four at 4 t) and kDistance.
+const highp int kEtcIntensity[32] =
+    int[32](2, 8, -2, -8, 5, 17, -5, -17, 9, 29, -9, -29, 13, 42, -13, -42, 18, 60, -18, -60,
+            24, 80, -24, -80, 33, 106, -33, -106, 47, 183, -47, -183);
+const highp int kEtcDistance[8] = int[8](3, 6, 11, 16, 23, 32, 41, 64);
+
+highp int extend4(highp uint v) { return int((v << 4) | v); }
+highp int extend5(highp uint v) { return int((v << 3) | (v >> 2)); }
+highp int extend6(highp uint v) { return int((v << 2) | (v >> 4)); }
+highp int extend7(highp uint v) { return int((v << 1) | (v >> 6)); }
+
+// The block's word (w.x: bits 63..32, w.y: 31..0) and texel (x, y) of it: its pixel index,
+// the mode (etc::header: a second differential colour out of range in red: T, else green: H,
+// else blue: planar) and whether it is opaque (index 2 transparent in a block that is not,
+// but for planar blocks).
+struct EtcTexel {
+  highp uvec2 w;
+  highp uint index;
+  highp ivec3 first;   // the differential mode's 5-bit colours
+  highp ivec3 second;
+  bool t, h, planar, opaque;
+};
+// The differential reading of a block's high word: its two 5-bit colours per channel, the
+// second out of range selecting another mode.
+void etc_colours(highp uint hi, out highp ivec3 first, out highp ivec3 second) {
+  first = ivec3(int((hi >> 27) & 31u), int((hi >> 19) & 31u), int((hi >> 11) & 31u));
+  highp ivec3 delta = ivec3(int(((hi >> 24) & 7u) ^ 4u), int(((hi >> 16) & 7u) ^ 4u),
+                            int(((hi >> 8) & 7u) ^ 4u)) - 4;
+  second = first + delta;
+}
+bool etc_out(highp int c) { return c < 0 || c > 31; }
+
+EtcTexel etc_texel(highp ivec3 texel) {
+  EtcTexel e;
+  e.w = texelFetch(u_colour, ivec3(texel.xy >> 2, texel.z), 0).rg;
+  highp int i = ((texel.x & 3) << 2) | (texel.y & 3);
+  e.index = (((e.w.y >> (16 + i)) & 1u) << 1) | ((e.w.y >> i) & 1u);
+  etc_colours(e.w.x, e.first, e.second);
+  e.t = etc_out(e.second.x);
+  e.h = !e.t && etc_out(e.second.y);
+  e.planar = !e.t && !e.h && etc_out(e.second.z);
+  e.opaque = (e.w.x & 2u) != 0u || e.planar || e.index != 2u;
+  return e;
+}
+
+// Whether every texel of the block at `block` is transparent (off the object): not opaque,
+// not planar, and every pixel index 2.
+bool etc_block_empty(highp ivec3 block) {
+  highp uvec2 w = texelFetch(u_colour, block, 0).rg;
+  highp ivec3 first;
+  highp ivec3 second;
+  etc_colours(w.x, first, second);
+  bool planar = !etc_out(second.x) && !etc_out(second.y) && etc_out(second.z);
+  return (w.x & 2u) == 0u && !planar && w.y == 0xFFFF0000u;
+}
+
+bool colour_opaque(highp ivec3 texel) { return etc_texel(texel).opaque; }
+
+highp vec4 colour_texel(highp ivec3 texel) {
+  EtcTexel e = etc_texel(texel);
+  if (!e.opaque) {
+    return vec4(0.0);
+  }
+  highp uint hi = e.w.x;
+  highp uint lo = e.w.y;
+  highp ivec3 c;
+  if (e.planar) {
+    highp ivec3 o = ivec3(extend6((hi >> 25) & 63u),
+                          extend7((((hi >> 24) & 1u) << 6) | ((hi >> 17) & 63u)),
+                          extend6((((hi >> 16) & 1u) << 5) | (((hi >> 11) & 3u) << 3) |
+                                  ((hi >> 7) & 7u)));
+    highp ivec3 dh = ivec3(extend6((((hi >> 2) & 31u) << 1) | (hi & 1u)),
+                           extend7((lo >> 25) & 127u), extend6((lo >> 19) & 63u)) - o;
+    highp ivec3 dv = ivec3(extend6((lo >> 13) & 63u), extend7((lo >> 6) & 127u),
+                           extend6(lo & 63u)) - o;
+    c = (texel.x & 3) * dh + (texel.y & 3) * dv + 4 * o + 2;
+    c = ivec3(c.x >> 2, c.y >> 2, c.z >> 2);
+  } else if (e.t || e.h) {
+    highp ivec3 c1;
+    highp ivec3 c2;
+    highp int d;
+    if (e.t) {
+      c1 = ivec3(extend4((((hi >> 27) & 3u) << 2) | ((hi >> 24) & 3u)), extend4((hi >> 20) & 15u),
+                 extend4((hi >> 16) & 15u));
+      c2 = ivec3(extend4((hi >> 12) & 15u), extend4((hi >> 8) & 15u), extend4((hi >> 4) & 15u));
+      d = kEtcDistance[(((hi >> 2) & 3u) << 1) | (hi & 1u)];
+    } else {
+      highp uint r1 = (hi >> 27) & 15u;
+      highp uint g1 = (((hi >> 24) & 7u) << 1) | ((hi >> 20) & 1u);
+      highp uint b1 = (((hi >> 19) & 1u) << 3) | ((hi >> 15) & 7u);
+      highp uint r2 = (hi >> 11) & 15u;
+      highp uint g2 = (hi >> 7) & 15u;
+      highp uint b2 = (hi >> 3) & 15u;
+      // The distance's lowest bit is the order of the two base colours.
+      highp uint order = ((r1 << 8) | (g1 << 4) | b1) >= ((r2 << 8) | (g2 << 4) | b2) ? 1u : 0u;
+      c1 = ivec3(extend4(r1), extend4(g1), extend4(b1));
+      c2 = ivec3(extend4(r2), extend4(g2), extend4(b2));
+      d = kEtcDistance[(((hi >> 2) & 1u) << 2) | ((hi & 1u) << 1) | order];
+    }
+    // T: c1, c2 + d, c2, c2 - d; H: c1 + d, c1 - d, c2 + d, c2 - d.
+    if (e.t) {
+      c = e.index == 0u ? c1 : c2 + (e.index == 1u ? d : (e.index == 2u ? 0 : -d));
+    } else {
+      c = (e.index < 2u ? c1 : c2) + ((e.index & 1u) == 0u ? d : -d);
+    }
+  } else {
+    // Differential: the texel's half (columns 2, 3 or, flipped, rows 2, 3), its base and its
+    // table's modifier (0 for index 0 in a block that is not opaque).
+    bool second_half = ((hi & 1u) != 0u ? (texel.y & 3) : (texel.x & 3)) >= 2;
+    highp ivec3 level = second_half ? e.second : e.first;
+    highp ivec3 base = ivec3(extend5(uint(level.x)), extend5(uint(level.y)), extend5(uint(level.z)));
+    highp uint table = second_half ? (hi >> 2) & 7u : (hi >> 5) & 7u;
+    highp int m = (hi & 2u) == 0u && e.index == 0u ? 0 : kEtcIntensity[4u * table + e.index];
+    c = base + m;
+  }
+  return vec4(vec3(clamp(c, 0, 255)) / 255.0, 1.0);
+}
+#else
 uniform highp sampler2DArray u_colour;
+
+bool colour_opaque(highp ivec3 texel) { return texelFetch(u_colour, texel, 0).a >= 0.5; }
+highp vec4 colour_texel(highp ivec3 texel) { return texelFetch(u_colour, texel, 0); }
+#endif
 
 // An 8-bit depth code widened to the uint16 scale as the codec widens it (255: empty): the
 // pyramid, too, holds 8-bit codes with the blocks (RG8UI, half of RG16UI).
@@ -69,6 +199,10 @@ highp uvec2 bc4_bounds(highp ivec3 block) {
   high = !seven && a0 == 255u ? 0u : high;
   return empty ? uvec2(255u, 0u) : uvec2(zero ? 0u : low, high);
 }
+highp uvec2 block_bounds(highp ivec3 block) {
+  highp uvec2 b = bc4_bounds(block);
+  return uvec2(widen_code8(b.x), widen_code8(b.y));
+}
 
 #elif DEPTH_EAC
 // A block's big-endian 64-bit word as (bits 63..32, bits 31..0): base 8 bits, multiplier 4,
@@ -82,10 +216,15 @@ const highp uint kEacMagnitudes[16] = uint[16](0xF963u, 0xDA73u, 0xD852u, 0xD642
                                               0xB874u, 0xB853u, 0xA862u, 0xA852u, 0xA842u, 0xA752u,
                                               0xA743u, 0xA321u, 0x9864u, 0x9753u);
 
+// The codec's widening of an 11-bit value to the uint16 scale, (v * 65534 + 1023) / 2047 =
+// 32 v + (30 v + 1023) / 2047, that division as a 17-bit reciprocal (exact for v <= 2047; no
+// 32-bit divide).
+highp uint eac_widen(highp uint v) { return 32u * v + (((30u * v + 1023u) * 65569u) >> 27); }
+
 // etc::eac_depth_texel, then empty where the colour is transparent (etc::texel_opaque).
 highp uint depth_code(highp ivec3 texel) {
   highp uvec2 w = texelFetch(u_depth, ivec3(texel.xy >> 2, texel.z), 0).rg;
-  bool opaque = texelFetch(u_colour, texel, 0).a >= 0.5;
+  bool opaque = colour_opaque(texel);
   highp int bit = 45 - 3 * (((texel.x & 3) << 2) | (texel.y & 3));
   // The index's three bits: in the high word, the low one, or (bit 30) across the two.
   highp uint k = (bit >= 32 ? w.x >> (bit - 32) : (w.y >> bit) | (bit == 30 ? w.x << 2 : 0u)) & 7u;
@@ -94,12 +233,29 @@ highp uint depth_code(highp ivec3 texel) {
   highp int multiplier = int((w.x >> 20) & 15u);
   highp int step = multiplier == 0 ? modifier : modifier * multiplier * 8;
   highp uint v = uint(clamp(int(w.x >> 24) * 8 + 4 + step, 0, 2047));
-  // The codec's widening to the uint16 scale, (v * 65534 + 1023) / 2047 = 32 v + (30 v +
-  // 1023) / 2047, that division as a 17-bit reciprocal (exact for v <= 2047; no 32-bit divide).
-  return opaque ? 32u * v + (((30u * v + 1023u) * 65569u) >> 27) : 65535u;
+  return opaque ? eac_widen(v) : 65535u;
 }
+
+#if COLOUR_ETC2
+// A range that holds every code of the EAC block at `block` (x > y: every texel empty, which
+// the ETC2 colour block says): its table's extreme values, the largest magnitude (every
+// table's last) either way. The pyramid's finest cells (a block each), not uploaded.
+highp uvec2 block_bounds(highp ivec3 block) {
+  highp uvec2 w = texelFetch(u_depth, block, 0).rg;
+  highp int m = int(kEacMagnitudes[(w.x >> 16) & 15u] >> 12);
+  highp int multiplier = int((w.x >> 20) & 15u);
+  highp int step = multiplier == 0 ? 1 : multiplier * 8;
+  highp int centre = int(w.x >> 24) * 8 + 4;
+  highp uint lo = eac_widen(uint(clamp(centre - m * step, 0, 2047)));
+  highp uint hi = eac_widen(uint(clamp(centre + (m - 1) * step, 0, 2047)));
+  return etc_block_empty(block) ? uvec2(65535u, 0u) : uvec2(lo, hi);
+}
+#endif
 #else
 uniform highp usampler2DArray u_depth;
 
 highp uint depth_code(highp ivec3 texel) { return texelFetch(u_depth, texel, 0).r; }
 #endif
+
+// The pyramid's finest cells are the depth blocks' own bounds (block_bounds), not uploaded.
+#define FINEST_IN_BLOCKS (DEPTH_BC4 || (DEPTH_EAC && COLOUR_ETC2))

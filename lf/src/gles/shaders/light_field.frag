@@ -117,7 +117,7 @@ float footprint(int k, vec2 texel, bool colour, out vec3 rgb, out float weight) 
       float w = (i == 0 ? 1.0 - ax : ax) * (j == 0 ? 1.0 - ay : ay);
       sum += w * float(code);
       if (colour) {
-        rgb += w * texelFetch(u_colour, ivec3(tx, ty, layer), 0).rgb;
+        rgb += w * colour_texel(ivec3(tx, ty, layer)).rgb;
       }
       weight += w;
     }
@@ -276,16 +276,15 @@ uvec2 bounds(int k, int x0, int y0, int x1, int y1) {
   // At most two cells a side at this level: the four corners' cells (some the same cell,
   // which min/max do not mind), fetched without a loop.
   int layer = cam_id[k];
-#if DEPTH_BC4
+#if FINEST_IN_BLOCKS
   if (level == kFirstLevel) {  // the finest cells are the depth blocks themselves
     ivec2 b0 = ivec2(x0, y0) >> level;
     ivec2 b1 = ivec2(x1, y1) >> level;
-    uvec2 e = bc4_bounds(ivec3(b0.x, b0.y, layer));
-    uvec2 f = bc4_bounds(ivec3(b1.x, b0.y, layer));
-    uvec2 g = bc4_bounds(ivec3(b0.x, b1.y, layer));
-    uvec2 h = bc4_bounds(ivec3(b1.x, b1.y, layer));
-    return uvec2(widen_code8(min(min(e.x, f.x), min(g.x, h.x))),
-                 widen_code8(max(max(e.y, f.y), max(g.y, h.y))));
+    uvec2 e = block_bounds(ivec3(b0.x, b0.y, layer));
+    uvec2 f = block_bounds(ivec3(b1.x, b0.y, layer));
+    uvec2 g = block_bounds(ivec3(b0.x, b1.y, layer));
+    uvec2 h = block_bounds(ivec3(b1.x, b1.y, layer));
+    return uvec2(min(min(e.x, f.x), min(g.x, h.x)), max(max(e.y, f.y), max(g.y, h.y)));
   }
 #endif
   ivec2 origin = u_pyramid_origin[level - kFirstLevel];

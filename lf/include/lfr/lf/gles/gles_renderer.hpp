@@ -62,6 +62,13 @@ struct GlesRendererOptions {
   // quarter of the decoded codes' memory, the same codes to the last bit); false uploads the
   // decoded codes instead (faster on llvmpipe, whose texel fetches are slow).
   bool depth_blocks = true;
+  // etc2_eac's ETC2 colour blocks decoded in the shader (uploaded as integer texels, one a
+  // block) instead of sampled as the driver's ETC2 format: for drivers without ETC2 in their
+  // hardware (llvmpipe, desktop GPUs), which expand the blocks to RGBA8 at upload, four times
+  // the memory (the duck: 168 MB against 21); slower there, as every texel fetch decodes. The
+  // same colours to the bit (the driver's decoder and lfr's are both the format's). Other
+  // codecs ignore it.
+  bool colour_blocks_in_shader = false;
   // The modes whose programs create() builds (mode_bit()s, at least one): each mode is a
   // program of its own (warp two, and its grids' indices), and a software rasteriser keeps
   // their compiled code (llvmpipe: fast's 10 MB, the other three's 8 MB and warp's grids 2 MB,
@@ -125,7 +132,7 @@ class GlesRenderer {
   [[nodiscard]] const LightFieldInfo& info() const noexcept;
   [[nodiscard]] const GlesRendererOptions& options() const noexcept;
   // Whether the colour maps are sampled in their stored block codec (S3TC where the driver
-  // has it) rather than decoded at create().
+  // has it, ETC2, or ETC2 decoded in the shader) rather than decoded at create().
   [[nodiscard]] bool samples_codec_natively() const noexcept;
   // Whether the depth maps are sampled in their stored blocks (GlesRendererOptions::depth_blocks)
   // rather than as the decoded codes.
