@@ -260,12 +260,14 @@ struct GlesRenderer::State {
   GLuint vao = 0, vertices = 0, indices = 0;
   GLsizei index_count = 0;
   // The warp's grid meshes: no attributes (warp.vert reads the maps), one index range per
-  // stride 1, 2, 4, ... (its offset in bytes and its count).
+  // stride 1, 2, 4, ... (its first index and its count), triangle strips.
   GLuint warp_vao = 0, warp_indices = 0;
+  GLenum warp_index_type = GL_UNSIGNED_INT;
+  std::size_t warp_index_bytes = sizeof(std::uint32_t);
   struct GridLevel {
     std::uint32_t stride;
     GLint grid;  // vertices per row
-    std::size_t offset;
+    std::size_t first;
     GLsizei count;
   };
   std::vector<GridLevel> grid_levels;
@@ -803,24 +805,36 @@ void GlesRenderer::State::build_warp_grids(const Icosphere& sphere,
     }
   }
   warp_cams.assign(info.cameras, 0);
-  // Strides up to an eighth of the map (warp_view's coarsest).
+  // Strides up to an eighth of the map (warp_view's coarsest). Each grid a triangle strip
+  // row by row (its triangles a, a + g, a + 1 and a + g, a + 1, a + g + 1: those of the grid's
+  // cells split along the same diagonal), the rows joined by two repeated indices (triangles
+  // of no area): a third of a triangle list's indices, 16-bit where every vertex fits (maps of
+  // up to 256 texels a side): 0.35 MB, not 2.1, for 256x256 maps.
   std::vector<std::uint32_t> index_data;
   for (std::uint32_t stride = 1; stride <= std::max(info.resolution / 8, 1u); stride *= 2) {
     const std::uint32_t g = (info.resolution - 1 + stride - 1) / stride + 1;
-    const std::size_t offset = index_data.size() * sizeof(std::uint32_t);
+    const std::size_t first = index_data.size();
     for (std::uint32_t y = 0; y + 1 < g; ++y) {
-      for (std::uint32_t x = 0; x + 1 < g; ++x) {
-        const std::uint32_t a = y * g + x;
-        index_data.insert(index_data.end(), {a, a + 1, a + g, a + 1, a + g + 1, a + g});
+      if (y > 0) {
+        index_data.insert(index_data.end(), {index_data.back(), y * g});
+      }
+      for (std::uint32_t x = 0; x < g; ++x) {
+        index_data.insert(index_data.end(), {y * g + x, (y + 1) * g + x});
       }
     }
     grid_levels.push_back(
-        {stride, static_cast<GLint>(g), offset,
-         static_cast<GLsizei>(index_data.size() - offset / sizeof(std::uint32_t))});
+        {stride, static_cast<GLint>(g), first, static_cast<GLsizei>(index_data.size() - first)});
   }
   glGenVertexArrays(1, &warp_vao);
   glBindVertexArray(warp_vao);
-  warp_indices = element_buffer(std::span<const std::uint32_t>(index_data));
+  if (std::ranges::max(index_data) <= 0xFFFFu) {
+    const std::vector<std::uint16_t> narrow(index_data.begin(), index_data.end());
+    warp_indices = element_buffer(std::span<const std::uint16_t>(narrow));
+    warp_index_type = GL_UNSIGNED_SHORT;
+    warp_index_bytes = sizeof(std::uint16_t);
+  } else {
+    warp_indices = element_buffer(std::span<const std::uint32_t>(index_data));
+  }
   glBindVertexArray(0);
 }
 
@@ -940,9 +954,10 @@ void GlesRenderer::State::warp_view(const Intrinsics& k, const Pose& pose, glm::
   const WarpUniforms& u = warp_uniforms;
   glUseProgram(warp->id());
   glBindVertexArray(warp_vao);
-  // A surface that faces the view winds counter-clockwise there (the grid's triangles turn as
-  // the map's texels do); one that faces away is behind another and is not drawn. The proxy's
-  // culling stays as it was set (GL_BACK).
+  // A surface that faces the view winds clockwise there in the strips' order (the grid's
+  // triangles turn as the map's texels do); one that faces away is behind another and is not
+  // drawn. The proxy's culling stays as it was set (GL_BACK, counter-clockwise front).
+  glFrontFace(GL_CW);
   glUniform1i(u.stride, static_cast<GLint>(grid.stride));
   glUniform1i(u.grid, grid.grid);
   glUniformMatrix3fv(u.rotation, 1, GL_FALSE, &pose.rotation[0][0]);
@@ -954,9 +969,10 @@ void GlesRenderer::State::warp_view(const Intrinsics& k, const Pose& pose, glm::
     const auto count = static_cast<GLsizei>(std::min<std::size_t>(kWarpBatch, n - first));
     glUniform1iv(u.cams, count, &warp_cams[first]);
     // NOLINTNEXTLINE(performance-no-int-to-ptr): GL takes a buffer offset as a pointer
-    const void* offset = reinterpret_cast<const void*>(grid.offset);
-    glDrawElementsInstanced(GL_TRIANGLES, grid.count, GL_UNSIGNED_INT, offset, count);
+    const void* offset = reinterpret_cast<const void*>(grid.first * warp_index_bytes);
+    glDrawElementsInstanced(GL_TRIANGLE_STRIP, grid.count, warp_index_type, offset, count);
   }
+  glFrontFace(GL_CCW);
   glDisable(GL_DEPTH_TEST);
 }
 
