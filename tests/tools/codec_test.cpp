@@ -200,6 +200,51 @@ TEST(Etc2Encoder, KeepsTwoHuesInOneBlockWhetherOpaqueOrPartEmpty) {
   }
 }
 
+// A block whose used texels all lie in one half (a silhouette's corner): the empty half's base
+// must not hold the other's back (the second base lies within -4..3 levels of the first), which
+// once decoded a saturated orange as grey (130, 130, 106) in 7 % of the duck's edge blocks.
+TEST(Etc2Encoder, KeepsTheColourOfBlocksWithOneHalfEmpty) {
+  constexpr std::uint32_t r = 8;
+  const std::array<std::array<int, 3>, 4> colours{
+      {{255, 126, 0}, {255, 216, 0}, {20, 90, 240}, {250, 250, 250}}};
+  std::vector<std::byte> rgb(std::size_t{r} * r * 3);
+  std::vector<std::byte> depth(std::size_t{r} * r * 2);
+  for (std::uint32_t y = 0; y < r; ++y) {
+    for (std::uint32_t x = 0; x < r; ++x) {
+      const std::size_t t = std::size_t{y} * r + x;
+      const std::uint32_t block = (y / 4) * 2 + x / 4;
+      // Block 0: the right half used; 1: the left; 2: the bottom rows; 3: one texel.
+      const std::uint32_t bx = x % 4;
+      const std::uint32_t by = y % 4;
+      const bool used = block == 0   ? bx >= 2
+                        : block == 1 ? bx < 2
+                        : block == 2 ? by >= 2
+                                     : bx == 3 && by == 3;
+      const std::uint16_t code = used ? std::uint16_t(20000 + 10 * t) : lfr::lf::kDepthEmpty;
+      std::memcpy(depth.data() + t * 2, &code, 2);
+      for (std::size_t k = 0; k < 3; ++k) {
+        rgb[t * 3 + k] = static_cast<std::byte>(used ? colours[block][k] : 0);
+      }
+    }
+  }
+  const auto enc = lfr::lf::encode_maps(Codec::etc2_eac, r, 1, rgb, depth, 1).value();
+  std::vector<std::uint8_t> out(std::size_t{r} * r * 3);
+  std::vector<std::uint16_t> codes(std::size_t{r} * r);
+  lfr::lf::decode_maps(Codec::etc2_eac, r, enc.colour, enc.depth, out, codes);
+  for (std::size_t t = 0; t < out.size() / 3; ++t) {
+    std::uint16_t raw = 0;
+    std::memcpy(&raw, depth.data() + t * 2, 2);
+    ASSERT_EQ(codes[t] == lfr::lf::kDepthEmpty, raw == lfr::lf::kDepthEmpty) << "coverage";
+    if (raw == lfr::lf::kDepthEmpty) {
+      continue;
+    }
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_NEAR(int{out[t * 3 + k]}, std::to_integer<int>(rgb[t * 3 + k]), 6)
+          << "texel " << t << " channel " << k;
+    }
+  }
+}
+
 TEST(CodecEncoder, RefusesMapsThatDoNotHoldTheCamerasItIsTold) {
   const Maps m;
   using lfr::lf::Error;

@@ -59,6 +59,7 @@ struct Half {
   long error = kNever;
   Rgb level{};
   unsigned table = 0;
+  bool empty = false;  // no used texel: any base will do
 };
 
 int extend5(int level) {
@@ -144,6 +145,7 @@ Half fit_half(const std::uint8_t rgb[16][3], const bool used[16], bool opaque, b
   Half best;
   if (n == 0) {
     best.error = 0;
+    best.empty = true;
     return best;
   }
   for (float& m : mean) {
@@ -561,8 +563,15 @@ void encode_etc2_block(const std::uint8_t rgb[16][3], const bool used[16], std::
   for (const bool flip : {false, true}) {
     // The second half's base within -4..3 levels of the first's (where the two fits are
     // farther apart, the second is refitted with its base held in reach).
-    const Half h1 = fit_half(rgb, used, opaque, flip, 0);
+    Half h1 = fit_half(rgb, used, opaque, flip, 0);
     Half h2 = fit_half(rgb, used, opaque, flip, 1);
+    // A half with no used texel takes the other's base: the second's must lie within reach of
+    // the first's, and an empty first half's would otherwise pull it towards black.
+    if (h1.empty) {
+      h1.level = h2.level;
+    } else if (h2.empty) {
+      h2.level = h1.level;
+    }
     bool reach = true;
     for (std::size_t k = 0; k < 3; ++k) {
       reach = reach && h2.level[k] - h1.level[k] >= -4 && h2.level[k] - h1.level[k] <= 3;
