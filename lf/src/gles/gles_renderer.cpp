@@ -408,7 +408,7 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
   }
   s.build_proxy();
   if ((options.modes & mode_bit(RenderMode::warp)) != 0) {
-    s.build_warp_grids(prepared.sphere(), prepared.geometry());  // 2 MB of grid indices
+    s.build_warp_grids(prepared.sphere(), prepared.geometry());  // 0.35 MB of grid indices
   }
   if (glGetError() != GL_NO_ERROR) {
     return unexpected(failure(Error::gl_limit, "a GL call failed while uploading"));

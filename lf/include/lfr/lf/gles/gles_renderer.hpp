@@ -71,7 +71,7 @@ struct GlesRendererOptions {
   bool colour_blocks_in_shader = false;
   // The modes whose programs create() builds (mode_bit()s, at least one): each mode is a
   // program of its own (warp two, and its grids' indices), and a software rasteriser keeps
-  // their compiled code (llvmpipe: fast's 10 MB, the other three's 8 MB and warp's grids 2 MB,
+  // their compiled code (llvmpipe: fast's 10 MB, the other three's 8 MB and warp's grids 0.35 MB,
   // against the bc1_bc4 duck's 50 MB of textures). A mode left out is refused
   // (unsupported_mode).
   std::uint32_t modes = kAllModeBits;
