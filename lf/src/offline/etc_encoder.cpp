@@ -6,6 +6,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <span>
 
 #include "lfr/lf/storage/codec.hpp"
 #include "lfr/lf/storage/etc_texels.hpp"
@@ -220,9 +221,21 @@ std::array<bool, 3> overflows(std::uint64_t w) {
   return out;
 }
 
-bool reads_as_planar(std::uint64_t w) {
-  const auto o = overflows(w);
-  return !o[0] && !o[1] && o[2];
+// `w` with its free bits (those that carry nothing in its mode) set in the first way under which
+// `reads` holds of it (the differential reading overflows the channels that select its mode);
+// 0 where none does.
+template <class Reads>
+std::uint64_t with_free_bits(std::uint64_t w, std::span<const unsigned> free, Reads reads) {
+  for (unsigned pattern = 0; pattern < (1u << free.size()); ++pattern) {
+    std::uint64_t candidate = w;
+    for (std::size_t b = 0; b < free.size(); ++b) {
+      candidate |= std::uint64_t((pattern >> b) & 1) << free[b];
+    }
+    if (reads(overflows(candidate))) {
+      return candidate;
+    }
+  }
+  return 0;
 }
 
 // A planar-mode block's corner colours: origin, horizontal and vertical (6, 7, 6 bits).
@@ -246,16 +259,8 @@ std::uint64_t planar_word(const Plane& p) {
   // Bits 63, 55, 47..45 and 42 carry nothing in planar mode: set so that the block reads as
   // planar (red and green in range, blue out of it; some setting always does).
   constexpr std::array<unsigned, 6> kFree{63, 55, 47, 46, 45, 42};
-  for (unsigned pattern = 0; pattern < 64; ++pattern) {
-    std::uint64_t candidate = w;
-    for (std::size_t b = 0; b < kFree.size(); ++b) {
-      candidate |= std::uint64_t((pattern >> b) & 1) << kFree[b];
-    }
-    if (reads_as_planar(candidate)) {
-      return candidate;
-    }
-  }
-  return w;
+  return with_free_bits(
+      w, kFree, [](const std::array<bool, 3>& out) { return !out[0] && !out[1] && out[2]; });
 }
 
 // The least-squares plane through the 16 texels, its corners quantised.
@@ -330,24 +335,15 @@ std::uint64_t with_indices(std::uint64_t w, const std::array<Rgb, 4>& paint,
   return w;
 }
 
-// The free bits of a T or H word set so that the differential reading overflows the channel
-// that selects the mode (T: red; H: green with red in range); 0 where no setting does.
+// The free bits of a T or H word set so that it reads in its mode (T: red overflows; H: green
+// with red in range); 0 where no setting does.
 std::uint64_t read_as(std::uint64_t w, TwoColourMode mode) {
   constexpr std::array<unsigned, 4> kFreeT{63, 62, 61, 58};
   constexpr std::array<unsigned, 5> kFreeH{63, 55, 54, 53, 50};
-  const unsigned* free = mode == TwoColourMode::t ? kFreeT.data() : kFreeH.data();
-  const std::size_t n = mode == TwoColourMode::t ? kFreeT.size() : kFreeH.size();
-  for (unsigned pattern = 0; pattern < (1u << n); ++pattern) {
-    std::uint64_t candidate = w;
-    for (std::size_t b = 0; b < n; ++b) {
-      candidate |= std::uint64_t((pattern >> b) & 1) << free[b];
-    }
-    const auto o = overflows(candidate);
-    if (mode == TwoColourMode::t ? o[0] : (!o[0] && o[1])) {
-      return candidate;
-    }
+  if (mode == TwoColourMode::t) {
+    return with_free_bits(w, kFreeT, [](const std::array<bool, 3>& o) { return o[0]; });
   }
-  return 0;
+  return with_free_bits(w, kFreeH, [](const std::array<bool, 3>& o) { return !o[0] && o[1]; });
 }
 
 // The block of `c` in `mode`, its indices chosen for the texels; 0 where H cannot hold it

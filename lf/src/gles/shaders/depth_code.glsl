@@ -5,8 +5,8 @@
 // colour's punch-through alpha. Not as RGTC1 or EAC textures: GL leaves the precision of BC4's
 // interpolated values to the driver (llvmpipe's differ from the integer decoder's by one in
 // ~18 % of random texels), and the pyramid, the agreement tests and parity with the CPU need
-// the exact codes. The host defines DEPTH_BC4 and DEPTH_EAC and inserts this before the
-// shader's body, so every name carries its precision.
+// the exact codes. The host defines DEPTH_BC4, DEPTH_EAC and COLOUR_ETC2 and inserts this
+// before the shader's body, so every name carries its precision.
 
 // The colour maps (one layer a camera), declared here for the depth of etc2_eac: as the driver
 // samples them (RGB8, or the file's blocks where it has the format), or with COLOUR_ETC2 1
@@ -48,6 +48,9 @@ void etc_colours(highp uint hi, out highp ivec3 first, out highp ivec3 second) {
   second = first + delta;
 }
 bool etc_out(highp int c) { return c < 0 || c > 31; }
+bool etc_planar(highp ivec3 second) {
+  return !etc_out(second.x) && !etc_out(second.y) && etc_out(second.z);
+}
 
 EtcTexel etc_texel(highp ivec3 texel) {
   EtcTexel e;
@@ -57,7 +60,7 @@ EtcTexel etc_texel(highp ivec3 texel) {
   etc_colours(e.w.x, e.first, e.second);
   e.t = etc_out(e.second.x);
   e.h = !e.t && etc_out(e.second.y);
-  e.planar = !e.t && !e.h && etc_out(e.second.z);
+  e.planar = etc_planar(e.second);
   e.opaque = (e.w.x & 2u) != 0u || e.planar || e.index != 2u;
   return e;
 }
@@ -69,8 +72,7 @@ bool etc_block_empty(highp ivec3 block) {
   highp ivec3 first;
   highp ivec3 second;
   etc_colours(w.x, first, second);
-  bool planar = !etc_out(second.x) && !etc_out(second.y) && etc_out(second.z);
-  return (w.x & 2u) == 0u && !planar && w.y == 0xFFFF0000u;
+  return (w.x & 2u) == 0u && !etc_planar(second) && w.y == 0xFFFF0000u;
 }
 
 bool colour_opaque(highp ivec3 texel) { return etc_texel(texel).opaque; }
