@@ -39,6 +39,7 @@ lfr_add_room(lf
     src/render/cpu_warp.cpp
     src/render/depth_pyramid.cpp
     src/render/prepared_light_field.cpp
+    src/render/warp_depth_cache.cpp
     src/render/warp_levels.cpp
     src/render/ray_cast_geometry.cpp
     src/render/view_comparison.cpp

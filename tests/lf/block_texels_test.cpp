@@ -57,6 +57,40 @@ TEST(BlockTexels, DecodeWhatTheMapDecoderDecodes) {
   EXPECT_GT(empty, 16u) << "empty texels are read too";
 }
 
+// decode_depth_block(), which the warp decodes a part of a map with as it renders, gives each
+// block's codes as decode_maps() gives the whole map's, for every block codec, on random
+// blocks (and decode_maps() with colour decodes the same depth as without).
+TEST(BlockTexels, DepthBlockIsWhatTheMapDecoderDecodes) {
+  constexpr std::uint32_t kRes = 64;
+  constexpr std::uint32_t kAcross = kRes / 4;
+  std::mt19937 rng(13);
+  for (const auto codec :
+       {lfr::lf::Codec::dxt3, lfr::lf::Codec::bc1_bc4, lfr::lf::Codec::etc2_eac}) {
+    std::vector<std::byte> colour(lfr::lf::colour_map_bytes(codec, kRes));
+    std::vector<std::byte> depth(lfr::lf::depth_map_bytes(codec, kRes));
+    for (auto* blocks : {&colour, &depth}) {
+      for (auto& b : *blocks) {
+        b = static_cast<std::byte>(rng());
+      }
+    }
+    std::vector<std::uint8_t> rgb(std::size_t{kRes} * kRes * 3);
+    std::vector<std::uint16_t> codes(std::size_t{kRes} * kRes);
+    std::vector<std::uint16_t> alone(codes.size());
+    lfr::lf::decode_maps(codec, kRes, colour, depth, rgb, codes);
+    lfr::lf::decode_maps(codec, kRes, colour, depth, {}, alone);
+    EXPECT_EQ(codes, alone) << lfr::lf::name(codec);
+    for (std::uint32_t b = 0; b < kAcross * kAcross; ++b) {
+      std::uint16_t d[16];
+      lfr::lf::decode_depth_block(codec, colour, depth, b, d);
+      for (unsigned i = 0; i < 16; ++i) {
+        const std::size_t t =
+            (std::size_t{b / kAcross} * 4 + i / 4) * kRes + (b % kAcross) * 4 + i % 4;
+        ASSERT_EQ(d[i], codes[t]) << lfr::lf::name(codec) << " block " << b << " texel " << i;
+      }
+    }
+  }
+}
+
 std::uint16_t widen8(unsigned c) {  // the codec's widening of an 8-bit depth code
   return c == lfr::lf::kDepth8Empty
              ? lfr::lf::kDepthEmpty

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "lfr/lf/offline/acquisition.hpp"
+#include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/offline/mesh_renderer.hpp"
 #include "lfr/lf/render/prepared_light_field.hpp"
 #include "mesh_support.hpp"
@@ -250,6 +251,47 @@ TEST(CpuRenderer, WarpShowsWhatPaperShowsFromInsideTheBoundingSphere) {
     EXPECT_GT(p.covered, k.pixels() / 2) << "the view is filled by the near sphere";
     EXPECT_GE(p.iou, 0.99);
     EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0);
+  }
+}
+
+// The warp makes the depth maps it warps into a cache of a few cameras' maps, each over a
+// rectangle of its map, kept from view to view: a renderer that has rendered other views
+// renders each view as a fresh one does, to the bit, whether its maps are read in place (raw)
+// or decoded from blocks; from afar (coarse levels), nearer (the same cameras over larger
+// rectangles), and from so near that a view uses more cameras than the cache holds.
+TEST(CpuRenderer, WarpRendersTheSameWhateverItsCacheHolds) {
+  for (const lfr::lf::Codec codec : {lfr::lf::Codec::raw, lfr::lf::Codec::bc1_bc4}) {
+    if (!lfr::lf::can_encode(codec)) {
+      ADD_FAILURE() << "no " << lfr::lf::name(codec) << " encoder";
+      continue;
+    }
+    const auto lf = lfr::testing::acquire_file(striped_sphere(), 2, 64, codec);
+    const auto warm = CpuRenderer::create(lf->file()).value();
+    const glm::vec3 c = lf->file().info().centre;
+    const float r = lf->file().info().object_radius;
+    const auto k = intrinsics(96);
+    const glm::vec3 eye = c + 3.0f * r * glm::vec3(0.05f, 0, -1);
+    const std::vector<lfr::lf::Pose> poses{
+        lfr::lf::Pose::look_at(c + 8.0f * r * glm::vec3(0, 0, -1), c, {0, 1, 0}),
+        // The object half out of the view, then in it from the same place: the same cameras,
+        // over larger rectangles of their maps.
+        lfr::lf::Pose::look_at(eye, c + glm::vec3(1.1f * r, 0.0f, 0.0f), {0, 1, 0}),
+        lfr::lf::Pose::look_at(eye, c, {0, 1, 0}),
+        lfr::lf::Pose::look_at(c + 3.0f * r * glm::vec3(0.2f, 0.1f, -1), c, {0, 1, 0}),
+        lfr::lf::Pose::look_at(c + 1.3f * r * glm::vec3(0.1f, 0.8f, -1), c, {0, 1, 0}),
+        lfr::lf::Pose::look_at(c + 8.0f * r * glm::vec3(0, 0, -1), c, {0, 1, 0}),
+        lfr::lf::Pose::look_at(eye, c, {0, 1, 0})};
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const auto cold = CpuRenderer::create(lf->file()).value();
+      Image a(k.pixels());
+      Image b(k.pixels());
+      ASSERT_TRUE(warm.render(k, poses[i], RenderMode::warp, a.buffers()));
+      ASSERT_TRUE(cold.render(k, poses[i], RenderMode::warp, b.buffers()));
+      EXPECT_GT(std::count(a.mask.begin(), a.mask.end(), 255), 300) << "view " << i;
+      EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(codec) << " view " << i;
+      EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(codec) << " view " << i;
+      EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(codec) << " view " << i;
+    }
   }
 }
 

@@ -139,7 +139,7 @@ TEST_P(PreparedCodec, RenderersSharingOnePreparationRenderWhatTheFilesOwnDo) {
 
 // Decoding camera by camera on worker threads gives the maps one thread gives, byte for byte;
 // a depth_only preparation the same depth and no colour (raw keeps its colour, in place), and
-// neither a CPU renderer nor the warp's levels can be made from it.
+// no CPU renderer can be made from it.
 TEST_P(PreparedCodec, DecodesTheSameMapsOnThreadsAndDepthAlone) {
   if (!lfr::lf::can_encode(GetParam())) {
     GTEST_SKIP() << "this build has no " << lfr::lf::name(GetParam()) << " encoder";
@@ -168,9 +168,6 @@ TEST_P(PreparedCodec, DecodesTheSameMapsOnThreadsAndDepthAlone) {
     EXPECT_TRUE(depth_only->colour_map(1).empty());
     EXPECT_EQ(CpuRenderer::create(depth_only).error(), lfr::lf::Error::invalid_argument);
   }
-  EXPECT_EQ(PreparedLightField::create(lf->file(), {}, lfr::lf::PreparedMaps::depth_only).error(),
-            lfr::lf::Error::invalid_argument)
-      << "the warp's levels (prepared by default) need the colour";
 }
 
 // The pyramid and the surface's box are made camera by camera (a block codec's maps decoded
@@ -194,7 +191,7 @@ TEST_P(PreparedCodec, MakesTheSamePyramidAndBoxHoweverItsMapsAreKept) {
     for (const unsigned threads : {1u, 3u}) {
       lfr::lf::RenderSettings s;
       s.threads = threads;
-      s.warp = maps == lfr::lf::PreparedMaps::colour_and_depth;
+      s.warp = maps != lfr::lf::PreparedMaps::depth_only;
       const auto p = PreparedLightField::create(lf->file(), s, maps).value();
       EXPECT_EQ(p->blocks(), blocks && maps == lfr::lf::PreparedMaps::blocks);
       const lfr::lf::DepthPyramid& got = p->pyramid();
@@ -226,7 +223,7 @@ TEST_P(PreparedCodec, MakesTheSamePyramidAndBoxHoweverItsMapsAreKept) {
 
 // bc1_bc4 kept as the file's blocks holds no decoded copy (1 byte a texel in memory) and the
 // CPU renders from it what it renders from the decoded maps, to the last bit, in every mode
-// but the warp (whose levels need the decoded maps: refused); other codecs are decoded.
+// (the warp decodes the depth of the cameras it warps as it renders); other codecs are decoded.
 TEST_P(PreparedCodec, KeepsItsBlocksAndRendersWhatTheDecodedMapsRender) {
   if (!lfr::lf::can_encode(GetParam())) {
     GTEST_SKIP() << "this build has no " << lfr::lf::name(GetParam()) << " encoder";
@@ -235,9 +232,10 @@ TEST_P(PreparedCodec, KeepsItsBlocksAndRendersWhatTheDecodedMapsRender) {
   lfr::lf::RenderSettings no_warp;
   no_warp.warp = false;
   EXPECT_EQ(CpuRenderer::maps_needed(no_warp), lfr::lf::PreparedMaps::blocks);
+  EXPECT_EQ(CpuRenderer::maps_needed({}), lfr::lf::PreparedMaps::blocks);
   const auto blocks =
-      PreparedLightField::create(lf->file(), no_warp, lfr::lf::PreparedMaps::blocks).value();
-  const auto decoded = PreparedLightField::create(lf->file(), no_warp).value();
+      PreparedLightField::create(lf->file(), {}, lfr::lf::PreparedMaps::blocks).value();
+  const auto decoded = PreparedLightField::create(lf->file()).value();
   const bool kept = GetParam() == Codec::bc1_bc4 || GetParam() == Codec::etc2_eac;
   EXPECT_EQ(blocks->blocks(), kept);
   if (kept) {
@@ -255,10 +253,13 @@ TEST_P(PreparedCodec, KeepsItsBlocksAndRendersWhatTheDecodedMapsRender) {
   const auto from_decoded = CpuRenderer::create(decoded).value();
   const auto& info = lf->file().info();
   const lfr::lf::Intrinsics k{60.0f, 60.0f, 24.0f, 20.0f, 48, 40};
-  for (const glm::vec3 at : {glm::vec3(0.0f, 0.0f, -2.0f), glm::vec3(1.2f, -0.6f, 1.1f)}) {
+  // From afar (coarser levels of the warp), and so near that it warps the finest.
+  for (const glm::vec3 at : {glm::vec3(0.0f, 0.0f, -2.0f), glm::vec3(1.2f, -0.6f, 1.1f),
+                             glm::vec3(0.0f, 0.0f, -0.9f), glm::vec3(0.3f, 2.5f, 0.4f)}) {
     const lfr::lf::Pose pose =
         lfr::lf::Pose::look_at(info.centre + at * info.camera_radius, info.centre, {0, 1, 0});
-    for (const RenderMode mode : {RenderMode::naive, RenderMode::paper, RenderMode::fast}) {
+    for (const RenderMode mode :
+         {RenderMode::naive, RenderMode::paper, RenderMode::fast, RenderMode::warp}) {
       lfr::testing::Image a(k.pixels());
       lfr::testing::Image b(k.pixels());
       ASSERT_TRUE(from_blocks.render(k, pose, mode, a.buffers()));
@@ -268,9 +269,6 @@ TEST_P(PreparedCodec, KeepsItsBlocksAndRendersWhatTheDecodedMapsRender) {
       EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(mode);
     }
   }
-  EXPECT_EQ(PreparedLightField::create(lf->file(), {}, lfr::lf::PreparedMaps::blocks).error(),
-            lfr::lf::Error::invalid_argument)
-      << "the warp's levels need the decoded maps";
 }
 
 INSTANTIATE_TEST_SUITE_P(Codecs, PreparedCodec, ::testing::ValuesIn(lfr::lf::kAllCodecs),

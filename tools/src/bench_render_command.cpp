@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
 #include "cli_options.hpp"
 #include "cli_values.hpp"
@@ -29,10 +30,28 @@ struct BenchRenderArgs {
   float distance = 2.0f;
   std::uint64_t seed = 1;
   unsigned batch = 0;         // 0: single views; K: batches of K candidates compared with a view
+  unsigned around = 1;        // views in groups of this many around one random view
   bool decoded_maps = false;  // bc1_bc4 decoded at start, not sampled in its blocks
   bool colour_in_shader = false;  // GLES: etc2_eac's ETC2 blocks decoded in the shader
   bool json = false;
 };
+
+// `pose` with the object turned about its centre by up to kAroundDegrees (`turn`: an axis-angle
+// direction scaled by up to 1 per component) and moved by up to kAroundShift of its radius
+// (`shift`, the same): a candidate near a pose, as refinement renders them.
+constexpr float kAroundDegrees = 3.0f;
+constexpr float kAroundShift = 0.05f;
+lf::Pose moved_about_centre(const lf::Pose& pose, const lf::LightFieldInfo& info,
+                            const glm::vec3& turn, const glm::vec3& shift) {
+  const lf::Pose q =
+      lf::Pose::from_axis_angle(turn * glm::radians(kAroundDegrees) / 1.7320508f, glm::vec3(0.0f));
+  // x_cam = R (Q (x - c) + c) + t + d
+  lf::Pose out;
+  out.rotation = pose.rotation * q.rotation;
+  out.translation = pose.rotation * (info.centre - q.rotation * info.centre) + pose.translation +
+                    shift * (kAroundShift * info.object_radius / 1.7320508f);
+  return out;
+}
 
 struct Timings {
   std::vector<double> ms;  // one entry per view, or per batch
@@ -55,8 +74,9 @@ std::optional<Timings> time_views(RenderBackend& renderer, const lf::Intrinsics&
   }
   std::vector<double> ms;
   ms.reserve(a.views);
-  // Batched: the analysis-by-synthesis call, K candidates around the batch's first view
-  // compared with that view (rendered up front); each entry of `ms` is one batch.
+  // Batched: the analysis-by-synthesis call, K candidates (views in a row: with --around, near
+  // one another) compared with the first view (rendered up front); each entry of `ms` is one
+  // batch.
   const unsigned per = std::max(a.batch, 1u);
   std::vector<std::uint8_t> seen_rgb(rgb.size());
   std::vector<float> seen_depth(depth.size());
@@ -103,11 +123,21 @@ int run_bench_render(const BenchRenderArgs& a) {
   }
   auto& renderer = opened->renderer;
   const auto& info = opened->file->info();
-  // Views prepared up front so that only rendering is timed.
+  // Views prepared up front so that only rendering is timed. With --around, each group's
+  // first view is random and the others are the object moved about its centre from it, as
+  // refinement's candidates are: the warp keeps the depth maps it made between them.
   RandomViews views(a.seed);
+  std::mt19937_64 rng(a.seed ^ 0x9E3779B97F4A7C15u);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
   std::vector<lf::Pose> poses;
   for (unsigned v = 0; v < a.views; ++v) {
-    poses.push_back(views.next(info, a.distance));
+    if (v % a.around == 0) {
+      poses.push_back(views.next(info, a.distance));
+      continue;
+    }
+    poses.push_back(moved_about_centre(poses[v - v % a.around], info,
+                                       {unit(rng), unit(rng), unit(rng)},
+                                       {unit(rng), unit(rng), unit(rng)}));
   }
   const lf::Intrinsics k = framing_intrinsics(info, poses.front(), a.size.width, a.size.height);
   auto timed = time_views(renderer, k, poses, a);
@@ -128,6 +158,7 @@ int run_bench_render(const BenchRenderArgs& a) {
                                 {"fallback", renderer.fallback()},
                                 {"mode", lf::name(a.mode)},
                                 {"batch", a.batch},
+                                {"around", a.around},
                                 {"fps", fps},
                                 {"ms_median", median},
                                 {"ms_p99", p99},
@@ -193,6 +224,12 @@ Command add_bench_render_command(CLI::App& bench) {
       ->add_option("--batch", args->batch,
                    "Render K candidates per call and compare each with a view (0: single views)")
       ->check(CLI::Range(0u, 100u))
+      ->capture_default_str();
+  render
+      ->add_option("--around", args->around,
+                   "Views in groups of N around one random view (the object turned by up to 3 "
+                   "degrees and moved by up to 5 % of its radius, as refinement's candidates are)")
+      ->check(CLI::Range(1u, 1000u))
       ->capture_default_str();
   render->add_flag(
       "--decoded-maps", args->decoded_maps,

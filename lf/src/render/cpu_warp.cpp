@@ -58,7 +58,8 @@ CpuWarp::CpuWarp(const PreparedLightField& lf, std::size_t lanes)
       slots_(3 * kBandPixels),
       used_(lf.info().cameras, 0),
       rects_(lf.info().cameras),
-      memory_(std::max<std::size_t>(lanes, 1)) {
+      memory_(std::max<std::size_t>(lanes, 1)),
+      cache_(lf, std::max<std::size_t>(lanes, 1)) {
   involved_.reserve(lf.info().cameras);
   const std::size_t res = lf.info().resolution;
   for (RowMemory& m : memory_) {
@@ -307,22 +308,22 @@ void CpuWarp::texel_bounds(const View& view, std::uint16_t cam, std::uint32_t le
   y1 = std::min(y1, static_cast<int>(std::ceil(hi.y + margin)));
 }
 
-void CpuWarp::warp_camera(const View& view, std::uint16_t cam, RowMemory& memory) noexcept {
+void CpuWarp::warp_camera(const View& view, const WarpDepthCache::Key& key,
+                          const WarpDepthCache::Map& map, RowMemory& memory) noexcept {
   const Intrinsics& k = *view.k;
   const Pose& pose = *view.pose;
   const WarpLevels& levels = lf_->warp_levels();
-  const std::uint32_t level = level_for(k, pose, cam);
+  const std::uint16_t cam = key.cam;
+  const std::uint32_t level = key.level;
   const std::uint32_t res = levels.resolution(level);
   const auto texels = levels.texels(level);
-  const auto depth = levels.depth(level, cam);
-  const auto rows = levels.rows(level, cam);
   const CameraFrame& c = cameras_[cam];
   const Rect& rect = rects_[cam];
-  int tx0 = 0;
-  int ty0 = 0;
-  int tx1 = 0;
-  int ty1 = 0;
-  texel_bounds(view, cam, level, tx0, ty0, tx1, ty1);
+  // The texels that can land in the rectangle (what the map holds).
+  const auto tx0 = static_cast<int>(key.rect.x0);
+  const auto ty0 = static_cast<int>(key.rect.y0);
+  const int tx1 = static_cast<int>(key.rect.x1) - 1;
+  const int ty1 = static_cast<int>(key.rect.y1) - 1;
   // View point of a camera-local point p: pose (c + C^T p) = o + M p.
   const glm::mat3 m = pose.rotation * glm::transpose(c.to_camera);
   const glm::vec3 o = pose.rotation * c.position + pose.translation;
@@ -352,9 +353,9 @@ void CpuWarp::warp_camera(const View& view, std::uint16_t cam, RowMemory& memory
     ProjectedRow& cur = memory.rows[static_cast<std::size_t>(y) & 1u];
     const ProjectedRow& prev = memory.rows[(static_cast<std::size_t>(y) & 1u) ^ 1u];
     const std::size_t row_start = static_cast<std::size_t>(y) * res;
-    rp.depth = depth.data() + row_start;
+    rp.depth = map.depth + row_start;
     rp.texels = texels.data() + row_start;
-    const WarpLevels::Span span = rows[static_cast<std::size_t>(y)];
+    const WarpLevels::Span span = map.rows[static_cast<std::size_t>(y)];
     const int first = std::max(static_cast<int>(span.first), tx0);
     const int last = std::min(static_cast<int>(span.last), tx1 + 1);
     // Runs of the blocks that may land where they are used (a texel beside a culled block has
@@ -793,15 +794,51 @@ void CpuWarp::render(const CpuRenderer& shader, const Intrinsics& k, const Pose&
         }
       }
     }
-    auto warp = [&](std::size_t c, std::size_t lane) noexcept {
-      warp_camera(view, involved_[c], memory_[lane]);
-    };
-    if (pool != nullptr) {
-      pool->run(involved_.size(), warp);
-    } else {
-      for (std::size_t c = 0; c < involved_.size(); ++c) {
-        warp(c, 0);
+    // A cache's worth of cameras at a time: their maps at their levels made (those not held
+    // from an earlier view), then warped.
+    for (std::size_t c0 = 0; c0 < involved_.size();) {
+      cache_.begin();
+      std::size_t n = 0;
+      while (c0 + n < involved_.size()) {
+        const std::uint16_t cam = involved_[c0 + n];
+        const std::uint32_t level = level_for(k, pose, cam);
+        int tx0 = 0;
+        int ty0 = 0;
+        int tx1 = 0;
+        int ty1 = 0;
+        texel_bounds(view, cam, level, tx0, ty0, tx1, ty1);
+        // As a half-open rectangle inside the map (empty where the bounds cross).
+        const auto res = static_cast<int>(lf_->warp_levels().resolution(level));
+        const auto from = [res](int lo) {
+          return static_cast<std::uint32_t>(std::clamp(lo, 0, res));
+        };
+        const auto to = [res](int lo, int hi) {
+          return static_cast<std::uint32_t>(std::clamp(hi + 1, std::clamp(lo, 0, res), res));
+        };
+        keys_[n] = {cam,
+                    static_cast<std::uint16_t>(level),
+                    {from(tx0), from(ty0), to(tx0, tx1), to(ty0, ty1)}};
+        if (!cache_.request(keys_[n])) {
+          break;  // the cache is full: these first, the rest in the next round
+        }
+        ++n;
       }
+      auto fill = [&](std::size_t i, std::size_t lane) noexcept { cache_.fill(i, lane); };
+      auto warp = [&](std::size_t c, std::size_t lane) noexcept {
+        warp_camera(view, keys_[c], cache_.map(c), memory_[lane]);
+      };
+      if (pool != nullptr) {
+        pool->run(cache_.fills(), fill);
+        pool->run(n, warp);
+      } else {
+        for (std::size_t i = 0; i < cache_.fills(); ++i) {
+          fill(i, 0);
+        }
+        for (std::size_t c = 0; c < n; ++c) {
+          warp(c, 0);
+        }
+      }
+      c0 += n;
     }
     for (const std::uint16_t cam : involved_) {
       used_[cam] = 0;

@@ -8,7 +8,8 @@
 //   1. locate: each pixel's ray gives its icosphere triangle (where the ray's line enters the
 //      camera sphere, as the ray casters do) and its three cameras' barycentric weights;
 //   2. warp: each camera that some pixel uses projects its object texels (depth = a 3D point)
-//      at the level of detail that matches the view (WarpLevels), those that can land in the
+//      at the level of detail that matches the view (WarpLevels; the maps made as views need
+//      them into WarpDepthCache, a few cameras at a time), those that can land in the
 //      rectangle of pixels using it, into those pixels. A texel is a tent splat reaching its
 //      already projected neighbours on the same surface (so that no cracks open); each pixel
 //      keeps per camera its two nearest surfaces (a splat-weighted depth each): an
@@ -38,6 +39,7 @@
 #include "lfr/lf/render/cpu_renderer.hpp"
 #include "lfr/lf/render/prepared_light_field.hpp"
 #include "lfr/platform/worker_pool.hpp"
+#include "render/warp_depth_cache.hpp"
 
 namespace lfr::lf::detail {
 
@@ -118,7 +120,9 @@ class CpuWarp {
   [[nodiscard]] std::uint32_t level_for(const Intrinsics& k, const Pose& pose,
                                         std::uint32_t cam) const noexcept;
   void locate_rows(const View& view, std::uint32_t first, std::uint32_t stride) noexcept;
-  void warp_camera(const View& view, std::uint16_t cam, RowMemory& memory) noexcept;
+  // Camera key.cam at key.level, over the texels of key.rect (texel_bounds()'s).
+  void warp_camera(const View& view, const WarpDepthCache::Key& key, const WarpDepthCache::Map& map,
+                   RowMemory& memory) noexcept;
   // Texels [x0, x1) of row y: projected into `cur`, and their splats' radii (reaching the
   // neighbours on their surface: left in `cur`, above in `prev`) into memory's current row.
   // Four texels a step, the scalar twin for the rest.
@@ -164,6 +168,8 @@ class CpuWarp {
   std::vector<std::uint16_t> involved_;  // the cameras used, in the order first met
   std::vector<Rect> rects_;              // per camera, valid while it is involved
   std::vector<RowMemory> memory_;        // per lane
+  WarpDepthCache cache_;
+  std::array<WarpDepthCache::Key, WarpDepthCache::kSlots> keys_{};
 };
 
 }  // namespace lfr::lf::detail

@@ -52,8 +52,7 @@ void for_each_camera(std::uint32_t cameras, unsigned threads, Body&& body) {
 expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::create(
     const LightFieldFile& lf, const RenderSettings& settings, PreparedMaps maps) {
   if (!(settings.step > 0.0f) || !(settings.tolerance > 0.0f) ||
-      !(settings.discard_factor >= 1.0f) || settings.threads < 1 || settings.threads > 256 ||
-      (settings.warp && maps != PreparedMaps::colour_and_depth)) {  // the levels need colour
+      !(settings.discard_factor >= 1.0f) || settings.threads < 1 || settings.threads > 256) {
     return unexpected(Error::invalid_argument);
   }
   auto sphere = Icosphere::create(lf.info().level);
@@ -137,8 +136,7 @@ expected<std::shared_ptr<const PreparedLightField>, Error> PreparedLightField::c
     lf.release_resident();  // every map decoded: the file's pages are not read again
   }
   if (settings.warp) {
-    p->warp_levels_ = WarpLevels(p->map_, res, info.cameras, p->colour_, p->depth_,
-                                 p->geometry_->tolerance / p->geometry_->depth_scale);
+    p->warp_levels_ = WarpLevels(p->map_, res);
   }
   return std::shared_ptr<const PreparedLightField>(std::move(p));
 }

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "lfr/lf/storage/codec.hpp"
+#include "lfr/platform/float4.hpp"
 
 namespace lfr::lf {
 namespace {
@@ -26,127 +27,127 @@ std::vector<WarpLevels::Texel> texel_table(const ParabolicMap& map, std::uint32_
   return t;
 }
 
-// The object's texels in each row of each map.
-std::vector<WarpLevels::Span> row_spans(const std::uint16_t* depth, std::uint32_t res,
-                                        std::uint32_t cameras) {
-  std::vector<WarpLevels::Span> spans(std::size_t{cameras} * res);
-  for (std::size_t row = 0; row < spans.size(); ++row) {
-    const std::uint16_t* codes = depth + row * res;
-    std::uint32_t first = 0;
-    while (first < res && codes[first] == kDepthEmpty) {
-      ++first;
+}  // namespace
+
+WarpLevels::WarpLevels(const ParabolicMap& map, std::uint32_t resolution) {
+  for (std::uint32_t r = resolution;; r /= 2) {
+    levels_.push_back({r, texel_table(map, r)});
+    if (r % 2 != 0 || r / 2 < kSmallestResolution) {
+      break;
     }
-    std::uint32_t last = res;
-    while (last > first && codes[last - 1] == kDepthEmpty) {
-      --last;
-    }
-    spans[row] = {static_cast<std::uint16_t>(first), static_cast<std::uint16_t>(last)};
   }
-  return spans;
+}
+
+// The mean of the k texels kept is rounded half up: (2 sum + k) / (2 k).
+std::uint16_t WarpLevels::coarse_texel(unsigned a, unsigned b, unsigned c, unsigned d,
+                                       std::uint32_t tolerance) noexcept {
+  constexpr unsigned e = kDepthEmpty;
+  const unsigned n =
+      (a != e ? 1u : 0u) + (b != e ? 1u : 0u) + (c != e ? 1u : 0u) + (d != e ? 1u : 0u);
+  if (n < 2) {
+    return kDepthEmpty;
+  }
+  const unsigned nearest = std::min({a, b, c, d});  // kDepthEmpty is the largest code
+  unsigned sum = 0;
+  unsigned kept = 0;
+  for (const unsigned t : {a, b, c, d}) {
+    const bool keep = t != e && t - nearest <= tolerance;
+    sum += keep ? t : 0u;
+    kept += keep ? 1u : 0u;
+  }
+  return static_cast<std::uint16_t>((2 * sum + kept) / (2 * kept));
+}
+
+namespace {
+
+// coarse_texel() for four coarse texels at once, t[0], t[1] above t[2], t[3] (the warp makes a
+// camera's coarser maps as views need them: this is most of that). The division is a float
+// one, exact here: the quotient of integers below 2^20 by 2, 4, 6 or 8 is an integer or at
+// least 1/8 from one, far beyond the float's rounding.
+i32x4 coarse_texels(const std::array<i32x4, 4>& t, std::uint32_t tolerance_codes) noexcept {
+  const i32x4 empty = i32x4{} + kDepthEmpty;
+  const i32x4 tolerance = i32x4{} + static_cast<std::int32_t>(tolerance_codes);
+  i32x4 nearest = empty;
+  i32x4 on = i32x4{};
+  for (const i32x4& v : t) {
+    nearest = v < nearest ? v : nearest;
+    on -= v != empty;  // a comparison is -1 where true
+  }
+  i32x4 sum = i32x4{};
+  i32x4 kept = i32x4{};
+  for (const i32x4& v : t) {
+    const i32x4 keep = (v != empty) & (v - nearest <= tolerance);
+    sum += v & keep;
+    kept -= keep;
+  }
+  const f32x4 mean = __builtin_convertvector(2 * sum + kept, f32x4) /
+                     __builtin_convertvector(kept > 0 ? 2 * kept : i32x4{} + 1, f32x4);
+  return on >= 2 ? __builtin_convertvector(mean, i32x4) : empty;
 }
 
 }  // namespace
 
-WarpLevels::WarpLevels(const ParabolicMap& map, std::uint32_t resolution, std::uint32_t cameras,
-                       const std::uint8_t* colour, const std::uint16_t* depth,
-                       float tolerance_codes) {
-  Level base;
-  base.resolution = resolution;
-  base.colour = colour;
-  base.depth = depth;
-  base.texels = texel_table(map, resolution);
-  base.rows = row_spans(depth, resolution, cameras);
-  levels_.push_back(std::move(base));
-  while (levels_.back().resolution % 2 == 0 &&
-         levels_.back().resolution / 2 >= kSmallestResolution) {
-    const Level& fine = levels_.back();
-    const std::uint32_t fr = fine.resolution;
-    Level coarse;
-    coarse.resolution = fr / 2;
-    const std::uint32_t cr = coarse.resolution;
-    const std::size_t fine_texels = std::size_t{fr} * fr;
-    const std::size_t coarse_texels = std::size_t{cr} * cr;
-    coarse.colour_store.resize(coarse_texels * 3 * cameras);
-    coarse.depth_store.resize(coarse_texels * cameras);
-    for (std::uint32_t cam = 0; cam < cameras; ++cam) {
-      const std::uint8_t* fc = fine.colour + cam * fine_texels * 3;
-      const std::uint16_t* fd = fine.depth + cam * fine_texels;
-      std::uint8_t* cc = coarse.colour_store.data() + cam * coarse_texels * 3;
-      std::uint16_t* cd = coarse.depth_store.data() + cam * coarse_texels;
-      for (std::uint32_t y = 0; y < cr; ++y) {
-        for (std::uint32_t x = 0; x < cr; ++x) {
-          std::array<std::size_t, 4> under{};
-          std::size_t n = 0;
-          std::uint16_t nearest = kDepthEmpty;
-          for (std::uint32_t j = 0; j < 2; ++j) {
-            for (std::uint32_t i = 0; i < 2; ++i) {
-              const std::size_t t = std::size_t{2 * y + j} * fr + (2 * x + i);
-              if (fd[t] != kDepthEmpty) {
-                under[n++] = t;
-                nearest = std::min(nearest, fd[t]);
-              }
-            }
-          }
-          const std::size_t o = std::size_t{y} * cr + x;
-          if (n < 2) {
-            cd[o] = kDepthEmpty;
-            cc[o * 3] = cc[o * 3 + 1] = cc[o * 3 + 2] = 0;
-            continue;
-          }
-          float code = 0.0f;
-          std::array<float, 3> rgb{};
-          float kept = 0.0f;
-          for (std::size_t u = 0; u < n; ++u) {
-            const std::size_t t = under[u];
-            if (static_cast<float>(fd[t]) > static_cast<float>(nearest) + tolerance_codes) {
-              continue;  // another surface behind the nearest: not averaged in
-            }
-            code += static_cast<float>(fd[t]);
-            for (std::size_t c = 0; c < 3; ++c) {
-              rgb[c] += static_cast<float>(fc[t * 3 + c]);
-            }
-            kept += 1.0f;
-          }
-          cd[o] = static_cast<std::uint16_t>(std::lround(code / kept));
-          for (std::size_t c = 0; c < 3; ++c) {
-            cc[o * 3 + c] = static_cast<std::uint8_t>(std::lround(rgb[c] / kept));
-          }
-        }
-      }
-    }
-    coarse.colour = coarse.colour_store.data();
-    coarse.depth = coarse.depth_store.data();
-    coarse.texels = texel_table(map, cr);
-    coarse.rows = row_spans(coarse.depth, cr, cameras);
-    levels_.push_back(std::move(coarse));
+void WarpLevels::coarsen_block(const std::uint16_t block[16], std::uint32_t tolerance_codes,
+                               std::uint16_t out[4]) noexcept {
+  const std::uint16_t* b = block;
+  const i32x4 code =
+      coarse_texels({i32x4{b[0], b[2], b[8], b[10]}, i32x4{b[1], b[3], b[9], b[11]},
+                     i32x4{b[4], b[6], b[12], b[14]}, i32x4{b[5], b[7], b[13], b[15]}},
+                    tolerance_codes);
+  for (int i = 0; i < kLanes; ++i) {
+    out[i] = static_cast<std::uint16_t>(code[i]);
   }
 }
 
-std::span<const std::uint8_t> WarpLevels::colour(std::uint32_t level,
-                                                 std::uint32_t cam) const noexcept {
-  const Level& l = levels_[level];
-  const std::size_t texels = std::size_t{l.resolution} * l.resolution;
-  return {l.colour + cam * texels * 3, texels * 3};
+void WarpLevels::coarsen(std::span<const std::uint16_t> fine, std::uint32_t fine_resolution,
+                         std::span<std::uint16_t> coarse, std::uint32_t tolerance_codes,
+                         const Rect& rect) noexcept {
+  const std::uint32_t fr = fine_resolution;
+  const std::uint32_t cr = fr / 2;
+  for (std::uint32_t y = rect.y0; y < rect.y1; ++y) {
+    const std::uint16_t* r0 = fine.data() + std::size_t{2} * y * fr;
+    const std::uint16_t* r1 = r0 + fr;
+    std::uint16_t* out = coarse.data() + std::size_t{y} * cr;
+    std::uint32_t x = rect.x0;
+    for (; x + kLanes <= rect.x1; x += kLanes) {
+      const std::uint16_t* p = r0 + std::size_t{2} * x;
+      const std::uint16_t* q = r1 + std::size_t{2} * x;
+      const i32x4 code =
+          coarse_texels({i32x4{p[0], p[2], p[4], p[6]}, i32x4{p[1], p[3], p[5], p[7]},
+                         i32x4{q[0], q[2], q[4], q[6]}, i32x4{q[1], q[3], q[5], q[7]}},
+                        tolerance_codes);
+      for (int i = 0; i < kLanes; ++i) {
+        out[x + static_cast<std::uint32_t>(i)] = static_cast<std::uint16_t>(code[i]);
+      }
+    }
+    for (; x < rect.x1; ++x) {
+      const std::size_t i = std::size_t{2} * x;
+      out[x] = coarse_texel(r0[i], r0[i + 1], r1[i], r1[i + 1], tolerance_codes);
+    }
+  }
 }
 
-std::span<const std::uint16_t> WarpLevels::depth(std::uint32_t level,
-                                                 std::uint32_t cam) const noexcept {
-  const Level& l = levels_[level];
-  const std::size_t texels = std::size_t{l.resolution} * l.resolution;
-  return {l.depth + cam * texels, texels};
-}
-
-std::span<const WarpLevels::Span> WarpLevels::rows(std::uint32_t level,
-                                                   std::uint32_t cam) const noexcept {
-  const Level& l = levels_[level];
-  return std::span(l.rows).subspan(std::size_t{cam} * l.resolution, l.resolution);
+void WarpLevels::row_spans(std::span<const std::uint16_t> depth, std::uint32_t resolution,
+                           std::span<Span> rows, const Rect& rect) noexcept {
+  const std::uint32_t res = resolution;
+  for (std::uint32_t row = rect.y0; row < rect.y1; ++row) {
+    const std::uint16_t* codes = depth.data() + std::size_t{row} * res;
+    std::uint32_t first = rect.x0;
+    while (first < rect.x1 && codes[first] == kDepthEmpty) {
+      ++first;
+    }
+    std::uint32_t last = rect.x1;
+    while (last > first && codes[last - 1] == kDepthEmpty) {
+      --last;
+    }
+    rows[row] = {static_cast<std::uint16_t>(first), static_cast<std::uint16_t>(last)};
+  }
 }
 
 std::size_t WarpLevels::bytes() const noexcept {
   std::size_t b = 0;
   for (const Level& l : levels_) {
-    b += l.colour_store.size() + l.depth_store.size() * sizeof(std::uint16_t) +
-         l.texels.size() * sizeof(Texel) + l.rows.size() * sizeof(Span);
+    b += l.texels.size() * sizeof(Texel);
   }
   return b;
 }

@@ -113,6 +113,33 @@ void decode_bc4_depth(const std::byte* block, std::uint16_t out[16]) noexcept {
   }
 }
 
+// Block b's depth codes of a block codec's maps (dxt3: in its colour blocks' alpha; etc2_eac:
+// empty where the colour block's alpha says so).
+void depth_block(Codec c, std::span<const std::byte> colour, std::span<const std::byte> depth,
+                 std::size_t b, std::uint16_t d[16]) noexcept {
+  if (c == Codec::dxt3) {
+    std::uint8_t alpha[16];
+    decode_dxt3_alpha(colour.data() + b * 16, alpha);
+    for (int i = 0; i < 16; ++i) {
+      d[i] = widen_depth(alpha[i], kDepth4Empty, kDepth4MaxCode);
+    }
+  } else if (c == Codec::etc2_eac) {
+    bool opaque[16];
+    etc::block_opacity(get_be64(colour.data() + b * 8), opaque);
+    // EAC's eight values widened once per block, not per texel.
+    const std::uint64_t w = get_be64(depth.data() + b * 8);
+    std::array<std::uint16_t, 8> wide = etc::eac_palette(w);
+    for (std::uint16_t& v : wide) {
+      v = widen_depth(v, kDepth11MaxCode + 1, kDepth11MaxCode);
+    }
+    for (unsigned i = 0; i < 16; ++i) {
+      d[i] = opaque[i] ? wide[etc::eac_entry(w, i)] : kDepthEmpty;
+    }
+  } else {
+    decode_bc4_depth(depth.data() + b * 8, d);
+  }
+}
+
 }  // namespace
 
 void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept {
@@ -152,49 +179,33 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
   for (std::uint32_t by = 0; by < blocks; ++by) {
     for (std::uint32_t bx = 0; bx < blocks; ++bx) {
       const std::size_t b = std::size_t{by} * blocks + bx;
-      std::uint8_t rgb[16][3];
       std::uint16_t d[16];
-      if (c == Codec::dxt3) {
-        const std::byte* block = colour.data() + b * 16;
-        std::uint8_t alpha[16];
-        decode_dxt3_alpha(block, alpha);
-        if (want_colour) {
-          decode_bc1_block(block + 8, rgb);
-        }
-        for (int i = 0; i < 16; ++i) {
-          d[i] = widen_depth(alpha[i], kDepth4Empty, kDepth4MaxCode);
-        }
-      } else if (c == Codec::etc2_eac) {
-        bool opaque[16];
-        if (want_colour) {
-          decode_etc2_a1_block(colour.data() + b * 8, rgb, opaque);
-        } else {  // depth alone needs only the colour block's coverage
-          etc::block_opacity(get_be64(colour.data() + b * 8), opaque);
-        }
-        // EAC's eight values widened once per block, not per texel.
-        const std::uint64_t w = get_be64(depth.data() + b * 8);
-        std::array<std::uint16_t, 8> wide = etc::eac_palette(w);
-        for (std::uint16_t& v : wide) {
-          v = widen_depth(v, kDepth11MaxCode + 1, kDepth11MaxCode);
-        }
-        for (unsigned i = 0; i < 16; ++i) {
-          d[i] = opaque[i] ? wide[etc::eac_entry(w, i)] : kDepthEmpty;
-        }
-      } else {
-        if (want_colour) {
-          decode_bc1_block(colour.data() + b * 8, rgb);
-        }
-        decode_bc4_depth(depth.data() + b * 8, d);
-      }
+      depth_block(c, colour, depth, b, d);
       const std::size_t t0 = std::size_t{by} * 4 * r + std::size_t{bx} * 4;
-      for (std::size_t row = 0; row < 4; ++row) {
-        if (want_colour) {
+      if (want_colour) {
+        std::uint8_t rgb[16][3];
+        if (c == Codec::etc2_eac) {
+          bool opaque[16];
+          decode_etc2_a1_block(colour.data() + b * 8, rgb, opaque);
+        } else {
+          decode_bc1_block(
+              colour.data() + b * (c == Codec::dxt3 ? 16 : 8) + (c == Codec::dxt3 ? 8 : 0), rgb);
+        }
+        for (std::size_t row = 0; row < 4; ++row) {
           std::memcpy(rgb_out.data() + (t0 + row * r) * 3, rgb[row * 4], 12);
         }
+      }
+      for (std::size_t row = 0; row < 4; ++row) {
         std::memcpy(depth_out.data() + t0 + row * r, d + row * 4, 8);
       }
     }
   }
+}
+
+void decode_depth_block(Codec c, std::span<const std::byte> colour,
+                        std::span<const std::byte> depth, std::size_t block,
+                        std::uint16_t out[16]) noexcept {
+  depth_block(c, colour, depth, block, out);
 }
 
 }  // namespace lfr::lf

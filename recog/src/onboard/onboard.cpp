@@ -57,10 +57,9 @@ expected<std::unique_ptr<Onboard>, std::string> Onboard::create(const OnboardCon
   }
   // Each light field prepared once; every worker renders it through its own renderer (a
   // renderer serves one frame at a time), so the workers never wait for each other.
-  // The warp's levels of detail only where the recogniser renders that way (a third more
-  // memory per light field otherwise unused).
-  // Block-coded maps stay in their blocks where the configuration asks (the warp's levels are
-  // made from decoded maps: it always decodes).
+  // The warp's tables and scratch only where the recogniser renders that way. Block-coded
+  // maps stay in their blocks where the configuration asks (the warp too: it decodes the
+  // depth it warps as it renders).
   lf::RenderSettings settings;
   settings.warp = config.recogniser.render_mode == lf::RenderMode::warp;
   const lf::PreparedMaps maps = config.in_blocks ? lf::CpuRenderer::maps_needed(settings)

@@ -59,9 +59,9 @@ class CpuRenderer {
   static expected<CpuRenderer, Error> create(std::shared_ptr<const PreparedLightField> prepared);
   // The maps a CPU renderer with `settings` is prepared with: bc1_bc4's and etc2_eac's blocks
   // sampled where the file holds them (PreparedMaps::blocks: 1 byte a texel in memory, not 5),
-  // except for the warp, whose levels of detail are made from decoded maps.
-  [[nodiscard]] static PreparedMaps maps_needed(const RenderSettings& settings) noexcept {
-    return settings.warp ? PreparedMaps::colour_and_depth : PreparedMaps::blocks;
+  // in every mode (the warp decodes the few cameras' depth it warps as it renders).
+  [[nodiscard]] static PreparedMaps maps_needed(const RenderSettings& /*settings*/) noexcept {
+    return PreparedMaps::blocks;
   }
 
   CpuRenderer(CpuRenderer&&) noexcept;

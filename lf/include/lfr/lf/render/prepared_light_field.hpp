@@ -2,8 +2,8 @@
 // What both light-field renderers derive from a light field before their first frame, made
 // in one place: the settings checked, the icosphere, the maps decoded once (raw maps used in
 // place where they are aligned), the min/max depth pyramid and the ray-cast geometry (camera
-// frames, depth scale, the object's box), and the warp's levels of detail. Shared, read-only, by
-// every renderer made from it: a block-codec light field is decoded once even when the GLES
+// frames, depth scale, the object's box), and the warp's levels' texel tables. Shared, read-only,
+// by every renderer made from it: a block-codec light field is decoded once even when the GLES
 // renderer falls back to the CPU's, and two renderers of one light field hold one copy of its maps.
 
 #include <cstdint>
@@ -40,8 +40,8 @@ struct Bounds {
 // (the GLES renderer, where the driver has the codec's format) needs only the depth codes,
 // and is spared the decoded colour (3 bytes a texel) and the time to make it. `blocks` keeps
 // bc1_bc4's and etc2_eac's maps where the file holds them, 1 byte a texel against the decoded
-// 5, for a renderer that decodes the texels it fetches (CpuRenderer outside the warp; GLES
-// reads bc1_bc4's); raw is read in place and dxt3 decoded as colour_and_depth.
+// 5, for a renderer that decodes the texels it fetches (CpuRenderer; GLES reads bc1_bc4's); raw is
+// read in place and dxt3 decoded as colour_and_depth.
 enum class PreparedMaps : std::uint8_t { colour_and_depth, depth_only, blocks };
 
 class PreparedLightField {
@@ -50,8 +50,7 @@ class PreparedLightField {
   // invalid_argument for settings out of range (step, tolerance > 0; discard_factor >= 1;
   // threads 1 to 256). Block codecs are decoded on `settings.threads` threads. `depth_only`
   // leaves a block-coded light field's colour undecoded (has_colour() false; raw maps always
-  // have theirs, in place); it and `blocks` are invalid_argument with settings.warp (the levels
-  // need the decoded maps). Depth is decoded for the pyramid and the geometry either way; kept
+  // have theirs, in place). Depth is decoded for the pyramid and the geometry either way; kept
   // as blocks, the decoded copy is let go once they are made.
   static expected<std::shared_ptr<const PreparedLightField>, Error> create(
       const LightFieldFile& lf, const RenderSettings& settings = {},
@@ -70,7 +69,8 @@ class PreparedLightField {
   [[nodiscard]] const detail::RayCastGeometry& geometry() const noexcept { return *geometry_; }
   // Where the maps see the object: the bounds of every object texel's surface point, exactly.
   [[nodiscard]] Bounds surface_bounds() const noexcept;
-  // The maps' levels of detail, as RenderMode::warp reads them (empty unless settings().warp).
+  // The maps' levels of detail, as RenderMode::warp reads them (empty unless settings().warp):
+  // their texel tables; a camera's coarser maps are made as the warp needs them.
   [[nodiscard]] const WarpLevels& warp_levels() const noexcept { return warp_levels_; }
   // Every camera's maps, camera after camera: RGB8 colour and uint16 depth codes. The colour
   // is null (its maps empty) where the preparation was made depth_only for a block codec, and

@@ -14,8 +14,8 @@ struct RenderSettings {
   // Threads that render a frame together (rows interleaved); the extra threads are started
   // at create() and wait between frames. The CPU renderer's only (a GPU renders in parallel).
   unsigned threads = 1;
-  // Whether RenderMode::warp is prepared: its levels of detail (a third more than the raw
-  // maps in memory, and their making at create()) and the CPU renderer's warp scratch. A
+  // Whether RenderMode::warp is prepared: its levels' texel tables and the CPU renderer's
+  // warp scratch and cache of depth maps (~6 MB with 256x256 maps, whatever the cameras). A
   // renderer prepared without it refuses warp (unsupported_mode); one that never warps,
   // such as GLES's (which warps its depth maps as they are) or the trainer's, is smaller and
   // starts sooner without.

@@ -4,15 +4,17 @@
 // texels it can show and no more: a 64-pixel view of an object needs ~64 texels across it,
 // not the 256 or 512 of the full map.
 //
-// Level 0 is the prepared maps themselves (not copied). A coarser texel is made from the
-// 2x2 texels under it by the nearest-surface rule: with fewer than two of them on the object
-// it is empty (the silhouette stays where the finer level's coverage crosses one half); else
-// the nearest depth code and the texels within the tolerance of it are averaged, colour and
-// depth alike, so that depths are never averaged across a silhouette or an occlusion edge.
+// A coarser texel is made from the 2x2 texels under it by the nearest-surface rule
+// (coarsen()): with fewer than two of them on the object it is empty (the silhouette stays
+// where the finer level's coverage crosses one half); else the nearest depth code and the
+// texels within the tolerance of it are averaged, so that depths are never averaged across a
+// silhouette or an occlusion edge. Only depth is made coarser: the warp finds surfaces with
+// it, and their colours are shaded from the full-resolution maps.
 //
-// Beside the maps: per level a table of every texel's camera-local unit direction and the
-// angle it spans (the same in every camera), and per camera, level and row the span of
-// texels that hold the object, so that a warp walks the object's texels only.
+// This holds what every camera shares: per level a table of every texel's camera-local unit
+// direction and the angle it spans. A camera's coarser depth maps are not held: the warp
+// makes those it needs into a fixed cache as it renders (2562 cameras' levels would cost a
+// third more than the maps themselves, and a view uses a handful of cameras).
 
 #include <cstdint>
 #include <span>
@@ -40,11 +42,8 @@ class WarpLevels {
   };
 
   WarpLevels() = default;
-  // `colour` (RGB8) and `depth` (codes): `cameras` maps of `resolution`^2, map after map,
-  // read in place for level 0 (they must outlive this object). `tolerance_codes`: how far
-  // (in depth codes) texels may lie from the nearest one and still be averaged with it.
-  WarpLevels(const ParabolicMap& map, std::uint32_t resolution, std::uint32_t cameras,
-             const std::uint8_t* colour, const std::uint16_t* depth, float tolerance_codes);
+  // The levels of maps of `resolution` texels per side.
+  WarpLevels(const ParabolicMap& map, std::uint32_t resolution);
 
   [[nodiscard]] std::uint32_t level_count() const noexcept {
     return static_cast<std::uint32_t>(levels_.size());
@@ -52,26 +51,38 @@ class WarpLevels {
   [[nodiscard]] std::uint32_t resolution(std::uint32_t level) const noexcept {
     return levels_[level].resolution;
   }
-  [[nodiscard]] std::span<const std::uint8_t> colour(std::uint32_t level,
-                                                     std::uint32_t cam) const noexcept;
-  [[nodiscard]] std::span<const std::uint16_t> depth(std::uint32_t level,
-                                                     std::uint32_t cam) const noexcept;
   [[nodiscard]] std::span<const Texel> texels(std::uint32_t level) const noexcept {
     return levels_[level].texels;
   }
-  [[nodiscard]] std::span<const Span> rows(std::uint32_t level, std::uint32_t cam) const noexcept;
-  // Bytes held beyond level 0's maps (which are the prepared light field's).
+  // Bytes held.
   [[nodiscard]] std::size_t bytes() const noexcept;
+
+  // Texels [x0, x1) x [y0, y1) of a map.
+  struct Rect {
+    std::uint32_t x0, y0, x1, y1;
+  };
+  // One camera's depth codes at `fine_resolution`^2 made a level coarser, into `coarse`
+  // ((fine_resolution / 2)^2), the coarse texels of `rect` alone (from the fine texels under
+  // them). `tolerance_codes`: how far (in depth codes) texels may lie behind the nearest one
+  // and still be averaged with it. The mean is rounded half up.
+  static void coarsen(std::span<const std::uint16_t> fine, std::uint32_t fine_resolution,
+                      std::span<std::uint16_t> coarse, std::uint32_t tolerance_codes,
+                      const Rect& rect) noexcept;
+  // One coarser texel from the 2x2 under it (a, b above c, d): coarsen()'s rule.
+  [[nodiscard]] static std::uint16_t coarse_texel(unsigned a, unsigned b, unsigned c, unsigned d,
+                                                  std::uint32_t tolerance_codes) noexcept;
+  // A 4x4 block of codes (row-major) made a level coarser: its 2x2 texels, row-major.
+  static void coarsen_block(const std::uint16_t block[16], std::uint32_t tolerance_codes,
+                            std::uint16_t out[4]) noexcept;
+  // The texels of each row of `rect` in a `resolution`^2 map of depth codes that hold the
+  // object (rows[y] for the rect's rows y).
+  static void row_spans(std::span<const std::uint16_t> depth, std::uint32_t resolution,
+                        std::span<Span> rows, const Rect& rect) noexcept;
 
  private:
   struct Level {
     std::uint32_t resolution = 0;
-    const std::uint8_t* colour = nullptr;  // level 0: the prepared maps; else colour_store
-    const std::uint16_t* depth = nullptr;
-    std::vector<std::uint8_t> colour_store;
-    std::vector<std::uint16_t> depth_store;
     std::vector<Texel> texels;
-    std::vector<Span> rows;  // cameras * resolution
   };
   std::vector<Level> levels_;
 };

@@ -54,6 +54,12 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
                  std::span<const std::byte> depth, std::span<std::uint8_t> rgb_out,
                  std::span<std::uint16_t> depth_out) noexcept;
 
+// decode_maps()'s depth codes of block `block` (row-major, 16 texels) of a block codec's
+// (not raw's) maps: for a renderer that decodes a part of a camera's depth as it renders.
+void decode_depth_block(Codec c, std::span<const std::byte> colour,
+                        std::span<const std::byte> depth, std::size_t block,
+                        std::uint16_t out[16]) noexcept;
+
 // Block decoders (public for tests): 16 texels, row-major, of one 4x4 block.
 void decode_bc1_block(const std::byte* block, std::uint8_t rgb[16][3]) noexcept;
 void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept;

@@ -12,7 +12,7 @@
 //   light_fields = ["duck.lf", "spot.lf"]
 //   in_blocks = false             # bc1_bc4, etc2_eac maps sampled in their blocks where the
 //                                 # file holds them: 1 byte a texel in memory, not 5, for
-//                                 # slower views (lf::PreparedMaps::blocks); not with the warp
+//                                 # slower views (lf::PreparedMaps::blocks)
 //   [camera]                      # the frames' size and pinhole intrinsics, pixels
 //   width = 640
 //   height = 480

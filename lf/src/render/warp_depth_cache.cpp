@@ -1,0 +1,172 @@
+#include "render/warp_depth_cache.hpp"
+
+#include <algorithm>
+
+#include "lfr/lf/render/depth_pyramid.hpp"
+#include "lfr/lf/storage/codec.hpp"
+#include "render/ray_cast_geometry.hpp"
+
+namespace lfr::lf::detail {
+
+WarpDepthCache::WarpDepthCache(const PreparedLightField& lf, std::size_t lanes)
+    : lf_(&lf),
+      resolution_(lf.info().resolution),
+      tolerance_codes_(
+          static_cast<std::uint32_t>(lf.geometry().tolerance / lf.geometry().depth_scale)),
+      in_place_(lf.depth() != nullptr),
+      scratch_(std::max<std::size_t>(lanes, 1)) {
+  const std::size_t texels = std::size_t{resolution_} * resolution_;
+  // A coarser level's map is a quarter of the finest at most; maps read in place need no slot
+  // of the finest's size.
+  const std::size_t finest = in_place_ ? 0 : kFinestSlots;
+  depth_.resize(finest * texels + (kSlots - finest) * (texels / 4));
+  std::uint16_t* next = depth_.data();
+  for (std::size_t s = 0; s < kSlots; ++s) {
+    slots_[s].finest = s < finest;
+    slots_[s].store = next;
+    next += s < finest ? texels : texels / 4;
+  }
+  rows_.resize(kSlots * resolution_);
+  for (Scratch& s : scratch_) {
+    for (auto& c : s.coarse) {
+      c.resize(texels / 4);
+    }
+  }
+}
+
+void WarpDepthCache::begin() noexcept {
+  ++round_;
+  requests_ = 0;
+  fills_ = 0;
+}
+
+bool WarpDepthCache::request(const Key& key) noexcept {
+  if (requests_ == kSlots) {
+    return false;
+  }
+  for (std::size_t s = 0; s < kSlots; ++s) {
+    Slot& slot = slots_[s];
+    if (!slot.held || slot.key.cam != key.cam || slot.key.level != key.level) {
+      continue;
+    }
+    slot.used = round_;
+    requested_[requests_++] = static_cast<std::uint8_t>(s);
+    const WarpLevels::Rect& have = slot.key.rect;
+    const WarpLevels::Rect& want = key.rect;
+    if (want.x0 < have.x0 || want.y0 < have.y0 || want.x1 > have.x1 || want.y1 > have.y1) {
+      // Beyond what it holds: made again over both.
+      slot.key.rect = {std::min(have.x0, want.x0), std::min(have.y0, want.y0),
+                       std::max(have.x1, want.x1), std::max(have.y1, want.y1)};
+      to_fill_[fills_++] = static_cast<std::uint8_t>(s);
+    }
+    return true;
+  }
+  // The slot least recently used of those of its size that this round has not asked for.
+  const bool finest = key.level == 0 && !in_place_;
+  std::size_t best = kSlots;
+  for (std::size_t s = 0; s < kSlots; ++s) {
+    const Slot& slot = slots_[s];
+    if (slot.finest == finest && slot.used != round_ &&
+        (best == kSlots || slot.used < slots_[best].used)) {
+      best = s;
+    }
+  }
+  if (best == kSlots) {
+    return false;
+  }
+  Slot& slot = slots_[best];
+  slot.key = key;
+  slot.held = true;
+  slot.used = round_;
+  requested_[requests_++] = static_cast<std::uint8_t>(best);
+  to_fill_[fills_++] = static_cast<std::uint8_t>(best);
+  return true;
+}
+
+void WarpDepthCache::fill(std::size_t i, std::size_t lane) noexcept {
+  const std::size_t s = to_fill_[i];
+  Slot& slot = slots_[s];
+  Scratch& scratch = scratch_[lane];
+  const std::uint32_t cam = slot.key.cam;
+  const std::uint32_t level = slot.key.level;
+  const std::uint32_t res = resolution_;
+  const std::size_t texels = std::size_t{res} * res;
+  std::uint16_t* own = slot.store;
+  // The rectangle at each level, finest first: level l - 1's is twice level l's.
+  std::array<WarpLevels::Rect, 16> rects{};
+  rects[level] = slot.key.rect;
+  for (std::uint32_t l = level; l > 0; --l) {
+    const WarpLevels::Rect& r = rects[l];
+    rects[l - 1] = {2 * r.x0, 2 * r.y0, 2 * r.x1, 2 * r.y1};
+  }
+  // The finest map read in place; or the blocks under the rectangle decoded, block by block
+  // (those the pyramid says are empty not at all), into the finest level where it is the one
+  // wanted, else straight into the next coarser one (a block is its 2x2 texels there).
+  const std::uint16_t* fine = lf_->depth() != nullptr ? lf_->depth() + cam * texels : nullptr;
+  std::uint32_t first = 1;  // the first level to make by coarsen()
+  if (fine == nullptr) {
+    std::uint16_t* out = level == 0 ? own : level == 1 ? own : scratch.coarse[1].data();
+    const std::uint32_t step = level == 0 ? 4 : 2;  // a block's texels across, at that level
+    const std::uint32_t out_res = level == 0 ? res : res / 2;
+    const LightFieldFile& file = lf_->file();
+    const auto colour = file.colour_map(cam);
+    const auto depth = file.depth_map(cam);
+    const Codec codec = lf_->info().codec;
+    const DepthPyramid& pyramid = lf_->pyramid();
+    const WarpLevels::Rect& r = rects[0];
+    const std::uint32_t across = res / 4;
+    for (std::uint32_t by = r.y0 / 4; by < (r.y1 + 3) / 4; ++by) {
+      for (std::uint32_t bx = r.x0 / 4; bx < (r.x1 + 3) / 4; ++bx) {
+        std::uint16_t d[16];
+        if (pyramid.cell(cam, 0, bx, by).empty()) {
+          std::fill_n(d, 16, kDepthEmpty);
+        } else {
+          decode_depth_block(codec, colour, depth, std::size_t{by} * across + bx, d);
+        }
+        std::uint16_t* o = out + std::size_t{by} * step * out_res + std::size_t{bx} * step;
+        if (level == 0) {
+          for (std::size_t row = 0; row < 4; ++row) {
+            std::copy_n(d + row * 4, 4, o + row * out_res);
+          }
+          continue;
+        }
+        std::uint16_t c[4];
+        WarpLevels::coarsen_block(d, tolerance_codes_, c);
+        o[0] = c[0];
+        o[1] = c[1];
+        o[out_res] = c[2];
+        o[out_res + 1] = c[3];
+      }
+    }
+    fine = out;
+    first = 2;
+  }
+  std::uint32_t r = first == 1 || level == 0 ? res : res / 2;  // fine's resolution
+  for (std::uint32_t l = first; l <= level; ++l) {
+    std::uint16_t* out = l == level ? own : scratch.coarse[l & 1u].data();
+    WarpLevels::coarsen(std::span(fine, std::size_t{r} * r), r, std::span(out, texels / 4),
+                        tolerance_codes_, rects[l]);
+    r /= 2;
+    fine = out;
+  }
+  slot.depth = fine;
+  WarpLevels::row_spans(std::span(fine, std::size_t{r} * r), r,
+                        std::span(rows_).subspan(s * res, r), rects[level]);
+}
+
+WarpDepthCache::Map WarpDepthCache::map(std::size_t k) const noexcept {
+  const std::size_t s = requested_[k];
+  return {slots_[s].depth, rows_.data() + s * resolution_};
+}
+
+std::size_t WarpDepthCache::bytes() const noexcept {
+  std::size_t b = depth_.size() * sizeof(std::uint16_t) + rows_.size() * sizeof(WarpLevels::Span);
+  for (const Scratch& s : scratch_) {
+    for (const auto& c : s.coarse) {
+      b += c.size() * sizeof(std::uint16_t);
+    }
+  }
+  return b;
+}
+
+}  // namespace lfr::lf::detail
