@@ -795,7 +795,7 @@ void CpuWarp::render(const CpuRenderer& shader, const Intrinsics& k, const Pose&
       }
     }
     // A cache's worth of cameras at a time: their maps at their levels made (those not held
-    // from an earlier view), then warped.
+    // from an earlier view), then warped. (A round's first request always finds a slot.)
     for (std::size_t c0 = 0; c0 < involved_.size();) {
       cache_.begin();
       std::size_t n = 0;

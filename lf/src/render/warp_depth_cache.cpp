@@ -92,7 +92,8 @@ void WarpDepthCache::fill(std::size_t i, std::size_t lane) noexcept {
   const std::uint32_t res = resolution_;
   const std::size_t texels = std::size_t{res} * res;
   std::uint16_t* own = slot.store;
-  // The rectangle at each level, finest first: level l - 1's is twice level l's.
+  // The rectangle at each level, finest first: level l - 1's is twice level l's (16 levels:
+  // maps of up to 2^19 texels a side).
   std::array<WarpLevels::Rect, 16> rects{};
   rects[level] = slot.key.rect;
   for (std::uint32_t l = level; l > 0; --l) {
@@ -103,9 +104,10 @@ void WarpDepthCache::fill(std::size_t i, std::size_t lane) noexcept {
   // (those the pyramid says are empty not at all), into the finest level where it is the one
   // wanted, else straight into the next coarser one (a block is its 2x2 texels there).
   const std::uint16_t* fine = lf_->depth() != nullptr ? lf_->depth() + cam * texels : nullptr;
-  std::uint32_t first = 1;  // the first level to make by coarsen()
+  std::uint32_t r = res;   // fine's resolution
+  std::uint32_t next = 1;  // the next level coarsen() makes
   if (fine == nullptr) {
-    std::uint16_t* out = level == 0 ? own : level == 1 ? own : scratch.coarse[1].data();
+    std::uint16_t* out = level <= 1 ? own : scratch.coarse[1].data();
     const std::uint32_t step = level == 0 ? 4 : 2;  // a block's texels across, at that level
     const std::uint32_t out_res = level == 0 ? res : res / 2;
     const LightFieldFile& file = lf_->file();
@@ -113,10 +115,10 @@ void WarpDepthCache::fill(std::size_t i, std::size_t lane) noexcept {
     const auto depth = file.depth_map(cam);
     const Codec codec = lf_->info().codec;
     const DepthPyramid& pyramid = lf_->pyramid();
-    const WarpLevels::Rect& r = rects[0];
+    const WarpLevels::Rect& finest = rects[0];
     const std::uint32_t across = res / 4;
-    for (std::uint32_t by = r.y0 / 4; by < (r.y1 + 3) / 4; ++by) {
-      for (std::uint32_t bx = r.x0 / 4; bx < (r.x1 + 3) / 4; ++bx) {
+    for (std::uint32_t by = finest.y0 / 4; by < (finest.y1 + 3) / 4; ++by) {
+      for (std::uint32_t bx = finest.x0 / 4; bx < (finest.x1 + 3) / 4; ++bx) {
         std::uint16_t d[16];
         if (pyramid.cell(cam, 0, bx, by).empty()) {
           std::fill_n(d, 16, kDepthEmpty);
@@ -139,10 +141,12 @@ void WarpDepthCache::fill(std::size_t i, std::size_t lane) noexcept {
       }
     }
     fine = out;
-    first = 2;
+    if (level > 0) {
+      r = res / 2;
+      next = 2;
+    }
   }
-  std::uint32_t r = first == 1 || level == 0 ? res : res / 2;  // fine's resolution
-  for (std::uint32_t l = first; l <= level; ++l) {
+  for (std::uint32_t l = next; l <= level; ++l) {
     std::uint16_t* out = l == level ? own : scratch.coarse[l & 1u].data();
     WarpLevels::coarsen(std::span(fine, std::size_t{r} * r), r, std::span(out, texels / 4),
                         tolerance_codes_, rects[l]);
