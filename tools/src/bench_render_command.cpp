@@ -12,6 +12,8 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "lfr/recog/pose/pose_refiner.hpp"
+
 #include "cli_options.hpp"
 #include "cli_values.hpp"
 #include "command.hpp"
@@ -43,13 +45,15 @@ constexpr float kAroundDegrees = 3.0f;
 constexpr float kAroundShift = 0.05f;
 lf::Pose moved_about_centre(const lf::Pose& pose, const lf::LightFieldInfo& info,
                             const glm::vec3& turn, const glm::vec3& shift) {
-  const lf::Pose q =
-      lf::Pose::from_axis_angle(turn * glm::radians(kAroundDegrees) / 1.7320508f, glm::vec3(0.0f));
-  // x_cam = R (Q (x - c) + c) + t + d
-  lf::Pose out;
-  out.rotation = pose.rotation * q.rotation;
-  out.translation = pose.rotation * (info.centre - q.rotation * info.centre) + pose.translation +
-                    shift * (kAroundShift * info.object_radius / 1.7320508f);
+  // Turned as pose refinement turns its candidates (about the centre, in the camera frame).
+  lf::Pose out = pose;
+  const float length = glm::length(turn);
+  if (length > 0.0f) {
+    const glm::vec3 centre_cam = pose.rotation * info.centre + pose.translation;
+    out = recog::rotate_about(pose, turn / length,
+                              length * glm::radians(kAroundDegrees) / 1.7320508f, centre_cam);
+  }
+  out.translation += shift * (kAroundShift * info.object_radius / 1.7320508f);
   return out;
 }
 

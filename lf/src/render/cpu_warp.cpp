@@ -61,6 +61,7 @@ CpuWarp::CpuWarp(const PreparedLightField& lf, std::size_t lanes)
       memory_(std::max<std::size_t>(lanes, 1)),
       cache_(lf, std::max<std::size_t>(lanes, 1)) {
   involved_.reserve(lf.info().cameras);
+  keys_.resize(cache_.slots());
   const std::size_t res = lf.info().resolution;
   for (RowMemory& m : memory_) {
     for (ProjectedRow& r : m.rows) {
@@ -258,14 +259,11 @@ void CpuWarp::splat(const View& view, std::uint16_t cam, const Rect& rect, float
   }
 }
 
-void CpuWarp::texel_bounds(const View& view, std::uint16_t cam, std::uint32_t level, int& x0,
-                           int& y0, int& x1, int& y1) const noexcept {
+WarpLevels::Rect CpuWarp::texel_bounds(const View& view, std::uint16_t cam,
+                                       std::uint32_t level) const noexcept {
   const WarpLevels& levels = lf_->warp_levels();
-  const auto res = static_cast<int>(levels.resolution(level));
-  x0 = 0;
-  y0 = 0;
-  x1 = res - 1;
-  y1 = res - 1;
+  const std::uint32_t res = levels.resolution(level);
+  const WarpLevels::Rect whole{0, 0, res, res};
   const LightFieldInfo& info = lf_->info();
   const Intrinsics& k = *view.k;
   const Pose& pose = *view.pose;
@@ -274,7 +272,7 @@ void CpuWarp::texel_bounds(const View& view, std::uint16_t cam, std::uint32_t le
   const float z_lo = z_centre - info.object_radius;
   const float z_hi = z_centre + info.object_radius;
   if (z_lo <= kNearest) {
-    return;  // the view reaches into the object: every texel may show
+    return whole;  // the view reaches into the object: every texel may show
   }
   const Rect& r = rects_[cam];
   const CameraFrame& c = cameras_[cam];
@@ -292,7 +290,7 @@ void CpuWarp::texel_bounds(const View& view, std::uint16_t cam, std::uint32_t le
     const glm::vec3 local = c.to_camera * (to_model * (x_view - pose.translation) - c.position);
     const float l = glm::length(local);
     if (l + local.z <= 1e-6f * l) {
-      return;  // a corner behind the camera: no bound
+      return whole;  // a corner behind the camera: no bound
     }
     const glm::vec2 t = half + (per_q / (l + local.z)) * glm::vec2(local.x, local.y);
     lo = glm::min(lo, t);
@@ -302,10 +300,18 @@ void CpuWarp::texel_bounds(const View& view, std::uint16_t cam, std::uint32_t le
   // splat's reach of a few texels.
   const glm::vec2 span = hi - lo;
   const float margin = glm::dot(span, span) / (4.0f * per_q) + 3.0f;
-  x0 = std::max(x0, static_cast<int>(std::floor(lo.x - margin)));
-  y0 = std::max(y0, static_cast<int>(std::floor(lo.y - margin)));
-  x1 = std::min(x1, static_cast<int>(std::ceil(hi.x + margin)));
-  y1 = std::min(y1, static_cast<int>(std::ceil(hi.y + margin)));
+  // Half-open and inside the map (clamped as floats: a bound far outside fits no int).
+  const auto resf = static_cast<float>(res);
+  const auto first = [resf](float lo_edge) {
+    return static_cast<std::uint32_t>(std::clamp(std::floor(lo_edge), 0.0f, resf));
+  };
+  const auto past = [resf](float hi_edge, std::uint32_t from) {
+    return static_cast<std::uint32_t>(
+        std::clamp(std::ceil(hi_edge) + 1.0f, static_cast<float>(from), resf));
+  };
+  const std::uint32_t x0 = first(lo.x - margin);
+  const std::uint32_t y0 = first(lo.y - margin);
+  return {x0, y0, past(hi.x + margin, x0), past(hi.y + margin, y0)};
 }
 
 void CpuWarp::warp_camera(const View& view, const WarpDepthCache::Key& key,
@@ -802,22 +808,7 @@ void CpuWarp::render(const CpuRenderer& shader, const Intrinsics& k, const Pose&
       while (c0 + n < involved_.size()) {
         const std::uint16_t cam = involved_[c0 + n];
         const std::uint32_t level = level_for(k, pose, cam);
-        int tx0 = 0;
-        int ty0 = 0;
-        int tx1 = 0;
-        int ty1 = 0;
-        texel_bounds(view, cam, level, tx0, ty0, tx1, ty1);
-        // As a half-open rectangle inside the map (empty where the bounds cross).
-        const auto res = static_cast<int>(lf_->warp_levels().resolution(level));
-        const auto from = [res](int lo) {
-          return static_cast<std::uint32_t>(std::clamp(lo, 0, res));
-        };
-        const auto to = [res](int lo, int hi) {
-          return static_cast<std::uint32_t>(std::clamp(hi + 1, std::clamp(lo, 0, res), res));
-        };
-        keys_[n] = {cam,
-                    static_cast<std::uint16_t>(level),
-                    {from(tx0), from(ty0), to(tx0, tx1), to(ty0, ty1)}};
+        keys_[n] = {cam, static_cast<std::uint16_t>(level), texel_bounds(view, cam, level)};
         if (!cache_.request(keys_[n])) {
           break;  // the cache is full: these first, the rest in the next round
         }

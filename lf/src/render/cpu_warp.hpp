@@ -137,9 +137,10 @@ class CpuWarp {
   void splat(const View& view, std::uint16_t cam, const Rect& rect, float u, float v, float radius,
              float z) noexcept;
   [[nodiscard]] std::size_t candidates(std::size_t pixel, std::array<float, 6>& z) const noexcept;
-  // The texels of camera `cam`'s level `level` that can land in its rectangle of the view.
-  void texel_bounds(const View& view, std::uint16_t cam, std::uint32_t level, int& x0, int& y0,
-                    int& x1, int& y1) const noexcept;
+  // The texels of camera `cam`'s level `level` that can land in its rectangle of the view
+  // (empty where none can).
+  [[nodiscard]] WarpLevels::Rect texel_bounds(const View& view, std::uint16_t cam,
+                                              std::uint32_t level) const noexcept;
   void resolve_rows(const View& view, const CpuRenderer& shader, const ViewBuffers& out,
                     std::uint32_t first, std::uint32_t stride) noexcept;
   [[nodiscard]] std::uint64_t blocks_landing(const View& view, std::uint16_t cam,
@@ -169,7 +170,7 @@ class CpuWarp {
   std::vector<Rect> rects_;              // per camera, valid while it is involved
   std::vector<RowMemory> memory_;        // per lane
   WarpDepthCache cache_;
-  std::array<WarpDepthCache::Key, WarpDepthCache::kSlots> keys_{};
+  std::vector<WarpDepthCache::Key> keys_;  // a round's requests (cache_.slots())
 };
 
 }  // namespace lfr::lf::detail

@@ -113,33 +113,6 @@ void decode_bc4_depth(const std::byte* block, std::uint16_t out[16]) noexcept {
   }
 }
 
-// Block b's depth codes of a block codec's maps (dxt3: in its colour blocks' alpha; etc2_eac:
-// empty where the colour block's alpha says so).
-void depth_block(Codec c, std::span<const std::byte> colour, std::span<const std::byte> depth,
-                 std::size_t b, std::uint16_t d[16]) noexcept {
-  if (c == Codec::dxt3) {
-    std::uint8_t alpha[16];
-    decode_dxt3_alpha(colour.data() + b * 16, alpha);
-    for (int i = 0; i < 16; ++i) {
-      d[i] = widen_depth(alpha[i], kDepth4Empty, kDepth4MaxCode);
-    }
-  } else if (c == Codec::etc2_eac) {
-    bool opaque[16];
-    etc::block_opacity(get_be64(colour.data() + b * 8), opaque);
-    // EAC's eight values widened once per block, not per texel.
-    const std::uint64_t w = get_be64(depth.data() + b * 8);
-    std::array<std::uint16_t, 8> wide = etc::eac_palette(w);
-    for (std::uint16_t& v : wide) {
-      v = widen_depth(v, kDepth11MaxCode + 1, kDepth11MaxCode);
-    }
-    for (unsigned i = 0; i < 16; ++i) {
-      d[i] = opaque[i] ? wide[etc::eac_entry(w, i)] : kDepthEmpty;
-    }
-  } else {
-    decode_bc4_depth(depth.data() + b * 8, d);
-  }
-}
-
 }  // namespace
 
 void decode_bc4_block(const std::byte* block, std::uint8_t values[16]) noexcept {
@@ -155,6 +128,34 @@ void decode_dxt3_alpha(const std::byte* block, std::uint8_t alpha4[16]) noexcept
     const auto b = static_cast<unsigned>(block[i]);
     alpha4[2 * i] = static_cast<std::uint8_t>(b & 0x0F);
     alpha4[2 * i + 1] = static_cast<std::uint8_t>(b >> 4);
+  }
+}
+
+// dxt3's depth lies in its colour blocks' alpha; etc2_eac's is empty where the colour block's
+// alpha says so.
+void decode_depth_block(Codec c, std::span<const std::byte> colour,
+                        std::span<const std::byte> depth, std::size_t block,
+                        std::uint16_t d[16]) noexcept {
+  if (c == Codec::dxt3) {
+    std::uint8_t alpha[16];
+    decode_dxt3_alpha(colour.data() + block * 16, alpha);
+    for (int i = 0; i < 16; ++i) {
+      d[i] = widen_depth(alpha[i], kDepth4Empty, kDepth4MaxCode);
+    }
+  } else if (c == Codec::etc2_eac) {
+    bool opaque[16];
+    etc::block_opacity(get_be64(colour.data() + block * 8), opaque);
+    // EAC's eight values widened once per block, not per texel.
+    const std::uint64_t w = get_be64(depth.data() + block * 8);
+    std::array<std::uint16_t, 8> wide = etc::eac_palette(w);
+    for (std::uint16_t& v : wide) {
+      v = widen_depth(v, kDepth11MaxCode + 1, kDepth11MaxCode);
+    }
+    for (unsigned i = 0; i < 16; ++i) {
+      d[i] = opaque[i] ? wide[etc::eac_entry(w, i)] : kDepthEmpty;
+    }
+  } else {
+    decode_bc4_depth(depth.data() + block * 8, d);
   }
 }
 
@@ -176,11 +177,14 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
   // texel) and its texels written row by row: decoding is what opening a block-coded light
   // field costs, 5 million blocks at 642 cameras of 256x256.
   const std::uint32_t blocks = r / 4;
+  // dxt3's colour blocks carry its 8 bytes of depth before their BC1 colour.
+  const std::size_t colour_stride = c == Codec::dxt3 ? 16 : 8;
+  const std::size_t bc1_offset = c == Codec::dxt3 ? 8 : 0;
   for (std::uint32_t by = 0; by < blocks; ++by) {
     for (std::uint32_t bx = 0; bx < blocks; ++bx) {
       const std::size_t b = std::size_t{by} * blocks + bx;
       std::uint16_t d[16];
-      depth_block(c, colour, depth, b, d);
+      decode_depth_block(c, colour, depth, b, d);
       const std::size_t t0 = std::size_t{by} * 4 * r + std::size_t{bx} * 4;
       if (want_colour) {
         std::uint8_t rgb[16][3];
@@ -188,8 +192,7 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
           bool opaque[16];
           decode_etc2_a1_block(colour.data() + b * 8, rgb, opaque);
         } else {
-          decode_bc1_block(
-              colour.data() + b * (c == Codec::dxt3 ? 16 : 8) + (c == Codec::dxt3 ? 8 : 0), rgb);
+          decode_bc1_block(colour.data() + b * colour_stride + bc1_offset, rgb);
         }
         for (std::size_t row = 0; row < 4; ++row) {
           std::memcpy(rgb_out.data() + (t0 + row * r) * 3, rgb[row * 4], 12);
@@ -200,12 +203,6 @@ void decode_maps(Codec c, std::uint32_t resolution, std::span<const std::byte> c
       }
     }
   }
-}
-
-void decode_depth_block(Codec c, std::span<const std::byte> colour,
-                        std::span<const std::byte> depth, std::size_t block,
-                        std::uint16_t out[16]) noexcept {
-  depth_block(c, colour, depth, block, out);
 }
 
 }  // namespace lfr::lf
