@@ -382,8 +382,9 @@ float g_seed_own = -1.0;
 float g_seed_near = -1.0;
 
 // CpuWarp's confirmation of a warped surface at x: moved along the ray onto the surface of
-// the camera that sees one nearest there, it must agree within the tolerance and shade.
-bool confirm(vec3 x, vec3 d, out vec3 colour, out vec3 point) {
+// the camera that sees one nearest there, it must agree within the tolerance (and then shade,
+// which trace() does: its one call, as each call inlines every camera's colour decoding).
+bool confirmed(vec3 x, vec3 d, out vec3 point) {
   float correction = kInfinity;
   int nearest = 0;
   for (int k = 0; k < 3; ++k) {
@@ -422,7 +423,7 @@ bool confirm(vec3 x, vec3 d, out vec3 colour, out vec3 point) {
     return false;
   }
   point = x;
-  return shade(x, true, colour);
+  return true;
 }
 
 // CpuWarp::settle: the depth of the surface found is where the ray meets the surface of the
@@ -488,11 +489,9 @@ bool trace(vec3 o, vec3 d, out vec3 colour, out vec3 point) {
   if (g_seed_near < 0.0) {
     return false;  // no camera's surface came here: as CpuWarp, nothing to show
   }
-  if (g_seed_own >= 0.0 && confirm(o + g_seed_own * d, d, colour, point)) {
-    return true;
-  }
-  colour = vec3(0.0);
-  point = vec3(0.0);
+  // The warped surface, where confirmed, is the first point shaded; then the search's.
+  vec3 seed;
+  bool seeded = g_seed_own >= 0.0 && confirmed(o + g_seed_own * d, d, seed);
 #endif
 #if MODE == 0
   point = o + t_enter * d;
@@ -512,11 +511,23 @@ bool trace(vec3 o, vec3 d, out vec3 colour, out vec3 point) {
     box_in = max(box_in, min(t1, t2));
     box_out = min(box_out, max(t1, t2));
   }
+#if MODE == 3
+  bool searchable = box_in <= box_out;
+  if (!searchable && !seeded) {
+    return false;
+  }
+#else
   if (!(box_in <= box_out)) {
     return false;
   }
+#endif
   int box_first = int(max(floor((box_in - t_enter) / u_step), 0.0));
   int box_last = min(int(max(ceil((box_out - t_enter) / u_step), 0.0)), last);
+#if MODE == 3
+  if (!searchable) {
+    box_last = -1;  // the seed alone (box_first >= 0)
+  }
+#endif
 #if MODE == 1
   for (int i = box_first; i <= box_last; ++i) {
     vec3 x = ray_point(i);
@@ -537,22 +548,33 @@ bool trace(vec3 o, vec3 d, out vec3 colour, out vec3 point) {
   // CpuWarp's fallback: the search from in front of the nearest warped surface on.
   begin = max(begin, int(floor((g_seed_near - u_seed_margin - t_enter) / u_step)));
 #endif
-  while (begin <= box_last) {
-    int first = box_last + 1;
-    for (int k = 0; k < 3; ++k) {
-      if (cam_weight[k] > 0.0) {
-        first = first_agreement(k, begin, first);
+  while (true) {
+    vec3 x;
+#if MODE == 3
+    if (seeded) {
+      x = seed;
+      seeded = false;
+    } else
+#endif
+    {
+      int first = box_last + 1;
+      if (begin <= box_last) {
+        for (int k = 0; k < 3; ++k) {
+          if (cam_weight[k] > 0.0) {
+            first = first_agreement(k, begin, first);
+          }
+        }
       }
+      if (first > box_last) {
+        break;
+      }
+      x = ray_point(first);
+      begin = first + 1;
     }
-    if (first > box_last) {
-      break;
-    }
-    vec3 x = ray_point(first);
     if (shade(x, true, colour)) {
       point = x;
       return true;
     }
-    begin = first + 1;
   }
   return false;
 #endif
