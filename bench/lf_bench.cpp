@@ -1,10 +1,12 @@
 // Micro-benchmarks of the light-field geometry (direction -> spherical triangle lookup), of
 // the two ground-truth mesh renderers (ray casting and rasterising) and of the block codecs'
-// decoding (what opening a block-coded light field costs).
+// decoding (what opening a block-coded light field costs), and of the CPU warp's making of
+// coarser depth levels.
 //   build/release/bench/lfr_lf_bench --benchmark_repetitions=10
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "lfr/lf/offline/codec_encoder.hpp"
 #include "lfr/lf/offline/mesh_rasteriser.hpp"
 #include "lfr/lf/offline/mesh_renderer.hpp"
+#include "lfr/lf/render/warp_levels.hpp"
 
 namespace {
 
@@ -92,34 +95,49 @@ void BM_Mesh_Rasterise(benchmark::State& state) {
 }
 BENCHMARK(BM_Mesh_Rasterise)->Unit(benchmark::kMillisecond);
 
-// One 256x256 camera map of the ball (colour smooth, a silhouette in every other block row),
-// encoded by each codec; decoded into buffers already touched, so that page faults (what the
-// first decode of a light field also pays) are not counted.
-void BM_DecodeMaps(benchmark::State& state) {
-  const auto codec = static_cast<lfr::lf::Codec>(state.range(0));
-  constexpr std::uint32_t kRes = 256;
+// One 256x256 camera map of the ball (colour smooth, a silhouette in every other block row):
+// its colour and depth codes (empty off the ball).
+constexpr std::uint32_t kRes = 256;
+struct BallMap {
+  std::vector<std::uint8_t> rgb;
+  std::vector<std::uint16_t> codes;
+};
+// None where the ball did not render (the benchmark then skipped, saying so).
+std::optional<BallMap> ball_map(benchmark::State& state) {
   const lfr::lf::Intrinsics k{300.0f, 300.0f, 128.0f, 128.0f, kRes, kRes};
   const auto mesh = ball();
   const lfr::lf::MeshRenderer rays(mesh);
-  std::vector<std::uint8_t> rgb(k.pixels() * 3);
+  BallMap m{std::vector<std::uint8_t>(k.pixels() * 3, 0), {}};
   std::vector<float> depth(k.pixels());
   const auto pose = lfr::lf::Pose::look_at({0.05f, 0.1f, -0.3f}, {0, 0, 0}, {0, 1, 0});
-  if (!rays.render(k, pose, {rgb, depth, {}})) {
+  if (!rays.render(k, pose, {m.rgb, depth, {}})) {
     state.SkipWithError("the ball did not render");
+    return std::nullopt;
+  }
+  m.codes.assign(k.pixels(), 0);
+  for (std::size_t i = 0; i < m.codes.size(); ++i) {
+    m.codes[i] = depth[i] > 0.0f ? static_cast<std::uint16_t>((depth[i] - 0.2f) / 0.2f * 60000.0f)
+                                 : lfr::lf::kDepthEmpty;
+  }
+  return m;
+}
+
+// The ball's map, encoded by each codec; decoded into buffers already touched, so that page
+// faults (what the first decode of a light field also pays) are not counted.
+void BM_DecodeMaps(benchmark::State& state) {
+  const auto codec = static_cast<lfr::lf::Codec>(state.range(0));
+  const auto rendered = ball_map(state);
+  if (!rendered) {
     return;
   }
-  std::vector<std::uint16_t> codes(k.pixels());
-  for (std::size_t i = 0; i < codes.size(); ++i) {
-    codes[i] = depth[i] > 0.0f ? static_cast<std::uint16_t>((depth[i] - 0.2f) / 0.2f * 60000.0f)
-                               : lfr::lf::kDepthEmpty;
-  }
-  auto maps = lfr::lf::encode_maps(codec, kRes, 1, std::as_bytes(std::span(rgb)),
+  const auto& codes = rendered->codes;
+  auto maps = lfr::lf::encode_maps(codec, kRes, 1, std::as_bytes(std::span(rendered->rgb)),
                                    std::as_bytes(std::span(codes)), 1);
   if (!maps) {
     state.SkipWithError("codec not encodable in this build");
     return;
   }
-  std::vector<std::uint8_t> rgb_out(rgb.size(), 1);
+  std::vector<std::uint8_t> rgb_out(rendered->rgb.size(), 1);
   std::vector<std::uint16_t> depth_out(codes.size(), 1);
   for (auto _ : state) {
     lfr::lf::decode_maps(codec, kRes, maps->colour, maps->depth, rgb_out, depth_out);
@@ -135,6 +153,54 @@ BENCHMARK(BM_DecodeMaps)
     ->Arg(static_cast<int>(lfr::lf::Codec::bc1_bc4))
     ->Arg(static_cast<int>(lfr::lf::Codec::etc2_eac))
     ->Unit(benchmark::kMicrosecond);
+
+// The warp's levels of detail as views need them: the ball's map made a level coarser, whole
+// (WarpLevels::coarsen), and block by block from 4x4 blocks (coarsen_block, as the depth
+// cache makes its first level from a block codec's blocks).
+constexpr std::uint32_t kToleranceCodes = 300;  // the depth codes averaged with the nearest
+void BM_WarpLevels_Coarsen(benchmark::State& state) {
+  const auto rendered = ball_map(state);
+  if (!rendered) {
+    return;
+  }
+  const auto& codes = rendered->codes;
+  std::vector<std::uint16_t> coarse(codes.size() / 4, 1);
+  constexpr std::uint32_t kHalf = kRes / 2;
+  for (auto _ : state) {
+    lfr::lf::WarpLevels::coarsen(codes, kRes, coarse, kToleranceCodes, {0, 0, kHalf, kHalf});
+    benchmark::DoNotOptimize(coarse.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t{kHalf} * kHalf);
+}
+BENCHMARK(BM_WarpLevels_Coarsen)->Unit(benchmark::kMicrosecond);
+
+void BM_WarpLevels_CoarsenBlock(benchmark::State& state) {
+  const auto rendered = ball_map(state);
+  if (!rendered) {
+    return;
+  }
+  const auto& codes = rendered->codes;
+  // The map as 4x4 blocks, row-major within each (decode_depth_block's order).
+  std::vector<std::uint16_t> blocks(codes.size());
+  for (std::uint32_t y = 0; y < kRes; ++y) {
+    for (std::uint32_t x = 0; x < kRes; ++x) {
+      const std::size_t b = std::size_t{y / 4} * (kRes / 4) + x / 4;
+      blocks[b * 16 + (y % 4) * 4 + x % 4] = codes[std::size_t{y} * kRes + x];
+    }
+  }
+  std::vector<std::uint16_t> coarse(codes.size() / 4, 1);
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < blocks.size() / 16; ++b) {
+      lfr::lf::WarpLevels::coarsen_block(blocks.data() + b * 16, kToleranceCodes,
+                                         coarse.data() + b * 4);
+    }
+    benchmark::DoNotOptimize(coarse.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t{kRes / 2} * (kRes / 2));
+}
+BENCHMARK(BM_WarpLevels_CoarsenBlock)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
