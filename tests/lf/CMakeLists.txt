@@ -13,9 +13,12 @@ lfr_add_test(lfr_lf_tests
     parabolic_map_test.cpp
     prepared_light_field_test.cpp
     view_comparison_test.cpp
+    warp_depth_cache_test.cpp
     warp_levels_test.cpp
   LIBS lfr::lf_offline
   LABEL lf)
+# warp_depth_cache_test.cpp tests a class internal to lf (lf/src/render).
+target_include_directories(lfr_lf_tests PRIVATE ${PROJECT_SOURCE_DIR}/lf/src)
 
 if(LFR_WITH_GLES)
   # Raw GL calls of their own (framebuffers, readback) around the room's programs.

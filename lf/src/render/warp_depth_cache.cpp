@@ -14,19 +14,23 @@ WarpDepthCache::WarpDepthCache(const PreparedLightField& lf, std::size_t lanes)
       tolerance_codes_(
           static_cast<std::uint32_t>(lf.geometry().tolerance / lf.geometry().depth_scale)),
       in_place_(lf.depth() != nullptr),
+      slots_(slots_for(lf.info().cameras)),
+      requested_(slots_.size()),
+      to_fill_(slots_.size()),
       scratch_(std::max<std::size_t>(lanes, 1)) {
+  const std::size_t n = slots_.size();
   const std::size_t texels = std::size_t{resolution_} * resolution_;
   // A coarser level's map is a quarter of the finest at most; maps read in place need no slot
   // of the finest's size.
   const std::size_t finest = in_place_ ? 0 : kFinestSlots;
-  depth_.resize(finest * texels + (kSlots - finest) * (texels / 4));
+  depth_.resize(finest * texels + (n - finest) * (texels / 4));
   std::uint16_t* next = depth_.data();
-  for (std::size_t s = 0; s < kSlots; ++s) {
+  for (std::size_t s = 0; s < n; ++s) {
     slots_[s].finest = s < finest;
     slots_[s].store = next;
     next += s < finest ? texels : texels / 4;
   }
-  rows_.resize(kSlots * resolution_);
+  rows_.resize(n * resolution_);
   for (Scratch& s : scratch_) {
     for (auto& c : s.coarse) {
       c.resize(texels / 4);
@@ -41,45 +45,58 @@ void WarpDepthCache::begin() noexcept {
 }
 
 bool WarpDepthCache::request(const Key& key) noexcept {
-  if (requests_ == kSlots) {
+  const std::size_t n = slots_.size();
+  if (requests_ == n) {
     return false;
   }
-  for (std::size_t s = 0; s < kSlots; ++s) {
+  for (std::size_t s = 0; s < n; ++s) {
     Slot& slot = slots_[s];
     if (!slot.held || slot.key.cam != key.cam || slot.key.level != key.level) {
       continue;
     }
     slot.used = round_;
-    requested_[requests_++] = static_cast<std::uint8_t>(s);
+    requested_[requests_++] = static_cast<std::uint16_t>(s);
     const WarpLevels::Rect& have = slot.key.rect;
     const WarpLevels::Rect& want = key.rect;
     if (want.x0 < have.x0 || want.y0 < have.y0 || want.x1 > have.x1 || want.y1 > have.y1) {
-      // Beyond what it holds: made again over both.
-      slot.key.rect = {std::min(have.x0, want.x0), std::min(have.y0, want.y0),
-                       std::max(have.x1, want.x1), std::max(have.y1, want.y1)};
-      to_fill_[fills_++] = static_cast<std::uint8_t>(s);
+      // Beyond what it holds: made again over both, and a margin around them (a rectangle
+      // that grew is one that views near each other move over: candidates around a pose);
+      // one made for the first time is made as asked (random views would pay the margin
+      // every time).
+      const std::uint32_t res = resolution_ >> key.level;
+      const std::uint32_t margin = std::max<std::uint32_t>(kGrowthMargin, res / 8);
+      const auto lower = [margin](std::uint32_t a, std::uint32_t b) {
+        const std::uint32_t m = std::min(a, b);
+        return m > margin ? m - margin : 0u;
+      };
+      const auto upper = [margin, res](std::uint32_t a, std::uint32_t b) {
+        return std::min(std::max(a, b) + margin, res);
+      };
+      slot.key.rect = {lower(have.x0, want.x0), lower(have.y0, want.y0), upper(have.x1, want.x1),
+                       upper(have.y1, want.y1)};
+      to_fill_[fills_++] = static_cast<std::uint16_t>(s);
     }
     return true;
   }
   // The slot least recently used of those of its size that this round has not asked for.
   const bool finest = key.level == 0 && !in_place_;
-  std::size_t best = kSlots;
-  for (std::size_t s = 0; s < kSlots; ++s) {
+  std::size_t best = n;
+  for (std::size_t s = 0; s < n; ++s) {
     const Slot& slot = slots_[s];
     if (slot.finest == finest && slot.used != round_ &&
-        (best == kSlots || slot.used < slots_[best].used)) {
+        (best == n || slot.used < slots_[best].used)) {
       best = s;
     }
   }
-  if (best == kSlots) {
+  if (best == n) {
     return false;
   }
   Slot& slot = slots_[best];
   slot.key = key;
   slot.held = true;
   slot.used = round_;
-  requested_[requests_++] = static_cast<std::uint8_t>(best);
-  to_fill_[fills_++] = static_cast<std::uint8_t>(best);
+  requested_[requests_++] = static_cast<std::uint16_t>(best);
+  to_fill_[fills_++] = static_cast<std::uint16_t>(best);
   return true;
 }
 

@@ -1,17 +1,19 @@
 #pragma once
 // The depth maps the CPU warp reads, at the level of detail each view wants, made as views
-// need them into a fixed number of slots. Internal to lf (CpuWarp holds one).
+// need them into a number of slots fixed by the camera count. Internal to lf (CpuWarp holds
+// one).
 //
 // Holding every camera's levels would cost as much memory as the maps do again (a third of
 // them decoded to uint16 codes, and the finest decoded too where the light field keeps its
-// block-coded maps), for a view that warps a handful of cameras, each over a part of its map.
+// block-coded maps), for a view that warps a few dozen cameras, each over a part of its map.
 // A slot holds one camera's level over a rectangle of it: its depth decoded there (or read in
 // place) and coarsened level by level (WarpLevels::coarsen). Analysis by synthesis renders
 // candidates around one pose, which use the same cameras over much the same rectangles, so
 // slots are kept (a request inside a slot's rectangle is that slot; one reaching beyond it
-// makes the union) and those least recently used are made again first. Everything is sized at
-// construction: making a slot allocates nothing.
+// makes the union, with a margin) and those least recently used are made again first. Everything is
+// sized at construction: making a slot allocates nothing.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -24,11 +26,22 @@ namespace lfr::lf::detail {
 
 class WarpDepthCache {
  public:
-  // Slots: a view warps 3 to 30 cameras, and a round of requests must not evict what it asks
-  // for. Where the finest maps are not in place, kFinestSlots of them are large enough to
-  // hold one (a view warps the finest level only when it is near or large).
-  static constexpr std::size_t kSlots = 48;
+  // Slots: a view of an object warps the cameras around the directions it sees it from, a
+  // share of them that does not depend on their number (26 of 642 on average for the duck at
+  // 128x128, at most 29; 72 of 2562, at most 80), and candidates around one pose warp the same
+  // ones: kSlotsPer642Cameras slots for every 642 cameras keep them all from view to view (with
+  // fewer, least-recently-used eviction makes every view's maps again), kMinSlots at least. Where
+  // the finest maps are not in place, kFinestSlots of them are large enough to hold one (a view
+  // warps the finest level only when it is near or large).
+  static constexpr std::size_t kMinSlots = 48;
+  static constexpr std::size_t kSlotsPer642Cameras = 48;
   static constexpr std::size_t kFinestSlots = 4;
+  // Texels added on every side of a rectangle that grew (or an eighth of the level's side,
+  // whichever is more).
+  static constexpr std::uint32_t kGrowthMargin = 4;
+  [[nodiscard]] static std::size_t slots_for(std::uint32_t cameras) noexcept {
+    return std::max(kMinSlots, (std::size_t{cameras} * kSlotsPer642Cameras + 641) / 642);
+  }
 
   struct Key {
     std::uint16_t cam;
@@ -60,6 +73,8 @@ class WarpDepthCache {
 
   // Bytes held.
   [[nodiscard]] std::size_t bytes() const noexcept;
+  // Requests a round may make.
+  [[nodiscard]] std::size_t slots() const noexcept { return slots_.size(); }
 
  private:
   struct Slot {
@@ -79,12 +94,12 @@ class WarpDepthCache {
   std::uint32_t tolerance_codes_ = 0;
   bool in_place_ = false;  // the finest maps are read where the preparation holds them
   std::uint64_t round_ = 0;
-  std::array<Slot, kSlots> slots_{};
-  std::vector<std::uint16_t> depth_;              // the slots' maps
-  std::vector<WarpLevels::Span> rows_;            // kSlots * resolution_
-  std::array<std::uint8_t, kSlots> requested_{};  // per request of this round: its slot
+  std::vector<Slot> slots_;
+  std::vector<std::uint16_t> depth_;      // the slots' maps
+  std::vector<WarpLevels::Span> rows_;    // slots() * resolution_
+  std::vector<std::uint16_t> requested_;  // per request of this round: its slot
   std::size_t requests_ = 0;
-  std::array<std::uint8_t, kSlots> to_fill_{};
+  std::vector<std::uint16_t> to_fill_;
   std::size_t fills_ = 0;
   std::vector<Scratch> scratch_;  // per lane
 };

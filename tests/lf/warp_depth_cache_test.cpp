@@ -1,0 +1,75 @@
+// The CPU warp's depth cache (internal to lf): how many maps it makes again from view to view,
+// counted, not timed.
+#include "render/warp_depth_cache.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "mesh_support.hpp"
+
+namespace {
+
+using lfr::lf::WarpLevels;
+using lfr::lf::detail::WarpDepthCache;
+
+// Requests `keys` in rounds as CpuWarp does (a round as full as the cache lets it), filling
+// what each round leaves to make; returns the maps made.
+std::size_t request_all(WarpDepthCache& cache, const std::vector<WarpDepthCache::Key>& keys) {
+  std::size_t made = 0;
+  for (std::size_t first = 0; first < keys.size();) {
+    cache.begin();
+    std::size_t n = 0;
+    while (first + n < keys.size() && cache.request(keys[first + n])) {
+      ++n;
+    }
+    for (std::size_t i = 0; i < cache.fills(); ++i) {
+      cache.fill(i, 0);
+    }
+    made += cache.fills();
+    first += n;
+  }
+  return made;
+}
+
+TEST(WarpDepthCache, HoldsAShareOfTheCamerasThatDoesNotShrinkWithTheirNumber) {
+  EXPECT_EQ(WarpDepthCache::slots_for(162), WarpDepthCache::kMinSlots);
+  EXPECT_EQ(WarpDepthCache::slots_for(642), 48u);
+  EXPECT_EQ(WarpDepthCache::slots_for(2562), 192u);
+  EXPECT_EQ(WarpDepthCache::slots_for(10242), 766u);
+}
+
+// 2562 cameras (the finest light fields lfr stores): a view warps ~72 of them (the duck at
+// 128x128), more than 48 slots held, so least-recently-used eviction made every one again at
+// every view, even for candidates around one pose. Now the cache keeps them; and a rectangle
+// that grew is made with a margin, so that the next view moved a little further needs no map
+// made again.
+TEST(WarpDepthCache, KeepsAViewsCamerasAndAMarginAroundARectangleThatGrew) {
+  const auto lf =
+      lfr::testing::acquire_file(lfr::testing::sphere_mesh({0.0f, 0.0f, 0.0f}, 0.1f, 3), 4, 16);
+  const auto prepared = lfr::lf::PreparedLightField::create(lf->file()).value();
+  ASSERT_EQ(prepared->info().cameras, 2562u);
+  WarpDepthCache cache(*prepared, 1);
+  ASSERT_EQ(cache.slots(), 192u);
+  std::vector<WarpDepthCache::Key> keys;
+  for (std::uint16_t cam = 0; cam < 80; ++cam) {
+    keys.push_back({cam, 1, WarpLevels::Rect{2, 2, 6, 6}});  // level 1: 8x8 texels
+  }
+  EXPECT_EQ(request_all(cache, keys), 80u) << "each made once";
+  EXPECT_EQ(request_all(cache, keys), 0u) << "the same view again: all held";
+  // Camera 0's rectangle a texel wider: made again, over it and a margin around it...
+  keys[0].rect = {1, 2, 6, 6};
+  EXPECT_EQ(request_all(cache, keys), 1u);
+  // ...which holds the next step in every direction.
+  keys[0].rect = {0, 1, 7, 7};
+  EXPECT_EQ(request_all(cache, keys), 0u);
+  // 200 cameras, more than the slots: made in two rounds, each map once (but camera 0's, whose
+  // margin made it whole).
+  std::vector<WarpDepthCache::Key> many;
+  for (std::uint16_t cam = 0; cam < 200; ++cam) {
+    many.push_back({cam, 1, WarpLevels::Rect{0, 0, 8, 8}});
+  }
+  EXPECT_EQ(request_all(cache, many), 199u);
+}
+
+}  // namespace
