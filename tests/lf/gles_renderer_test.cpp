@@ -5,6 +5,7 @@
 // are checked.
 #include "lfr/lf/gles/gles_renderer.hpp"
 
+#include <GLES3/gl3.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <optional>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "lfr/lf/offline/codec_encoder.hpp"
@@ -93,6 +95,86 @@ INSTANTIATE_TEST_SUITE_P(Modes, GlesParity,
                          ::testing::Values(RenderMode::naive, RenderMode::paper, RenderMode::fast,
                                            RenderMode::warp),
                          [](const auto& param) { return std::string(lfr::lf::name(param.param)); });
+
+// Maps tiled several to an array layer (as they are where the driver has fewer layers than
+// the light field has cameras) render the same images to the bit as maps a layer each, in
+// every mode: the colour (decoded, the driver's blocks, or ETC2 decoded in the shader), the
+// depth (codes or blocks) and the pyramid all found in their tiles (4 x 4 a layer: 162 maps
+// in 11 layers, the last holding two).
+void expect_tiled_maps_render_as_untiled(const lfr::lf::EglContext& context,
+                                         const lfr::lf::LightFieldFile& file,
+                                         lfr::lf::GlesRendererOptions options) {
+  auto untiled = GlesRenderer::create(context, file, {}, options);
+  ASSERT_TRUE(untiled) << lfr::lf::message(untiled.error().error) << " " << untiled.error().log;
+  ASSERT_EQ(untiled->maps_per_layer(), 1u);
+  ASSERT_EQ(file.info().cameras, 162u);
+  options.max_map_layers = 11;  // 3 x 3 a layer would take 18
+  auto tiled = GlesRenderer::create(context, file, {}, options);
+  ASSERT_TRUE(tiled) << lfr::lf::message(tiled.error().error) << " " << tiled.error().log;
+  EXPECT_EQ(tiled->maps_per_layer(), 16u);
+  for (const RenderMode mode : lfr::lf::kAllRenderModes) {
+    for (const Pose& pose : views()) {
+      Image a(kView.pixels());
+      Image b(kView.pixels());
+      ASSERT_TRUE(untiled->render(kView, pose, mode, a.buffers()));
+      ASSERT_TRUE(tiled->render(kView, pose, mode, b.buffers()));
+      EXPECT_GT(std::count(a.mask.begin(), a.mask.end(), 255), 500) << lfr::lf::name(mode);
+      EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(mode);
+      EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(mode);
+      EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(mode);
+    }
+  }
+}
+
+TEST(GlesRenderer, TilesMapsSeveralToALayerAndRendersTheSameImages) {
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  std::vector<lfr::lf::Codec> codecs{lfr::lf::Codec::raw, lfr::lf::Codec::etc2_eac};
+  if (lfr::lf::can_encode(lfr::lf::Codec::bc1_bc4)) {
+    codecs.push_back(lfr::lf::Codec::bc1_bc4);
+  }
+  for (const lfr::lf::Codec codec : codecs) {
+    SCOPED_TRACE(lfr::lf::name(codec));
+    const auto lf = lfr::testing::acquire_file(two_spheres(), 2, 64, codec);
+    expect_tiled_maps_render_as_untiled(*gl.context, lf->file(), {});
+    if (codec == lfr::lf::Codec::etc2_eac) {
+      lfr::lf::GlesRendererOptions in_shader;
+      in_shader.colour_blocks_in_shader = true;
+      expect_tiled_maps_render_as_untiled(*gl.context, lf->file(), in_shader);
+    }
+  }
+}
+
+// A light field of more cameras than the driver has array layers (2562 against llvmpipe's,
+// NVIDIA's and most embedded GPUs' 2048) loads, and renders as the CPU does.
+TEST(GlesRenderer, LoadsMoreCamerasThanTheDriverHasLayersAndRendersThemAsTheCpuDoes) {
+  lfr::testing::GlFixture gl;
+  LFR_NEED_GL(gl);
+  const auto lf = lfr::testing::acquire_file(two_spheres(), 4, 32, lfr::lf::Codec::raw);
+  const lfr::lf::LightFieldFile& file = lf->file();
+  ASSERT_EQ(file.info().cameras, 2562u);
+  GLint max_layers = 0;
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+  auto gles = GlesRenderer::create(*gl.context, file);
+  ASSERT_TRUE(gles) << lfr::lf::message(gles.error().error) << " " << gles.error().log;
+  const std::uint32_t tiles = gles->maps_per_layer();
+  EXPECT_EQ(tiles == 1, std::cmp_greater_equal(max_layers, 2562));
+  EXPECT_LE((2562 + tiles - 1) / tiles, static_cast<std::uint32_t>(max_layers));
+  const auto cpu = CpuRenderer::create(file).value();
+  for (const RenderMode mode : lfr::lf::kAllRenderModes) {
+    for (const Pose& pose : views()) {
+      Image a(kView.pixels());
+      Image b(kView.pixels());
+      ASSERT_TRUE(cpu.render(kView, pose, mode, a.buffers()));
+      ASSERT_TRUE(gles->render(kView, pose, mode, b.buffers()));
+      const auto p = lfr::testing::view_parity(a, b);
+      EXPECT_GT(p.covered, 500u);
+      EXPECT_LE(p.mean_abs_colour, 2.0 / 255.0) << lfr::lf::name(mode);
+      EXPECT_GE(p.iou, 0.99) << lfr::lf::name(mode);
+      EXPECT_LE(p.mean_depth_error, 0.01 * file.info().object_radius) << lfr::lf::name(mode);
+    }
+  }
+}
 
 // Depth kept in its blocks on the GPU (an RG32UI texel a block, decoded in the shader: a
 // quarter of the codes' memory) gives the codes the CPU decodes, to the last bit: every mode

@@ -72,10 +72,46 @@ std::string program_source(std::string_view body, int mode, std::string_view pre
 // code from the depth texture the host uploaded.
 // `blocks`: the codec whose depth blocks went up (raw: the decoded codes did); `etc2_colour`:
 // ETC2's colour blocks went up as integer texels, decoded in the shader.
-std::string depth_prelude(Codec blocks, bool etc2_colour) {
+// `map_tiles`: maps a side of each array layer (MapTiling); `pyramid`: a camera's pyramid
+// layer's size (pyramid_layout).
+std::string depth_prelude(Codec blocks, bool etc2_colour, std::uint32_t map_tiles,
+                          glm::uvec2 pyramid) {
   return std::string("#define DEPTH_BC4 ") + (blocks == Codec::bc1_bc4 ? "1\n" : "0\n") +
          "#define DEPTH_EAC " + (blocks == Codec::etc2_eac ? "1\n" : "0\n") +
-         "#define COLOUR_ETC2 " + (etc2_colour ? "1\n" : "0\n") + shaders::kDepthCodeGlsl;
+         "#define COLOUR_ETC2 " + (etc2_colour ? "1\n" : "0\n") + "#define MAP_TILES " +
+         std::to_string(map_tiles) + "\n#define PYRAMID_WIDTH " + std::to_string(pyramid.x) +
+         "\n#define PYRAMID_HEIGHT " + std::to_string(pyramid.y) + "\n" + shaders::kDepthCodeGlsl;
+}
+
+// Where the cameras' maps lie in their array textures: tiles x tiles maps to a layer, camera
+// by camera along the rows of a layer, then the next layer. One a layer wherever the driver has
+// a layer per camera; more where it has fewer (GLES 3.0 promises 256 layers; llvmpipe, Mali,
+// Adreno and NVIDIA's drivers have 2048, fewer than a 2562-camera light field has maps).
+// depth_code.glsl's map_at() is its shader side.
+struct MapTiling {
+  std::uint32_t tiles = 1;
+  [[nodiscard]] std::uint32_t per_layer() const noexcept { return tiles * tiles; }
+  [[nodiscard]] std::uint32_t layers(std::uint32_t cameras) const noexcept {
+    return (cameras + per_layer() - 1) / per_layer();
+  }
+  // Camera `cam`'s map's first texel (in maps of `size` texels a side) and its layer.
+  [[nodiscard]] std::array<GLint, 3> at(std::uint32_t cam, glm::uvec2 size) const noexcept {
+    const std::uint32_t i = cam % per_layer();
+    return {static_cast<GLint>((i % tiles) * size.x), static_cast<GLint>((i / tiles) * size.y),
+            static_cast<GLint>(cam / per_layer())};
+  }
+};
+// The fewest maps a side that fit `cameras` into `max_layers` layers (0 where none does).
+std::uint32_t map_tiles_for(std::uint32_t cameras, std::uint32_t resolution, GLint max_layers,
+                            GLint max_size) noexcept {
+  if (max_layers <= 0 || max_size <= 0) {
+    return 0;
+  }
+  std::uint32_t tiles = 1;
+  while (MapTiling{tiles}.layers(cameras) > static_cast<std::uint32_t>(max_layers)) {
+    ++tiles;
+  }
+  return std::uint64_t{tiles} * resolution <= static_cast<std::uint64_t>(max_size) ? tiles : 0;
 }
 
 // Where each level of a camera's pyramid sits in its layer of the pyramid texture: level 0 at
@@ -235,6 +271,7 @@ struct GlesRenderer::State {
   bool native_colour = false;  // colour sampled in its stored blocks (S3TC, ETC2)
   bool shader_colour = false;  // ... ETC2's decoded in the shader (colour_blocks_in_shader)
   bool native_depth = false;   // depth sampled in its stored blocks (BC4 or EAC R11: info.codec)
+  MapTiling tiling;            // the maps' (and pyramids') place in their array textures
   std::array<std::optional<GlProgram>, kModes> ray;  // by RenderMode
   std::array<RayUniforms, kModes> ray_uniforms{};
   std::optional<GlProgram> warp;  // RenderMode::warp's first pass (warp.vert)
@@ -387,8 +424,12 @@ expected<GlesRenderer, GlShaderFailure> GlesRenderer::create(const EglContext& c
   // The atlas: as many tiles per row as fit, rows for the rest.
   s.columns = std::min<std::uint32_t>(options.max_batch,
                                       static_cast<std::uint32_t>(max_size) / options.max_width);
-  if (s.columns == 0 || std::cmp_greater(s.info.cameras, max_layers) ||
-      std::cmp_greater(s.info.resolution, max_size) ||
+  if (options.max_map_layers > 0) {
+    max_layers = std::min(
+        max_layers, static_cast<GLint>(std::min<std::uint32_t>(options.max_map_layers, 1u << 30)));
+  }
+  s.tiling.tiles = map_tiles_for(s.info.cameras, s.info.resolution, max_layers, max_size);
+  if (s.columns == 0 || s.tiling.tiles == 0 ||
       std::cmp_greater(((options.max_batch + s.columns - 1) / s.columns) * options.max_height,
                        max_size) ||
       std::cmp_greater(options.max_batch, max_size) ||
@@ -421,7 +462,8 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
     const PreparedLightField& prepared) {
   const LightFieldFile& lf = prepared.file();
   const auto r = static_cast<GLsizei>(info.resolution);
-  const auto cams = static_cast<GLsizei>(info.cameras);
+  const auto layers = static_cast<GLsizei>(tiling.layers(info.cameras));
+  const auto tiles = static_cast<GLsizei>(tiling.tiles);
   // Colour and depth, camera by camera, as prepared (a block codec decoded once there). The
   // block codecs' colour blocks go up as they are stored where the driver samples them
   // (samples_colour_blocks): a quarter or a third of the memory, and texel fetches decode them.
@@ -446,16 +488,19 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
   glGenTextures(1, &colour);
   glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
   if (shader_colour) {
-    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32UI, blocks_across, blocks_across, cams);
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32UI, tiles * blocks_across, tiles * blocks_across,
+                   layers);
   } else {
-    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_colour ? compressed : GL_RGB8, r, r, cams);
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_colour ? compressed : GL_RGB8, tiles * r,
+                   tiles * r, layers);
   }
   glGenTextures(1, &depth);
   glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
   if (native_depth) {
-    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32UI, blocks_across, blocks_across, cams);
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_RG32UI, tiles * blocks_across, tiles * blocks_across,
+                   layers);
   } else {
-    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R16UI, r, r, cams);
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R16UI, tiles * r, tiles * r, layers);
   }
   // ETC2's and EAC's blocks are big-endian 64-bit words: they go up as (high half, low half).
   const std::size_t map_blocks = std::size_t{info.resolution / 4} * (info.resolution / 4);
@@ -472,17 +517,19 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
   for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
     const void* colour_data = prepared.colour_map(cam).data();
     const void* depth_data = prepared.depth_map(cam).data();
-    const auto layer = static_cast<GLint>(cam);
+    // Its place in texels and in blocks (a map's texel offsets are whole blocks).
+    const std::array<GLint, 3> t = tiling.at(cam, glm::uvec2(info.resolution));
+    const std::array<GLint, 3> b = tiling.at(cam, glm::uvec2(info.resolution / 4));
     glBindTexture(GL_TEXTURE_2D_ARRAY, colour);
     if (shader_colour) {
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, blocks_across, blocks_across, 1,
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, b[0], b[1], b[2], blocks_across, blocks_across, 1,
                       GL_RG_INTEGER, GL_UNSIGNED_INT, as_words(lf.colour_map(cam)));
     } else if (native_colour) {
       const auto blocks = lf.colour_map(cam);
-      glCompressedTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, compressed,
+      glCompressedTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, t[0], t[1], t[2], r, r, 1, compressed,
                                 static_cast<GLsizei>(blocks.size()), blocks.data());
     } else {
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RGB, GL_UNSIGNED_BYTE,
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, t[0], t[1], t[2], r, r, 1, GL_RGB, GL_UNSIGNED_BYTE,
                       colour_data);
     }
     glBindTexture(GL_TEXTURE_2D_ARRAY, depth);
@@ -491,10 +538,10 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
       static_assert(std::endian::native == std::endian::little);
       const void* words =
           info.codec == Codec::etc2_eac ? as_words(lf.depth_map(cam)) : lf.depth_map(cam).data();
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, blocks_across, blocks_across, 1,
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, b[0], b[1], b[2], blocks_across, blocks_across, 1,
                       GL_RG_INTEGER, GL_UNSIGNED_INT, words);
     } else {
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, r, r, 1, GL_RED_INTEGER,
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, t[0], t[1], t[2], r, r, 1, GL_RED_INTEGER,
                       GL_UNSIGNED_SHORT, depth_data);
     }
   }
@@ -509,13 +556,12 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload_maps(
 expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightField& prepared) {
   const Icosphere& sphere = prepared.sphere();
   const DepthPyramid& levels = prepared.pyramid();
-  const auto cams = static_cast<GLsizei>(info.cameras);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   if (auto ok = upload_maps(prepared); !ok) {
     return ok;
   }
 
-  // The pyramid: each camera's levels in one layer (pyramid_layout).
+  // The pyramid: each camera's levels in one tile of a layer (pyramid_layout, tiled as the maps).
   static_assert(DepthPyramid::kFirstLevel == 2, "the finest cells are 4x4 blocks");
   const PyramidLayout layout = pyramid_layout(levels, finest_in_blocks());
   const std::uint32_t width = layout.width;
@@ -528,7 +574,9 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
   glGenTextures(1, &pyramid);
   glBindTexture(GL_TEXTURE_2D_ARRAY, pyramid);
   glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, native_depth ? GL_RG8UI : GL_RG16UI,
-                 static_cast<GLsizei>(width), static_cast<GLsizei>(height), cams);
+                 static_cast<GLsizei>(tiling.tiles * width),
+                 static_cast<GLsizei>(tiling.tiles * height),
+                 static_cast<GLsizei>(tiling.layers(info.cameras)));
   for (std::uint32_t cam = 0; cam < info.cameras; ++cam) {
     for (std::size_t l = layout.first_level; l < levels.level_count(); ++l) {
       const std::uint32_t n = levels.level_cells(l);
@@ -546,8 +594,9 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
     for (std::size_t i = 0; i < narrow.size(); ++i) {  // minimum, maximum, minimum, ...
       narrow[i] = narrow_bound(cells[i], i % 2 == 1);
     }
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, static_cast<GLint>(cam),
-                    static_cast<GLsizei>(width), static_cast<GLsizei>(height), 1, GL_RG_INTEGER,
+    const std::array<GLint, 3> t = tiling.at(cam, {width, height});
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, t[0], t[1], t[2], static_cast<GLsizei>(width),
+                    static_cast<GLsizei>(height), 1, GL_RG_INTEGER,
                     native_depth ? GL_UNSIGNED_BYTE : GL_UNSIGNED_SHORT,
                     native_depth ? static_cast<const void*>(narrow.data()) : cells.data());
   }
@@ -595,9 +644,10 @@ expected<void, GlShaderFailure> GlesRenderer::State::upload(const PreparedLightF
 expected<void, GlShaderFailure> GlesRenderer::State::build_programs(
     const detail::RayCastGeometry& g, const Icosphere& sphere, const DepthPyramid& levels,
     const ParabolicMap& map, const RenderSettings& settings) {
-  const std::string depth_reader =
-      depth_prelude(native_depth ? info.codec : Codec::raw, shader_colour);
   const PyramidLayout layout = pyramid_layout(levels, finest_in_blocks());
+  const std::string depth_reader =
+      depth_prelude(native_depth ? info.codec : Codec::raw, shader_colour, tiling.tiles,
+                    {layout.width, layout.height});
   for (int mode = 0; mode < static_cast<int>(kModes); ++mode) {
     if ((options.modes & mode_bit(static_cast<RenderMode>(mode))) == 0) {
       continue;  // not asked for: neither compiled nor kept
@@ -992,6 +1042,9 @@ bool GlesRenderer::samples_codec_natively() const noexcept {
 }
 bool GlesRenderer::samples_depth_natively() const noexcept {
   return state_->native_depth;
+}
+std::uint32_t GlesRenderer::maps_per_layer() const noexcept {
+  return state_->tiling.per_layer();
 }
 
 namespace {

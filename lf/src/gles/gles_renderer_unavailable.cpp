@@ -44,6 +44,9 @@ bool GlesRenderer::samples_codec_natively() const noexcept {
 bool GlesRenderer::samples_depth_natively() const noexcept {
   return false;
 }
+std::uint32_t GlesRenderer::maps_per_layer() const noexcept {
+  return 0;
+}
 
 expected<void, Error> GlesRenderer::render(const Intrinsics& /*k*/, const Pose& /*pose*/,
                                            RenderMode /*mode*/,

@@ -8,12 +8,26 @@
 // the exact codes. The host defines DEPTH_BC4, DEPTH_EAC and COLOUR_ETC2 and inserts this
 // before the shader's body, so every name carries its precision.
 
-// The colour maps (one layer a camera), declared here for the depth of etc2_eac: as the driver
-// samples them (RGB8, or the file's blocks where it has the format), or with COLOUR_ETC2 1
-// etc2_eac's ETC2 blocks, one block an RG32UI texel (its big-endian word's high and low
-// halves), decoded here as etc::texel_colour decodes them: a driver without ETC2 in its
-// hardware (llvmpipe, desktop GPUs) would expand the blocks to RGBA8 at upload, four times
-// their memory. colour_texel(): the texel's colour and its opacity (1: on the object).
+// Where texel `at` of camera `cam`'s map (or pyramid) of `size` texels lies in its array
+// texture: MAP_TILES x MAP_TILES maps to a layer, along a layer's rows (the host's MapTiling;
+// one a layer wherever the driver has a layer per camera). MAP_TILES, PYRAMID_WIDTH and
+// PYRAMID_HEIGHT come from the host.
+highp ivec3 map_at(highp int cam, highp ivec2 at, highp ivec2 size) {
+#if MAP_TILES == 1
+  return ivec3(at, cam);
+#else
+  highp int i = cam % (MAP_TILES * MAP_TILES);
+  return ivec3(at + ivec2(i % MAP_TILES, i / MAP_TILES) * size, cam / (MAP_TILES * MAP_TILES));
+#endif
+}
+
+// The colour maps (a map a tile of a layer: map_at()), declared here for the depth of
+// etc2_eac: as the driver samples them (RGB8, or the file's blocks where it has the format),
+// or with COLOUR_ETC2 1 etc2_eac's ETC2 blocks, one block an RG32UI texel (its big-endian
+// word's high and low halves), decoded here as etc::texel_colour decodes them: a driver
+// without ETC2 in its hardware (llvmpipe, desktop GPUs) would expand the blocks to RGBA8 at
+// upload, four times their memory. colour_texel(): the texel's colour and its opacity (1: on
+// the object).
 #if COLOUR_ETC2
 uniform highp usampler2DArray u_colour;
 

@@ -14,9 +14,11 @@ precision highp usampler2D;
 precision highp sampler2DArray;
 precision highp usampler2DArray;
 
-// u_colour (one layer a camera), u_depth and depth_code(): depth_code.glsl, inserted by the
-// host before this
-uniform usampler2DArray u_pyramid;  // min/max per cell (RG16UI; with depth blocks RG8UI, BC4 from level 1), a layer a camera
+// u_colour, u_depth (a map a tile of a layer: map_at()) and depth_code(): depth_code.glsl,
+// inserted by the host before this
+// u_pyramid: min/max per cell (RG16UI; with depth blocks RG8UI, BC4 from level 1), tiled as
+// the maps
+uniform usampler2DArray u_pyramid;
 uniform sampler2D u_cameras;        // per camera: position, then the columns of to_camera
 uniform sampler2D u_normals;        // per triangle: its three edge-plane normals
 uniform usampler2D u_triangles;     // per triangle: its three camera ids
@@ -110,14 +112,15 @@ float footprint(int k, vec2 texel, bool colour, out vec3 rgb, out float weight) 
       if (tx < 0 || ty < 0 || tx >= u_resolution || ty >= u_resolution) {
         continue;
       }
-      uint code = depth_code(ivec3(tx, ty, layer));
+      ivec3 at = map_at(layer, ivec2(tx, ty), ivec2(u_resolution));
+      uint code = depth_code(at);
       if (code == kDepthEmpty) {
         continue;
       }
       float w = (i == 0 ? 1.0 - ax : ax) * (j == 0 ? 1.0 - ay : ay);
       sum += w * float(code);
       if (colour) {
-        rgb += w * colour_texel(ivec3(tx, ty, layer)).rgb;
+        rgb += w * colour_texel(at).rgb;
       }
       weight += w;
     }
@@ -280,20 +283,22 @@ uvec2 bounds(int k, int x0, int y0, int x1, int y1) {
   if (level == kFirstLevel) {  // the finest cells are the depth blocks themselves
     ivec2 b0 = ivec2(x0, y0) >> level;
     ivec2 b1 = ivec2(x1, y1) >> level;
-    uvec2 e = block_bounds(ivec3(b0.x, b0.y, layer));
-    uvec2 f = block_bounds(ivec3(b1.x, b0.y, layer));
-    uvec2 g = block_bounds(ivec3(b0.x, b1.y, layer));
-    uvec2 h = block_bounds(ivec3(b1.x, b1.y, layer));
+    ivec2 blocks = ivec2(u_resolution / 4);
+    uvec2 e = block_bounds(map_at(layer, b0, blocks));
+    uvec2 f = block_bounds(map_at(layer, ivec2(b1.x, b0.y), blocks));
+    uvec2 g = block_bounds(map_at(layer, ivec2(b0.x, b1.y), blocks));
+    uvec2 h = block_bounds(map_at(layer, b1, blocks));
     return uvec2(min(min(e.x, f.x), min(g.x, h.x)), max(max(e.y, f.y), max(g.y, h.y)));
   }
 #endif
   ivec2 origin = u_pyramid_origin[level - kFirstLevel];
   ivec2 c0 = origin + (ivec2(x0, y0) >> level);
   ivec2 c1 = origin + (ivec2(x1, y1) >> level);
-  uvec2 a = texelFetch(u_pyramid, ivec3(c0.x, c0.y, layer), 0).rg;
-  uvec2 b = texelFetch(u_pyramid, ivec3(c1.x, c0.y, layer), 0).rg;
-  uvec2 c = texelFetch(u_pyramid, ivec3(c0.x, c1.y, layer), 0).rg;
-  uvec2 d = texelFetch(u_pyramid, ivec3(c1.x, c1.y, layer), 0).rg;
+  ivec2 size = ivec2(PYRAMID_WIDTH, PYRAMID_HEIGHT);
+  uvec2 a = texelFetch(u_pyramid, map_at(layer, c0, size), 0).rg;
+  uvec2 b = texelFetch(u_pyramid, map_at(layer, ivec2(c1.x, c0.y), size), 0).rg;
+  uvec2 c = texelFetch(u_pyramid, map_at(layer, ivec2(c0.x, c1.y), size), 0).rg;
+  uvec2 d = texelFetch(u_pyramid, map_at(layer, c1, size), 0).rg;
   uvec2 r = uvec2(min(min(a.x, b.x), min(c.x, d.x)), max(max(a.y, b.y), max(c.y, d.y)));
 #if DEPTH_BC4 || DEPTH_EAC
   r = uvec2(widen_code8(r.x), widen_code8(r.y));  // 8-bit codes (widening keeps the order)

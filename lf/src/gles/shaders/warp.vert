@@ -42,7 +42,7 @@ uint code_at(int tx, int ty, int cam) {
   if (tx < 0 || ty < 0 || tx >= u_resolution || ty >= u_resolution) {
     return kDepthEmpty;
   }
-  return depth_code(ivec3(tx, ty, cam));
+  return depth_code(map_at(cam, ivec2(tx, ty), ivec2(u_resolution)));
 }
 
 void main() {

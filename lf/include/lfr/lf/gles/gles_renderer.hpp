@@ -10,10 +10,11 @@
 //
 // At create() the light field goes to the GPU once: colour as a texture array in its stored
 // S3TC blocks where the driver samples them (else decoded once to RGB8), depth codes as an
-// R16UI array (one layer per camera), the `fast` mode's min/max depth pyramid as an RG16UI
-// array, and the cameras, the icosphere's triangles and its cube-map locate table as data
-// textures. A frame rasterises a proxy around
-// the bounding sphere from the virtual viewpoint (only pixels whose rays can meet the object
+// R16UI array (one map a layer, or several maps tiled in a layer where the driver has fewer
+// array layers than the light field has cameras: 2562 against llvmpipe's and most embedded
+// GPUs' 2048), the `fast` mode's min/max depth pyramid as an RG16UI array, and the cameras, the
+// icosphere's triangles and its cube-map locate table as data textures. A frame rasterises a proxy
+// around the bounding sphere from the virtual viewpoint (only pixels whose rays can meet the object
 // run the ray caster) into a framebuffer of fixed capacity, and is read back through a pixel
 // buffer object into the caller's buffers.
 //
@@ -75,6 +76,10 @@ struct GlesRendererOptions {
   // against the bc1_bc4 duck's 50 MB of textures). A mode left out is refused
   // (unsupported_mode).
   std::uint32_t modes = kAllModeBits;
+  // The most array layers the maps may take (0: as many as the driver has). Maps beyond them
+  // are tiled several to a layer (maps_per_layer()), as they are wherever the driver has fewer
+  // layers than the light field has cameras: the same images to the bit, in fewer layers.
+  std::uint32_t max_map_layers = 0;
 };
 
 class GlesRenderer {
@@ -137,6 +142,9 @@ class GlesRenderer {
   // Whether the depth maps are sampled in their stored blocks (GlesRendererOptions::depth_blocks)
   // rather than as the decoded codes.
   [[nodiscard]] bool samples_depth_natively() const noexcept;
+  // Camera maps tiled in each array layer: 1 where the driver has a layer per camera, else
+  // the fewest that fit (4 for 2562 cameras on a driver of 2048 layers).
+  [[nodiscard]] std::uint32_t maps_per_layer() const noexcept;
 
   struct State;  // GL objects, kept out of this header
 
