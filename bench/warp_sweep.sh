@@ -57,9 +57,10 @@ if want 3; then
       $lfr lf-quality --model "$data/$m" --lf "$work/$name.lf" --views 20 --mode "$mode" --backend gles --json 2>/dev/null | tag "$name" gles-quality
     done
   done
-  # (642 cameras only: llvmpipe's 2,048 array-texture layers hold no 2,562-camera light field,
-  # and the GLES renderer refuses it with gl_limit.)
-  for lf in duck; do
+  # (2562 cameras too: where the driver has fewer array layers than cameras, llvmpipe's 2,048,
+  # the renderer tiles several maps to a layer.)
+  acquire duck/duck.obj 2562 "$work/duck2562.lf"
+  for lf in duck duck2562; do
     for size in 32x32 64x64 128x128 256x256; do
       for run in "gles fast" "gles warp" "cpu warp"; do
         set -- $run
