@@ -72,4 +72,25 @@ TEST(WarpDepthCache, KeepsAViewsCamerasAndAMarginAroundARectangleThatGrew) {
   EXPECT_EQ(request_all(cache, many), 199u);
 }
 
+// A request far from what its slot holds (another view of the camera, not a candidate moved a
+// little) is made as asked: the union of the two would cost a map most of whose texels
+// neither view uses. Requests near what it holds grow it as before.
+TEST(WarpDepthCache, MakesARectangleFarFromWhatItHoldsAsAskedNotOverBoth) {
+  const auto lf =
+      lfr::testing::acquire_file(lfr::testing::sphere_mesh({0.0f, 0.0f, 0.0f}, 0.1f, 3), 2, 64);
+  const auto prepared = lfr::lf::PreparedLightField::create(lf->file()).value();
+  WarpDepthCache cache(*prepared, 1);
+  // Level 1: 32x32 texels, a growth margin of 4.
+  std::vector<WarpDepthCache::Key> keys{{0, 1, WarpLevels::Rect{0, 0, 8, 8}}};
+  EXPECT_EQ(request_all(cache, keys), 1u);
+  keys[0].rect = {20, 20, 28, 28};  // the far corner: made alone...
+  EXPECT_EQ(request_all(cache, keys), 1u);
+  keys[0].rect = {0, 0, 8, 8};  // ...so the first is not held any more
+  EXPECT_EQ(request_all(cache, keys), 1u);
+  keys[0].rect = {2, 2, 10, 10};  // overlapping: over both and the margin (0..14)...
+  EXPECT_EQ(request_all(cache, keys), 1u);
+  keys[0].rect = {0, 0, 14, 14};  // ...which holds this
+  EXPECT_EQ(request_all(cache, keys), 0u);
+}
+
 }  // namespace

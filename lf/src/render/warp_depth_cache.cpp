@@ -59,21 +59,26 @@ bool WarpDepthCache::request(const Key& key) noexcept {
     const WarpLevels::Rect& have = slot.key.rect;
     const WarpLevels::Rect& want = key.rect;
     if (want.x0 < have.x0 || want.y0 < have.y0 || want.x1 > have.x1 || want.y1 > have.y1) {
-      // Beyond what it holds: made again over both, and a margin around them (a rectangle
-      // that grew is one that views near each other move over: candidates around a pose);
-      // one made for the first time is made as asked (random views would pay the margin
-      // every time).
-      const std::uint32_t res = resolution_ >> key.level;
-      const std::uint32_t margin = std::max<std::uint32_t>(kGrowthMargin, res / 8);
-      const auto lower = [margin](std::uint32_t a, std::uint32_t b) {
-        const std::uint32_t m = std::min(a, b);
-        return m > margin ? m - margin : 0u;
+      const WarpLevels::Rect both{std::min(have.x0, want.x0), std::min(have.y0, want.y0),
+                                  std::max(have.x1, want.x1), std::max(have.y1, want.y1)};
+      const auto area = [](const WarpLevels::Rect& r) {
+        return std::uint64_t{r.x1 - r.x0} * (r.y1 - r.y0);
       };
-      const auto upper = [margin, res](std::uint32_t a, std::uint32_t b) {
-        return std::min(std::max(a, b) + margin, res);
-      };
-      slot.key.rect = {lower(have.x0, want.x0), lower(have.y0, want.y0), upper(have.x1, want.x1),
-                       upper(have.y1, want.y1)};
+      if (area(both) > area(have) + area(want)) {
+        // Far from what it holds (another view's, not a candidate moved a little from it):
+        // made as asked, not over the union of the two, which only this view would use.
+        slot.key.rect = want;
+      } else {
+        // Beyond what it holds: made again over both, and a margin around them (a rectangle
+        // that grew is one that views near each other move over: candidates around a pose);
+        // one made for the first time is made as asked (random views would pay the margin
+        // every time).
+        const std::uint32_t res = resolution_ >> key.level;
+        const std::uint32_t margin = std::max<std::uint32_t>(kGrowthMargin, res / 8);
+        const auto lower = [margin](std::uint32_t a) { return a > margin ? a - margin : 0u; };
+        const auto upper = [margin, res](std::uint32_t a) { return std::min(a + margin, res); };
+        slot.key.rect = {lower(both.x0), lower(both.y0), upper(both.x1), upper(both.y1)};
+      }
       to_fill_[fills_++] = static_cast<std::uint16_t>(s);
     }
     return true;
