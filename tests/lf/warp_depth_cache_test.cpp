@@ -6,7 +6,10 @@
 
 #include <vector>
 
+#include "lfr/lf/offline/codec_encoder.hpp"
+#include "lfr/lf/render/depth_pyramid.hpp"
 #include "mesh_support.hpp"
+#include "render/ray_cast_geometry.hpp"
 
 namespace {
 
@@ -91,6 +94,61 @@ TEST(WarpDepthCache, MakesARectangleFarFromWhatItHoldsAsAskedNotOverBoth) {
   EXPECT_EQ(request_all(cache, keys), 1u);
   keys[0].rect = {0, 0, 14, 14};  // ...which holds this
   EXPECT_EQ(request_all(cache, keys), 0u);
+}
+
+// Level 2 (a texel a 4x4 block) is the depth pyramid's finest cells, each its nearest code
+// and empty where no texel of the block is covered; level 3 is level 2 coarsened by the
+// warp's rule. Over the whole map and over a part of it, from decoded maps and from the
+// file's blocks.
+void expect_coarse_levels_from_the_pyramid(lfr::lf::Codec codec) {
+  const auto lf = lfr::testing::acquire_file(lfr::testing::sphere_mesh({0.0f, 0.0f, 0.0f}, 0.1f, 3),
+                                             2, 64, codec);
+  const auto prepared = lfr::lf::PreparedLightField::create(lf->file()).value();
+  const lfr::lf::DepthPyramid& pyramid = prepared->pyramid();
+  const std::uint32_t tolerance =
+      static_cast<std::uint32_t>(prepared->geometry().tolerance / prepared->geometry().depth_scale);
+  for (const std::uint16_t cam : {std::uint16_t{0}, std::uint16_t{77}}) {
+    std::vector<std::uint16_t> level2(16 * 16);
+    std::size_t covered = 0;
+    for (std::uint32_t y = 0; y < 16; ++y) {
+      for (std::uint32_t x = 0; x < 16; ++x) {
+        const auto c = pyramid.cell(cam, 0, x, y);
+        level2[y * 16 + x] = c.empty() ? lfr::lf::kDepthEmpty : static_cast<std::uint16_t>(c.min);
+        covered += c.empty() ? 0u : 1u;
+      }
+    }
+    ASSERT_GT(covered, 20u) << "the camera sees the sphere";
+    std::vector<std::uint16_t> level3(8 * 8);
+    WarpLevels::coarsen(level2, 16, level3, tolerance, {0, 0, 8, 8});
+    for (const WarpLevels::Rect rect :
+         {WarpLevels::Rect{0, 0, 16, 16}, WarpLevels::Rect{3, 5, 11, 9}}) {
+      WarpDepthCache cache(*prepared, 1);
+      cache.begin();
+      ASSERT_TRUE(cache.request({cam, 2, rect}));
+      ASSERT_TRUE(cache.request({cam, 3, {rect.x0 / 2, rect.y0 / 2, rect.x1 / 2, rect.y1 / 2}}));
+      for (std::size_t i = 0; i < cache.fills(); ++i) {
+        cache.fill(i, 0);
+      }
+      for (std::uint32_t y = rect.y0; y < rect.y1; ++y) {
+        for (std::uint32_t x = rect.x0; x < rect.x1; ++x) {
+          EXPECT_EQ(cache.map(0).depth[y * 16 + x], level2[y * 16 + x]) << x << "," << y;
+        }
+      }
+      for (std::uint32_t y = rect.y0 / 2; y < rect.y1 / 2; ++y) {
+        for (std::uint32_t x = rect.x0 / 2; x < rect.x1 / 2; ++x) {
+          EXPECT_EQ(cache.map(1).depth[y * 8 + x], level3[y * 8 + x]) << x << "," << y;
+        }
+      }
+    }
+  }
+}
+
+TEST(WarpDepthCache, MakesLevelTwoFromThePyramidsCellsAndCoarserByTheRule) {
+  expect_coarse_levels_from_the_pyramid(lfr::lf::Codec::raw);
+  expect_coarse_levels_from_the_pyramid(lfr::lf::Codec::etc2_eac);
+  if (lfr::lf::can_encode(lfr::lf::Codec::bc1_bc4)) {
+    expect_coarse_levels_from_the_pyramid(lfr::lf::Codec::bc1_bc4);
+  }
 }
 
 }  // namespace

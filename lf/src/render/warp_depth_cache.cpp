@@ -122,21 +122,43 @@ void WarpDepthCache::fill(std::size_t i, std::size_t lane) noexcept {
     const WarpLevels::Rect& r = rects[l];
     rects[l - 1] = {2 * r.x0, 2 * r.y0, 2 * r.x1, 2 * r.y1};
   }
-  // The finest map read in place; or the blocks under the rectangle decoded, block by block
-  // (those the pyramid says are empty not at all), into the finest level where it is the one
-  // wanted, else straight into the next coarser one (a block is its 2x2 texels there).
-  const std::uint16_t* fine = lf_->depth() != nullptr ? lf_->depth() + cam * texels : nullptr;
-  std::uint32_t r = res;   // fine's resolution
-  std::uint32_t next = 1;  // the next level coarsen() makes
-  if (fine == nullptr) {
-    std::uint16_t* out = level <= 1 ? own : scratch.coarse[1].data();
+  const DepthPyramid& pyramid = lf_->pyramid();
+  const std::uint16_t* fine = nullptr;  // the level before `next`, of resolution r
+  std::uint32_t r = res;
+  std::uint32_t next = 1;
+  if (level >= 2) {
+    // Level 2 is the depth pyramid's finest cells, one a 4x4 block: each its nearest code,
+    // empty where none of its texels is covered. No texel is read (a block codec's cells come
+    // from its blocks' endpoints) and two halvings are saved: for a small view, which warps
+    // at a coarse level, that was two thirds of its time. A cell is covered where any of its
+    // texels is (the halvings' rule needs two of four, twice): the same PSNR and IoU measured
+    // on three models at 32x32 and 64x64 (bench/RESULTS.md).
+    static_assert(DepthPyramid::kFirstLevel == 2, "the finest cells are level 2's texels");
+    std::uint16_t* out = level == 2 ? own : scratch.coarse[0].data();
+    const WarpLevels::Rect& cells = rects[2];
+    const std::uint32_t across = res / 4;
+    for (std::uint32_t cy = cells.y0; cy < cells.y1; ++cy) {
+      for (std::uint32_t cx = cells.x0; cx < cells.x1; ++cx) {
+        const DepthPyramid::Range c = pyramid.cell(cam, 0, cx, cy);
+        out[std::size_t{cy} * across + cx] =
+            c.empty() ? kDepthEmpty : static_cast<std::uint16_t>(c.min);
+      }
+    }
+    fine = out;
+    r = across;
+    next = 3;
+  } else if (lf_->depth() != nullptr) {
+    fine = lf_->depth() + cam * texels;  // the finest map, read in place
+  } else {
+    // The blocks under the rectangle decoded, block by block (those the pyramid says are
+    // empty not at all), into the finest level where it is the one wanted, else straight into
+    // level 1 (a block is its 2x2 texels there).
     const std::uint32_t step = level == 0 ? 4 : 2;  // a block's texels across, at that level
     const std::uint32_t out_res = level == 0 ? res : res / 2;
     const LightFieldFile& file = lf_->file();
     const auto colour = file.colour_map(cam);
     const auto depth = file.depth_map(cam);
     const Codec codec = lf_->info().codec;
-    const DepthPyramid& pyramid = lf_->pyramid();
     const WarpLevels::Rect& finest = rects[0];
     const std::uint32_t across = res / 4;
     for (std::uint32_t by = finest.y0 / 4; by < (finest.y1 + 3) / 4; ++by) {
@@ -147,7 +169,7 @@ void WarpDepthCache::fill(std::size_t i, std::size_t lane) noexcept {
         } else {
           decode_depth_block(codec, colour, depth, std::size_t{by} * across + bx, d);
         }
-        std::uint16_t* o = out + std::size_t{by} * step * out_res + std::size_t{bx} * step;
+        std::uint16_t* o = own + std::size_t{by} * step * out_res + std::size_t{bx} * step;
         if (level == 0) {
           for (std::size_t row = 0; row < 4; ++row) {
             std::copy_n(d + row * 4, 4, o + row * out_res);
@@ -162,7 +184,7 @@ void WarpDepthCache::fill(std::size_t i, std::size_t lane) noexcept {
         o[out_res + 1] = c[3];
       }
     }
-    fine = out;
+    fine = own;
     if (level > 0) {
       r = res / 2;
       next = 2;

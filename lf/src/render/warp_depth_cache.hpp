@@ -6,12 +6,13 @@
 // Holding every camera's levels would cost as much memory as the maps do again (a third of
 // them decoded to uint16 codes, and the finest decoded too where the light field keeps its
 // block-coded maps), for a view that warps a few dozen cameras, each over a part of its map.
-// A slot holds one camera's level over a rectangle of it: its depth decoded there (or read in
-// place) and coarsened level by level (WarpLevels::coarsen). Analysis by synthesis renders
-// candidates around one pose, which use the same cameras over much the same rectangles, so
-// slots are kept (a request inside a slot's rectangle is that slot; one reaching beyond it
-// makes the union, with a margin) and those least recently used are made again first. Everything is
-// sized at construction: making a slot allocates nothing.
+// A slot holds one camera's level over a rectangle of it: the finest read in place or decoded
+// there, level 1 coarsened from it (WarpLevels::coarsen, coarsen_block), level 2 and coarser
+// from the depth pyramid's finest cells (each a 4x4 block's nearest code), then coarsened. Analysis
+// by synthesis renders candidates around one pose, which use the same cameras over much the same
+// rectangles, so slots are kept (a request inside a slot's rectangle is that slot; one reaching
+// beyond it makes the union, with a margin) and those least recently used are made again first.
+// Everything is sized at construction: making a slot allocates nothing.
 
 #include <algorithm>
 #include <array>
