@@ -96,6 +96,24 @@ INSTANTIATE_TEST_SUITE_P(Modes, GlesParity,
                                            RenderMode::warp),
                          [](const auto& param) { return std::string(lfr::lf::name(param.param)); });
 
+// Two renderers of one light field render the same images to the bit, in every mode, on
+// every view (each showing the object).
+void expect_the_same_images(GlesRenderer& a_renderer, GlesRenderer& b_renderer) {
+  for (const RenderMode mode : lfr::lf::kAllRenderModes) {
+    for (const Pose& pose : views()) {
+      Image a(kView.pixels());
+      Image b(kView.pixels());
+      ASSERT_TRUE(a_renderer.render(kView, pose, mode, a.buffers()));
+      ASSERT_TRUE(b_renderer.render(kView, pose, mode, b.buffers()));
+      EXPECT_GT(std::count(a.mask.begin(), a.mask.end(), std::uint8_t{255}), 500)
+          << lfr::lf::name(mode);
+      EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(mode);
+      EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(mode);
+      EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(mode);
+    }
+  }
+}
+
 // Maps tiled several to an array layer (as they are where the driver has fewer layers than
 // the light field has cameras) render the same images to the bit as maps a layer each, in
 // every mode: the colour (decoded, the driver's blocks, or ETC2 decoded in the shader), the
@@ -112,18 +130,7 @@ void expect_tiled_maps_render_as_untiled(const lfr::lf::EglContext& context,
   auto tiled = GlesRenderer::create(context, file, {}, options);
   ASSERT_TRUE(tiled) << lfr::lf::message(tiled.error().error) << " " << tiled.error().log;
   EXPECT_EQ(tiled->maps_per_layer(), 16u);
-  for (const RenderMode mode : lfr::lf::kAllRenderModes) {
-    for (const Pose& pose : views()) {
-      Image a(kView.pixels());
-      Image b(kView.pixels());
-      ASSERT_TRUE(untiled->render(kView, pose, mode, a.buffers()));
-      ASSERT_TRUE(tiled->render(kView, pose, mode, b.buffers()));
-      EXPECT_GT(std::count(a.mask.begin(), a.mask.end(), 255), 500) << lfr::lf::name(mode);
-      EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(mode);
-      EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(mode);
-      EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(mode);
-    }
-  }
+  expect_the_same_images(*untiled, *tiled);
 }
 
 TEST(GlesRenderer, TilesMapsSeveralToALayerAndRendersTheSameImages) {
@@ -276,18 +283,7 @@ TEST(GlesRenderer, DecodesEtc2ColourBlocksInTheShaderAsTheDriverSamplesThem) {
   ASSERT_TRUE(driver && shader);
   EXPECT_TRUE(shader->samples_codec_natively());
   EXPECT_TRUE(shader->samples_depth_natively());
-  for (const RenderMode mode : lfr::lf::kAllRenderModes) {
-    for (const Pose& pose : views()) {
-      Image a(kView.pixels());
-      Image b(kView.pixels());
-      ASSERT_TRUE(driver->render(kView, pose, mode, a.buffers()));
-      ASSERT_TRUE(shader->render(kView, pose, mode, b.buffers()));
-      EXPECT_GT(std::count(a.mask.begin(), a.mask.end(), std::uint8_t{255}), 500);
-      EXPECT_EQ(a.mask, b.mask) << lfr::lf::name(mode);
-      EXPECT_EQ(a.rgb, b.rgb) << lfr::lf::name(mode);
-      EXPECT_EQ(a.depth, b.depth) << lfr::lf::name(mode);
-    }
-  }
+  expect_the_same_images(*driver, *shader);
 }
 
 // robust_score()'s sums from two renderers whose images differ by the parity bounds: per
