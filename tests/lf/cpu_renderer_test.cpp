@@ -127,6 +127,13 @@ TEST_P(RendererView, PaperAndFastMatchTheMeshAndNaiveGhosts) {
 
 INSTANTIATE_TEST_SUITE_P(Viewpoints, RendererView, ::testing::Range(0, 4));
 
+// Direction v of n spread over the sphere (a golden-angle spiral).
+glm::vec3 spiral_direction(int v, int n) {
+  const float a = 2.39996f * float(v);
+  const float z = 1.0f - 2.0f * (float(v) + 0.5f) / float(n);
+  return {std::cos(a) * std::sqrt(1 - z * z), std::sin(a) * std::sqrt(1 - z * z), z};
+}
+
 // Three balls that hide one another from many viewpoints: depth discontinuities, occlusion
 // and rays that pass between the parts.
 lfr::lf::Mesh three_balls_mesh() {
@@ -154,10 +161,7 @@ TEST(CpuRenderer, FastRendersExactlyWhatPaperRenders) {
     for (int v = 0; v < 12; ++v) {
       // Directions spread over the sphere, distances from just outside the camera sphere to
       // far away, one view from inside the bounding sphere's reach.
-      const float a = 2.39996f * float(v);
-      const float z = 1.0f - 2.0f * (float(v) + 0.5f) / 12.0f;
-      const glm::vec3 dir(std::cos(a) * std::sqrt(1 - z * z), std::sin(a) * std::sqrt(1 - z * z),
-                          z);
+      const glm::vec3 dir = spiral_direction(v, 12);
       const float distance = r * (v == 0 ? 1.3f : 2.0f + 0.5f * float(v % 5));
       const auto pose = lfr::lf::Pose::look_at(c + distance * dir, c, {0.3f, 1, 0.1f});
       Image paper(k.pixels());
@@ -191,9 +195,7 @@ TEST(CpuRenderer, WarpShowsWhatPaperShowsAcrossOcclusions) {
   double warp_depth_error = 0.0;
   std::size_t all_three = 0;
   for (int v = 0; v < 12; ++v) {
-    const float a = 2.39996f * float(v);
-    const float z = 1.0f - 2.0f * (float(v) + 0.5f) / 12.0f;
-    const glm::vec3 dir(std::cos(a) * std::sqrt(1 - z * z), std::sin(a) * std::sqrt(1 - z * z), z);
+    const glm::vec3 dir = spiral_direction(v, 12);
     const float distance = r * (v == 0 ? 1.3f : 2.0f + 0.5f * float(v % 5));
     const auto pose = lfr::lf::Pose::look_at(c + distance * dir, c, {0.3f, 1, 0.1f});
     Image truth(k.pixels());
@@ -229,6 +231,65 @@ TEST(CpuRenderer, WarpShowsWhatPaperShowsAcrossOcclusions) {
   // in front of the surface; the warp's is moved onto a camera's surface.
   EXPECT_LT(warp_depth_error / double(all_three), double(r) / 128.0) << "metres, mean";
   EXPECT_LT(warp_depth_error, paper_depth_error);
+}
+
+// The warp shades a pixel whose cameras agree on a surface they see from inside it from their
+// warped samples alone: it shows what confirming every pixel by probes shows. Three balls
+// (occlusion edges, where a camera sees another surface or none) and the striped sphere
+// (texture, where a misplaced sample shows), small and large: a coarse level's splats are the
+// widest, and reach furthest past the view's silhouette.
+TEST(CpuRenderer, WarpShadesInteriorPixelsAsTheProbesDo) {
+  const auto balls = lfr::testing::acquire_file(three_balls_mesh(), 2, 64);
+  lfr::lf::RenderSettings probed_settings;
+  probed_settings.warp_interior = false;
+  for (const lfr::lf::LightFieldFile* file : {&balls->file(), &fixture().file}) {
+    const auto shortcut = CpuRenderer::create(*file).value();
+    const auto probed = CpuRenderer::create(*file, probed_settings).value();
+    const glm::vec3 c = file->info().centre;
+    const float r = file->info().object_radius;
+    for (const std::uint32_t size : {32u, 64u, 128u}) {
+      const auto k = intrinsics(size);
+      std::size_t only_shortcut = 0;
+      std::size_t covered = 0;
+      std::size_t differ = 0;
+      double colour = 0.0;
+      double depth = 0.0;
+      std::size_t either = 0;
+      for (int v = 0; v < 8; ++v) {
+        const glm::vec3 dir = spiral_direction(v, 8);
+        const auto pose =
+            lfr::lf::Pose::look_at(c + r * (2.5f + 0.5f * float(v % 3)) * dir, c, {0.3f, 1, 0.1f});
+        Image a_view(k.pixels());
+        Image b_view(k.pixels());
+        ASSERT_TRUE(shortcut.render(k, pose, RenderMode::warp, a_view.buffers()));
+        ASSERT_TRUE(probed.render(k, pose, RenderMode::warp, b_view.buffers()));
+        for (std::size_t i = 0; i < k.pixels(); ++i) {
+          const bool sa = a_view.mask[i] != 0;
+          const bool sb = b_view.mask[i] != 0;
+          either += sa || sb ? 1 : 0;
+          only_shortcut += sa && !sb ? 1 : 0;
+          if (!(sa && sb)) {
+            continue;
+          }
+          ++covered;
+          bool same = a_view.depth[i] == b_view.depth[i];
+          for (std::size_t ch = 0; ch < 3; ++ch) {
+            colour += std::abs(double(a_view.rgb[i * 3 + ch]) - double(b_view.rgb[i * 3 + ch]));
+            same = same && a_view.rgb[i * 3 + ch] == b_view.rgb[i * 3 + ch];
+          }
+          depth += std::abs(double(a_view.depth[i]) - double(b_view.depth[i]));
+          differ += same ? 0 : 1;
+        }
+      }
+      SCOPED_TRACE(size);
+      ASSERT_GT(covered, 8u * size * size / 10u) << "the views must show the object";
+      EXPECT_GT(differ, covered / 4) << "the shortcut is taken";
+      EXPECT_GE(double(covered) / double(either), 0.995) << "coverage IoU";
+      EXPECT_LE(only_shortcut, either / 1000) << "spilled past a silhouette or an occluder's edge";
+      EXPECT_LT(colour / double(3 * covered), 1.0) << "mean colour difference, of 255";
+      EXPECT_LT(depth / double(covered), 0.002 * double(r)) << "metres, mean";
+    }
+  }
 }
 
 // A view from inside the bounding sphere, near the surface, sees texels wider than the

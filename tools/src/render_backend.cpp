@@ -51,7 +51,8 @@ expected<RenderBackend, std::string> RenderBackend::open(
     notes << who << ": GLES unavailable (" << b.fallback_ << "); rendering on the CPU\n";
   }
   if (!prepared || !(prepared->has_colour() || prepared->blocks()) ||
-      prepared->settings().warp != settings.warp || !capacity.depth_blocks) {
+      prepared->settings().warp != settings.warp ||
+      prepared->settings().warp_interior != settings.warp_interior || !capacity.depth_blocks) {
     // capacity.depth_blocks false: the maps decoded on the CPU as well (--decoded-maps).
     auto p = lf::PreparedLightField::create(lf, settings,
                                             capacity.depth_blocks

@@ -87,6 +87,22 @@ Maps block_maps(const std::byte* depth, const std::byte* colour, std::uint32_t r
   return {depth + base, colour + base, resolution / 4};
 }
 
+// The bilinear footprint of continuous texel coordinates (texel i spans [i, i + 1)): its
+// upper-left texel and the weights of the texels right of and below it.
+struct Footprint {
+  int x0;
+  int y0;
+  float ax;
+  float ay;
+};
+Footprint footprint_of(const glm::vec2& texel) noexcept {
+  const float x = texel.x - 0.5f;
+  const float y = texel.y - 0.5f;
+  const float fx = std::floor(x);
+  const float fy = std::floor(y);
+  return {static_cast<int>(fx), static_cast<int>(fy), x - fx, y - fy};
+}
+
 // Bilinear footprint: calls f(tx, ty, depth code, weight) for each of the (up to) four texels
 // around the continuous position `texel` that lie in the map and see the object (depth code
 // not empty); returns the weights' sum, which is 1 inside the object and falls off across its
@@ -94,14 +110,7 @@ Maps block_maps(const std::byte* depth, const std::byte* colour, std::uint32_t r
 template <class Maps, class F>
 float for_each_object_texel(const Maps& maps, std::uint32_t resolution, const glm::vec2& texel,
                             F&& f) noexcept {
-  const float x = texel.x - 0.5f;
-  const float y = texel.y - 0.5f;
-  const float fx = std::floor(x);
-  const float fy = std::floor(y);
-  const float ax = x - fx;
-  const float ay = y - fy;
-  const auto x0 = static_cast<int>(fx);
-  const auto y0 = static_cast<int>(fy);
+  const auto [x0, y0, ax, ay] = footprint_of(texel);
   const int r = static_cast<int>(resolution);
   float weight = 0.0f;
   for (int j = 0; j < 2; ++j) {
@@ -228,6 +237,24 @@ float CpuRenderer::depth_at(std::uint32_t cam, const glm::vec2& texel) const noe
     return kInfinity;
   }
   return info_.depth_near + (sum / weight) * depth_scale_;
+}
+
+glm::vec3 CpuRenderer::colour_at(std::uint32_t cam, const glm::vec2& texel) const noexcept {
+  const auto [fx, fy, ax, ay] = footprint_of(texel);
+  const int last = static_cast<int>(res_) - 1;
+  const auto at = [last](int t) { return static_cast<std::uint32_t>(std::clamp(t, 0, last)); };
+  const std::uint32_t x0 = at(fx);
+  const std::uint32_t x1 = at(fx + 1);
+  const std::uint32_t y0 = at(fy);
+  const std::uint32_t y1 = at(fy + 1);
+  std::array<glm::vec3, 4> q{};
+  with_maps(cam, [&](const auto& maps) noexcept {
+    q = {maps.rgb(x0, y0), maps.rgb(x1, y0), maps.rgb(x0, y1), maps.rgb(x1, y1)};
+    return 0.0f;
+  });
+  const glm::vec3 c =
+      (1.0f - ay) * ((1.0f - ax) * q[0] + ax * q[1]) + ay * ((1.0f - ax) * q[2] + ax * q[3]);
+  return c * (1.0f / 255.0f);
 }
 
 // With local = R (x - c) and l = |x - c|, the unit direction is local / l and the map's disk

@@ -37,6 +37,9 @@ constexpr float kLargestCorrection = 10.0f;
 constexpr float kNearest = 1e-4f;
 // Texels per side of the blocks the warp culls as a whole (at least: a row has at most 64).
 constexpr std::uint32_t kCullBlock = 8;
+// What makes a camera's surface at a pixel interior (resolve_interior): the share of its splat
+// weight there from texels inside their surface.
+constexpr float kInteriorShare = 0.5f;
 // Smallest barycentric weight at which a direction is taken to be inside the last pixel's
 // triangle without asking the icosphere (its own test allows for rounding on the edges).
 constexpr float kClearlyInside = 1e-4f;
@@ -52,12 +55,14 @@ CpuWarp::CpuWarp(const PreparedLightField& lf, std::size_t lanes)
       depth_scale_(lf.geometry().depth_scale),
       tolerance_(lf.geometry().tolerance),
       discard_(lf.geometry().discard),
+      interior_(lf.settings().warp_interior),
       box_min_(lf.geometry().box_min),
       box_max_(lf.geometry().box_max),
       pixels_(kBandPixels),
       slots_(3 * kBandPixels),
       used_(lf.info().cameras, 0),
       rects_(lf.info().cameras),
+      levels_(lf.info().cameras, 0),
       memory_(std::max<std::size_t>(lanes, 1)),
       cache_(lf, std::max<std::size_t>(lanes, 1)) {
   involved_.reserve(lf.info().cameras);
@@ -156,7 +161,7 @@ void CpuWarp::locate_rows(const View& view, std::uint32_t first, std::uint32_t s
       Pixel& px = pixels_[i];
       px.cams[0] = kNoCamera;
       for (std::size_t s = 0; s < 3; ++s) {
-        slots_[i * 3 + s] = {kEmptyLayer, kEmptyLayer};
+        slots_[i * 3 + s] = {kEmptyLayer, kEmptyLayer, 0.0f, 0.0f, 0.0f};
       }
       const glm::vec3 d =
           glm::normalize(to_model * glm::vec3((static_cast<float>(x) + 0.5f - k.cx) / k.fx,
@@ -207,7 +212,7 @@ void CpuWarp::locate_rows(const View& view, std::uint32_t first, std::uint32_t s
 }
 
 void CpuWarp::splat(const View& view, std::uint16_t cam, const Rect& rect, float u, float v,
-                    float radius, float z) noexcept {
+                    float radius, float z, float tx, float ty, bool interior) noexcept {
   const std::uint32_t w = view.band.width();
   // Pixels whose centres (i + 0.5) lie within `radius` of (u, v), in the camera's rectangle.
   const float x_lo = std::max(std::ceil(u - radius - 0.5f), static_cast<float>(rect.x0));
@@ -244,10 +249,16 @@ void CpuWarp::splat(const View& view, std::uint16_t cam, const Rect& rect, float
       if (z < slot.front.z_front - apart) {
         slot.back = slot.front;  // a nearer surface: the front one goes behind it
         slot.front = fresh;
+        slot.at_x = wt * tx;
+        slot.at_y = wt * ty;
+        slot.at_w = interior ? wt : 0.0f;
       } else if (z <= slot.front.z_front + apart) {
         slot.front.z_front = std::min(slot.front.z_front, z);
         slot.front.z_sum += wt * z;
         slot.front.w_sum += wt;
+        slot.at_x += wt * tx;
+        slot.at_y += wt * ty;
+        slot.at_w += interior ? wt : 0.0f;
       } else if (z < slot.back.z_front - apart) {
         slot.back = fresh;
       } else if (z <= slot.back.z_front + apart) {
@@ -388,7 +399,18 @@ void CpuWarp::warp_camera(const View& view, const WarpDepthCache::Key& key,
         if (u < u_lo || u > u_hi || v < v_lo || v > v_hi) {
           continue;  // lands outside the pixels that use this camera
         }
-        splat(view, cam, rect, u, v, memory.radius[i], memory.z[i]);
+        // Interior: its four neighbours (inside what the map holds) on its surface.
+        const std::uint16_t* d = rp.depth + i;
+        const float apart = memory.jump[i] / depth_scale_;
+        const auto near = [&](std::uint16_t n) {
+          return n != kDepthEmpty &&
+                 std::abs(static_cast<float>(n) - static_cast<float>(d[0])) <= apart;
+        };
+        const bool interior = t > tx0 && t < tx1 && y > ty0 && y < ty1 && near(d[-1]) &&
+                              near(d[1]) && near(d[-static_cast<std::ptrdiff_t>(res)]) &&
+                              near(d[res]);
+        splat(view, cam, rect, u, v, memory.radius[i], memory.z[i], static_cast<float>(t),
+              static_cast<float>(y), interior);
       }
       x = end;
     }
@@ -605,6 +627,31 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
       if (px.cams[0] == kNoCamera) {
         continue;
       }
+      glm::vec3 colour(0.0f);
+      float z_view = 0.0f;
+      if (interior_ && resolve_interior(shader, i, colour, z_view)) {
+        // Where the surface slants across the pixel's splats (their depths spread by more than
+        // the tolerance) their mean is off the surface by more than the ray casters' depth
+        // would be: one step onto the surface of the camera that sees it (settle's first), so
+        // that the depth is the surface's as the GLES warp's is. Elsewhere the mean is kept.
+        float spread = 0.0f;
+        for (std::size_t s = 0; s < 3; ++s) {
+          const Layer& f = slots_[i * 3 + s].front;
+          if (px.weights[s] > 0.0f && f.w_sum > 0.0f) {
+            spread = std::max(spread, f.z_sum / f.w_sum - f.z_front);
+          }
+        }
+        if (spread > tolerance_) {
+          const glm::vec3 ray((static_cast<float>(x) + 0.5f - k.cx) / k.fx,
+                              (static_cast<float>(y) + 0.5f - k.cy) / k.fy, 1.0f);
+          const float length = glm::length(ray);
+          const glm::vec3 d = to_model * (ray / length);
+          const glm::vec3 p = settle(shader, px, origin + (z_view * length) * d, d, nullptr, 1);
+          z_view = (pose.rotation * p + pose.translation).z;
+        }
+        write(out, k, x, y, colour, z_view);
+        continue;
+      }
       std::array<float, 6> z{};
       const std::size_t n = candidates(i, z);
       if (n == 0 && !view.search_bare) {
@@ -682,16 +729,68 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
   }
 }
 
+// A camera's front surface at a pixel is interior where at least kInteriorShare of its splats'
+// weight there comes from texels inside their surface; a pixel is interior where each of its
+// cameras' is, at depths within the discard distance of each other. A camera that sees
+// another surface there, or none, leaves the pixel to the probes: an occluder's edge, and the
+// view's own silhouette (where the surface turns away from the view its texels crowd together
+// and their splats, as wide as a face-on texel, reach past its edge, which no texel of the
+// map marks), are where the cameras disagree. Measured (bench/RESULTS.md): letting such a
+// camera be discarded, as the ray casters do, let spilled pixels through (-4 dB at 32x32).
+bool CpuWarp::resolve_interior(const CpuRenderer& shader, std::size_t i, glm::vec3& colour,
+                               float& z) const noexcept {
+  const Pixel& px = pixels_[i];
+  std::array<float, 3> depth{};
+  float lo = kInfinity;
+  float hi = -kInfinity;
+  for (std::size_t s = 0; s < 3; ++s) {
+    if (!(px.weights[s] > 0.0f)) {
+      continue;
+    }
+    const Slot& slot = slots_[i * 3 + s];
+    if (!(slot.at_w > 0.0f) || !(slot.at_w >= kInteriorShare * slot.front.w_sum)) {
+      return false;
+    }
+    depth[s] = slot.front.z_sum / slot.front.w_sum;
+    lo = std::min(lo, depth[s]);
+    hi = std::max(hi, depth[s]);
+  }
+  if (!(hi - lo <= discard_)) {
+    return false;
+  }
+  colour = glm::vec3(0.0f);
+  z = 0.0f;
+  for (std::size_t s = 0; s < 3; ++s) {
+    const float w = px.weights[s];
+    if (!(w > 0.0f)) {
+      continue;
+    }
+    const Slot& slot = slots_[i * 3 + s];
+    const auto scale = static_cast<float>(1u << levels_[px.cams[s]]);
+    const float inv = 1.0f / slot.front.w_sum;
+    const glm::vec2 texel((slot.at_x * inv + 0.5f) * scale, (slot.at_y * inv + 0.5f) * scale);
+    colour += w * shader.colour_at(px.cams[s], texel);
+    z += w * depth[s];
+  }
+  // The weights are barycentric (they sum to one).
+  return true;
+}
+
 void CpuWarp::write(const ViewBuffers& out, const Intrinsics& k, const Pose& pose, std::uint32_t x,
                     std::uint32_t y, const CpuRenderer::Hit& hit) noexcept {
+  write(out, k, x, y, hit.colour, (pose.rotation * hit.point + pose.translation).z);
+}
+
+void CpuWarp::write(const ViewBuffers& out, const Intrinsics& k, std::uint32_t x, std::uint32_t y,
+                    const glm::vec3& colour, float z) noexcept {
   const std::size_t o = std::size_t{y} * k.width + x;
   if (!out.rgb.empty()) {
-    out.rgb[o * 3 + 0] = to_u8(hit.colour.r);
-    out.rgb[o * 3 + 1] = to_u8(hit.colour.g);
-    out.rgb[o * 3 + 2] = to_u8(hit.colour.b);
+    out.rgb[o * 3 + 0] = to_u8(colour.r);
+    out.rgb[o * 3 + 1] = to_u8(colour.g);
+    out.rgb[o * 3 + 2] = to_u8(colour.b);
   }
   if (!out.depth.empty()) {
-    out.depth[o] = (pose.rotation * hit.point + pose.translation).z;
+    out.depth[o] = z;
   }
   if (!out.mask.empty()) {
     out.mask[o] = 255;
@@ -704,7 +803,8 @@ void CpuWarp::write(const ViewBuffers& out, const Intrinsics& k, const Pose& pos
 // it was found from, nor on which of the tolerance's samples confirmed it (the GLES warp,
 // whose warped depths differ, settles the same way).
 glm::vec3 CpuWarp::settle(const CpuRenderer& shader, const Pixel& px, glm::vec3 x,
-                          const glm::vec3& d, const CpuRenderer::Sample* probed) const noexcept {
+                          const glm::vec3& d, const CpuRenderer::Sample* probed,
+                          int steps) const noexcept {
   // The cameras by weight, heaviest first, ties in slot order (an insertion sort: no
   // allocation, unlike std::stable_sort's buffer).
   std::array<std::size_t, 3> order{0, 1, 2};
@@ -730,6 +830,9 @@ glm::vec3 CpuWarp::settle(const CpuRenderer& shader, const Pixel& px, glm::vec3 
       continue;  // this camera sees another surface here
     }
     x += first * d;
+    if (steps < 2) {
+      return x;
+    }
     const float second = correction(px.cams[s], x);
     if (std::abs(second) <= discard_) {
       x += second * d;
@@ -809,6 +912,7 @@ void CpuWarp::render(const CpuRenderer& shader, const Intrinsics& k, const Pose&
         const std::uint16_t cam = involved_[c0 + n];
         const std::uint32_t level = level_for(k, pose, cam);
         keys_[n] = {cam, static_cast<std::uint16_t>(level), texel_bounds(view, cam, level)};
+        levels_[cam] = static_cast<std::uint8_t>(level);
         if (!cache_.request(keys_[n])) {
           break;  // the cache is full: these first, the rest in the next round
         }

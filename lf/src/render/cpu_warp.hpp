@@ -14,11 +14,16 @@
 //      already projected neighbours on the same surface (so that no cracks open); each pixel
 //      keeps per camera its two nearest surfaces (a splat-weighted depth each): an
 //      occluder's edge may spill over a pixel and the surface behind must still be there;
-//   3. resolve: per pixel, the surfaces found, nearest first, are confirmed as the ray
-//      casters confirm their first agreement: the depth moved onto the surface of the camera
-//      that sees it nearest, agreement within the tolerance, then shade() (cameras that see
-//      another surface there discarded, colours bilinear from the full-resolution maps). A
-//      pixel none of whose surfaces is confirmed gets fast's search from the nearest one on.
+//   3. resolve: a pixel whose cameras all warped one surface into it, each from texels inside
+//      that surface (not beside an empty texel or a depth jump, whose splats may spill past
+//      it), is shaded from the warp alone: each camera's colour read where its samples came
+//      from in its map, no projection, no depth read (~80 % of an object's pixels; off with
+//      RenderSettings::warp_interior). Elsewhere the surfaces found, nearest first, are
+//      confirmed as the ray casters confirm their first agreement: the depth moved onto the
+//      surface of the camera that sees it nearest, agreement within the tolerance, then
+//      shade() (cameras that see another surface there discarded, colours bilinear from the
+//      full-resolution maps). A pixel none of whose surfaces is confirmed gets fast's search
+//      from the nearest one on.
 // So the coverage and colours are the ray casters' rules at surfaces found without a search:
 // paper's image, with depths not quantised to its march steps.
 // A pixel records its three cameras, so a camera writes only the slot it owns in the pixels
@@ -45,7 +50,9 @@ namespace lfr::lf::detail {
 
 class CpuWarp {
  public:
-  static constexpr std::size_t kBandPixels = std::size_t{160} * 160;
+  // A 128x128 view is one band; larger views are rendered in a few (a 256x256 one as fast
+  // with bands of 136x136 pixels as of 160x160, measured; the scratch is 3 slots a pixel).
+  static constexpr std::size_t kBandPixels = std::size_t{136} * 136;
 
   // `lanes`: the threads that will render with it (scratch per lane).
   CpuWarp(const PreparedLightField& lf, std::size_t lanes);
@@ -71,9 +78,17 @@ class CpuWarp {
   };
   // Per camera and pixel the two nearest surfaces: the edge of a nearer one often reaches
   // into a pixel only partly, and the surface behind it must still be there to show.
+  // The front one also carries where in the camera's map its samples came from (their level
+  // texels' places, weighted as z_sum's): the pixel's ray meets the camera's map there, so an
+  // interior pixel's colour is read there with no projection. at_w: the weight of its samples
+  // from texels inside their surface (not beside an empty texel or across a jump), whose
+  // splats do not spill past its edges.
   struct Slot {
     Layer front;
     Layer back;
+    float at_x;
+    float at_y;
+    float at_w;
   };
   static const Layer kEmptyLayer;
   // The pixels of the band that use a camera.
@@ -134,8 +149,14 @@ class CpuWarp {
                     const ProjectedRow& prev, RowMemory& memory) const noexcept;
   void reach_texel(std::int32_t y, int x, const ProjectedRow& cur, const ProjectedRow& prev,
                    RowMemory& memory) const noexcept;
+  // (tx, ty): the texel's place in its level; `interior`: its four neighbours on its surface.
   void splat(const View& view, std::uint16_t cam, const Rect& rect, float u, float v, float radius,
-             float z) noexcept;
+             float z, float tx, float ty, bool interior) noexcept;
+  // Pixel i of the band: its colour and view depth from its cameras' warped samples alone,
+  // where each camera's surface there is interior and all agree (no projection, no depth
+  // read: one colour fetch per camera). False where it needs the probes.
+  [[nodiscard]] bool resolve_interior(const CpuRenderer& shader, std::size_t i, glm::vec3& colour,
+                                      float& z) const noexcept;
   [[nodiscard]] std::size_t candidates(std::size_t pixel, std::array<float, 6>& z) const noexcept;
   // The texels of camera `cam`'s level `level` that can land in its rectangle of the view
   // (empty where none can).
@@ -147,12 +168,15 @@ class CpuWarp {
                                              std::uint32_t level, int block, int by, int bx0,
                                              int bx1, const glm::vec3& o, const glm::mat3& m,
                                              const glm::vec4& bounds) const noexcept;
-  // `probed`: the pixel's cameras' samples at x, where they were probed there (or null).
+  // `probed`: the pixel's cameras' samples at x, where they were probed there (or null);
+  // `steps`: onto the camera's surface in two steps, or one.
   [[nodiscard]] glm::vec3 settle(const CpuRenderer& shader, const Pixel& px, glm::vec3 x,
-                                 const glm::vec3& d,
-                                 const CpuRenderer::Sample* probed) const noexcept;
+                                 const glm::vec3& d, const CpuRenderer::Sample* probed,
+                                 int steps = 2) const noexcept;
   static void write(const ViewBuffers& out, const Intrinsics& k, const Pose& pose, std::uint32_t x,
                     std::uint32_t y, const CpuRenderer::Hit& hit) noexcept;
+  static void write(const ViewBuffers& out, const Intrinsics& k, std::uint32_t x, std::uint32_t y,
+                    const glm::vec3& colour, float z) noexcept;
   [[nodiscard]] bool object_rect(const Intrinsics& k, const Pose& pose, Band& rect) const noexcept;
 
   const PreparedLightField* lf_;
@@ -161,6 +185,7 @@ class CpuWarp {
   float depth_scale_ = 0.0f;
   float tolerance_ = 0.0f;
   float discard_ = 0.0f;
+  bool interior_ = true;  // RenderSettings::warp_interior
   glm::vec3 box_min_{0.0f};
   glm::vec3 box_max_{0.0f};
   std::vector<Pixel> pixels_;
@@ -168,6 +193,7 @@ class CpuWarp {
   std::vector<std::uint8_t> used_;       // per camera: some pixel of the band uses it
   std::vector<std::uint16_t> involved_;  // the cameras used, in the order first met
   std::vector<Rect> rects_;              // per camera, valid while it is involved
+  std::vector<std::uint8_t> levels_;     // per camera, its level, valid while it is involved
   std::vector<RowMemory> memory_;        // per lane
   WarpDepthCache cache_;
   std::vector<WarpDepthCache::Key> keys_;  // a round's requests (cache_.slots())

@@ -143,6 +143,9 @@ class CpuRenderer {
   [[nodiscard]] Projection project(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] Sample probe(std::uint32_t cam, const glm::vec3& x) const noexcept;
   [[nodiscard]] float depth_at(std::uint32_t cam, const glm::vec2& texel) const noexcept;
+  // The bilinear colour ([0, 1]) at continuous texel coordinates inside the object's
+  // silhouette, where every texel of the footprint sees the object (no depth is read).
+  [[nodiscard]] glm::vec3 colour_at(std::uint32_t cam, const glm::vec2& texel) const noexcept;
   // f(maps) over camera cam's maps of whichever kind the preparation holds (cpu_renderer.cpp's
   // DecodedMaps, BlockMaps or EtcMaps).
   template <class F>

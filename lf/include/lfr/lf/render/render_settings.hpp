@@ -20,6 +20,11 @@ struct RenderSettings {
   // such as GLES's (which warps its depth maps as they are) or the trainer's, is smaller and
   // starts sooner without.
   bool warp = true;
+  // Whether the CPU warp shades a pixel where its cameras' warped surfaces agree and lie
+  // inside their surfaces from those samples alone (one colour fetch per camera; ~80 % of an
+  // object's pixels), or confirms every pixel by probing its cameras' maps as the ray casters
+  // do (slower; the reference the shortcut is tested against).
+  bool warp_interior = true;
 };
 
 }  // namespace lfr::lf
