@@ -629,18 +629,12 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
       }
       glm::vec3 colour(0.0f);
       float z_view = 0.0f;
-      if (interior_ && resolve_interior(shader, i, colour, z_view)) {
+      float spread = 0.0f;
+      if (interior_ && resolve_interior(shader, i, colour, z_view, spread)) {
         // Where the surface slants across the pixel's splats (their depths spread by more than
         // the tolerance) their mean is off the surface by more than the ray casters' depth
         // would be: one step onto the surface of the camera that sees it (settle's first), so
         // that the depth is the surface's as the GLES warp's is. Elsewhere the mean is kept.
-        float spread = 0.0f;
-        for (std::size_t s = 0; s < 3; ++s) {
-          const Layer& f = slots_[i * 3 + s].front;
-          if (px.weights[s] > 0.0f && f.w_sum > 0.0f) {
-            spread = std::max(spread, f.z_sum / f.w_sum - f.z_front);
-          }
-        }
         if (spread > tolerance_) {
           const glm::vec3 ray((static_cast<float>(x) + 0.5f - k.cx) / k.fx,
                               (static_cast<float>(y) + 0.5f - k.cy) / k.fy, 1.0f);
@@ -738,7 +732,7 @@ void CpuWarp::resolve_rows(const View& view, const CpuRenderer& shader, const Vi
 // map marks), are where the cameras disagree. Measured (bench/RESULTS.md): letting such a
 // camera be discarded, as the ray casters do, let spilled pixels through (-4 dB at 32x32).
 bool CpuWarp::resolve_interior(const CpuRenderer& shader, std::size_t i, glm::vec3& colour,
-                               float& z) const noexcept {
+                               float& z, float& spread) const noexcept {
   const Pixel& px = pixels_[i];
   std::array<float, 3> depth{};
   float lo = kInfinity;
@@ -754,6 +748,7 @@ bool CpuWarp::resolve_interior(const CpuRenderer& shader, std::size_t i, glm::ve
     depth[s] = slot.front.z_sum / slot.front.w_sum;
     lo = std::min(lo, depth[s]);
     hi = std::max(hi, depth[s]);
+    spread = std::max(spread, depth[s] - slot.front.z_front);
   }
   if (!(hi - lo <= discard_)) {
     return false;

@@ -154,9 +154,10 @@ class CpuWarp {
              float z, float tx, float ty, bool interior) noexcept;
   // Pixel i of the band: its colour and view depth from its cameras' warped samples alone,
   // where each camera's surface there is interior and all agree (no projection, no depth
-  // read: one colour fetch per camera). False where it needs the probes.
+  // read: one colour fetch per camera). False where it needs the probes. `spread`: raised
+  // to the most any camera's samples there lie behind their nearest (from 0).
   [[nodiscard]] bool resolve_interior(const CpuRenderer& shader, std::size_t i, glm::vec3& colour,
-                                      float& z) const noexcept;
+                                      float& z, float& spread) const noexcept;
   [[nodiscard]] std::size_t candidates(std::size_t pixel, std::array<float, 6>& z) const noexcept;
   // The texels of camera `cam`'s level `level` that can land in its rectangle of the view
   // (empty where none can).
